@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(jamvib VERSION 0.1.0 DESCRIPTION "Jamming and vibrations of soft-disc packings" LANGUAGES C CXX)
+
+if(PROJECT_SOURCE_DIR STREQUAL PROJECT_BINARY_DIR)
+  message(FATAL_ERROR "jamvib: in-source builds are not supported; use a build directory (cmake --preset default)")
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(JAMVIB_BUILD_PLUGIN   "Build the LAMMPS plugin jamvibplugin.so" ON)
+option(JAMVIB_BUILD_ANALYZER "Build the jamvib analyzer (needs PETSc and SLEPc)" ON)
+option(JAMVIB_BUILD_TESTS    "Build the GoogleTest suites" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+
+set(MPI_CXX_SKIP_MPICXX TRUE)
+find_package(MPI REQUIRED COMPONENTS C CXX)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_compile_options(-Wall -Wextra)
+
+add_subdirectory(core)
+if(JAMVIB_BUILD_PLUGIN)
+  include(JamvibLammps)
+  add_subdirectory(lammps-plugin)
+endif()
+if(JAMVIB_BUILD_ANALYZER)
+  include(JamvibPetsc)
+  add_subdirectory(analyzer)
+endif()
+if(JAMVIB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

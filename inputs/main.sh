@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# jamvib's main job: runs the paper's protocol (inputs/protocol.lmp) on the default
+# scene with the host LAMMPS and jamvibplugin.so, and writes results/.
+#
+#   inputs/main.sh [--out DIR] [--build DIR] [-- extra lmp -var arguments]
+#
+# Expects a build made by `cmake --workflow --preset build` (build/ by default).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(dirname "$here")
+out="$root/results"
+build="$root/build"
+extra=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out=$2; shift 2 ;;
+    --build) build=$2; shift 2 ;;
+    --) shift; extra=("$@"); break ;;
+    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    *) echo "main.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+
+die() { echo "main.sh: $*" >&2; exit 1; }
+lmp=$(sed -n 's/^LAMMPS_BINARY:FILEPATH=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
+[ -x "$lmp" ] || die "no LAMMPS binary recorded in $build/CMakeCache.txt; build first: cmake --workflow --preset build"
+[ -f "$build/jamvibplugin.so" ] || die "no $build/jamvibplugin.so; build first: cmake --workflow --preset build"
+[ -x "$build/analyzer/jamvib" ] || die "no $build/analyzer/jamvib; build first: cmake --workflow --preset build"
+
+mkdir -p "$out"
+stage="$out/.partial"
+rm -rf "$stage"
+mkdir -p "$stage/bidisperse"
+echo "main.sh: [1/2] LAMMPS protocol, bidisperse N=500 (log: $stage/bidisperse/log.lammps)" >&2
+start=$(date +%s)
+(cd "$stage/bidisperse" && LAMMPS_PLUGIN_PATH="$build" "$lmp" -nocite -in "$here/protocol.lmp" \
+   -var out . "${extra[@]}" -log log.lammps -screen none) || die "LAMMPS failed; see $stage/bidisperse/log.lammps"
+md_seconds=$(( $(date +%s) - start ))
+echo "main.sh: [2/2] analyzer environment" >&2
+"$build/analyzer/jamvib" info > "$stage/stack.json"
+frames=$(ls "$stage/bidisperse"/cycle.*.dump | wc -l)
+phi_max=$(awk '/^ *Step /{n=0; for(i=1;i<=NF;i++) if($i=="f_cycle") c=i; next} c && $1 ~ /^[0-9]+$/ {if ($c>m) m=$c} END{printf "%.6f", m}' "$stage/bidisperse/log.lammps")
+cat > "$stage/summary.json" <<JSON
+{"scene": "default", "system": "bidisperse", "N": 500, "frames": $frames,
+ "phi_max_reached": $phi_max, "seconds": {"md": $md_seconds}}
+JSON
+rm -rf "$out/bidisperse" "$out/stack.json" "$out/summary.json"
+mv "$stage"/* "$out"/ && rmdir "$stage"
+echo "main.sh: done: $out (frames: $frames, phi_max reached: $phi_max, MD $md_seconds s)" >&2

@@ -1,0 +1,299 @@
+/* ----------------------------------------------------------------------
+   jamvib: fix deform/cosine. See fix_deform_cosine.h and doc/fix_deform_cosine.rst.
+------------------------------------------------------------------------- */
+
+#include "fix_deform_cosine.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "kspace.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "jamvib/core/geometry.hpp"
+
+using namespace LAMMPS_NS;
+
+namespace {
+constexpr int kRestartVersion = 1;
+
+// What a restart file keeps of the fix: the profile's origin and the measured phi0.
+struct RestartRecord {
+  int version;
+  int dimension;
+  int mode;
+  double start_time;
+  double phi_initial;
+  double length_initial[3];
+  double center[3];
+};
+}    // namespace
+
+/* ----------------------------------------------------------------------
+   fix ID group deform/cosine N (phi PHI_MAX | scale S) period T [start T0] [cycles C]
+                                [remap x|v|none]
+   translated for FixDeform into: ID group deform/cosine N x scale 1 y scale 1 [z scale 1]
+                                  remap R units box
+------------------------------------------------------------------------- */
+
+jamvib_detail::ParentArguments::ParentArguments(LAMMPS *lmp, int narg, char **arg)
+{
+  const int dimension = lmp->domain->dimension;
+  for (int i = 0; i < 4 && i < narg; i++) words.emplace_back(arg[i]);
+  static const char *names[3] = {"x", "y", "z"};
+  for (int i = 0; i < dimension; i++) {
+    words.emplace_back(names[i]);
+    words.emplace_back("scale");
+    words.emplace_back("1.0");
+  }
+  std::string remap = "x";
+  for (int i = 4; i + 1 < narg; i++)
+    if (strcmp(arg[i], "remap") == 0) remap = arg[i + 1];
+  words.insert(words.end(), {"remap", remap, "units", "box"});
+  for (auto &word : words) pointers.push_back(word.data());
+}
+
+FixDeformCosine::FixDeformCosine(LAMMPS *lmp, int narg, char **arg) :
+    jamvib_detail::ParentArguments(lmp, narg, arg),
+    FixDeform(lmp, static_cast<int>(pointers.size()), pointers.data()), mode(Mode::PackingFraction),
+    phi_target(0.0), scale_target(0.0), period(0.0), cycles(1.0), start_time(0.0), phi_initial(0.0),
+    ndeformed(domain->dimension)
+{
+  if (narg < 6) utils::missing_cmd_args(FLERR, "fix deform/cosine", error);
+  if (domain->triclinic)
+    error->all(FLERR, "Fix deform/cosine: triclinic boxes are not supported (isotropic scaling of an orthogonal box only)");
+  for (int i = 0; i < ndeformed; i++) {
+    if (!domain->periodicity[i])
+      error->all(FLERR, "Fix deform/cosine: the {} dimension must be periodic (boundary p)", "xyz"[i]);
+  }
+
+  scalar_flag = 1;
+  vector_flag = 1;
+  size_vector = 6;
+  global_freq = 1;
+  extscalar = 0;
+  extvector = 0;
+
+  bool have_target = false, have_period = false, have_start = false;
+  int iarg = 4;
+  while (iarg < narg) {
+    const std::string word = arg[iarg];
+    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix deform/cosine " + word, error);
+    const char *value = arg[iarg + 1];
+    if (word == "phi" || word == "scale") {
+      if (have_target) error->all(FLERR, "Fix deform/cosine: give exactly one of 'phi' or 'scale'");
+      have_target = true;
+      const double number = utils::numeric(FLERR, value, false, lmp);
+      if (!(number > 0.0) || !std::isfinite(number))
+        error->all(FLERR, "Fix deform/cosine: {} must be a positive number, got {}", word, value);
+      if (word == "phi") {
+        mode = Mode::PackingFraction;
+        phi_target = number;
+      } else {
+        mode = Mode::Scale;
+        scale_target = number;
+      }
+    } else if (word == "period") {
+      period = utils::numeric(FLERR, value, false, lmp);
+      if (!(period > 0.0) || !std::isfinite(period))
+        error->all(FLERR, "Fix deform/cosine: period must be > 0 (time units), got {}", value);
+      have_period = true;
+    } else if (word == "start") {
+      start_time = utils::numeric(FLERR, value, false, lmp);
+      have_start = true;
+    } else if (word == "cycles") {
+      cycles = utils::numeric(FLERR, value, false, lmp);
+      if (!(cycles > 0.0) || !std::isfinite(cycles))
+        error->all(FLERR, "Fix deform/cosine: cycles must be > 0 (0.5 = compression only), got {}", value);
+    } else if (word == "remap") {
+      // already handed to FixDeform, which validated it
+    } else {
+      error->all(FLERR, "Fix deform/cosine: unknown keyword '{}' (expected phi, scale, period, start, cycles, remap)",
+                 word);
+    }
+    iarg += 2;
+  }
+  if (!have_target) error->all(FLERR, "Fix deform/cosine: missing 'phi PHI_MAX' or 'scale S'");
+  if (!have_period) error->all(FLERR, "Fix deform/cosine: missing 'period T'");
+
+  const double now = current_time();
+  if (!have_start) start_time = now;
+  if (start_time < now - 1e-12 * std::max(1.0, std::fabs(now)))
+    error->all(FLERR,
+               "Fix deform/cosine: start {} lies before the current time {}; a profile is continued across "
+               "runs by keeping the fix defined, or across restarts by write_restart/read_restart",
+               start_time, now);
+
+  for (int i = 0; i < 3; i++) {
+    length_initial[i] = domain->boxhi[i] - domain->boxlo[i];
+    center[i] = 0.5 * (domain->boxlo[i] + domain->boxhi[i]);
+  }
+  if (mode == Mode::PackingFraction) {
+    if (!atom->radius_flag)
+      error->all(FLERR, "Fix deform/cosine: 'phi' needs per-atom radii (atom_style sphere); use 'scale' otherwise");
+    phi_initial = measure_phi();
+    if (!(phi_initial > 0.0))
+      error->all(FLERR, "Fix deform/cosine: the packing fraction is zero (no atoms or zero radii); cannot reach phi {}",
+                 phi_target);
+  } else if (atom->radius_flag) {
+    phi_initial = measure_phi();
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+jamvib::core::CosineProfile FixDeformCosine::profile() const
+{
+  const double final_scale = mode == Mode::PackingFraction
+      ? jamvib::core::CosineProfile::scale_for_packing_fraction(ndeformed, phi_initial, phi_target)
+      : scale_target;
+  return {final_scale, period, start_time, cycles};
+}
+
+// Absolute simulation time now, continuous across runs and restarts (as thermo's 'time').
+double FixDeformCosine::current_time() const
+{
+  return update->atime + static_cast<double>(update->ntimestep - update->atimestep) * update->dt;
+}
+
+// Sum of particle areas (2d) or volumes (3d) of all atoms over the box area or volume.
+double FixDeformCosine::measure_phi() const
+{
+  double local = 0.0;
+  const double *radius = atom->radius;
+  for (int i = 0; i < atom->nlocal; i++) local += jamvib::core::particle_measure(domain->dimension, radius[i]);
+  double total = 0.0;
+  MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
+  double measure = 1.0;
+  for (int i = 0; i < domain->dimension; i++) measure *= domain->boxhi[i] - domain->boxlo[i];
+  return total / measure;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixDeformCosine::init()
+{
+  FixDeform::init();    // one-deform-fix check, kspace flag, rigid bodies, h_rate pointers
+  set_targets(current_time());
+  check_step_size();
+}
+
+// Box targets and edge rates from the closed-form profile at absolute time t.
+void FixDeformCosine::set_targets(double time)
+{
+  const jamvib::core::CosineProfile shape = profile();
+  const double scale = shape.scale(time);
+  const double scale_rate = shape.scale_rate(time);
+  for (int i = 0; i < ndeformed; i++) {
+    const double length = length_initial[i] * scale;
+    set[i].lo_target = center[i] - 0.5 * length;
+    set[i].hi_target = center[i] + 0.5 * length;
+    h_rate[i] = length_initial[i] * scale_rate;
+    h_ratelo[i] = -0.5 * h_rate[i];
+  }
+}
+
+// Huge rates lose atoms silently: warn when one box update moves a box face by more
+// than half the neighbour skin, or strains the box by more than 1e-3.
+void FixDeformCosine::check_step_size()
+{
+  const jamvib::core::CosineProfile shape = profile();
+  const double max_scale_rate = std::fabs(1.0 - shape.final_scale()) * jamvib::core::pi / period;
+  const double strain_step = max_scale_rate * update->dt * nevery;
+  double max_length = 0.0;
+  for (int i = 0; i < ndeformed; i++) max_length = std::max(max_length, length_initial[i]);
+  const double face_step = 0.5 * max_length * strain_step;
+  if (comm->me == 0 && (face_step > 0.5 * neighbor->skin || strain_step > 1e-3))
+    error->warning(FLERR,
+                   "Fix deform/cosine: one box update (every {} steps) strains the box by up to {:.3g} and moves a "
+                   "face by {:.3g} (neighbor skin {:.3g}); lengthen the period or shorten the timestep",
+                   nevery, strain_step, face_step, neighbor->skin);
+}
+
+void FixDeformCosine::end_of_step()
+{
+  set_targets(current_time());
+  update_domain();
+  if (kspace_flag) force->kspace->setup();
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixDeformCosine::compute_scalar()
+{
+  return compute_vector(0);
+}
+
+// [phi, eps_v = 1 - V/V0, d eps_v/dt, Lx, Ly, Lz]
+double FixDeformCosine::compute_vector(int n)
+{
+  double volume = 1.0, volume_initial = 1.0;
+  for (int i = 0; i < ndeformed; i++) {
+    volume *= domain->boxhi[i] - domain->boxlo[i];
+    volume_initial *= length_initial[i];
+  }
+  switch (n) {
+    case 0:
+      return phi_initial * volume_initial / volume;
+    case 1:
+      return 1.0 - volume / volume_initial;
+    case 2:
+      return profile().volumetric_strain_rate(ndeformed, current_time());
+    case 3:
+    case 4:
+    case 5:
+      return domain->boxhi[n - 3] - domain->boxlo[n - 3];
+    default:
+      return 0.0;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixDeformCosine::write_restart(FILE *fp)
+{
+  if (comm->me != 0) return;
+  RestartRecord record{};
+  record.version = kRestartVersion;
+  record.dimension = domain->dimension;
+  record.mode = static_cast<int>(mode);
+  record.start_time = start_time;
+  record.phi_initial = phi_initial;
+  for (int i = 0; i < 3; i++) {
+    record.length_initial[i] = length_initial[i];
+    record.center[i] = center[i];
+  }
+  const int size = sizeof(RestartRecord);
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(&record, sizeof(RestartRecord), 1, fp);
+}
+
+// The profile's origin (L0, centre, t0, phi0) comes from the restart file; the shape
+// (phi or scale, period, cycles, remap) from the fix command given after read_restart.
+void FixDeformCosine::restart(char *buf)
+{
+  RestartRecord record{};
+  memcpy(&record, buf, sizeof(RestartRecord));
+  if (record.version != kRestartVersion)
+    error->all(FLERR, "Fix deform/cosine: restart record version {} is not {} (written by another jamvib version)",
+               record.version, kRestartVersion);
+  if (record.dimension != domain->dimension)
+    error->all(FLERR, "Fix deform/cosine: restart was written in {}d, this run is {}d", record.dimension,
+               domain->dimension);
+  if (record.mode != static_cast<int>(mode))
+    error->all(FLERR, "Fix deform/cosine: restart used '{}', the fix command now uses '{}'",
+               record.mode == static_cast<int>(Mode::Scale) ? "scale" : "phi",
+               mode == Mode::Scale ? "scale" : "phi");
+  start_time = record.start_time;
+  phi_initial = record.phi_initial;
+  for (int i = 0; i < 3; i++) {
+    length_initial[i] = record.length_initial[i];
+    center[i] = record.center[i];
+  }
+}

@@ -1,0 +1,60 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# MPI suites run under mpiexec with 1 and 2 ranks. As root, Open MPI needs explicit
+# permission; --oversubscribe lets 2 ranks run on a machine that reports fewer slots.
+set(JAMVIB_MPIEXEC_FLAGS ${MPIEXEC_PREFLAGS} --oversubscribe)
+execute_process(COMMAND id -u OUTPUT_VARIABLE _jamvib_uid OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(_jamvib_uid STREQUAL "0")
+  list(APPEND JAMVIB_MPIEXEC_FLAGS --allow-run-as-root)
+endif()
+
+add_library(jamvib_mpi_gtest_main STATIC support/mpi_gtest_main.cpp)
+target_link_libraries(jamvib_mpi_gtest_main PUBLIC GTest::gtest MPI::MPI_CXX)
+
+# jamvib_mpi_test(NAME target RANKS 1 2 [LABELS ...]): one ctest entry per rank count.
+function(jamvib_mpi_test name target)
+  cmake_parse_arguments(ARG "" "" "RANKS;LABELS" ${ARGN})
+  foreach(ranks IN LISTS ARG_RANKS)
+    add_test(NAME ${name}.np${ranks}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} ${JAMVIB_MPIEXEC_FLAGS}
+                     $<TARGET_FILE:${target}>)
+    set_tests_properties(${name}.np${ranks} PROPERTIES PROCESSORS ${ranks} LABELS "mpi;${ARG_LABELS}")
+  endforeach()
+endfunction()
+
+add_executable(test_core core/test_cosine_profile.cpp)
+target_link_libraries(test_core PRIVATE jamvib::core GTest::gtest_main)
+gtest_discover_tests(test_core PROPERTIES LABELS core)
+
+if(JAMVIB_BUILD_ANALYZER)
+  add_executable(test_analyzer_serial analyzer/test_stack.cpp analyzer/test_command_line.cpp)
+  target_link_libraries(test_analyzer_serial PRIVATE jamvib::analyzer GTest::gtest_main)
+  gtest_discover_tests(test_analyzer_serial PROPERTIES LABELS analyzer)
+
+  add_executable(test_analyzer_mpi analyzer/test_slepc_chain.cpp)
+  target_link_libraries(test_analyzer_mpi PRIVATE jamvib::analyzer jamvib_mpi_gtest_main)
+  jamvib_mpi_test(analyzer.slepc_chain test_analyzer_mpi RANKS 1 2 LABELS analyzer)
+endif()
+
+if(JAMVIB_BUILD_PLUGIN)
+  if(NOT LAMMPS_LIBRARY OR NOT LAMMPS_BINARY)
+    message(WARNING "jamvib: plugin tests need LAMMPS_LIBRARY and LAMMPS_BINARY; they are skipped")
+  else()
+    add_executable(test_plugin_mpi plugin/test_plugin_load.cpp plugin/test_fix_deform_cosine.cpp
+                                   plugin/lammps_fixture.cpp)
+    target_link_libraries(test_plugin_mpi PRIVATE jamvib::core jamvib_lammps jamvib_mpi_gtest_main)
+    target_compile_definitions(test_plugin_mpi PRIVATE
+      JAMVIB_PLUGIN_FILE="$<TARGET_FILE:jamvibplugin>"
+      JAMVIB_LAMMPS_BINARY="${LAMMPS_BINARY}")
+    add_dependencies(test_plugin_mpi jamvibplugin)
+    jamvib_mpi_test(plugin test_plugin_mpi RANKS 1 2 LABELS plugin)
+
+    add_executable(test_plugin_host plugin/test_plugin_host.cpp)
+    target_link_libraries(test_plugin_host PRIVATE GTest::gtest_main)
+    target_compile_definitions(test_plugin_host PRIVATE
+      JAMVIB_PLUGIN_FILE="$<TARGET_FILE:jamvibplugin>" JAMVIB_LAMMPS_BINARY="${LAMMPS_BINARY}")
+    add_dependencies(test_plugin_host jamvibplugin)
+    gtest_discover_tests(test_plugin_host PROPERTIES LABELS plugin)
+  endif()
+endif()

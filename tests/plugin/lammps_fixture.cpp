@@ -1,0 +1,77 @@
+#include "lammps_fixture.h"
+
+#include "domain.h"
+#include "exceptions.h"
+#include "fix.h"
+#include "input.h"
+#include "lammps.h"
+#include "library.h"
+#include "modify.h"
+
+#include <cstdio>
+#include <unistd.h>
+
+namespace jamvib_test {
+
+LammpsInstance::LammpsInstance(const std::string& log_file, MPI_Comm comm) {
+  std::vector<std::string> words = {"jamvib-test", "-log", log_file, "-screen", "none", "-nocite"};
+  std::vector<char*> argv;
+  for (auto& word : words) argv.push_back(word.data());
+  lmp_ = new LAMMPS_NS::LAMMPS(static_cast<int>(argv.size()), argv.data(), comm);
+}
+
+LammpsInstance::~LammpsInstance() { delete lmp_; }
+
+void LammpsInstance::command(const std::string& line) { lmp_->input->one(line); }
+
+void LammpsInstance::commands(const std::vector<std::string>& lines) {
+  for (const auto& line : lines) command(line);
+}
+
+void LammpsInstance::load_plugin() { command(std::string("plugin load ") + JAMVIB_PLUGIN_FILE); }
+
+std::vector<double> LammpsInstance::gather(const std::string& name, int components) const {
+  const auto natoms = static_cast<size_t>(lammps_get_natoms(lmp_));
+  std::vector<double> values(natoms * static_cast<size_t>(components));
+  lammps_gather_atoms(lmp_, const_cast<char*>(name.c_str()), 1, components, values.data());
+  return values;
+}
+
+double LammpsInstance::box_length(int dim) const { return lmp_->domain->prd[dim]; }
+
+double LammpsInstance::fix_scalar(const std::string& fix_id) const {
+  return lmp_->modify->get_fix_by_id(fix_id)->compute_scalar();
+}
+
+double LammpsInstance::fix_vector(const std::string& fix_id, int index) const {
+  return lmp_->modify->get_fix_by_id(fix_id)->compute_vector(index);
+}
+
+std::string error_of(LammpsInstance& lammps, const std::string& line) {
+  try {
+    lammps.command(line);
+  } catch (LAMMPS_NS::LAMMPSException& error) {
+    return error.what();
+  }
+  return "";
+}
+
+int mpi_rank() {
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank;
+}
+
+int mpi_size() {
+  int size = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return size;
+}
+
+std::string scratch_file(const std::string& stem) {
+  int pid = static_cast<int>(getpid());
+  MPI_Bcast(&pid, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  return "/tmp/jamvib-test-" + std::to_string(pid) + "-" + stem;
+}
+
+}  // namespace jamvib_test

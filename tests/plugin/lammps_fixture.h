@@ -1,0 +1,48 @@
+#pragma once
+// A LAMMPS instance for tests, driven through the C++ API like LAMMPS's own unittest
+// fixture: quiet, one per test, with helpers to load the plugin and read atoms by id.
+
+#include <mpi.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+class LAMMPS;
+}
+
+namespace jamvib_test {
+
+class LammpsInstance {
+ public:
+  // log_file: "none" or a path LAMMPS writes its log to (to check warnings).
+  explicit LammpsInstance(const std::string& log_file = "none", MPI_Comm comm = MPI_COMM_WORLD);
+  ~LammpsInstance();
+  LammpsInstance(const LammpsInstance&) = delete;
+  LammpsInstance& operator=(const LammpsInstance&) = delete;
+
+  void command(const std::string& line);
+  void commands(const std::vector<std::string>& lines);
+  void load_plugin();
+
+  LAMMPS_NS::LAMMPS* lmp() const { return lmp_; }
+  // Per-atom double property gathered over all ranks, ordered by atom id (1..N).
+  std::vector<double> gather(const std::string& name, int components) const;
+  double box_length(int dim) const;
+  double fix_scalar(const std::string& fix_id) const;
+  double fix_vector(const std::string& fix_id, int index) const;
+
+ private:
+  LAMMPS_NS::LAMMPS* lmp_;
+};
+
+// Message of the LAMMPS error raised by the command, "" when none was raised.
+std::string error_of(LammpsInstance& lammps, const std::string& line);
+
+int mpi_rank();
+int mpi_size();
+std::string scratch_file(const std::string& stem);  // same path on every rank
+
+}  // namespace jamvib_test

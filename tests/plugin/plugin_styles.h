@@ -1,0 +1,8 @@
+#pragma once
+// The styles jamvibplugin.so must provide: the plugin's specification, written here
+// independently of the plugin's own registration table.
+#include <array>
+
+namespace {
+const std::array<std::array<const char*, 2>, 1> kStyles = {{{"fix", "deform/cosine"}}};
+}  // namespace
