@@ -9,6 +9,8 @@
 # Environment:
 #   JAMVIB_CACHE  cache root (default: ${XDG_CACHE_HOME:-$HOME/.cache}/jamvib)
 #   JAMVIB_JOBS   parallel build jobs (default: nproc)
+#   CXX           the C++ compiler (default: g++)
+#   JAMVIB_APT_ETC  where the machine's apt sources are read from (default: /etc/apt)
 set -euo pipefail
 
 die() { echo "build-lammps: $*" >&2; exit 1; }
@@ -38,8 +40,8 @@ if [ -f "$prefix/.complete" ] && "$prefix/bin/lmp" -h >/dev/null 2>&1; then
   exit 0
 fi
 
-for tool in cmake make g++ mpicxx xz sha256sum apt-get apt-cache; do
-  command -v "$tool" >/dev/null || die "missing '$tool': run cmake/install-deps.sh first"
+for tool in cmake make "${CXX:-g++}" mpicxx xz sha256sum apt-get apt-cache; do
+  command -v "$tool" >/dev/null || die "missing '$tool' (a C++ compiler, CMake, MPI, xz and apt are needed): run cmake/install-deps.sh first"
 done
 
 mkdir -p "$cache/download" "$cache/apt/lists/partial" "$cache/apt/cache/archives/partial"
@@ -48,15 +50,16 @@ tarball="$cache/download/lammps_${lammps_version%-*}.orig.tar.xz"
 # A private apt configuration that knows only Debian's source index for $source_suite,
 # derived from the archive this machine already uses, so the system's apt setup is left
 # untouched and no archive host is written anywhere in the repository.
+apt_etc="${JAMVIB_APT_ETC:-/etc/apt}"
 archive_uri() {
   local uri=""
-  if [ -r /etc/apt/sources.list.d/debian.sources ]; then
+  if [ -r "$apt_etc/sources.list.d/debian.sources" ]; then
     uri=$(awk 'BEGIN{RS=""} /Suites:[^\n]*bookworm( |\n|$)/ && !/security/ {
                  if (match($0, /URIs:[ \t]*[^ \t\n]+/)) { s=substr($0,RSTART,RLENGTH); sub(/URIs:[ \t]*/,"",s); print s; exit } }' \
-            /etc/apt/sources.list.d/debian.sources)
+            "$apt_etc/sources.list.d/debian.sources")
   fi
-  if [ -z "$uri" ] && [ -r /etc/apt/sources.list ]; then
-    uri=$(awk '$1=="deb" && $3 ~ /^bookworm$/ {print $2; exit}' /etc/apt/sources.list)
+  if [ -z "$uri" ] && [ -r "$apt_etc/sources.list" ]; then
+    uri=$(awk '$1=="deb" && $3 ~ /^bookworm$/ {print $2; exit}' "$apt_etc/sources.list")
   fi
   echo "$uri"
 }
@@ -65,7 +68,7 @@ apt_opts=()
 fetch_source() {
   local uri
   uri=$(archive_uri)
-  [ -n "$uri" ] || die "no Debian archive found in /etc/apt/sources.list{,.d/debian.sources} to derive a deb-src entry from"
+  [ -n "$uri" ] || die "no Debian bookworm archive found in $apt_etc/sources.list or $apt_etc/sources.list.d/debian.sources to derive a deb-src entry from"
   printf 'deb-src %s %s main\n' "$uri" "$source_suite" > "$cache/apt/sources.list"
   apt_opts=(-o "Dir::Etc::SourceList=$cache/apt/sources.list" -o "Dir::Etc::SourceParts=/nonexistent"
             -o "Dir::State::Lists=$cache/apt/lists" -o "Dir::Cache=$cache/apt/cache"

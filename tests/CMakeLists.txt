@@ -53,8 +53,14 @@ if(JAMVIB_BUILD_PLUGIN)
     add_executable(test_plugin_host plugin/test_plugin_host.cpp)
     target_link_libraries(test_plugin_host PRIVATE GTest::gtest_main)
     target_compile_definitions(test_plugin_host PRIVATE
-      JAMVIB_PLUGIN_FILE="$<TARGET_FILE:jamvibplugin>" JAMVIB_LAMMPS_BINARY="${LAMMPS_BINARY}")
+      JAMVIB_PLUGIN_FILE="$<TARGET_FILE:jamvibplugin>" JAMVIB_LAMMPS_BINARY="${LAMMPS_BINARY}"
+      JAMVIB_LAMMPS_LIBRARY="${LAMMPS_LIBRARY}")
     add_dependencies(test_plugin_host jamvibplugin)
     gtest_discover_tests(test_plugin_host PROPERTIES LABELS plugin)
   endif()
 endif()
+
+add_test(NAME toolchain.build_lammps_errors
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/toolchain/test_build_lammps_errors.sh
+                 ${PROJECT_SOURCE_DIR}/cmake/build-lammps.sh)
+set_tests_properties(toolchain.build_lammps_errors PROPERTIES LABELS toolchain)
