@@ -4,6 +4,7 @@
 #include "lammpsplugin.h"
 #include "version.h"
 
+#include "compute_contactorder_atom.h"
 #include "fix_deform_cosine.h"
 
 using namespace LAMMPS_NS;
@@ -12,6 +13,11 @@ namespace {
 Fix *deform_cosine_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixDeformCosine(lmp, argc, argv);
+}
+
+Compute *contactorder_atom_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new ComputeContactOrderAtom(lmp, argc, argv);
 }
 }    // namespace
 
@@ -28,5 +34,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "deform/cosine";
   plugin.info = "jamvib: isotropic cosine compression-decompression driven by packing fraction";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &deform_cosine_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "compute";
+  plugin.name = "contactorder/atom";
+  plugin.info = "jamvib: contact numbers, rattlers and contact orientational order Q_L with species partials";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &contactorder_atom_creator;
   (*register_plugin)(&plugin, lmp);
 }

@@ -23,7 +23,7 @@ function(jamvib_mpi_test name target)
   endforeach()
 endfunction()
 
-add_executable(test_core core/test_cosine_profile.cpp)
+add_executable(test_core core/test_cosine_profile.cpp core/test_contact_order.cpp)
 target_link_libraries(test_core PRIVATE jamvib::core GTest::gtest_main)
 gtest_discover_tests(test_core PROPERTIES LABELS core)
 
@@ -42,7 +42,7 @@ if(JAMVIB_BUILD_PLUGIN)
     message(WARNING "jamvib: plugin tests need LAMMPS_LIBRARY and LAMMPS_BINARY; they are skipped")
   else()
     add_executable(test_plugin_mpi plugin/test_plugin_load.cpp plugin/test_fix_deform_cosine.cpp
-                                   plugin/lammps_fixture.cpp)
+                                   plugin/test_compute_contactorder_atom.cpp plugin/lammps_fixture.cpp)
     target_link_libraries(test_plugin_mpi PRIVATE jamvib::core jamvib_lammps jamvib_mpi_gtest_main)
     target_compile_definitions(test_plugin_mpi PRIVATE
       JAMVIB_PLUGIN_FILE="$<TARGET_FILE:jamvibplugin>"

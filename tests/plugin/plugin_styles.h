@@ -4,5 +4,5 @@
 #include <array>
 
 namespace {
-const std::array<std::array<const char*, 2>, 1> kStyles = {{{"fix", "deform/cosine"}}};
+const std::array<std::array<const char*, 2>, 2> kStyles = {{{"fix", "deform/cosine"}, {"compute", "contactorder/atom"}}};
 }  // namespace

@@ -1,0 +1,113 @@
+#pragma once
+// Orientational order of a set of unit vectors (the contact normals of one particle):
+//   2d: ψ_L = |(1/N_c) Σ_k exp(i L θ_k)|, θ_k the angle of n_k from the x axis
+//       (seed, Supplemental Sec. V: Q6_j for L = 6);
+//   3d: Steinhardt's q_L = sqrt(4π/(2L+1) Σ_m |(1/N_c) Σ_k Y_Lm(n_k)|²)
+//       (Steinhardt, Nelson, Ronchetti, PRB 28, 784 (1983)), here over contacts.
+// Zero contacts give 0, never NaN.
+
+#include <Eigen/Core>
+
+#include <cmath>
+#include <complex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "jamvib/core/geometry.hpp"
+
+namespace jamvib::core {
+
+template <int Dim>
+class BondOrder {
+  static_assert(Dim == 2 || Dim == 3, "jamvib supports d = 2 and d = 3");
+
+ public:
+  explicit BondOrder(int degree) : degree_(degree) {
+    if (degree < 1 || degree > 32)
+      throw std::invalid_argument("bond order: degree must be in 1..32, got " + std::to_string(degree));
+    if constexpr (Dim == 3) {
+      // N_lm (-1)^m (2m-1)!! with N_lm = sqrt((2l+1)/(4π) (l-m)!/(l+m)!): Y_lm(n) is this
+      // times (n_x + i n_y)^m R_lm(n_z), R the associated Legendre function over sin^m θ,
+      // which keeps the poles free of 0/0.
+      const int l = degree;
+      prefactor_.resize(static_cast<std::size_t>(l) + 1);
+      for (int m = 0; m <= l; ++m) {
+        double ratio = 1.0;  // (l-m)!/(l+m)!
+        for (int k = l - m + 1; k <= l + m; ++k) ratio /= k;
+        double double_factorial = 1.0;
+        for (int k = 2 * m - 1; k > 1; k -= 2) double_factorial *= k;
+        prefactor_[m] = std::sqrt((2.0 * l + 1.0) / (4.0 * pi) * ratio) * (m % 2 ? -1.0 : 1.0) * double_factorial;
+      }
+      sums_.assign(static_cast<std::size_t>(l) + 1, {0.0, 0.0});
+    }
+  }
+
+  int degree() const { return degree_; }
+  int count() const { return count_; }
+
+  void clear() {
+    count_ = 0;
+    sum2d_ = {0.0, 0.0};
+    if constexpr (Dim == 3) std::fill(sums_.begin(), sums_.end(), std::complex<double>(0.0, 0.0));
+  }
+
+  // n must be a unit vector.
+  void add(const Eigen::Matrix<double, Dim, 1>& n) {
+    ++count_;
+    const std::complex<double> e(n[0], n[1]);
+    if constexpr (Dim == 2) {
+      sum2d_ += power(e, degree_);  // exp(i L θ) = (n_x + i n_y)^L for |n| = 1
+    } else {
+      const int l = degree_;
+      const double z = n[2];
+      std::complex<double> e_m(1.0, 0.0);  // (n_x + i n_y)^m
+      for (int m = 0; m <= l; ++m) {
+        // R_l^m by the three-term recurrence in l at fixed m, from R_m^m = 1.
+        double r_previous = 1.0, r = 1.0;
+        if (l > m) {
+          r_previous = 1.0;
+          r = z * (2 * m + 1);
+          for (int k = m + 2; k <= l; ++k) {
+            const double next = ((2 * k - 1) * z * r - (k + m - 1) * r_previous) / (k - m);
+            r_previous = r;
+            r = next;
+          }
+        }
+        sums_[m] += prefactor_[m] * r * e_m;
+        e_m *= e;
+      }
+    }
+  }
+
+  double value() const {
+    if (count_ == 0) return 0.0;
+    if constexpr (Dim == 2) {
+      return std::abs(sum2d_) / count_;
+    } else {
+      // |q_l,-m| = |q_lm|, so Σ_m over -l..l is |q_l0|² + 2 Σ_{m>0} |q_lm|².
+      double total = std::norm(sums_[0]);
+      for (int m = 1; m <= degree_; ++m) total += 2.0 * std::norm(sums_[m]);
+      return std::sqrt(4.0 * pi / (2.0 * degree_ + 1.0) * total) / count_;
+    }
+  }
+
+ private:
+  static std::complex<double> power(std::complex<double> base, int exponent) {
+    std::complex<double> result(1.0, 0.0);
+    while (exponent > 0) {
+      if (exponent & 1) result *= base;
+      base *= base;
+      exponent >>= 1;
+    }
+    return result;
+  }
+
+  int degree_;
+  int count_ = 0;
+  std::complex<double> sum2d_{0.0, 0.0};
+  std::vector<double> prefactor_;
+  std::vector<std::complex<double>> sums_;
+};
+
+}  // namespace jamvib::core

@@ -1,0 +1,190 @@
+#pragma once
+// Contact-network statistics of the seed paper (Fig. 1; Supplemental Sec. V): contact
+// numbers Z, rattlers, contact orientational order Q_L and its species partials, all from
+// one ContactGraph.
+//
+// Species: 0 = large (L), 1 = small (S), -1 = in neither set.
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "jamvib/core/bond_order.hpp"
+#include "jamvib/core/contact_graph.hpp"
+
+namespace jamvib::core {
+
+inline constexpr int kLarge = 0;
+inline constexpr int kSmall = 1;
+
+// Contacts of owned particle i with non-rattlers.
+template <int Dim>
+int live_contacts(const ContactGraph<Dim>& graph, const std::vector<char>& rattler, int i) {
+  int live = 0;
+  for (auto c = graph.begin(i); c != graph.end(i); ++c) live += rattler[c->neighbor] ? 0 : 1;
+  return live;
+}
+
+// One sweep of rattler removal: every owned particle not yet flagged with fewer than
+// `minimum_contacts` unflagged contacts is flagged. `rattler` covers every index the graph
+// refers to (owned first); flags of non-owned entries are read, never written. Returns the
+// number newly flagged. Sweeps repeated until none is flagged leave the k-core of the
+// contact network (k = minimum_contacts), which is unique: the order of removal, and the
+// split of the particles over MPI ranks, do not change the result.
+template <int Dim>
+int rattler_sweep(const ContactGraph<Dim>& graph, std::vector<char>& rattler, int minimum_contacts) {
+  int flagged = 0;
+  for (int i = 0; i < graph.owned_count(); ++i) {
+    if (rattler[i]) continue;
+    if (live_contacts(graph, rattler, i) < minimum_contacts) {
+      rattler[i] = 1;
+      ++flagged;
+    }
+  }
+  return flagged;
+}
+
+// Rattler flags of a graph whose neighbours are all owned (one process, no ghosts).
+template <int Dim>
+std::vector<char> rattler_mask(const ContactGraph<Dim>& graph, int minimum_contacts) {
+  std::vector<char> rattler(static_cast<std::size_t>(graph.owned_count()), 0);
+  while (rattler_sweep(graph, rattler, minimum_contacts) > 0) {
+  }
+  return rattler;
+}
+
+// Order of one particle over all its contacts, over contacts with its own species and
+// over contacts with the other species (Supplemental Eqs. (4.1)–(4.3) before the 1/N sum).
+struct ParticleOrder {
+  double all = 0.0;
+  double same = 0.0;
+  double other = 0.0;
+  int contacts = 0;
+};
+
+template <int Dim>
+class ContactOrderKernel {
+ public:
+  explicit ContactOrderKernel(int degree) : all_(degree), same_(degree), other_(degree) {}
+
+  // `species` covers every index the graph refers to.
+  ParticleOrder particle(const ContactGraph<Dim>& graph, const std::vector<int>& species, int i) {
+    all_.clear();
+    same_.clear();
+    other_.clear();
+    const int own = species[i];
+    for (auto c = graph.begin(i); c != graph.end(i); ++c) {
+      all_.add(c->normal);
+      const int theirs = species[c->neighbor];
+      if (own < 0 || theirs < 0) continue;
+      (theirs == own ? same_ : other_).add(c->normal);
+    }
+    return {all_.value(), same_.value(), other_.value(), graph.degree(i)};
+  }
+
+ private:
+  BondOrder<Dim> all_, same_, other_;
+};
+
+// Sums over particles that ranks add up (MPI_SUM over packed()) before summarize().
+struct ContactTotals {
+  static constexpr std::size_t kSize = 17;
+  double particles = 0;                 // N
+  std::array<double, 2> species{};      // N_L, N_S
+  double q_all = 0;                     // Σ_j Q_j
+  std::array<double, 2> q_same{};       // Σ_{j∈q} Q_j^same
+  std::array<double, 2> q_other{};      // Σ_{j∈q} Q_j^other
+  double z = 0;                         // Σ_j Z_j
+  std::array<double, 2> z_species{};    // Σ_{j∈q} Z_j
+  std::array<double, 2> touching{};     // N_q^c: particles of q with at least one contact
+  std::array<double, 2> nonrattler{};   // non-rattlers of q
+  double nonrattler_all = 0;            // non-rattlers of any species
+  double nonrattler_z = 0;              // Σ over non-rattlers of contacts with non-rattlers
+
+  void add_particle(int species_of, const ParticleOrder& order, bool is_rattler, int nonrattler_contacts) {
+    particles += 1;
+    q_all += order.all;
+    z += order.contacts;
+    if (!is_rattler) {
+      nonrattler_all += 1;
+      nonrattler_z += nonrattler_contacts;
+    }
+    if (species_of < 0) return;
+    species[species_of] += 1;
+    q_same[species_of] += order.same;
+    q_other[species_of] += order.other;
+    z_species[species_of] += order.contacts;
+    touching[species_of] += order.contacts > 0 ? 1 : 0;
+    nonrattler[species_of] += is_rattler ? 0 : 1;
+  }
+
+  std::array<double, kSize> packed() const {
+    return {particles, species[0], species[1], q_all, q_same[0], q_same[1], q_other[0], q_other[1], z,
+            z_species[0], z_species[1], touching[0], touching[1], nonrattler[0], nonrattler[1], nonrattler_all,
+            nonrattler_z};
+  }
+  static ContactTotals unpacked(const std::array<double, kSize>& v) {
+    ContactTotals t;
+    t.particles = v[0];
+    t.species = {v[1], v[2]};
+    t.q_all = v[3];
+    t.q_same = {v[4], v[5]};
+    t.q_other = {v[6], v[7]};
+    t.z = v[8];
+    t.z_species = {v[9], v[10]};
+    t.touching = {v[11], v[12]};
+    t.nonrattler = {v[13], v[14]};
+    t.nonrattler_all = v[15];
+    t.nonrattler_z = v[16];
+    return t;
+  }
+};
+
+// The global quantities, normalised as the paper does: the Q partials by the total N
+// (Eqs. (4.1)–(4.3)); means and fractions by the size of their own set. An empty set
+// gives 0, never NaN.
+struct ContactSummary {
+  static constexpr std::size_t kSize = 14;
+  double q = 0;            // Q = (1/N) Σ_j Q_j
+  double q_ll = 0;         // (1/N) Σ_{j∈L} Q_j over L contacts
+  double q_ss = 0;         // (1/N) Σ_{j∈S} Q_j over S contacts
+  double q_ls = 0;         // (1/N) Σ_{j∈L} Q_j over S contacts (Eq. (4.3))
+  double q_sl = 0;         // (1/N) Σ_{j∈S} Q_j over L contacts
+  double z_mean = 0;       // ⟨Z⟩ over all particles
+  double z_large = 0;      // ⟨Z_L⟩
+  double z_small = 0;      // ⟨Z_S⟩
+  double n_large = 0;      // n_L = N_L^c / N_L
+  double n_small = 0;      // n_S
+  double rigid_large = 0;  // non-rattler fraction of L
+  double rigid_small = 0;  // non-rattler fraction of S
+  double z_rigid = 0;      // mean Z of the non-rattler network
+  double contacts = 0;     // number of contacts, each pair once
+
+  std::array<double, kSize> as_array() const {
+    return {q, q_ll, q_ss, q_ls, q_sl, z_mean, z_large, z_small, n_large, n_small, rigid_large, rigid_small, z_rigid,
+            contacts};
+  }
+};
+
+inline ContactSummary summarize(const ContactTotals& t) {
+  auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+  ContactSummary s;
+  s.q = ratio(t.q_all, t.particles);
+  s.q_ll = ratio(t.q_same[kLarge], t.particles);
+  s.q_ss = ratio(t.q_same[kSmall], t.particles);
+  s.q_ls = ratio(t.q_other[kLarge], t.particles);
+  s.q_sl = ratio(t.q_other[kSmall], t.particles);
+  s.z_mean = ratio(t.z, t.particles);
+  s.z_large = ratio(t.z_species[kLarge], t.species[kLarge]);
+  s.z_small = ratio(t.z_species[kSmall], t.species[kSmall]);
+  s.n_large = ratio(t.touching[kLarge], t.species[kLarge]);
+  s.n_small = ratio(t.touching[kSmall], t.species[kSmall]);
+  s.rigid_large = ratio(t.nonrattler[kLarge], t.species[kLarge]);
+  s.rigid_small = ratio(t.nonrattler[kSmall], t.species[kSmall]);
+  s.z_rigid = ratio(t.nonrattler_z, t.nonrattler_all);
+  s.contacts = 0.5 * t.z;
+  return s;
+}
+
+}  // namespace jamvib::core

@@ -1,0 +1,251 @@
+/* ----------------------------------------------------------------------
+   jamvib: compute contactorder/atom. See compute_contactorder_atom.h and
+   doc/compute_contactorder_atom.rst.
+------------------------------------------------------------------------- */
+
+#include "compute_contactorder_atom.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "pair.h"
+#include "update.h"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+
+#include "jamvib/core/contact_graph.hpp"
+#include "jamvib/core/contact_order.hpp"
+
+using namespace LAMMPS_NS;
+namespace core = jamvib::core;
+
+/* ----------------------------------------------------------------------
+   compute ID group contactorder/atom [degree L] [zmin Z] [contact/skin EPS]
+                                      [species types LTYPES STYPES | species radius R]
+------------------------------------------------------------------------- */
+
+ComputeContactOrderAtom::ComputeContactOrderAtom(LAMMPS *lmp, int narg, char **arg) :
+    Compute(lmp, narg, arg), degree(6), minimum_contacts(domain->dimension + 1), contact_skin(0.0),
+    species_by(SpeciesBy::Type), species_radius(0.0), list(nullptr), nmax(0), output(nullptr)
+{
+  if (!atom->radius_flag)
+    error->all(FLERR, "Compute contactorder/atom needs per-atom radii (atom_style sphere)");
+
+  const int ntypes = atom->ntypes;
+  species_of_type.assign(ntypes + 1, -1);
+  species_of_type[1] = core::kLarge;
+  if (ntypes >= 2) species_of_type[2] = core::kSmall;
+
+  int iarg = 3;
+  while (iarg < narg) {
+    const std::string word = arg[iarg];
+    if (word == "degree") {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute contactorder/atom degree", error);
+      degree = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (degree < 1 || degree > 32)
+        error->all(FLERR, "Compute contactorder/atom: degree must be in 1..32, got {}", arg[iarg + 1]);
+      iarg += 2;
+    } else if (word == "zmin") {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute contactorder/atom zmin", error);
+      minimum_contacts = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (minimum_contacts < 0)
+        error->all(FLERR, "Compute contactorder/atom: zmin must be >= 0, got {}", arg[iarg + 1]);
+      iarg += 2;
+    } else if (word == "contact/skin") {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute contactorder/atom contact/skin", error);
+      contact_skin = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (contact_skin < 0.0)
+        error->all(FLERR, "Compute contactorder/atom: contact/skin must be >= 0, got {}", arg[iarg + 1]);
+      iarg += 2;
+    } else if (word == "species") {
+      if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "compute contactorder/atom species", error);
+      const std::string how = arg[iarg + 1];
+      if (how == "radius") {
+        species_by = SpeciesBy::Radius;
+        species_radius = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+        iarg += 3;
+      } else if (how == "types") {
+        if (iarg + 4 > narg) utils::missing_cmd_args(FLERR, "compute contactorder/atom species types", error);
+        species_by = SpeciesBy::Type;
+        std::fill(species_of_type.begin(), species_of_type.end(), -1);
+        for (int which : {core::kLarge, core::kSmall}) {
+          int lo = 0, hi = 0;
+          utils::bounds(FLERR, arg[iarg + 2 + which], 1, ntypes, lo, hi, error);
+          for (int t = lo; t <= hi; t++) {
+            if (species_of_type[t] >= 0 && species_of_type[t] != which)
+              error->all(FLERR, "Compute contactorder/atom: type {} is in both species", t);
+            species_of_type[t] = which;
+          }
+        }
+        iarg += 4;
+      } else {
+        error->all(FLERR, "Compute contactorder/atom: species must be 'types LTYPES STYPES' or 'radius R', got '{}'",
+                   how);
+      }
+    } else {
+      error->all(FLERR,
+                 "Compute contactorder/atom: unknown keyword '{}' (expected degree, zmin, contact/skin, species)", word);
+    }
+  }
+
+  peratom_flag = 1;
+  size_peratom_cols = NCOLUMNS;
+  vector_flag = 1;
+  size_vector = core::ContactSummary::kSize;
+  extvector = 0;
+  comm_forward = 1;
+  vector = new double[size_vector];
+  std::fill(vector, vector + size_vector, 0.0);
+}
+
+ComputeContactOrderAtom::~ComputeContactOrderAtom()
+{
+  memory->destroy(output);
+  delete[] vector;
+}
+
+void ComputeContactOrderAtom::init()
+{
+  if (force->pair == nullptr)
+    error->all(FLERR, "Compute contactorder/atom needs a pair style (it uses the neighbor lists)");
+  if (contact_skin > neighbor->skin)
+    error->all(FLERR, "Compute contactorder/atom: contact/skin {} exceeds the neighbor skin {}", contact_skin,
+               neighbor->skin);
+  // A full list holding every pair closer than r_i + r_j + neighbor skin.
+  neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_SIZE | NeighConst::REQ_OCCASIONAL);
+}
+
+void ComputeContactOrderAtom::init_list(int, NeighList *ptr)
+{
+  list = ptr;
+}
+
+// Contacts reach 2 r_max + skin: neighbor lists and ghost atoms must reach that far, or
+// contacts across processor and periodic boundaries would be lost silently.
+void ComputeContactOrderAtom::check_reach()
+{
+  double local_max = 0.0, global_max = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) local_max = std::max(local_max, atom->radius[i]);
+  MPI_Allreduce(&local_max, &global_max, 1, MPI_DOUBLE, MPI_MAX, world);
+  const double reach = 2.0 * global_max + contact_skin;
+  const double ghost = comm->get_comm_cutoff();
+  if (reach > neighbor->cutneighmax || reach > ghost)
+    error->all(FLERR,
+               "Compute contactorder/atom: contacts reach 2 r_max + contact/skin = {:.6g}, but neighbor lists "
+               "reach {:.6g} (pair cutoff + skin) and ghost atoms {:.6g}; raise the pair cutoff or comm_modify cutoff",
+               reach, neighbor->cutneighmax, ghost);
+}
+
+int ComputeContactOrderAtom::species_of(int i) const
+{
+  if (species_by == SpeciesBy::Radius) return atom->radius[i] > species_radius ? core::kLarge : core::kSmall;
+  return species_of_type[atom->type[i]];
+}
+
+void ComputeContactOrderAtom::compute_peratom()
+{
+  invoked_peratom = update->ntimestep;
+  if (atom->nmax > nmax) {
+    memory->destroy(output);
+    nmax = atom->nmax;
+    memory->create(output, nmax, NCOLUMNS, "contactorder/atom:output");
+    array_atom = output;
+  }
+  check_reach();
+  neighbor->build_one(list);
+  if (domain->dimension == 2)
+    compute_dimension<2>();
+  else
+    compute_dimension<3>();
+}
+
+template <int Dim> void ComputeContactOrderAtom::compute_dimension()
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+
+  species.resize(nall);
+  for (int i = 0; i < nall; i++) species[i] = species_of(i);
+
+  core::ContactGraph<Dim> graph(nlocal);
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    if (!(mask[i] & groupbit)) continue;
+    const int *neighbors = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = neighbors[jj] & NEIGHMASK;
+      if (!(mask[j] & groupbit)) continue;
+      core::Vector<Dim> separation;
+      for (int d = 0; d < Dim; d++) separation[d] = x[j][d] - x[i][d];
+      double overlap = 0.0;
+      if (core::in_contact<Dim>(separation, radius[i], radius[j], contact_skin, &overlap))
+        graph.add(i, j, separation, overlap);
+    }
+  }
+  graph.finalize();
+
+  // Rattler removal, one sweep per round; ghosts learn their owners' flags between rounds.
+  rattler.assign(nall, 0);
+  for (int i = 0; i < nall; i++)
+    if (!(mask[i] & groupbit)) rattler[i] = 1;
+  while (true) {
+    const int flagged = core::rattler_sweep(graph, rattler, minimum_contacts);
+    int any = 0;
+    MPI_Allreduce(&flagged, &any, 1, MPI_INT, MPI_SUM, world);
+    if (any == 0) break;
+    comm->forward_comm(this);
+  }
+
+  core::ContactOrderKernel<Dim> kernel(degree);
+  core::ContactTotals sums;
+  for (int i = 0; i < nlocal; i++) {
+    double *row = output[i];
+    std::fill(row, row + NCOLUMNS, 0.0);
+    if (!(mask[i] & groupbit)) continue;
+    const core::ParticleOrder order = kernel.particle(graph, species, i);
+    row[ORDER] = order.all;
+    row[CONTACTS] = order.contacts;
+    row[ORDER_SAME] = order.same;
+    row[ORDER_OTHER] = order.other;
+    row[RATTLER] = rattler[i] ? 1.0 : 0.0;
+    sums.add_particle(species[i], order, rattler[i] != 0, core::live_contacts(graph, rattler, i));
+  }
+  const auto packed = sums.packed();
+  totals.assign(packed.begin(), packed.end());
+}
+
+void ComputeContactOrderAtom::compute_vector()
+{
+  invoked_vector = update->ntimestep;
+  if (invoked_peratom != update->ntimestep) compute_peratom();
+  std::array<double, core::ContactTotals::kSize> global{};
+  MPI_Allreduce(totals.data(), global.data(), static_cast<int>(global.size()), MPI_DOUBLE, MPI_SUM, world);
+  const auto summary = core::summarize(core::ContactTotals::unpacked(global)).as_array();
+  std::copy(summary.begin(), summary.end(), vector);
+}
+
+int ComputeContactOrderAtom::pack_forward_comm(int n, int *indices, double *buf, int, int *)
+{
+  for (int k = 0; k < n; k++) buf[k] = rattler[indices[k]];
+  return n;
+}
+
+void ComputeContactOrderAtom::unpack_forward_comm(int n, int first, double *buf)
+{
+  for (int k = 0; k < n; k++) rattler[first + k] = buf[k] != 0.0 ? 1 : 0;
+}
+
+double ComputeContactOrderAtom::memory_usage()
+{
+  return static_cast<double>(nmax) * NCOLUMNS * sizeof(double) +
+         static_cast<double>(rattler.capacity()) * (sizeof(char) + sizeof(int));
+}

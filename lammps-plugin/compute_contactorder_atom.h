@@ -1,0 +1,52 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   jamvib: compute contactorder/atom — contact numbers, rattlers and the contact-based
+   orientational order Q_L with species partials (seed, Supplemental Sec. V).
+   Doc: lammps-plugin/doc/compute_contactorder_atom.rst
+------------------------------------------------------------------------- */
+
+#ifndef JAMVIB_COMPUTE_CONTACTORDER_ATOM_H
+#define JAMVIB_COMPUTE_CONTACTORDER_ATOM_H
+
+#include "compute.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class ComputeContactOrderAtom : public Compute {
+ public:
+  ComputeContactOrderAtom(class LAMMPS *, int, char **);
+  ~ComputeContactOrderAtom() override;
+  void init() override;
+  void init_list(int, class NeighList *) override;
+  void compute_peratom() override;
+  void compute_vector() override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  double memory_usage() override;
+
+  enum Column { ORDER = 0, CONTACTS, ORDER_SAME, ORDER_OTHER, RATTLER, NCOLUMNS };
+
+ private:
+  enum class SpeciesBy { Type, Radius };
+  int degree;
+  int minimum_contacts;
+  double contact_skin;
+  SpeciesBy species_by;
+  std::vector<int> species_of_type;    // per type (1-based): 0 = L, 1 = S, -1 = neither
+  double species_radius;               // radius > this: L, else S (SpeciesBy::Radius)
+  class NeighList *list;
+  int nmax;
+  double **output;
+  std::vector<char> rattler;           // local + ghost
+  std::vector<int> species;            // local + ghost
+  std::vector<double> totals;          // ContactTotals of the last per-atom pass (local sums)
+
+  template <int Dim> void compute_dimension();
+  int species_of(int i) const;
+  void check_reach();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,224 @@
+// Contact graph, bond order and rattler kernels against closed forms and independent
+// brute-force evaluations.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <vector>
+
+#include "jamvib/core/bond_order.hpp"
+#include "jamvib/core/contact_graph.hpp"
+#include "jamvib/core/contact_order.hpp"
+
+using namespace jamvib::core;
+
+namespace {
+
+template <int Dim>
+double order_of(const std::vector<Vector<Dim>>& normals, int degree) {
+  BondOrder<Dim> order(degree);
+  for (const auto& n : normals) order.add(n.normalized());
+  return order.value();
+}
+
+std::vector<Vector<2>> polygon(int sides, double phase) {
+  std::vector<Vector<2>> normals;
+  for (int k = 0; k < sides; ++k) normals.emplace_back(std::cos(phase + 2 * pi * k / sides), std::sin(phase + 2 * pi * k / sides));
+  return normals;
+}
+
+// Legendre P_l(x) by Bonnet's recurrence.
+double legendre(int l, double x) {
+  double p0 = 1.0, p1 = x;
+  if (l == 0) return p0;
+  for (int k = 2; k <= l; ++k) {
+    const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+    p0 = p1;
+    p1 = p2;
+  }
+  return p1;
+}
+
+// The addition theorem turns Steinhardt's q_l into a double sum over pairs of normals,
+// q_l² = (1/N²) Σ_kk' P_l(n_k·n_k'): an evaluation with no spherical harmonics at all.
+double steinhardt_by_addition_theorem(const std::vector<Vector<3>>& normals, int l) {
+  double total = 0.0;
+  for (const auto& a : normals)
+    for (const auto& b : normals) total += legendre(l, a.normalized().dot(b.normalized()));
+  return std::sqrt(std::max(total, 0.0)) / normals.size();
+}
+
+std::vector<Vector<3>> fcc_shell() {
+  std::vector<Vector<3>> n;
+  for (int a : {-1, 1})
+    for (int b : {-1, 1}) {
+      n.emplace_back(a, b, 0);
+      n.emplace_back(a, 0, b);
+      n.emplace_back(0, a, b);
+    }
+  return n;
+}
+std::vector<Vector<3>> bcc_shell() {
+  std::vector<Vector<3>> n;
+  for (int a : {-1, 1})
+    for (int b : {-1, 1})
+      for (int c : {-1, 1}) n.emplace_back(a, b, c);
+  return n;
+}
+std::vector<Vector<3>> sc_shell() {
+  return {Vector<3>(1, 0, 0), Vector<3>(-1, 0, 0), Vector<3>(0, 1, 0), Vector<3>(0, -1, 0), Vector<3>(0, 0, 1),
+          Vector<3>(0, 0, -1)};
+}
+
+}  // namespace
+
+TEST(BondOrder2d, TriangularSquareAndEmpty) {
+  EXPECT_NEAR(order_of<2>(polygon(6, 0.0), 6), 1.0, 1e-14);
+  EXPECT_NEAR(order_of<2>(polygon(6, 0.37), 6), 1.0, 1e-14);  // any orientation of the hexagon
+  EXPECT_NEAR(order_of<2>(polygon(4, 0.0), 6), 0.0, 1e-14);   // 1 - 1 + 1 - 1
+  EXPECT_NEAR(order_of<2>(polygon(4, 0.0), 4), 1.0, 1e-14);
+  EXPECT_EQ(order_of<2>({}, 6), 0.0);
+  EXPECT_NEAR(order_of<2>({Vector<2>(0.3, -0.8)}, 6), 1.0, 1e-14);
+}
+
+// |ψ_L|² = (1/N²) Σ_kk' cos(L(θ_k - θ_k')) with θ from atan2: no complex powers.
+TEST(BondOrder2d, MatchesAngleDoubleSum) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> gauss;
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<Vector<2>> normals;
+    const int count = 1 + trial % 9;
+    for (int k = 0; k < count; ++k) normals.emplace_back(gauss(rng), gauss(rng));
+    for (int degree : {1, 4, 6, 12}) {
+      double total = 0.0;
+      for (const auto& a : normals)
+        for (const auto& b : normals)
+          total += std::cos(degree * (std::atan2(a[1], a[0]) - std::atan2(b[1], b[0])));
+      EXPECT_NEAR(order_of<2>(normals, degree), std::sqrt(std::max(total, 0.0)) / count, 1e-12);
+    }
+  }
+}
+
+// Reference values of Steinhardt's q4, q6 for the nearest-neighbour shells of the cubic
+// lattices (e.g. Mickel et al., J. Chem. Phys. 138, 044501 (2013), Table I).
+TEST(BondOrder3d, CubicLatticeShells) {
+  EXPECT_NEAR(order_of<3>(fcc_shell(), 6), 0.57452, 5e-6);
+  EXPECT_NEAR(order_of<3>(fcc_shell(), 4), 0.19094, 5e-6);
+  EXPECT_NEAR(order_of<3>(bcc_shell(), 6), 0.62854, 5e-6);
+  EXPECT_NEAR(order_of<3>(bcc_shell(), 4), 0.50918, 5e-6);
+  EXPECT_NEAR(order_of<3>(sc_shell(), 6), 0.35355, 5e-6);
+  EXPECT_NEAR(order_of<3>(sc_shell(), 4), 0.76376, 5e-6);
+  EXPECT_EQ(order_of<3>({}, 6), 0.0);
+}
+
+TEST(BondOrder3d, MatchesAdditionTheoremAndIsRotationInvariant) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> gauss;
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<Vector<3>> normals;
+    const int count = 1 + trial % 13;
+    for (int k = 0; k < count; ++k) normals.emplace_back(gauss(rng), gauss(rng), gauss(rng));
+    normals.emplace_back(0, 0, 1);  // a pole: (n_x + i n_y)^m R_lm stays finite there
+    const Eigen::Matrix3d rotation =
+        Eigen::Quaterniond(gauss(rng), gauss(rng), gauss(rng), gauss(rng)).normalized().toRotationMatrix();
+    std::vector<Vector<3>> rotated;
+    for (const auto& n : normals) rotated.push_back(rotation * n);
+    for (int degree : {1, 2, 4, 6, 8, 12}) {
+      const double value = order_of<3>(normals, degree);
+      EXPECT_NEAR(value, steinhardt_by_addition_theorem(normals, degree), 1e-11) << "l = " << degree;
+      EXPECT_NEAR(order_of<3>(rotated, degree), value, 1e-11) << "l = " << degree;
+    }
+  }
+}
+
+TEST(BondOrder, RejectsBadDegree) {
+  EXPECT_THROW(BondOrder<2>(0), std::invalid_argument);
+  EXPECT_THROW(BondOrder<3>(-1), std::invalid_argument);
+}
+
+TEST(ContactGraph, GroupsContactsByOwnerInAnyOrder) {
+  ContactGraph<2> graph(3);
+  graph.add(2, 0, Vector<2>(3, 4), 0.1);
+  graph.add(0, 1, Vector<2>(1, 0), 0.2);
+  graph.add(2, 1, Vector<2>(0, -2), 0.3);
+  graph.finalize();
+  EXPECT_EQ(graph.degree(0), 1);
+  EXPECT_EQ(graph.degree(1), 0);
+  EXPECT_EQ(graph.degree(2), 2);
+  EXPECT_EQ(graph.begin(2)->neighbor, 0);  // stable: insertion order within an owner
+  EXPECT_NEAR(graph.begin(2)->normal[1], 0.8, 1e-15);
+  EXPECT_NEAR(graph.begin(2)->distance, 5.0, 1e-15);
+  EXPECT_EQ((graph.begin(2) + 1)->neighbor, 1);
+  EXPECT_THROW(graph.add(3, 0, Vector<2>(1, 0), 0.0), std::out_of_range);
+}
+
+TEST(Contact, CriterionAndOverlap) {
+  double overlap = 0.0;
+  EXPECT_TRUE(in_contact<2>(Vector<2>(1.9, 0.0), 1.0, 1.0, 0.0, &overlap));
+  EXPECT_NEAR(overlap, 0.1, 1e-15);
+  EXPECT_FALSE(in_contact<2>(Vector<2>(2.0, 0.0), 1.0, 1.0, 0.0, &overlap));  // touching is not overlapping
+  EXPECT_TRUE(in_contact<3>(Vector<3>(0.0, 2.05, 0.0), 1.0, 1.0, 0.1, &overlap));
+  EXPECT_NEAR(overlap, -0.05, 1e-15);
+}
+
+namespace {
+ContactGraph<2> graph_from_edges(int n, const std::vector<std::pair<int, int>>& edges) {
+  ContactGraph<2> graph(n);
+  for (auto [a, b] : edges) {
+    graph.add(a, b, Vector<2>(1, 0), 0.0);
+    graph.add(b, a, Vector<2>(-1, 0), 0.0);
+  }
+  graph.finalize();
+  return graph;
+}
+}  // namespace
+
+// A rigid core (K4: every node 3 contacts) with a tail: 4—5—6, 6 touching 4 and 5 only
+// through a chain. Removing the tail end exposes the next one: a cascade of three sweeps.
+TEST(Rattlers, CascadeResolvesToTheKCore) {
+  const std::vector<std::pair<int, int>> edges = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3},  // K4
+                                                  {3, 4}, {4, 5}, {5, 6}, {4, 6}, {6, 7}, {2, 5}};
+  // Degrees: 4: {3,5,6} = 3, 5: {4,6,2} = 3, 6: {5,4,7} = 3, 7: {6} = 1.
+  // zmin 3: 7 goes; then 6 has 2 and goes; then 4 and 5 have 2 each and go; K4 stays.
+  const auto graph = graph_from_edges(8, edges);
+  const std::vector<char> rattler = rattler_mask(graph, 3);
+  const std::vector<char> expected = {0, 0, 0, 0, 1, 1, 1, 1};
+  EXPECT_EQ(rattler, expected);
+  // One sweep alone, in index order, only removes what is underconnected at the start.
+  std::vector<char> once(8, 0);
+  EXPECT_EQ(rattler_sweep(graph, once, 3), 1);
+  EXPECT_EQ(once[7], 1);
+  EXPECT_EQ(once[6], 0);
+  // The k-core does not depend on the order: relabel the particles backwards.
+  std::vector<std::pair<int, int>> reversed;
+  for (auto [a, b] : edges) reversed.emplace_back(7 - a, 7 - b);
+  const std::vector<char> flipped = rattler_mask(graph_from_edges(8, reversed), 3);
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(flipped[7 - i], expected[i]);
+  // zmin 0 keeps everyone; isolated particles are rattlers for any zmin >= 1.
+  EXPECT_EQ(rattler_mask(graph, 0), std::vector<char>(8, 0));
+  EXPECT_EQ(rattler_mask(graph_from_edges(3, {}), 1), std::vector<char>(3, 1));
+}
+
+TEST(ContactSummary, PartialsAndEmptySets) {
+  ContactTotals totals;
+  ParticleOrder large{1.0, 0.5, 0.25, 4}, lonely{0.0, 0.0, 0.0, 0};
+  totals.add_particle(kLarge, large, false, 4);
+  totals.add_particle(kLarge, lonely, true, 0);
+  const ContactSummary s = summarize(ContactTotals::unpacked(totals.packed()));
+  EXPECT_DOUBLE_EQ(s.q, 0.5);
+  EXPECT_DOUBLE_EQ(s.q_ll, 0.25);
+  EXPECT_DOUBLE_EQ(s.q_ls, 0.125);
+  EXPECT_DOUBLE_EQ(s.z_large, 2.0);
+  EXPECT_DOUBLE_EQ(s.n_large, 0.5);
+  EXPECT_DOUBLE_EQ(s.rigid_large, 0.5);
+  EXPECT_DOUBLE_EQ(s.z_rigid, 4.0);
+  EXPECT_DOUBLE_EQ(s.contacts, 2.0);
+  // No small particles: their entries are 0, not NaN.
+  EXPECT_EQ(s.z_small, 0.0);
+  EXPECT_EQ(s.n_small, 0.0);
+  EXPECT_EQ(s.q_ss, 0.0);
+  EXPECT_EQ(summarize(ContactTotals{}).q, 0.0);
+}

@@ -1,0 +1,338 @@
+// compute contactorder/atom against lattices with known answers, stock
+// orientorder/atom on the contacts, and an independent O(N²) evaluation in the test;
+// on 1 and 2 MPI ranks, newton on and off.
+#include <gtest/gtest.h>
+
+#include "library.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "lammps_fixture.h"
+
+using jamvib_test::error_of;
+using jamvib_test::LammpsInstance;
+
+namespace {
+
+enum Column { ORDER = 0, CONTACTS, ORDER_SAME, ORDER_OTHER, RATTLER, NCOLUMNS };
+enum Entry { Q = 0, Q_LL, Q_SS, Q_LS, Q_SL, Z_MEAN, Z_L, Z_S, N_L, N_S, RIGID_L, RIGID_S, Z_RIGID, CONTACT_COUNT };
+
+// Per-atom array of a compute, by atom id.
+std::vector<double> per_atom(LammpsInstance& lammps, const std::string& compute, int columns) {
+  const auto natoms = static_cast<size_t>(lammps_get_natoms(lammps.lmp()));
+  std::vector<double> values(natoms * columns);
+  lammps_gather(lammps.lmp(), const_cast<char*>(("c_" + compute).c_str()), 1, columns, values.data());
+  return values;
+}
+
+double global(LammpsInstance& lammps, const std::string& compute, int entry) {
+  auto* values = static_cast<double*>(
+      lammps_extract_compute(lammps.lmp(), compute.c_str(), LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR));
+  return values ? values[entry] : NAN;
+}
+
+// A lattice of discs (2d) or spheres (3d) of radius 1 with nearest-neighbour distance a.
+void lattice(LammpsInstance& lammps, const std::string& style, double a, const std::string& extra = "") {
+  const bool three = style == "fcc" || style == "bcc" || style == "sc";
+  double density = 0.0;  // lattice points per unit area or volume for neighbour distance a
+  if (style == "hex") density = 2.0 / (std::sqrt(3.0) * a * a);
+  if (style == "sq") density = 1.0 / (a * a);
+  if (style == "sc") density = 1.0 / (a * a * a);
+  if (style == "fcc") density = 4.0 / std::pow(a * std::sqrt(2.0), 3);
+  if (style == "bcc") density = 2.0 / std::pow(2.0 * a / std::sqrt(3.0), 3);
+  lammps.commands({"units lj", std::string("dimension ") + (three ? "3" : "2"), "atom_style sphere",
+                   "atom_modify map array", "boundary p p p", "comm_modify vel yes", extra,
+                   "lattice " + style + " " + std::to_string(density),
+                   std::string("region box block 0 6 0 6 ") + (three ? "0 6" : "-0.5 0.5"), "create_box 2 box",
+                   "create_atoms 1 box", "set type 1 diameter 2.0", "set group all density 1.0",
+                   "pair_style gran/hooke 1.0 NULL 0.5 NULL 0.0 0", "pair_coeff * *", "neighbor 0.3 bin"});
+}
+
+}  // namespace
+
+TEST(ComputeContactOrder, TriangularLatticeIsPerfectlyHexatic) {
+  LammpsInstance lammps;
+  lammps.load_plugin();
+  lattice(lammps, "hex", 1.98);
+  lammps.commands({"compute co all contactorder/atom", "run 0"});
+  const std::vector<double> values = per_atom(lammps, "co", NCOLUMNS);
+  const size_t n = values.size() / NCOLUMNS;
+  ASSERT_EQ(n, 72u);
+  for (size_t i = 0; i < n; ++i) {
+    EXPECT_NEAR(values[i * NCOLUMNS + ORDER], 1.0, 1e-12);
+    EXPECT_EQ(values[i * NCOLUMNS + CONTACTS], 6.0);
+    EXPECT_NEAR(values[i * NCOLUMNS + ORDER_SAME], 1.0, 1e-12);  // all type 1: every contact same-species
+    EXPECT_EQ(values[i * NCOLUMNS + ORDER_OTHER], 0.0);
+    EXPECT_EQ(values[i * NCOLUMNS + RATTLER], 0.0);
+  }
+  EXPECT_NEAR(global(lammps, "co", Q), 1.0, 1e-12);
+  EXPECT_NEAR(global(lammps, "co", Q_LL), 1.0, 1e-12);
+  EXPECT_EQ(global(lammps, "co", Q_SS), 0.0);
+  EXPECT_EQ(global(lammps, "co", Z_MEAN), 6.0);
+  EXPECT_EQ(global(lammps, "co", Z_S), 0.0);  // no small particles: 0, not NaN
+  EXPECT_EQ(global(lammps, "co", N_L), 1.0);
+  EXPECT_EQ(global(lammps, "co", RIGID_L), 1.0);
+  EXPECT_EQ(global(lammps, "co", CONTACT_COUNT), 3.0 * n);
+}
+
+TEST(ComputeContactOrder, SquareLatticeHasNoSixfoldOrder) {
+  LammpsInstance lammps;
+  lammps.load_plugin();
+  lattice(lammps, "sq", 1.98);
+  lammps.commands({"compute co all contactorder/atom", "compute co4 all contactorder/atom degree 4", "run 0"});
+  const std::vector<double> six = per_atom(lammps, "co", NCOLUMNS), four = per_atom(lammps, "co4", NCOLUMNS);
+  for (size_t i = 0; i < six.size() / NCOLUMNS; ++i) {
+    EXPECT_NEAR(six[i * NCOLUMNS + ORDER], 0.0, 1e-12);
+    EXPECT_NEAR(four[i * NCOLUMNS + ORDER], 1.0, 1e-12);
+    EXPECT_EQ(six[i * NCOLUMNS + CONTACTS], 4.0);
+    EXPECT_EQ(six[i * NCOLUMNS + RATTLER], 0.0);  // 4 contacts >= d + 1 = 3
+  }
+}
+
+TEST(ComputeContactOrder, BarelyApartLatticeHasNoContacts) {
+  LammpsInstance lammps;
+  lammps.load_plugin();
+  lattice(lammps, "hex", 2.0 * (1.0 + 1e-9));
+  lammps.commands({"compute co all contactorder/atom", "compute skin all contactorder/atom contact/skin 1e-6",
+                   "run 0"});
+  const std::vector<double> values = per_atom(lammps, "co", NCOLUMNS), skin = per_atom(lammps, "skin", NCOLUMNS);
+  for (size_t i = 0; i < values.size() / NCOLUMNS; ++i) {
+    EXPECT_EQ(values[i * NCOLUMNS + ORDER], 0.0);
+    EXPECT_EQ(values[i * NCOLUMNS + CONTACTS], 0.0);
+    EXPECT_EQ(values[i * NCOLUMNS + RATTLER], 1.0);
+    EXPECT_EQ(skin[i * NCOLUMNS + CONTACTS], 6.0);  // within the contact skin
+  }
+  EXPECT_EQ(global(lammps, "co", N_L), 0.0);
+  EXPECT_EQ(global(lammps, "co", RIGID_L), 0.0);
+  EXPECT_EQ(global(lammps, "co", Z_RIGID), 0.0);
+}
+
+// 3d: Steinhardt q6 over the contacts equals stock orientorder/atom over neighbours inside
+// a cutoff that selects exactly the contacts, and the literature values of each lattice.
+TEST(ComputeContactOrder, CubicLatticesMatchOrientorderAtom) {
+  struct Case {
+    const char* style;
+    int contacts;
+    double q6;
+  };
+  for (const Case c : {Case{"fcc", 12, 0.57452}, Case{"bcc", 8, 0.62854}, Case{"sc", 6, 0.35355}}) {
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    lattice(lammps, c.style, 1.98);
+    lammps.commands({"compute co all contactorder/atom",
+                     "compute oo all orientorder/atom degrees 2 6 4 nnn NULL cutoff 1.999",
+                     "run 0"});
+    const std::vector<double> ours = per_atom(lammps, "co", NCOLUMNS), stock = per_atom(lammps, "oo", 2);  // columns q6, q4
+    for (size_t i = 0; i < stock.size() / 2; ++i) {
+      EXPECT_EQ(ours[i * NCOLUMNS + CONTACTS], c.contacts) << c.style;
+      EXPECT_NEAR(ours[i * NCOLUMNS + ORDER], stock[2 * i], 1e-12) << c.style;
+      EXPECT_NEAR(ours[i * NCOLUMNS + ORDER], c.q6, 5e-6) << c.style;
+    }
+  }
+}
+
+namespace {
+// An independent evaluation from gathered positions: all pairs with the minimum image,
+// angles by atan2, exp(i 6 θ) by std::polar, Jacobi rattler removal.
+struct BruteForce {
+  std::vector<double> order, same, other, contacts, rattler;
+  double q = 0, q_ll = 0, q_ss = 0, q_ls = 0, z_large = 0, z_small = 0, n_large = 0, rigid_small = 0;
+};
+
+BruteForce brute_force(LammpsInstance& lammps, int zmin) {
+  const std::vector<double> x = lammps.gather("x", 3), radius = lammps.gather("radius", 1);
+  std::vector<int> type(radius.size());
+  lammps_gather_atoms(lammps.lmp(), const_cast<char*>("type"), 0, 1, type.data());
+  const size_t n = radius.size();
+  const double L[2] = {lammps.box_length(0), lammps.box_length(1)};
+  std::vector<std::vector<size_t>> touching(n);
+  std::vector<std::complex<double>> all(n), same(n), other(n);
+  std::vector<int> same_count(n), other_count(n);
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j) {
+      if (i == j) continue;
+      double d[2];
+      for (int k = 0; k < 2; ++k) {
+        d[k] = x[3 * j + k] - x[3 * i + k];
+        d[k] -= L[k] * std::round(d[k] / L[k]);
+      }
+      if (std::hypot(d[0], d[1]) >= radius[i] + radius[j]) continue;
+      touching[i].push_back(j);
+      const std::complex<double> e = std::polar(1.0, 6.0 * std::atan2(d[1], d[0]));
+      all[i] += e;
+      if (type[i] == type[j]) {
+        same[i] += e;
+        ++same_count[i];
+      } else {
+        other[i] += e;
+        ++other_count[i];
+      }
+    }
+  BruteForce b;
+  b.rattler.assign(n, 0.0);
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<double> next = b.rattler;
+    for (size_t i = 0; i < n; ++i) {
+      if (b.rattler[i] != 0.0) continue;
+      int live = 0;
+      for (size_t j : touching[i]) live += b.rattler[j] == 0.0;
+      if (live < zmin) next[i] = 1.0, changed = true;
+    }
+    b.rattler = next;
+  }
+  double n_large = 0, n_small = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double count = touching[i].size();
+    b.contacts.push_back(count);
+    b.order.push_back(count ? std::abs(all[i]) / count : 0.0);
+    b.same.push_back(same_count[i] ? std::abs(same[i]) / same_count[i] : 0.0);
+    b.other.push_back(other_count[i] ? std::abs(other[i]) / other_count[i] : 0.0);
+    b.q += b.order.back() / n;
+    if (type[i] == 1) {
+      n_large += 1;
+      b.q_ll += b.same.back() / n;
+      b.q_ls += b.other.back() / n;
+      b.z_large += count;
+      b.n_large += count > 0;
+    } else {
+      n_small += 1;
+      b.q_ss += b.same.back() / n;
+      b.z_small += count;
+      b.rigid_small += b.rattler[i] == 0.0;
+    }
+  }
+  b.z_large /= n_large;
+  b.n_large /= n_large;
+  b.z_small /= n_small;
+  b.rigid_small /= n_small;
+  return b;
+}
+}  // namespace
+
+// A random bidisperse packing (δ = 0.73, φ = 0.86) against the brute-force evaluation,
+// with newton on and off; the ctest entries run it on 1 and 2 ranks.
+TEST(ComputeContactOrder, RandomBidisperseMatchesBruteForce) {
+  for (const std::string newton : {"on", "off"}) {
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    const int n_large = 180, n_small = 180;
+    const double area = M_PI * (n_large + n_small * 0.73 * 0.73), length = std::sqrt(area / 0.86);
+    const std::string side = std::to_string(length);
+    lammps.commands({"units lj", "dimension 2", "atom_style sphere", "atom_modify map array", "newton " + newton,
+                     "boundary p p p", "comm_modify vel yes", "region box block 0 " + side + " 0 " + side + " -0.5 0.5",
+                     "create_box 2 box", "create_atoms 1 random 180 4821 NULL", "create_atoms 2 random 180 9137 NULL",
+                     "set type 1 diameter 2.0", "set type 2 diameter 1.46", "set group all density 1.0",
+                     "pair_style gran/hooke 1.0 NULL 0.5 NULL 0.0 0", "pair_coeff * *", "neighbor 0.3 bin",
+                     "fix integrate all nve/sphere", "fix damp all viscous 1.0", "fix flat all enforce2d",
+                     "timestep 0.02", "run 200",  // relax the worst overlaps of the random insertion
+                     "compute co all contactorder/atom", "run 0"});
+    const BruteForce expected = brute_force(lammps, 3);
+    const std::vector<double> values = per_atom(lammps, "co", NCOLUMNS);
+    double total_contacts = 0;
+    int rattlers = 0;
+    for (size_t i = 0; i < expected.order.size(); ++i) {
+      ASSERT_EQ(values[i * NCOLUMNS + CONTACTS], expected.contacts[i]) << "atom " << i + 1;
+      EXPECT_NEAR(values[i * NCOLUMNS + ORDER], expected.order[i], 1e-12) << "atom " << i + 1;
+      EXPECT_NEAR(values[i * NCOLUMNS + ORDER_SAME], expected.same[i], 1e-12) << "atom " << i + 1;
+      EXPECT_NEAR(values[i * NCOLUMNS + ORDER_OTHER], expected.other[i], 1e-12) << "atom " << i + 1;
+      EXPECT_EQ(values[i * NCOLUMNS + RATTLER], expected.rattler[i]) << "atom " << i + 1;
+      total_contacts += expected.contacts[i];
+      rattlers += expected.rattler[i] != 0.0;
+    }
+    EXPECT_GT(rattlers, 0);  // the packing exercises the removal
+    EXPECT_LT(rattlers, 360);
+    EXPECT_NEAR(global(lammps, "co", Q), expected.q, 1e-12);
+    EXPECT_NEAR(global(lammps, "co", Q_LL), expected.q_ll, 1e-12);
+    EXPECT_NEAR(global(lammps, "co", Q_SS), expected.q_ss, 1e-12);
+    EXPECT_NEAR(global(lammps, "co", Q_LS), expected.q_ls, 1e-12);
+    EXPECT_NEAR(global(lammps, "co", Z_L), expected.z_large, 1e-12);
+    EXPECT_NEAR(global(lammps, "co", Z_S), expected.z_small, 1e-12);
+    EXPECT_NEAR(global(lammps, "co", N_L), expected.n_large, 1e-12);
+    EXPECT_NEAR(global(lammps, "co", RIGID_S), expected.rigid_small, 1e-12);
+    EXPECT_EQ(2.0 * global(lammps, "co", CONTACT_COUNT), total_contacts);  // Σ Z = 2 × contacts
+    // Species partials add up: Z_L N_L + Z_S N_S = Σ Z.
+    EXPECT_NEAR(global(lammps, "co", Z_L) * n_large + global(lammps, "co", Z_S) * n_small, total_contacts, 1e-9);
+  }
+}
+
+TEST(ComputeContactOrder, SpeciesByRadiusEqualsSpeciesByType) {
+  LammpsInstance lammps;
+  lammps.load_plugin();
+  lattice(lammps, "hex", 1.9);
+  lammps.commands({"set type 1 type/fraction 2 0.5 31", "set type 2 diameter 1.6",
+                   "compute bytype all contactorder/atom species types 1 2",
+                   "compute byradius all contactorder/atom species radius 0.9", "run 0"});
+  const std::vector<double> a = per_atom(lammps, "bytype", NCOLUMNS), b = per_atom(lammps, "byradius", NCOLUMNS);
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]);
+  for (int entry = 0; entry <= CONTACT_COUNT; ++entry)
+    EXPECT_EQ(global(lammps, "bytype", entry), global(lammps, "byradius", entry)) << "entry " << entry;
+}
+
+TEST(ComputeContactOrder, BadInputIsALammpsErrorNamingTheArgument) {
+  {
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    lattice(lammps, "hex", 1.98);
+    EXPECT_NE(error_of(lammps, "compute c all contactorder/atom degree 0").find("degree"), std::string::npos);
+    EXPECT_NE(error_of(lammps, "compute c all contactorder/atom zmin -1").find("zmin"), std::string::npos);
+    EXPECT_NE(error_of(lammps, "compute c all contactorder/atom species types 1 3").find("3"), std::string::npos);
+    EXPECT_NE(error_of(lammps, "compute c all contactorder/atom species types 1 1").find("both species"),
+              std::string::npos);
+    EXPECT_NE(error_of(lammps, "compute c all contactorder/atom species bananas 1").find("species"),
+              std::string::npos);
+    EXPECT_NE(error_of(lammps, "compute c all contactorder/atom wobble 2").find("wobble"), std::string::npos);
+    lammps.command("compute c all contactorder/atom contact/skin 0.5");
+    EXPECT_NE(error_of(lammps, "run 0").find("contact/skin"), std::string::npos);
+  }
+  {
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    lammps.commands({"units lj", "atom_style atomic", "region box block 0 5 0 5 0 5", "create_box 1 box"});
+    EXPECT_NE(error_of(lammps, "compute c all contactorder/atom").find("radii"), std::string::npos);
+  }
+  {  // neighbor lists that cannot reach the contacts
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    lattice(lammps, "hex", 1.98);
+    lammps.commands({"pair_style zero 0.5", "pair_coeff * *", "compute c all contactorder/atom",
+                     "thermo_style custom step c_c[1]"});
+    EXPECT_NE(error_of(lammps, "run 0").find("contacts reach"), std::string::npos);
+  }
+}
+
+// No state between steps: under rerun of a dump the compute gives what it gave live.
+TEST(ComputeContactOrder, RerunReproducesTheLiveValues) {
+  const std::string dump = jamvib_test::scratch_file("contactorder.dump");
+  auto setup = [](LammpsInstance& lammps) {
+    lammps.load_plugin();
+    lammps.commands({"units lj", "dimension 2", "atom_style sphere", "atom_modify map array", "boundary p p p",
+                     "comm_modify vel yes", "region box block 0 30 0 30 -0.5 0.5", "create_box 2 box",
+                     "create_atoms 1 random 120 4821 NULL", "create_atoms 2 random 120 9137 NULL",
+                     "set type 1 diameter 2.0", "set type 2 diameter 1.46", "set group all density 1.0",
+                     "pair_style gran/hooke 1.0 NULL 0.5 NULL 0.0 0", "pair_coeff * *", "neighbor 0.3 bin",
+                     "fix flat all enforce2d", "timestep 0.02", "compute co all contactorder/atom"});
+  };
+  std::vector<double> live;
+  {
+    LammpsInstance lammps;
+    setup(lammps);
+    lammps.commands({"fix integrate all nve/sphere", "fix damp all viscous 1.0",
+                     "dump frames all custom 100 " + dump + " id type x y", "dump_modify frames format float %.17g",
+                     "run 200"});
+    live = per_atom(lammps, "co", NCOLUMNS);
+  }
+  double contacts = 0;
+  for (size_t i = 0; i < live.size(); i += NCOLUMNS) contacts += live[i + CONTACTS];
+  EXPECT_GT(contacts, 0.0);  // the frame has a contact network to reproduce
+  LammpsInstance replay;
+  setup(replay);
+  replay.command("rerun " + dump + " dump x y box yes");
+  EXPECT_EQ(per_atom(replay, "co", NCOLUMNS), live);
+  if (jamvib_test::mpi_rank() == 0) std::remove(dump.c_str());
+}
