@@ -20,8 +20,6 @@
 #include <array>
 #include <cstring>
 
-#include "jamvib/core/contact_graph.hpp"
-#include "jamvib/core/contact_order.hpp"
 
 using namespace LAMMPS_NS;
 namespace core = jamvib::core;
@@ -161,12 +159,12 @@ void ComputeContactOrderAtom::compute_peratom()
   check_reach();
   neighbor->build_one(list);
   if (domain->dimension == 2)
-    compute_dimension<2>();
+    compute_dimension(graph2);
   else
-    compute_dimension<3>();
+    compute_dimension(graph3);
 }
 
-template <int Dim> void ComputeContactOrderAtom::compute_dimension()
+template <int Dim> void ComputeContactOrderAtom::compute_dimension(core::ContactGraph<Dim> &graph)
 {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   double **x = atom->x;
@@ -176,7 +174,7 @@ template <int Dim> void ComputeContactOrderAtom::compute_dimension()
   species.resize(nall);
   for (int i = 0; i < nall; i++) species[i] = species_of(i);
 
-  core::ContactGraph<Dim> graph(nlocal);
+  graph.reset(nlocal);
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     if (!(mask[i] & groupbit)) continue;
@@ -186,19 +184,20 @@ template <int Dim> void ComputeContactOrderAtom::compute_dimension()
       if (!(mask[j] & groupbit)) continue;
       core::Vector<Dim> separation;
       for (int d = 0; d < Dim; d++) separation[d] = x[j][d] - x[i][d];
-      double overlap = 0.0;
-      if (core::in_contact<Dim>(separation, radius[i], radius[j], contact_skin, &overlap))
-        graph.add(i, j, separation, overlap);
+      double distance = 0.0, overlap = 0.0;
+      if (core::in_contact<Dim>(separation, radius[i], radius[j], contact_skin, &distance, &overlap))
+        graph.add(i, j, separation, distance, overlap);
     }
   }
   graph.finalize();
 
-  // Rattler removal, one sweep per round; ghosts learn their owners' flags between rounds.
+  // Rattler removal: peel locally, let ghosts learn their owners' flags, repeat until no
+  // rank flags anything (cascades that cross rank boundaries take one round per crossing).
   rattler.assign(nall, 0);
   for (int i = 0; i < nall; i++)
     if (!(mask[i] & groupbit)) rattler[i] = 1;
-  while (true) {
-    const int flagged = core::rattler_sweep(graph, rattler, minimum_contacts);
+  for (int round = 0;; round++) {
+    const int flagged = round == 0 ? peel(graph, rattler, minimum_contacts) : peel.resume(graph, rattler, minimum_contacts);
     int any = 0;
     MPI_Allreduce(&flagged, &any, 1, MPI_INT, MPI_SUM, world);
     if (any == 0) break;

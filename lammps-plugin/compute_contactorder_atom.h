@@ -11,6 +11,9 @@
 
 #include <vector>
 
+#include "jamvib/core/contact_graph.hpp"
+#include "jamvib/core/contact_order.hpp"
+
 namespace LAMMPS_NS {
 
 class ComputeContactOrderAtom : public Compute {
@@ -41,8 +44,12 @@ class ComputeContactOrderAtom : public Compute {
   std::vector<char> rattler;           // local + ghost
   std::vector<int> species;            // local + ghost
   std::vector<double> totals;          // ContactTotals of the last per-atom pass (local sums)
+  // Rebuilt at every invocation; kept as members so their buffers are reused.
+  jamvib::core::ContactGraph<2> graph2;
+  jamvib::core::ContactGraph<3> graph3;
+  jamvib::core::RattlerPeeler peel;
 
-  template <int Dim> void compute_dimension();
+  template <int Dim> void compute_dimension(jamvib::core::ContactGraph<Dim> &graph);
   int species_of(int i) const;
   void check_reach();
 };

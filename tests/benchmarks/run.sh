@@ -23,7 +23,7 @@ export LAMMPS_PLUGIN_PATH="$build"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-loop_time() {  # input style -> seconds of the run's loop
+loop_time() {  # input style -> seconds of the input's last run loop
   "$lmp" -nocite -screen none -log "$work/log" -in "$1" -var style "$2" -var steps "$steps" >/dev/null
   awk '/^Loop time of/ {t=$4} END {print t}' "$work/log"
 }
@@ -33,17 +33,35 @@ stats() {  # values... -> "median min max"
 
 machine="$(nproc) cores, $(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1)"
 results="$here/RESULTS.md"
-[ -f "$results" ] || printf '# jamvib benchmark results\n\nEach row: jamvib vs its peer, run alternately (A B A B …) in one session; median and min–max of the loop times; ratio = median(jamvib)/median(peer). Absolute times are indicative only (shared machine).\n\n| date | benchmark | command | N | steps | machine | jamvib median [min–max] s | peer median [min–max] s | ratio |\n|---|---|---|---|---|---|---|---|---|\n' > "$results"
+[ -f "$results" ] || printf '# jamvib benchmark results\n\nEach row: jamvib vs its peer, run alternately (A B A B …) in one session; median and min–max of the loop times; ratio = median(jamvib)/median(peer). Where a baseline is named, both times have the median baseline (the MD alone) subtracted, so the ratio compares the analyses themselves. Absolute times are indicative only (shared machine).\n\n| date | benchmark | command | N | steps | machine | jamvib median [min–max] s | peer median [min–max] s | ratio |\n|---|---|---|---|---|---|---|---|---|\n' > "$results"
+flag=$( [ "$steps" != 10000 ] && echo ' --quick' || true)
 
-echo "benchmark: fix deform/cosine vs fix deform variable ($repeats pairs, $steps steps)" >&2
-ours=(); peer=()
-for ((i = 0; i < repeats; i++)); do
-  ours+=("$(loop_time "$here/deform_cosine.lmp" cosine)")
-  peer+=("$(loop_time "$here/deform_cosine.lmp" stock)")
-done
-read -r om omin omax < <(stats "${ours[@]}")
-read -r pm pmin pmax < <(stats "${peer[@]}")
-ratio=$(awk -v a="$om" -v b="$pm" 'BEGIN {printf "%.3f", a/b}')
-printf '| %s | fix deform/cosine vs fix deform variable | `tests/benchmarks/run.sh%s` | 3000 | %s | %s | %s [%s–%s] | %s [%s–%s] | %s |\n' \
-  "$(date -u +%F)" "$( [ "$steps" = 2000 ] && echo ' --quick')" "$steps" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
-echo "fix deform/cosine / fix deform variable: ratio $ratio (medians $om s vs $pm s)" >&2
+# compare TITLE INPUT OURS PEER [BASELINE]: alternate OURS and PEER (and BASELINE) runs.
+compare() {
+  local title=$1 input=$2 a=$3 b=$4 base=${5:-}
+  echo "benchmark: $title ($repeats rounds, $steps steps)" >&2
+  local ours=() peer=() baseline=()
+  for ((i = 0; i < repeats; i++)); do
+    ours+=("$(loop_time "$input" "$a")")
+    peer+=("$(loop_time "$input" "$b")")
+    [ -n "$base" ] && baseline+=("$(loop_time "$input" "$base")")
+  done
+  local shift=0
+  if [ -n "$base" ]; then
+    read -r shift _ _ < <(stats "${baseline[@]}")
+    ours=($(printf '%s\n' "${ours[@]}" | awk -v s="$shift" '{print $1 - s}'))
+    peer=($(printf '%s\n' "${peer[@]}" | awk -v s="$shift" '{print $1 - s}'))
+    title="$title (MD baseline $shift s subtracted)"
+  fi
+  read -r om omin omax < <(stats "${ours[@]}")
+  read -r pm pmin pmax < <(stats "${peer[@]}")
+  local ratio
+  ratio=$(awk -v a="$om" -v b="$pm" 'BEGIN {printf "%.3f", a/b}')
+  printf '| %s | %s | `tests/benchmarks/run.sh%s` | 3000 | %s | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
+    "$(date -u +%F)" "$title" "$flag" "$steps" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
+  echo "$title: ratio $ratio (medians $om s vs $pm s)" >&2
+}
+
+compare "fix deform/cosine vs fix deform variable" "$here/deform_cosine.lmp" cosine stock
+compare "compute contactorder/atom vs hexorder/atom (nnn 6), every step" "$here/contactorder.lmp" contactorder hexorder none
+compare "compute contactorder/atom vs contact/atom, every step" "$here/contactorder.lmp" contactorder contact none

@@ -141,9 +141,9 @@ TEST(BondOrder, RejectsBadDegree) {
 
 TEST(ContactGraph, GroupsContactsByOwnerInAnyOrder) {
   ContactGraph<2> graph(3);
-  graph.add(2, 0, Vector<2>(3, 4), 0.1);
-  graph.add(0, 1, Vector<2>(1, 0), 0.2);
-  graph.add(2, 1, Vector<2>(0, -2), 0.3);
+  graph.add(2, 0, Vector<2>(3, 4), 5.0, 0.1);
+  graph.add(0, 1, Vector<2>(1, 0), 1.0, 0.2);
+  graph.add(2, 1, Vector<2>(0, -2), 2.0, 0.3);
   graph.finalize();
   EXPECT_EQ(graph.degree(0), 1);
   EXPECT_EQ(graph.degree(1), 0);
@@ -152,15 +152,16 @@ TEST(ContactGraph, GroupsContactsByOwnerInAnyOrder) {
   EXPECT_NEAR(graph.begin(2)->normal[1], 0.8, 1e-15);
   EXPECT_NEAR(graph.begin(2)->distance, 5.0, 1e-15);
   EXPECT_EQ((graph.begin(2) + 1)->neighbor, 1);
-  EXPECT_THROW(graph.add(3, 0, Vector<2>(1, 0), 0.0), std::out_of_range);
+  EXPECT_THROW(graph.add(3, 0, Vector<2>(1, 0), 1.0, 0.0), std::out_of_range);
 }
 
 TEST(Contact, CriterionAndOverlap) {
-  double overlap = 0.0;
-  EXPECT_TRUE(in_contact<2>(Vector<2>(1.9, 0.0), 1.0, 1.0, 0.0, &overlap));
+  double distance = 0.0, overlap = 0.0;
+  EXPECT_TRUE(in_contact<2>(Vector<2>(1.9, 0.0), 1.0, 1.0, 0.0, &distance, &overlap));
   EXPECT_NEAR(overlap, 0.1, 1e-15);
-  EXPECT_FALSE(in_contact<2>(Vector<2>(2.0, 0.0), 1.0, 1.0, 0.0, &overlap));  // touching is not overlapping
-  EXPECT_TRUE(in_contact<3>(Vector<3>(0.0, 2.05, 0.0), 1.0, 1.0, 0.1, &overlap));
+  EXPECT_NEAR(distance, 1.9, 1e-15);
+  EXPECT_FALSE(in_contact<2>(Vector<2>(2.0, 0.0), 1.0, 1.0, 0.0, &distance, &overlap));  // touching is not overlapping
+  EXPECT_TRUE(in_contact<3>(Vector<3>(0.0, 2.05, 0.0), 1.0, 1.0, 0.1, &distance, &overlap));
   EXPECT_NEAR(overlap, -0.05, 1e-15);
 }
 
@@ -168,8 +169,8 @@ namespace {
 ContactGraph<2> graph_from_edges(int n, const std::vector<std::pair<int, int>>& edges) {
   ContactGraph<2> graph(n);
   for (auto [a, b] : edges) {
-    graph.add(a, b, Vector<2>(1, 0), 0.0);
-    graph.add(b, a, Vector<2>(-1, 0), 0.0);
+    graph.add(a, b, Vector<2>(1, 0), 1.0, 0.0);
+    graph.add(b, a, Vector<2>(-1, 0), 1.0, 0.0);
   }
   graph.finalize();
   return graph;
@@ -177,7 +178,7 @@ ContactGraph<2> graph_from_edges(int n, const std::vector<std::pair<int, int>>& 
 }  // namespace
 
 // A rigid core (K4: every node 3 contacts) with a tail: 4—5—6, 6 touching 4 and 5 only
-// through a chain. Removing the tail end exposes the next one: a cascade of three sweeps.
+// through a chain. Removing the tail end exposes the next one: a cascade.
 TEST(Rattlers, CascadeResolvesToTheKCore) {
   const std::vector<std::pair<int, int>> edges = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3},  // K4
                                                   {3, 4}, {4, 5}, {5, 6}, {4, 6}, {6, 7}, {2, 5}};
@@ -187,11 +188,20 @@ TEST(Rattlers, CascadeResolvesToTheKCore) {
   const std::vector<char> rattler = rattler_mask(graph, 3);
   const std::vector<char> expected = {0, 0, 0, 0, 1, 1, 1, 1};
   EXPECT_EQ(rattler, expected);
-  // One sweep alone, in index order, only removes what is underconnected at the start.
-  std::vector<char> once(8, 0);
-  EXPECT_EQ(rattler_sweep(graph, once, 3), 1);
-  EXPECT_EQ(once[7], 1);
-  EXPECT_EQ(once[6], 0);
+  // As a rank with ghosts sees it: particles 4..7 owned elsewhere (graph over 0..3 only,
+  // the same K4 plus 3's contact with ghost 4). Ghost 4 not yet flagged: 3 keeps 4
+  // contacts; once the owner's flag arrives, 3 still has 3 and stays.
+  ContactGraph<2> local(4);
+  for (auto [a, b] : edges) {
+    if (a < 4) local.add(a, b, Vector<2>(1, 0), 1.0, 0.0);
+    if (b < 4) local.add(b, a, Vector<2>(-1, 0), 1.0, 0.0);
+  }
+  local.finalize();
+  std::vector<char> with_ghosts(8, 0);
+  EXPECT_EQ(remove_rattlers(local, with_ghosts, 3), 0);
+  with_ghosts[4] = with_ghosts[5] = 1;  // the owners' verdict arrives
+  EXPECT_EQ(remove_rattlers(local, with_ghosts, 3), 0);
+  EXPECT_EQ(remove_rattlers(local, with_ghosts, 4), 4);  // zmin 4: the K4 goes too
   // The k-core does not depend on the order: relabel the particles backwards.
   std::vector<std::pair<int, int>> reversed;
   for (auto [a, b] : edges) reversed.emplace_back(7 - a, 7 - b);
@@ -221,4 +231,34 @@ TEST(ContactSummary, PartialsAndEmptySets) {
   EXPECT_EQ(s.n_small, 0.0);
   EXPECT_EQ(s.q_ss, 0.0);
   EXPECT_EQ(summarize(ContactTotals{}).q, 0.0);
+}
+
+// The worklist peel against the definition applied literally: synchronous sweeps that
+// flag every particle with fewer than zmin unflagged contacts, until nothing changes.
+TEST(Rattlers, PeelEqualsNaiveSweepsOnRandomGraphs) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 5 + trial % 40;
+    std::uniform_int_distribution<int> pick(0, n - 1);
+    std::vector<std::pair<int, int>> edges;
+    for (int e = 0; e < 2 * n; ++e) {
+      const int a = pick(rng), b = pick(rng);
+      if (a != b) edges.emplace_back(a, b);
+    }
+    const auto graph = graph_from_edges(n, edges);
+    for (int zmin : {1, 2, 3, 4}) {
+      std::vector<char> naive(n, 0);
+      for (bool changed = true; changed;) {
+        changed = false;
+        std::vector<char> next = naive;
+        for (int i = 0; i < n; ++i) {
+          int live = 0;
+          for (auto c = graph.begin(i); c != graph.end(i); ++c) live += naive[c->neighbor] ? 0 : 1;
+          if (!naive[i] && live < zmin) next[i] = 1, changed = true;
+        }
+        naive = next;
+      }
+      ASSERT_EQ(rattler_mask(graph, zmin), naive) << "trial " << trial << ", zmin " << zmin;
+    }
+  }
 }

@@ -74,4 +74,11 @@ std::string scratch_file(const std::string& stem) {
   return "/tmp/jamvib-test-" + std::to_string(pid) + "-" + stem;
 }
 
+void barrier() { MPI_Barrier(MPI_COMM_WORLD); }
+
+void remove_scratch(const std::string& path) {
+  barrier();
+  if (mpi_rank() == 0) std::remove(path.c_str());
+}
+
 }  // namespace jamvib_test

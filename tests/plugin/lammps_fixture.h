@@ -44,5 +44,9 @@ std::string error_of(LammpsInstance& lammps, const std::string& line);
 int mpi_rank();
 int mpi_size();
 std::string scratch_file(const std::string& stem);  // same path on every rank
+// Rank 0 writes LAMMPS's files; the other ranks may read them only after this barrier.
+void barrier();
+// Removes a scratch file once every rank is done with it.
+void remove_scratch(const std::string& path);
 
 }  // namespace jamvib_test

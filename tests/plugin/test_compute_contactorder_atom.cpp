@@ -330,9 +330,10 @@ TEST(ComputeContactOrder, RerunReproducesTheLiveValues) {
   double contacts = 0;
   for (size_t i = 0; i < live.size(); i += NCOLUMNS) contacts += live[i + CONTACTS];
   EXPECT_GT(contacts, 0.0);  // the frame has a contact network to reproduce
+  jamvib_test::barrier();  // the dump is complete on disk
   LammpsInstance replay;
   setup(replay);
   replay.command("rerun " + dump + " dump x y box yes");
   EXPECT_EQ(per_atom(replay, "co", NCOLUMNS), live);
-  if (jamvib_test::mpi_rank() == 0) std::remove(dump.c_str());
+  jamvib_test::remove_scratch(dump);
 }

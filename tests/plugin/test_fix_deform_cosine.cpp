@@ -149,6 +149,7 @@ TEST(FixDeformCosine, BoxFollowsClosedFormEveryStep) {
                    "fix record all print 1 \"$(time:%.17g) $(lx:%.17g) $(ly:%.17g)\" file " + record +
                        " screen no",
                    "run 2500", "unfix record"});
+  jamvib_test::barrier();
   const CosineProfile profile(0.9, period, t0, 1.0);
   const BoxRecord box = read_box_record(record);
   ASSERT_EQ(box.time.size(), 2501u);  // the setup line and 2500 steps
@@ -157,7 +158,7 @@ TEST(FixDeformCosine, BoxFollowsClosedFormEveryStep) {
     ASSERT_NEAR(box.lx[k], expected, 1e-12 * L0) << "t = " << box.time[k];
     ASSERT_NEAR(box.ly[k], expected, 1e-12 * L0) << "t = " << box.time[k];
   }
-  if (jamvib_test::mpi_rank() == 0) std::remove(record.c_str());
+  jamvib_test::remove_scratch(record);
 }
 
 // The same trajectory as stock `fix deform ... variable` given L(t) and dL/dt by hand.
@@ -290,7 +291,7 @@ TEST(FixDeformCosine, ContinuousAcrossRestart) {
   }
   expect_same_trajectory(whole, resumed, 2, true, remap_split_bound(crystal_phi(), 0.95, 25.0) / whole.box[0]);
   EXPECT_NEAR(whole.phi, resumed.phi, 1e-14);
-  if (jamvib_test::mpi_rank() == 0) std::remove(restart.c_str());
+  jamvib_test::remove_scratch(restart);
 }
 
 // remap x scales atom positions affinely about the box centre; remap v and none leave
@@ -410,8 +411,9 @@ TEST(FixDeformCosine, WarnsAboutHugeStrainSteps) {
     granular_packing(lammps, 2, true, 0.5, 100);
     lammps.commands({"fix s all deform/cosine 1 scale 0.5 period 0.5", "run 0"});
   }
+  jamvib_test::barrier();
   std::ifstream in(log);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("WARNING: Fix deform/cosine: one box update"), std::string::npos);
-  if (jamvib_test::mpi_rank() == 0) std::remove(log.c_str());
+  jamvib_test::remove_scratch(log);
 }

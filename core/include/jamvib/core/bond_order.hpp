@@ -52,21 +52,24 @@ class BondOrder {
     if constexpr (Dim == 3) std::fill(sums_.begin(), sums_.end(), std::complex<double>(0.0, 0.0));
   }
 
-  // n must be a unit vector.
-  void add(const Eigen::Matrix<double, Dim, 1>& n) {
-    ++count_;
+  // Number of complex terms one normal contributes: 1 in 2d, L + 1 (m = 0..L) in 3d.
+  int terms() const { return Dim == 2 ? 1 : degree_ + 1; }
+
+  // The terms of unit normal n: exp(i L θ) = (n_x + i n_y)^L in 2d; Y_Lm(n), m = 0..L, in
+  // 3d. Computed once per contact, they can be accumulated into several BondOrders.
+  void harmonics(const Eigen::Matrix<double, Dim, 1>& n, std::complex<double>* out) const {
     const std::complex<double> e(n[0], n[1]);
     if constexpr (Dim == 2) {
-      sum2d_ += power(e, degree_);  // exp(i L θ) = (n_x + i n_y)^L for |n| = 1
+      out[0] = power(e, degree_);
     } else {
       const int l = degree_;
       const double z = n[2];
       std::complex<double> e_m(1.0, 0.0);  // (n_x + i n_y)^m
       for (int m = 0; m <= l; ++m) {
         // R_l^m by the three-term recurrence in l at fixed m, from R_m^m = 1.
-        double r_previous = 1.0, r = 1.0;
+        double r = 1.0;
         if (l > m) {
-          r_previous = 1.0;
+          double r_previous = 1.0;
           r = z * (2 * m + 1);
           for (int k = m + 2; k <= l; ++k) {
             const double next = ((2 * k - 1) * z * r - (k + m - 1) * r_previous) / (k - m);
@@ -74,16 +77,32 @@ class BondOrder {
             r = next;
           }
         }
-        sums_[m] += prefactor_[m] * r * e_m;
-        e_m *= e;
+        out[m] = prefactor_[m] * r * e_m;
+        e_m = times(e_m, e);
       }
     }
+  }
+
+  void accumulate(const std::complex<double>* terms_of_one_normal) {
+    ++count_;
+    if constexpr (Dim == 2) {
+      sum2d_ += terms_of_one_normal[0];
+    } else {
+      for (int m = 0; m <= degree_; ++m) sums_[m] += terms_of_one_normal[m];
+    }
+  }
+
+  // n must be a unit vector.
+  void add(const Eigen::Matrix<double, Dim, 1>& n) {
+    std::complex<double> buffer[33];
+    harmonics(n, buffer);
+    accumulate(buffer);
   }
 
   double value() const {
     if (count_ == 0) return 0.0;
     if constexpr (Dim == 2) {
-      return std::abs(sum2d_) / count_;
+      return std::sqrt(std::norm(sum2d_)) / count_;
     } else {
       // |q_l,-m| = |q_lm|, so Σ_m over -l..l is |q_l0|² + 2 Σ_{m>0} |q_lm|².
       double total = std::norm(sums_[0]);
@@ -93,11 +112,16 @@ class BondOrder {
   }
 
  private:
+  // Plain (a + ib)(c + id): the inputs are unit-modulus and finite, so std::complex's
+  // Annex G NaN/infinity recovery (a branch and a libgcc call per product) is not needed.
+  static std::complex<double> times(std::complex<double> a, std::complex<double> b) {
+    return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+  }
   static std::complex<double> power(std::complex<double> base, int exponent) {
     std::complex<double> result(1.0, 0.0);
     while (exponent > 0) {
-      if (exponent & 1) result *= base;
-      base *= base;
+      if (exponent & 1) result = times(result, base);
+      base = times(base, base);
       exponent >>= 1;
     }
     return result;

@@ -21,14 +21,16 @@ template <int Dim>
 using Vector = Eigen::Matrix<double, Dim, 1>;
 
 // Two discs (spheres) of radii r_i, r_j whose centres are `separation` apart are in contact
-// when |separation| < r_i + r_j + skin (skin 0: overlapping). Returns the overlap
-// r_i + r_j - |separation| (negative within the skin) through `overlap`.
+// when |separation| < r_i + r_j + skin (skin 0: overlapping). Returns the centre distance
+// and the overlap r_i + r_j - distance (negative within the skin) through the pointers.
 template <int Dim>
-bool in_contact(const Vector<Dim>& separation, double radius_i, double radius_j, double skin, double* overlap) {
+bool in_contact(const Vector<Dim>& separation, double radius_i, double radius_j, double skin, double* distance,
+                double* overlap) {
   const double reach = radius_i + radius_j;
   const double distance_squared = separation.squaredNorm();
   if (distance_squared >= (reach + skin) * (reach + skin)) return false;
-  if (overlap) *overlap = reach - std::sqrt(distance_squared);
+  *distance = std::sqrt(distance_squared);
+  *overlap = reach - *distance;
   return true;
 }
 
@@ -54,24 +56,32 @@ class ContactGraph {
   }
 
   // Records that owned particle `owner` touches `neighbor`, which sits at
-  // `separation` = x_neighbor - x_owner (minimum image); calls may come in any order.
-  void add(int owner, int neighbor, const Vector<Dim>& separation, double overlap) {
+  // `separation` = x_neighbor - x_owner (minimum image) at `distance` = |separation| > 0;
+  // calls may come in any order.
+  void add(int owner, int neighbor, const Vector<Dim>& separation, double distance, double overlap) {
     if (owner < 0 || owner >= owned_) throw std::out_of_range("contact graph: owner index out of range");
-    const double distance = separation.norm();
     owners_.push_back(owner);
     contacts_.push_back({neighbor, separation / distance, distance, overlap});
     finalized_ = false;
   }
 
-  // Groups the contacts by owner (a stable counting sort, O(particles + contacts)).
+  // Groups the contacts by owner (a stable counting sort, O(particles + contacts); no
+  // permutation when they came owner by owner, as from a neighbour list). Buffers keep
+  // their capacity across reset(), so a graph rebuilt every step does not allocate.
   void finalize() {
     std::fill(offsets_.begin(), offsets_.end(), 0);
-    for (int owner : owners_) ++offsets_[static_cast<std::size_t>(owner) + 1];
+    bool grouped = true;
+    for (std::size_t k = 0; k < owners_.size(); ++k) {
+      ++offsets_[static_cast<std::size_t>(owners_[k]) + 1];
+      if (k > 0 && owners_[k] < owners_[k - 1]) grouped = false;
+    }
     for (int i = 0; i < owned_; ++i) offsets_[i + 1] += offsets_[i];
-    std::vector<Contact> sorted(contacts_.size());
-    std::vector<int> next(offsets_.begin(), offsets_.end() - 1);
-    for (std::size_t k = 0; k < contacts_.size(); ++k) sorted[next[owners_[k]]++] = contacts_[k];
-    contacts_.swap(sorted);
+    if (!grouped) {
+      scratch_.resize(contacts_.size());
+      next_.assign(offsets_.begin(), offsets_.end() - 1);
+      for (std::size_t k = 0; k < contacts_.size(); ++k) scratch_[next_[owners_[k]]++] = contacts_[k];
+      contacts_.swap(scratch_);
+    }
     owners_.clear();
     finalized_ = true;
   }
@@ -89,6 +99,8 @@ class ContactGraph {
   std::vector<int> owners_;
   std::vector<Contact> contacts_;
   std::vector<int> offsets_;
+  std::vector<Contact> scratch_;
+  std::vector<int> next_;
   bool finalized_ = false;
 };
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <complex>
 #include <cstddef>
 #include <vector>
 
@@ -26,31 +27,84 @@ int live_contacts(const ContactGraph<Dim>& graph, const std::vector<char>& rattl
   return live;
 }
 
-// One sweep of rattler removal: every owned particle not yet flagged with fewer than
-// `minimum_contacts` unflagged contacts is flagged. `rattler` covers every index the graph
-// refers to (owned first); flags of non-owned entries are read, never written. Returns the
-// number newly flagged. Sweeps repeated until none is flagged leave the k-core of the
-// contact network (k = minimum_contacts), which is unique: the order of removal, and the
-// split of the particles over MPI ranks, do not change the result.
-template <int Dim>
-int rattler_sweep(const ContactGraph<Dim>& graph, std::vector<char>& rattler, int minimum_contacts) {
-  int flagged = 0;
-  for (int i = 0; i < graph.owned_count(); ++i) {
-    if (rattler[i]) continue;
-    if (live_contacts(graph, rattler, i) < minimum_contacts) {
+// Rattler removal on the owned particles: flags every owned particle left with fewer
+// than `minimum_contacts` unflagged contacts, repeatedly, until none is left (a worklist
+// peel, O(particles + contacts)). `rattler` covers every index the graph refers to (owned
+// first); flags of non-owned entries (ghosts) are read, never written. Returns the number
+// newly flagged. What remains is the k-core of the contact network (k =
+// minimum_contacts), which is unique: neither the order of removal nor the split of the
+// particles over MPI ranks changes it. With ghosts, repeat rounds — peel, then refresh
+// the ghosts' flags from their owners — until no rank flags anything.
+class RattlerPeeler {
+ public:
+  // First round: counts every owned particle's unflagged contacts, then peels.
+  template <int Dim>
+  int operator()(const ContactGraph<Dim>& graph, std::vector<char>& rattler, int minimum_contacts) {
+    const int owned = graph.owned_count();
+    live_.assign(static_cast<std::size_t>(owned), 0);
+    boundary_.clear();
+    queue_.clear();
+    // Count first, flag after: a neighbour flagged while counting would be both missing
+    // from a count and decremented from it later.
+    for (int i = 0; i < owned; ++i) {
+      bool touches_ghost = false;
+      for (auto c = graph.begin(i); c != graph.end(i); ++c) touches_ghost |= c->neighbor >= owned;
+      if (touches_ghost) boundary_.push_back(i);
+      if (!rattler[i]) live_[i] = live_contacts(graph, rattler, i);
+    }
+    for (int i = 0; i < owned; ++i) flag_if_underconnected(i, rattler, minimum_contacts);
+    return propagate(graph, rattler, minimum_contacts);
+  }
+
+  // Later rounds, after the ghosts' flags were refreshed from their owners: only owned
+  // particles touching ghosts can have lost contacts since the last round.
+  template <int Dim>
+  int resume(const ContactGraph<Dim>& graph, std::vector<char>& rattler, int minimum_contacts) {
+    queue_.clear();
+    for (int i : boundary_)
+      if (!rattler[i]) live_[i] = live_contacts(graph, rattler, i);
+    for (int i : boundary_) flag_if_underconnected(i, rattler, minimum_contacts);
+    return propagate(graph, rattler, minimum_contacts);
+  }
+
+ private:
+  void flag_if_underconnected(int i, std::vector<char>& rattler, int minimum_contacts) {
+    if (!rattler[i] && live_[i] < minimum_contacts) {
       rattler[i] = 1;
-      ++flagged;
+      queue_.push_back(i);
     }
   }
-  return flagged;
+
+  template <int Dim>
+  int propagate(const ContactGraph<Dim>& graph, std::vector<char>& rattler, int minimum_contacts) {
+    const int owned = graph.owned_count();
+    for (std::size_t head = 0; head < queue_.size(); ++head) {
+      for (auto c = graph.begin(queue_[head]); c != graph.end(queue_[head]); ++c) {
+        const int j = c->neighbor;
+        if (j >= owned || rattler[j]) continue;
+        if (--live_[j] < minimum_contacts) {
+          rattler[j] = 1;
+          queue_.push_back(j);
+        }
+      }
+    }
+    return static_cast<int>(queue_.size());
+  }
+
+  // Kept between calls: no allocation per invocation.
+  std::vector<int> live_, queue_, boundary_;
+};
+
+template <int Dim>
+int remove_rattlers(const ContactGraph<Dim>& graph, std::vector<char>& rattler, int minimum_contacts) {
+  return RattlerPeeler{}(graph, rattler, minimum_contacts);
 }
 
 // Rattler flags of a graph whose neighbours are all owned (one process, no ghosts).
 template <int Dim>
 std::vector<char> rattler_mask(const ContactGraph<Dim>& graph, int minimum_contacts) {
   std::vector<char> rattler(static_cast<std::size_t>(graph.owned_count()), 0);
-  while (rattler_sweep(graph, rattler, minimum_contacts) > 0) {
-  }
+  remove_rattlers(graph, rattler, minimum_contacts);
   return rattler;
 }
 
@@ -74,11 +128,13 @@ class ContactOrderKernel {
     same_.clear();
     other_.clear();
     const int own = species[i];
+    std::complex<double> terms[33];
     for (auto c = graph.begin(i); c != graph.end(i); ++c) {
-      all_.add(c->normal);
+      all_.harmonics(c->normal, terms);
+      all_.accumulate(terms);
       const int theirs = species[c->neighbor];
       if (own < 0 || theirs < 0) continue;
-      (theirs == own ? same_ : other_).add(c->normal);
+      (theirs == own ? same_ : other_).accumulate(terms);
     }
     return {all_.value(), same_.value(), other_.value(), graph.degree(i)};
   }
