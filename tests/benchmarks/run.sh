@@ -24,7 +24,11 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 loop_time() {  # input style -> seconds of the input's last run loop
-  "$lmp" -nocite -screen none -log "$work/log" -in "$1" -var style "$2" -var steps "$steps" >/dev/null
+  if ! "$lmp" -nocite -screen none -log "$work/log" -in "$1" -var style "$2" -var steps "$steps" >/dev/null 2>&1 \
+     || ! grep -q "^Total wall time" "$work/log"; then
+    echo "run.sh: LAMMPS failed on $1 with style $2: $(grep -m1 ERROR "$work/log")" >&2
+    kill -TERM $$
+  fi
   awk '/^Loop time of/ {t=$4} END {print t}' "$work/log"
 }
 stats() {  # values... -> "median min max"

@@ -250,17 +250,19 @@ double remap_split_bound(double phi0, double phi_max, double period) {
 
 double crystal_phi() { return jamvib::core::pi / (2.0 * std::sqrt(3.0) * 0.99 * 0.99); }
 
+// The crystal squeezed towards phi 0.95 over a period of 25, through the given runs.
+Snapshot squeezed_crystal(const std::vector<std::string>& runs) {
+  LammpsInstance lammps;
+  lammps.load_plugin();
+  granular_crystal(lammps);
+  lammps.command("fix squeeze all deform/cosine 1 phi 0.95 period 25 remap x");
+  lammps.commands(runs);
+  return snapshot(lammps, "squeeze");
+}
+
 TEST(FixDeformCosine, ContinuousAcrossRuns) {
-  auto run = [](const std::vector<std::string>& runs) {
-    LammpsInstance lammps;
-    lammps.load_plugin();
-    granular_crystal(lammps);
-    lammps.command("fix squeeze all deform/cosine 1 phi 0.95 period 25 remap x");
-    lammps.commands(runs);
-    return snapshot(lammps, "squeeze");
-  };
-  const Snapshot one = run({"run 800"});
-  const Snapshot two = run({"run 400", "run 400"});
+  const Snapshot one = squeezed_crystal({"run 800"});
+  const Snapshot two = squeezed_crystal({"run 400", "run 400"});
   EXPECT_NEAR(one.phi, 0.95, 0.05);  // 16 of 25 time units in: well into the cycle
   expect_same_trajectory(one, two, 3, true, remap_split_bound(crystal_phi(), 0.95, 25.0) / one.box[0]);
 }
@@ -268,16 +270,8 @@ TEST(FixDeformCosine, ContinuousAcrossRuns) {
 // A write_restart / read_restart split continues the profile from the stored origin.
 TEST(FixDeformCosine, ContinuousAcrossRestart) {
   const std::string restart = jamvib_test::scratch_file("deform.restart");
-  auto start = [](const std::vector<std::string>& runs) {
-    LammpsInstance lammps;
-    lammps.load_plugin();
-    granular_crystal(lammps);
-    lammps.command("fix squeeze all deform/cosine 1 phi 0.95 period 25 remap x");
-    lammps.commands(runs);
-    return snapshot(lammps, "squeeze");
-  };
-  const Snapshot whole = start({"run 800"});
-  start({"run 400", "write_restart " + restart});
+  const Snapshot whole = squeezed_crystal({"run 800"});
+  squeezed_crystal({"run 400", "write_restart " + restart});
   Snapshot resumed;
   {
     LammpsInstance second;
