@@ -31,15 +31,10 @@ namespace core = jamvib::core;
 
 ComputeContactOrderAtom::ComputeContactOrderAtom(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), degree(6), minimum_contacts(domain->dimension + 1), contact_skin(0.0),
-    species_by(SpeciesBy::Type), species_radius(0.0), list(nullptr), nmax(0), output(nullptr)
+    species(lmp), list(nullptr), nmax(0), output(nullptr)
 {
   if (!atom->radius_flag)
     error->all(FLERR, "Compute contactorder/atom needs per-atom radii (atom_style sphere)");
-
-  const int ntypes = atom->ntypes;
-  species_of_type.assign(ntypes + 1, -1);
-  species_of_type[1] = core::kLarge;
-  if (ntypes >= 2) species_of_type[2] = core::kSmall;
 
   int iarg = 3;
   while (iarg < narg) {
@@ -63,30 +58,7 @@ ComputeContactOrderAtom::ComputeContactOrderAtom(LAMMPS *lmp, int narg, char **a
         error->all(FLERR, "Compute contactorder/atom: contact/skin must be >= 0, got {}", arg[iarg + 1]);
       iarg += 2;
     } else if (word == "species") {
-      if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "compute contactorder/atom species", error);
-      const std::string how = arg[iarg + 1];
-      if (how == "radius") {
-        species_by = SpeciesBy::Radius;
-        species_radius = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-        iarg += 3;
-      } else if (how == "types") {
-        if (iarg + 4 > narg) utils::missing_cmd_args(FLERR, "compute contactorder/atom species types", error);
-        species_by = SpeciesBy::Type;
-        std::fill(species_of_type.begin(), species_of_type.end(), -1);
-        for (int which : {core::kLarge, core::kSmall}) {
-          int lo = 0, hi = 0;
-          utils::bounds(FLERR, arg[iarg + 2 + which], 1, ntypes, lo, hi, error);
-          for (int t = lo; t <= hi; t++) {
-            if (species_of_type[t] >= 0 && species_of_type[t] != which)
-              error->all(FLERR, "Compute contactorder/atom: type {} is in both species", t);
-            species_of_type[t] = which;
-          }
-        }
-        iarg += 4;
-      } else {
-        error->all(FLERR, "Compute contactorder/atom: species must be 'types LTYPES STYPES' or 'radius R', got '{}'",
-                   how);
-      }
+      iarg += species.parse("Compute contactorder/atom", iarg, narg, arg);
     } else {
       error->all(FLERR,
                  "Compute contactorder/atom: unknown keyword '{}' (expected degree, zmin, contact/skin, species)", word);
@@ -141,12 +113,6 @@ void ComputeContactOrderAtom::check_reach()
                reach, neighbor->cutneighmax, ghost);
 }
 
-int ComputeContactOrderAtom::species_of(int i) const
-{
-  if (species_by == SpeciesBy::Radius) return atom->radius[i] > species_radius ? core::kLarge : core::kSmall;
-  return species_of_type[atom->type[i]];
-}
-
 void ComputeContactOrderAtom::compute_peratom()
 {
   invoked_peratom = update->ntimestep;
@@ -171,8 +137,8 @@ template <int Dim> void ComputeContactOrderAtom::compute_dimension(core::Contact
   const double *radius = atom->radius;
   const int *mask = atom->mask;
 
-  species.resize(nall);
-  for (int i = 0; i < nall; i++) species[i] = species_of(i);
+  species_index.resize(nall);
+  for (int i = 0; i < nall; i++) species_index[i] = species.of(i);
 
   graph.reset(nlocal);
   for (int ii = 0; ii < list->inum; ii++) {
@@ -210,13 +176,13 @@ template <int Dim> void ComputeContactOrderAtom::compute_dimension(core::Contact
     double *row = output[i];
     std::fill(row, row + NCOLUMNS, 0.0);
     if (!(mask[i] & groupbit)) continue;
-    const core::ParticleOrder order = kernel.particle(graph, species, i);
+    const core::ParticleOrder order = kernel.particle(graph, species_index, i);
     row[ORDER] = order.all;
     row[CONTACTS] = order.contacts;
     row[ORDER_SAME] = order.same;
     row[ORDER_OTHER] = order.other;
     row[RATTLER] = rattler[i] ? 1.0 : 0.0;
-    sums.add_particle(species[i], order, rattler[i] != 0, core::live_contacts(graph, rattler, i));
+    sums.add_particle(species_index[i], order, rattler[i] != 0, core::live_contacts(graph, rattler, i));
   }
   const auto packed = sums.packed();
   totals.assign(packed.begin(), packed.end());

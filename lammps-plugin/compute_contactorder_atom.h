@@ -8,6 +8,7 @@
 #define JAMVIB_COMPUTE_CONTACTORDER_ATOM_H
 
 #include "compute.h"
+#include "species_selector.h"
 
 #include <vector>
 
@@ -31,18 +32,15 @@ class ComputeContactOrderAtom : public Compute {
   enum Column { ORDER = 0, CONTACTS, ORDER_SAME, ORDER_OTHER, RATTLER, NCOLUMNS };
 
  private:
-  enum class SpeciesBy { Type, Radius };
   int degree;
   int minimum_contacts;
   double contact_skin;
-  SpeciesBy species_by;
-  std::vector<int> species_of_type;    // per type (1-based): 0 = L, 1 = S, -1 = neither
-  double species_radius;               // radius > this: L, else S (SpeciesBy::Radius)
+  SpeciesSelector species;
   class NeighList *list;
   int nmax;
   double **output;
   std::vector<char> rattler;           // local + ghost
-  std::vector<int> species;            // local + ghost
+  std::vector<int> species_index;      // local + ghost: 0 = L, 1 = S, -1 = neither
   std::vector<double> totals;          // ContactTotals of the last per-atom pass (local sums)
   // Rebuilt at every invocation; kept as members so their buffers are reused.
   jamvib::core::ContactGraph<2> graph2;
@@ -50,7 +48,6 @@ class ComputeContactOrderAtom : public Compute {
   jamvib::core::RattlerPeeler peel;
 
   template <int Dim> void compute_dimension(jamvib::core::ContactGraph<Dim> &graph);
-  int species_of(int i) const;
   void check_reach();
 };
 

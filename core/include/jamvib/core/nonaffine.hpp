@@ -1,0 +1,90 @@
+#pragma once
+// Nonaffine parameter of a particle's neighbourhood (seed, Supplemental Sec. VI;
+// Ganguly et al., PRE 87, 042801 (2013); Falk & Langer, PRE 57, 7192 (1998)):
+//
+//   ε_i = Q Δ,  Q = (RᵀR)⁻¹ Rᵀ,   χ_i = Δᵀ P Δ,  P = I − R Q,
+//
+// with R stacking the reference separations r_j of the neighbours j of i and Δ their
+// relative displacements Δ_j = d_j − r_j (d_j the current separation). With R written
+// per neighbour, RᵀR = I ⊗ X for X = Σ_j r_j r_jᵀ, so the best-fit displacement gradient
+// is J = Y X⁻¹ with Y = Σ_j Δ_j r_jᵀ, and χ = Σ_j |Δ_j − J r_j|² (units of length²; the
+// Falk–Langer D²_min without normalisation by the neighbour count).
+//
+// χ is summed from the residuals, not as Σ|Δ|² − tr(Y X⁻¹ Yᵀ): the difference form loses
+// all digits to cancellation when the motion is nearly affine.
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <vector>
+
+namespace jamvib::core {
+
+template <int Dim>
+struct NonaffineFit {
+  Eigen::Matrix<double, Dim, Dim> gradient = Eigen::Matrix<double, Dim, Dim>::Zero();  // J: Δ ≈ J r
+  double chi = 0.0;
+  int neighbors = 0;
+  bool valid = false;
+  double reciprocal_condition = 0.0;  // λ_min / λ_max of X = Σ r rᵀ
+
+  // tr of the symmetric strain (J + Jᵀ)/2: the linear volumetric strain.
+  double volumetric() const { return gradient.trace(); }
+  // sqrt(½ e:e) of its deviatoric part e = sym(J) − (tr/d) I: the shear invariant.
+  double deviatoric() const {
+    const Eigen::Matrix<double, Dim, Dim> symmetric = 0.5 * (gradient + gradient.transpose());
+    const Eigen::Matrix<double, Dim, Dim> deviator =
+        symmetric - symmetric.trace() / Dim * Eigen::Matrix<double, Dim, Dim>::Identity();
+    return std::sqrt(0.5 * deviator.squaredNorm());
+  }
+};
+
+// Neighbourhoods whose X has λ_min/λ_max below this (fewer than d independent directions:
+// collinear in 2d, coplanar in 3d, or nearly so) cannot define a d-dimensional strain.
+inline constexpr double kMinReciprocalCondition = 1e-8;
+
+template <int Dim>
+class NonaffineFitter {
+ public:
+  using Vec = Eigen::Matrix<double, Dim, 1>;
+
+  void clear() {
+    reference_.clear();
+    displacement_.clear();
+  }
+  // One neighbour: reference separation r = X_j − X_i, current separation d = x_j − x_i.
+  void add(const Vec& reference_separation, const Vec& current_separation) {
+    reference_.push_back(reference_separation);
+    displacement_.push_back(current_separation - reference_separation);
+  }
+  int size() const { return static_cast<int>(reference_.size()); }
+
+  NonaffineFit<Dim> fit(double min_reciprocal_condition = kMinReciprocalCondition) const {
+    NonaffineFit<Dim> result;
+    result.neighbors = size();
+    if (result.neighbors < Dim) return result;
+    Eigen::Matrix<double, Dim, Dim> x = Eigen::Matrix<double, Dim, Dim>::Zero(), y = x;
+    for (int k = 0; k < size(); ++k) {
+      x += reference_[k] * reference_[k].transpose();
+      y += displacement_[k] * reference_[k].transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Dim, Dim>> eigen(x);
+    const auto& values = eigen.eigenvalues();  // ascending
+    if (!(values[Dim - 1] > 0.0)) return result;
+    result.reciprocal_condition = values[0] / values[Dim - 1];
+    if (!(result.reciprocal_condition >= min_reciprocal_condition)) return result;
+    const Eigen::Matrix<double, Dim, Dim> x_inverse =
+        eigen.eigenvectors() * values.cwiseInverse().asDiagonal() * eigen.eigenvectors().transpose();
+    result.gradient = y * x_inverse;
+    double chi = 0.0;
+    for (int k = 0; k < size(); ++k) chi += (displacement_[k] - result.gradient * reference_[k]).squaredNorm();
+    result.chi = chi;
+    result.valid = true;
+    return result;
+  }
+
+ private:
+  std::vector<Vec, Eigen::aligned_allocator<Vec>> reference_, displacement_;
+};
+
+}  // namespace jamvib::core

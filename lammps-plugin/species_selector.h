@@ -1,0 +1,35 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   jamvib: the large/small species of the seed paper as chosen in a compute's
+   arguments: `species types LTYPES STYPES` or `species radius R` (default: type 1 = L,
+   type 2 = S). Shared by the jamvib computes.
+------------------------------------------------------------------------- */
+
+#ifndef JAMVIB_SPECIES_SELECTOR_H
+#define JAMVIB_SPECIES_SELECTOR_H
+
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class LAMMPS;
+
+class SpeciesSelector {
+ public:
+  explicit SpeciesSelector(LAMMPS *lmp);
+  // Parses `species ...` at arg[iarg] (arg[iarg] == "species"); returns the arguments used.
+  int parse(const std::string &style, int iarg, int narg, char **arg);
+  // 0 = large, 1 = small, -1 = neither, for atom index i (local or ghost).
+  int of(int i) const;
+  bool uses_radius() const { return by_radius; }
+
+ private:
+  LAMMPS *lmp;
+  bool by_radius;
+  double radius_split;
+  std::vector<int> of_type;    // per type (1-based)
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
