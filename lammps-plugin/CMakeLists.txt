@@ -4,6 +4,7 @@ add_library(jamvibplugin MODULE
   jamvibplugin.cpp
   fix_deform_cosine.cpp
   compute_contactorder_atom.cpp
+  compute_nonaffine_atom.cpp
   species_selector.cpp
 )
 target_link_libraries(jamvibplugin PRIVATE jamvib::core jamvib_lammps)

@@ -5,6 +5,7 @@
 #include "version.h"
 
 #include "compute_contactorder_atom.h"
+#include "compute_nonaffine_atom.h"
 #include "fix_deform_cosine.h"
 
 using namespace LAMMPS_NS;
@@ -18,6 +19,11 @@ Fix *deform_cosine_creator(LAMMPS *lmp, int argc, char **argv)
 Compute *contactorder_atom_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new ComputeContactOrderAtom(lmp, argc, argv);
+}
+
+Compute *nonaffine_atom_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new ComputeNonaffineAtom(lmp, argc, argv);
 }
 }    // namespace
 
@@ -40,5 +46,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "contactorder/atom";
   plugin.info = "jamvib: contact numbers, rattlers and contact orientational order Q_L with species partials";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &contactorder_atom_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "compute";
+  plugin.name = "nonaffine/atom";
+  plugin.info = "jamvib: nonaffine parameter chi against a stored, updated or file-read reference";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &nonaffine_atom_creator;
   (*register_plugin)(&plugin, lmp);
 }

@@ -42,7 +42,8 @@ if(JAMVIB_BUILD_PLUGIN)
     message(WARNING "jamvib: plugin tests need LAMMPS_LIBRARY and LAMMPS_BINARY; they are skipped")
   else()
     add_executable(test_plugin_mpi plugin/test_plugin_load.cpp plugin/test_fix_deform_cosine.cpp
-                                   plugin/test_compute_contactorder_atom.cpp plugin/lammps_fixture.cpp)
+                                   plugin/test_compute_contactorder_atom.cpp plugin/test_compute_nonaffine_atom.cpp
+                                   plugin/lammps_fixture.cpp)
     target_link_libraries(test_plugin_mpi PRIVATE jamvib::core jamvib_lammps jamvib_mpi_gtest_main)
     target_compile_definitions(test_plugin_mpi PRIVATE
       JAMVIB_PLUGIN_FILE="$<TARGET_FILE:jamvibplugin>"

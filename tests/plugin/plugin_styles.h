@@ -4,5 +4,6 @@
 #include <array>
 
 namespace {
-const std::array<std::array<const char*, 2>, 2> kStyles = {{{"fix", "deform/cosine"}, {"compute", "contactorder/atom"}}};
+const std::array<std::array<const char*, 2>, 3> kStyles = {
+    {{"fix", "deform/cosine"}, {"compute", "contactorder/atom"}, {"compute", "nonaffine/atom"}}};
 }  // namespace

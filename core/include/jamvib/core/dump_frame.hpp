@@ -1,0 +1,140 @@
+#pragma once
+// One frame of a LAMMPS text dump (`dump custom` / `dump atom`), parsed from a stream the
+// caller opened: timestep, box, and per-atom id and position, the columns found by name
+// in the ITEM: ATOMS header (x y z, scaled xs ys zs, or unwrapped xu yu zu). Errors name
+// the line and what was expected there.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <istream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace jamvib::core {
+
+class DumpFormatError : public std::runtime_error {
+ public:
+  DumpFormatError(long line, const std::string& what)
+      : std::runtime_error("line " + std::to_string(line) + ": " + what), line_(line) {}
+  long line() const { return line_; }
+
+ private:
+  long line_;
+};
+
+struct DumpFrame {
+  std::int64_t timestep = 0;
+  std::array<double, 3> lo{}, hi{};
+  std::array<bool, 3> periodic{};
+  bool has_z = false;                  // a z (zs, zu) column was present
+  std::vector<std::int64_t> ids;
+  std::vector<std::array<double, 3>> positions;  // box coordinates (scaled ones converted)
+};
+
+class DumpFrameReader {
+ public:
+  explicit DumpFrameReader(std::istream& in) : in_(in) {}
+
+  // Reads the next frame; false at a clean end of the stream.
+  bool next(DumpFrame& frame) {
+    std::string line;
+    if (!read_line(line, /*allow_eof=*/true)) return false;
+    expect(line, "ITEM: TIMESTEP");
+    frame.timestep = number<std::int64_t>("a timestep");
+    read_line(line);
+    expect(line, "ITEM: NUMBER OF ATOMS");
+    const std::int64_t count = number<std::int64_t>("the number of atoms");
+    if (count < 0) throw DumpFormatError(line_, "negative number of atoms");
+    read_line(line);
+    if (line.rfind("ITEM: BOX BOUNDS", 0) != 0) throw DumpFormatError(line_, "expected 'ITEM: BOX BOUNDS'");
+    std::istringstream bounds(line.substr(16));
+    std::vector<std::string> words;
+    for (std::string w; bounds >> w;) words.push_back(w);
+    if (words.size() >= 3 && words[0] == "xy")
+      throw DumpFormatError(line_, "triclinic boxes are not supported (orthogonal boxes only)");
+    for (int d = 0; d < 3; ++d) frame.periodic[d] = words.size() == 3 ? words[d] == "pp" : true;
+    for (int d = 0; d < 3; ++d) {
+      read_line(line);
+      std::istringstream values(line);
+      if (!(values >> frame.lo[d] >> frame.hi[d]) || !(frame.hi[d] > frame.lo[d]))
+        throw DumpFormatError(line_, "expected box bounds 'lo hi' with hi > lo");
+    }
+    read_line(line);
+    if (line.rfind("ITEM: ATOMS", 0) != 0) throw DumpFormatError(line_, "expected 'ITEM: ATOMS'");
+    std::istringstream header(line.substr(11));
+    std::vector<std::string> columns;
+    for (std::string w; header >> w;) columns.push_back(w);
+    const int id = find(columns, {"id"});
+    if (id < 0) throw DumpFormatError(line_, "no 'id' column in the ATOMS header");
+    int axis[3];
+    bool scaled[3];
+    for (int d = 0; d < 3; ++d) {
+      const std::string name(1, "xyz"[d]);
+      const int plain = find(columns, {name, name + "u"});
+      const int reduced = find(columns, {name + "s", name + "su"});
+      axis[d] = plain >= 0 ? plain : reduced;
+      scaled[d] = plain < 0 && reduced >= 0;
+    }
+    if (axis[0] < 0 || axis[1] < 0) throw DumpFormatError(line_, "no x/y (xs/ys, xu/yu) columns in the ATOMS header");
+    frame.has_z = axis[2] >= 0;
+    frame.ids.resize(static_cast<std::size_t>(count));
+    frame.positions.assign(static_cast<std::size_t>(count), {0.0, 0.0, 0.0});
+    std::vector<std::string> fields(columns.size());
+    for (std::int64_t k = 0; k < count; ++k) {
+      if (!read_line(line, true))
+        throw DumpFormatError(line_, "truncated frame: " + std::to_string(k) + " of " + std::to_string(count) + " atoms");
+      std::istringstream row(line);
+      for (auto& field : fields)
+        if (!(row >> field)) throw DumpFormatError(line_, "expected " + std::to_string(columns.size()) + " columns");
+      try {
+        frame.ids[k] = std::stoll(fields[id]);
+        for (int d = 0; d < 3; ++d) {
+          if (axis[d] < 0) continue;
+          double value = std::stod(fields[axis[d]]);
+          if (scaled[d]) value = frame.lo[d] + value * (frame.hi[d] - frame.lo[d]);
+          if (!std::isfinite(value)) throw DumpFormatError(line_, "non-finite coordinate");
+          frame.positions[k][d] = value;
+        }
+      } catch (const std::logic_error&) {
+        throw DumpFormatError(line_, "expected numbers in the id and coordinate columns");
+      }
+    }
+    return true;
+  }
+
+ private:
+  bool read_line(std::string& line, bool allow_eof = false) {
+    while (std::getline(in_, line)) {
+      ++line_;
+      if (line.find_first_not_of(" \t\r") != std::string::npos) return true;
+    }
+    if (allow_eof) return false;
+    throw DumpFormatError(line_, "unexpected end of file");
+  }
+  void expect(const std::string& line, const std::string& item) {
+    if (line.rfind(item, 0) != 0) throw DumpFormatError(line_, "expected '" + item + "'");
+  }
+  template <typename T>
+  T number(const std::string& what) {
+    std::string line;
+    read_line(line);
+    std::istringstream value(line);
+    T result{};
+    if (!(value >> result)) throw DumpFormatError(line_, "expected " + what);
+    return result;
+  }
+  static int find(const std::vector<std::string>& columns, std::initializer_list<std::string> names) {
+    for (const auto& name : names)
+      for (std::size_t c = 0; c < columns.size(); ++c)
+        if (columns[c] == name) return static_cast<int>(c);
+    return -1;
+  }
+
+  std::istream& in_;
+  long line_ = 0;
+};
+
+}  // namespace jamvib::core

@@ -1,0 +1,249 @@
+// compute nonaffine/atom: zero for affine maps, closed forms for a displaced atom, equal
+// to stock fix nonaffine/displacement where their definitions meet, file references
+// under rerun, restarts; on 1 and 2 MPI ranks.
+#include <gtest/gtest.h>
+
+#include "library.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "lammps_fixture.h"
+
+using jamvib_test::error_of;
+using jamvib_test::LammpsInstance;
+
+namespace {
+
+std::vector<double> per_atom(LammpsInstance& lammps, const std::string& name, int columns) {
+  const auto natoms = static_cast<size_t>(lammps_get_natoms(lammps.lmp()));
+  std::vector<double> values(natoms * columns);
+  lammps_gather(lammps.lmp(), const_cast<char*>(name.c_str()), 1, columns, values.data());
+  return values;
+}
+
+double global(LammpsInstance& lammps, const std::string& compute, int entry) {
+  auto* values = static_cast<double*>(
+      lammps_extract_compute(lammps.lmp(), compute.c_str(), LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR));
+  return values ? values[entry] : NAN;
+}
+
+int columns_for(int dim) { return 1 + dim * dim + 4; }
+
+// A perturbed lattice (hex in 2d, fcc in 3d) with nearest-neighbour distance ~2, periodic.
+void lattice(LammpsInstance& lammps, int dim, double jitter = 0.05) {
+  const double a = 2.0;
+  const double density = dim == 2 ? 2.0 / (std::sqrt(3.0) * a * a) : 4.0 / std::pow(a * std::sqrt(2.0), 3);
+  lammps.commands({"units lj", "dimension " + std::to_string(dim), "atom_style sphere", "atom_modify map array",
+                   "boundary p p p", "lattice " + std::string(dim == 2 ? "hex " : "fcc ") + std::to_string(density),
+                   std::string("region box block 0 6 0 6 ") + (dim == 2 ? "-0.5 0.5" : "0 4"), "create_box 2 box",
+                   "create_atoms 1 box", "set type 1 diameter 2.0", "set group all density 1.0",
+                   "pair_style zero 3.2", "pair_coeff * *", "neighbor 0.3 bin", "comm_modify cutoff 5.0"});
+  if (jitter > 0)
+    lammps.command("displace_atoms all random " + std::to_string(jitter) + " " + std::to_string(jitter) + " " +
+                   (dim == 2 ? "0" : std::to_string(jitter)) + " 8123 units box");
+}
+
+double max_column(const std::vector<double>& values, int columns, int column) {
+  double worst = 0.0;
+  for (size_t i = column; i < values.size(); i += columns) worst = std::max(worst, std::fabs(values[i]));
+  return worst;
+}
+
+}  // namespace
+
+// Affine maps across periodic boundaries: compression, pure shear, simple shear
+// (triclinic), and the box driven by fix deform/cosine. χ ≤ 1e-20 × (displacement)².
+TEST(ComputeNonaffine, AffineMapsGiveZero) {
+  struct Case {
+    int dim;
+    std::vector<std::string> map;
+    double strain;
+  };
+  const std::vector<Case> cases = {
+      {2, {"change_box all x scale 0.97 y scale 0.97 remap"}, 0.03},
+      {2, {"change_box all x scale 1.03 y scale 0.970873786 remap"}, 0.03},
+      {2, {"change_box all triclinic", "change_box all xy final 0.4 remap"}, 0.04},
+      {3, {"change_box all x scale 0.98 y scale 0.97 z scale 1.02 remap"}, 0.03},
+      {3, {"change_box all triclinic", "change_box all xz final 0.3 yz final -0.2 remap"}, 0.05},
+      {2, {"plugin load " JAMVIB_PLUGIN_FILE, "fix squeeze all deform/cosine 1 scale 0.95 period 10 remap x",
+           "timestep 0.01", "run 300"}, 0.05},
+  };
+  for (const Case& c : cases) {
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    lattice(lammps, c.dim);
+    lammps.command("compute na all nonaffine/atom cutoff 2.5 reference now");
+    lammps.commands(c.map);
+    lammps.command("run 0");
+    const int columns = columns_for(c.dim);
+    const std::vector<double> values = per_atom(lammps, "c_na", columns);
+    const double scale = std::pow(c.strain * 2.5, 2);  // largest neighbour displacement, squared
+    EXPECT_LE(max_column(values, columns, 0), 1e-20 * scale) << c.map.back();
+    EXPECT_EQ(global(lammps, "na", 4), 0.0) << "no invalid neighbourhoods";
+    for (size_t i = columns - 1; i < values.size(); i += columns) ASSERT_EQ(values[i], 1.0);
+    double gradient = 0.0;
+    for (int column = 1; column <= c.dim * c.dim; ++column) gradient = std::max(gradient, max_column(values, columns, column));
+    EXPECT_GT(gradient, 1e-3) << "the fitted gradient saw the map";
+  }
+}
+
+// Perfect triangular lattice (a = 2), one atom moved by u: χ = 6|u|² for it and
+// |u|²(1 − 2/6) for each of its 6 neighbours (closed forms of the fit, see core tests).
+TEST(ComputeNonaffine, SingleDisplacedAtomClosedForm) {
+  LammpsInstance lammps;
+  lammps.load_plugin();
+  lattice(lammps, 2, 0.0);
+  lammps.commands({"compute na all nonaffine/atom cutoff 2.5 reference now", "group one id 37",
+                   "displace_atoms one move 0.03 -0.02 0 units box", "run 0"});
+  const int columns = columns_for(2);
+  const std::vector<double> values = per_atom(lammps, "c_na", columns);
+  const std::vector<double> x = lammps.gather("x", 3);
+  const double u2 = 0.03 * 0.03 + 0.02 * 0.02;
+  const double L[2] = {lammps.box_length(0), lammps.box_length(1)};
+  int neighbours = 0;
+  for (size_t i = 0; i < values.size() / columns; ++i) {
+    double d[2];
+    for (int k = 0; k < 2; ++k) {
+      d[k] = x[3 * i + k] - x[3 * 36 + k];
+      d[k] -= L[k] * std::round(d[k] / L[k]);
+    }
+    const double distance = std::hypot(d[0], d[1]);
+    const double chi = values[i * columns];
+    if (i == 36) {
+      EXPECT_NEAR(chi, 6.0 * u2, 1e-14);
+    } else if (distance < 2.5) {
+      EXPECT_NEAR(chi, u2 * (1.0 - 2.0 / 6.0), 1e-14);
+      ++neighbours;
+    } else {
+      EXPECT_NEAR(chi, 0.0, 1e-24);
+    }
+  }
+  EXPECT_EQ(neighbours, 6);
+  EXPECT_NEAR(global(lammps, "na", 0), 6.0 * u2 + 6.0 * u2 * (2.0 / 3.0), 1e-13);
+}
+
+// Where the definitions meet — neighbours in the current configuration within the same
+// cutoff, normalised by the neighbour count — √χ is stock's d2min column.
+TEST(ComputeNonaffine, MatchesStockFixNonaffineDisplacement) {
+  LammpsInstance lammps;
+  lammps.load_plugin();
+  lattice(lammps, 2);
+  lammps.commands({"compute na all nonaffine/atom cutoff 2.5 reference now neighbors current normalize yes",
+                   "fix stock all nonaffine/displacement 1 d2min custom 2.5 fixed 0",
+                   // stock saves its reference in the post_force of step 0 (also at a run setup on
+                   // step 0) and computes in post_force: move on from step 0 before displacing.
+                   "run 1", "displace_atoms all random 0.04 0.04 0 991 units box", "run 1"});
+  const int columns = columns_for(2);
+  const std::vector<double> ours = per_atom(lammps, "c_na", columns), stock = per_atom(lammps, "f_stock", 3);
+  double moved = 0.0;
+  for (size_t i = 0; i < stock.size() / 3; ++i) {
+    EXPECT_NEAR(std::sqrt(ours[i * columns]), stock[3 * i], 1e-10) << "atom " << i + 1;
+    moved = std::max(moved, stock[3 * i]);
+  }
+  EXPECT_GT(moved, 1e-3);
+}
+
+// A reference read from a dump (the φ_max frame of the paper, "in the future" of the
+// compression branch) under rerun gives what `reference now` gives live at that frame.
+TEST(ComputeNonaffine, FileReferenceUnderRerunEqualsLiveReference) {
+  const std::string reference = jamvib_test::scratch_file("reference.dump");
+  const std::string frames = jamvib_test::scratch_file("frames.dump");
+  std::vector<double> live;
+  {
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    lattice(lammps, 2);
+    lammps.commands({"write_dump all custom " + reference + " id type x y modify format float %.17g",
+                     "compute na all nonaffine/atom radius 1.2 reference now",
+                     "displace_atoms all random 0.05 0.05 0 17 units box",
+                     "change_box all x scale 1.02 y scale 1.02 remap",
+                     "write_dump all custom " + frames + " id type x y modify format float %.17g", "run 0"});
+    live = per_atom(lammps, "c_na", columns_for(2));
+  }
+  jamvib_test::barrier();
+  LammpsInstance replay;
+  replay.load_plugin();
+  lattice(replay, 2, 0.0);
+  replay.commands({"compute na all nonaffine/atom radius 1.2 reference file " + reference,
+                   "rerun " + frames + " dump x y box yes"});
+  const std::vector<double> replayed = per_atom(replay, "c_na", columns_for(2));
+  ASSERT_EQ(replayed.size(), live.size());
+  for (size_t i = 0; i < live.size(); ++i) EXPECT_NEAR(replayed[i], live[i], 1e-12 * (1 + std::fabs(live[i])));
+  jamvib_test::remove_scratch(reference);
+  jamvib_test::remove_scratch(frames);
+}
+
+// The stored reference survives write_restart / read_restart.
+TEST(ComputeNonaffine, StoredReferenceSurvivesRestart) {
+  const std::string restart = jamvib_test::scratch_file("nonaffine.restart");
+  std::vector<double> expected;
+  {
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    lattice(lammps, 2);
+    lammps.commands({"compute na all nonaffine/atom cutoff 2.5 reference now", "run 0",
+                     "displace_atoms all random 0.04 0.04 0 5 units box", "write_restart " + restart, "run 0"});
+    expected = per_atom(lammps, "c_na", columns_for(2));
+  }
+  jamvib_test::barrier();
+  LammpsInstance resumed;
+  resumed.load_plugin();
+  resumed.commands({"read_restart " + restart, "pair_style zero 3.2", "pair_coeff * *", "comm_modify cutoff 5.0",
+                    "compute na all nonaffine/atom cutoff 2.5 reference now", "run 0"});
+  const std::vector<double> values = per_atom(resumed, "c_na", columns_for(2));
+  double chi = 0.0;
+  for (size_t i = 0; i < values.size(); ++i) EXPECT_NEAR(values[i], expected[i], 1e-12 * (1 + std::fabs(expected[i])));
+  for (size_t i = 0; i < values.size(); i += columns_for(2)) chi += values[i];
+  EXPECT_GT(chi, 0.0);  // the restored reference predates the displacement
+  jamvib_test::remove_scratch(restart);
+}
+
+TEST(ComputeNonaffine, BadInputIsALammpsErrorNamingWhat) {
+  const std::string wrong = jamvib_test::scratch_file("wrong.dump");
+  {
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    lattice(lammps, 2);
+    EXPECT_NE(error_of(lammps, "compute c all nonaffine/atom cutoff 2.5 reference file /nonexistent/ref.dump")
+                  .find("cannot open"),
+              std::string::npos);
+    EXPECT_NE(error_of(lammps, "compute c all nonaffine/atom cutoff 0 reference now").find("cutoff"),
+              std::string::npos);
+    EXPECT_NE(error_of(lammps, "compute c all nonaffine/atom sphere reference now").find("neighbourhood"),
+              std::string::npos);
+    EXPECT_NE(error_of(lammps, "compute c all nonaffine/atom cutoff 2.5").find("reference"), std::string::npos);
+    EXPECT_NE(error_of(lammps, "compute c all nonaffine/atom cutoff 2.5 reference later").find("reference"),
+              std::string::npos);
+    EXPECT_NE(error_of(lammps, "compute c all nonaffine/atom cutoff 2.5 reference now zmin 1").find("zmin"),
+              std::string::npos);
+    lammps.command("compute big all nonaffine/atom cutoff 9.0 reference now");
+    EXPECT_NE(error_of(lammps, "run 0").find("comm_modify cutoff"), std::string::npos);
+    lammps.command("uncompute big");
+    // A reference with fewer atoms, and one with an id the system lacks.
+    lammps.command("group some id 1:50");
+    lammps.command("write_dump some custom " + wrong + " id type x y");
+    EXPECT_NE(error_of(lammps, "compute c all nonaffine/atom cutoff 2.5 reference file " + wrong).find("atoms"),
+              std::string::npos);
+  }
+  jamvib_test::barrier();
+  if (jamvib_test::mpi_rank() == 0) {
+    std::ofstream out(wrong);
+    out << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+           "ITEM: ATOMS id type x y\n1 1 1.0 1.0\n9 1 2.0 2.0\n";
+  }
+  jamvib_test::barrier();
+  {
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    lammps.commands({"units lj", "dimension 3", "atom_style sphere", "atom_modify map array", "boundary p p p",
+                     "region box block 0 10 0 10 0 10", "create_box 1 box", "create_atoms 1 single 1 1 1",
+                     "create_atoms 1 single 2 2 2", "pair_style zero 3.0", "pair_coeff * *"});
+    EXPECT_NE(error_of(lammps, "compute c all nonaffine/atom cutoff 2.5 reference file " + wrong).find("no z column"),
+              std::string::npos);
+  }
+  jamvib_test::remove_scratch(wrong);
+}
