@@ -69,3 +69,4 @@ compare() {
 compare "fix deform/cosine vs fix deform variable" "$here/deform_cosine.lmp" cosine stock
 compare "compute contactorder/atom vs hexorder/atom (nnn 6), every step" "$here/contactorder.lmp" contactorder hexorder none
 compare "compute contactorder/atom vs contact/atom, every step" "$here/contactorder.lmp" contactorder contact none
+compare "compute nonaffine/atom vs fix nonaffine/displacement d2min, every step" "$here/nonaffine.lmp" nonaffine stock none

@@ -177,6 +177,19 @@ TEST(ComputeNonaffine, FileReferenceUnderRerunEqualsLiveReference) {
   jamvib_test::remove_scratch(frames);
 }
 
+// reference update N: the reference is refreshed at the first invocation on or after each
+// multiple of N, after χ was computed against the previous one.
+TEST(ComputeNonaffine, UpdatedReferenceFollowsTheConfiguration) {
+  LammpsInstance lammps;
+  lammps.load_plugin();
+  lattice(lammps, 2);
+  lammps.commands({"compute na all nonaffine/atom cutoff 2.5 reference update 5", "thermo_style custom step c_na[1]",
+                   "thermo 5", "displace_atoms all random 0.04 0.04 0 77 units box", "run 5"});
+  EXPECT_GT(global(lammps, "na", 0), 1e-4);  // step 5: against the step-0 reference
+  lammps.command("run 5");                   // step 10: against the displaced step-5 one
+  EXPECT_NEAR(global(lammps, "na", 0), 0.0, 1e-24);
+}
+
 // The stored reference survives write_restart / read_restart.
 TEST(ComputeNonaffine, StoredReferenceSurvivesRestart) {
   const std::string restart = jamvib_test::scratch_file("nonaffine.restart");
@@ -243,6 +256,15 @@ TEST(ComputeNonaffine, BadInputIsALammpsErrorNamingWhat) {
                      "region box block 0 10 0 10 0 10", "create_box 1 box", "create_atoms 1 single 1 1 1",
                      "create_atoms 1 single 2 2 2", "pair_style zero 3.0", "pair_coeff * *"});
     EXPECT_NE(error_of(lammps, "compute c all nonaffine/atom cutoff 2.5 reference file " + wrong).find("no z column"),
+              std::string::npos);
+  }
+  {  // the same two-atom file against a 2d system whose second atom has id 2, not 9
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    lammps.commands({"units lj", "dimension 2", "atom_style sphere", "atom_modify map array", "boundary p p p",
+                     "region box block 0 10 0 10 -0.5 0.5", "create_box 1 box", "create_atoms 1 single 1 1 0",
+                     "create_atoms 1 single 2 2 0", "pair_style zero 3.0", "pair_coeff * *"});
+    EXPECT_NE(error_of(lammps, "compute c all nonaffine/atom cutoff 2.5 reference file " + wrong).find("absent"),
               std::string::npos);
   }
   jamvib_test::remove_scratch(wrong);

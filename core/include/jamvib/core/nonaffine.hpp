@@ -68,7 +68,9 @@ class NonaffineFitter {
       x += reference_[k] * reference_[k].transpose();
       y += displacement_[k] * reference_[k].transpose();
     }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Dim, Dim>> eigen(x);
+    // Closed-form eigen-decomposition of the small symmetric X (d = 2, 3).
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Dim, Dim>> eigen;
+    eigen.computeDirect(x);
     const auto& values = eigen.eigenvalues();  // ascending
     if (!(values[Dim - 1] > 0.0)) return result;
     result.reciprocal_condition = values[0] / values[Dim - 1];
