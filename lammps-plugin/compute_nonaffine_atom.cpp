@@ -174,9 +174,11 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
 
 ComputeNonaffineAtom::~ComputeNonaffineAtom()
 {
+  // At LAMMPS teardown Modify deletes the fixes before the computes: only delete ours
+  // when they still exist (uncompute, clear).
   if (modify && !id_store.empty()) {
-    modify->delete_fix(id_store);
-    modify->delete_fix(id_box);
+    if (modify->get_fix_by_id(id_store)) modify->delete_fix(id_store);
+    if (modify->get_fix_by_id(id_box)) modify->delete_fix(id_box);
   }
   memory->destroy(output);
   memory->destroy(reference);
@@ -276,8 +278,17 @@ void ComputeNonaffineAtom::load_reference()
 {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   if (reference_mode == Reference::File) {
-    for (int i = 0; i < nall; i++)
-      for (int d = 0; d < 3; d++) reference[i][d] = file_positions[3 * atom->tag[i] + d];
+    int missing = 0, any = 0;
+    for (int i = 0; i < nall; i++) {
+      const auto tag = static_cast<std::size_t>(atom->tag[i]);
+      if (tag >= file_present.size() || !file_present[tag]) {
+        missing = 1;
+        continue;
+      }
+      for (int d = 0; d < 3; d++) reference[i][d] = file_positions[3 * tag + d];
+    }
+    MPI_Allreduce(&missing, &any, 1, MPI_INT, MPI_MAX, world);
+    if (any) error->all(FLERR, "Compute nonaffine/atom: atoms were added that the reference file does not have");
     return;
   }
   for (int i = 0; i < nlocal; i++)
@@ -349,7 +360,6 @@ void ComputeNonaffineAtom::compute_peratom()
 
 template <int Dim> void ComputeNonaffineAtom::compute_dimension()
 {
-  const int nlocal = atom->nlocal;
   double **x = atom->x;
   const int *mask = atom->mask;
   const double *radius = atom->radius;
@@ -406,7 +416,6 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension()
     if (species_of == core::kSmall) totals[X_SMALL] += chi;
     totals[VALID] += 1;
   }
-  (void) nlocal;
 }
 
 // [X = Σ χ, X_L, X_S, mean χ over valid atoms, number of invalid atoms]

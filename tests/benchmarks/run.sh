@@ -3,17 +3,20 @@
 # same conditions, reports the median and min–max of the loop times and their ratio,
 # and appends a row to tests/benchmarks/RESULTS.md.
 #
-#   tests/benchmarks/run.sh [--quick] [--build DIR]
+#   tests/benchmarks/run.sh [--quick] [--only WORD] [--build DIR]
+#   --only WORD runs the benchmarks whose title contains WORD (e.g. nonaffine).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build="$root/build"
 repeats=5
 steps=10000
+only=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --quick) repeats=3; steps=2000; shift ;;
     --build) build=$2; shift 2 ;;
+    --only) only=$2; shift 2 ;;
     *) echo "run.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -43,6 +46,7 @@ flag=$( [ "$steps" != 10000 ] && echo ' --quick' || true)
 # compare TITLE INPUT OURS PEER [BASELINE]: alternate OURS and PEER (and BASELINE) runs.
 compare() {
   local title=$1 input=$2 a=$3 b=$4 base=${5:-}
+  [[ -z "$only" || "$title" == *"$only"* ]] || return 0
   echo "benchmark: $title ($repeats rounds, $steps steps)" >&2
   local ours=() peer=() baseline=()
   for ((i = 0; i < repeats; i++)); do
