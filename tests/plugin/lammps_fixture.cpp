@@ -8,6 +8,7 @@
 #include "library.h"
 #include "modify.h"
 
+#include <cmath>
 #include <cstdio>
 #include <unistd.h>
 
@@ -35,6 +36,19 @@ std::vector<double> LammpsInstance::gather(const std::string& name, int componen
   std::vector<double> values(natoms * static_cast<size_t>(components));
   lammps_gather_atoms(lmp_, const_cast<char*>(name.c_str()), 1, components, values.data());
   return values;
+}
+
+std::vector<double> LammpsInstance::per_atom(const std::string& name, int columns) const {
+  const auto natoms = static_cast<size_t>(lammps_get_natoms(lmp_));
+  std::vector<double> values(natoms * static_cast<size_t>(columns));
+  lammps_gather(lmp_, const_cast<char*>(name.c_str()), 1, columns, values.data());
+  return values;
+}
+
+double LammpsInstance::compute_vector(const std::string& compute_id, int entry) const {
+  auto* values =
+      static_cast<double*>(lammps_extract_compute(lmp_, compute_id.c_str(), LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR));
+  return values ? values[entry] : NAN;
 }
 
 double LammpsInstance::box_length(int dim) const { return lmp_->domain->prd[dim]; }

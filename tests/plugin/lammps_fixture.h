@@ -30,6 +30,10 @@ class LammpsInstance {
   LAMMPS_NS::LAMMPS* lmp() const { return lmp_; }
   // Per-atom double property gathered over all ranks, ordered by atom id (1..N).
   std::vector<double> gather(const std::string& name, int components) const;
+  // Per-atom array of a compute or fix ("c_ID", "f_ID") with `columns` columns, by atom id.
+  std::vector<double> per_atom(const std::string& name, int columns) const;
+  // Entry of a compute's global vector (NaN when the compute has none).
+  double compute_vector(const std::string& compute_id, int entry) const;
   double box_length(int dim) const;
   double fix_scalar(const std::string& fix_id) const;
   double fix_vector(const std::string& fix_id, int index) const;

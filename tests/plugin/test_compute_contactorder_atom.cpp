@@ -22,19 +22,6 @@ namespace {
 enum Column { ORDER = 0, CONTACTS, ORDER_SAME, ORDER_OTHER, RATTLER, NCOLUMNS };
 enum Entry { Q = 0, Q_LL, Q_SS, Q_LS, Q_SL, Z_MEAN, Z_L, Z_S, N_L, N_S, RIGID_L, RIGID_S, Z_RIGID, CONTACT_COUNT };
 
-// Per-atom array of a compute, by atom id.
-std::vector<double> per_atom(LammpsInstance& lammps, const std::string& compute, int columns) {
-  const auto natoms = static_cast<size_t>(lammps_get_natoms(lammps.lmp()));
-  std::vector<double> values(natoms * columns);
-  lammps_gather(lammps.lmp(), const_cast<char*>(("c_" + compute).c_str()), 1, columns, values.data());
-  return values;
-}
-
-double global(LammpsInstance& lammps, const std::string& compute, int entry) {
-  auto* values = static_cast<double*>(
-      lammps_extract_compute(lammps.lmp(), compute.c_str(), LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR));
-  return values ? values[entry] : NAN;
-}
 
 // A lattice of discs (2d) or spheres (3d) of radius 1 with nearest-neighbour distance a.
 void lattice(LammpsInstance& lammps, const std::string& style, double a, const std::string& extra = "") {
@@ -60,7 +47,7 @@ TEST(ComputeContactOrder, TriangularLatticeIsPerfectlyHexatic) {
   lammps.load_plugin();
   lattice(lammps, "hex", 1.98);
   lammps.commands({"compute co all contactorder/atom", "run 0"});
-  const std::vector<double> values = per_atom(lammps, "co", NCOLUMNS);
+  const std::vector<double> values = lammps.per_atom("c_co", NCOLUMNS);
   const size_t n = values.size() / NCOLUMNS;
   ASSERT_EQ(n, 72u);
   for (size_t i = 0; i < n; ++i) {
@@ -70,14 +57,14 @@ TEST(ComputeContactOrder, TriangularLatticeIsPerfectlyHexatic) {
     EXPECT_EQ(values[i * NCOLUMNS + ORDER_OTHER], 0.0);
     EXPECT_EQ(values[i * NCOLUMNS + RATTLER], 0.0);
   }
-  EXPECT_NEAR(global(lammps, "co", Q), 1.0, 1e-12);
-  EXPECT_NEAR(global(lammps, "co", Q_LL), 1.0, 1e-12);
-  EXPECT_EQ(global(lammps, "co", Q_SS), 0.0);
-  EXPECT_EQ(global(lammps, "co", Z_MEAN), 6.0);
-  EXPECT_EQ(global(lammps, "co", Z_S), 0.0);  // no small particles: 0, not NaN
-  EXPECT_EQ(global(lammps, "co", N_L), 1.0);
-  EXPECT_EQ(global(lammps, "co", RIGID_L), 1.0);
-  EXPECT_EQ(global(lammps, "co", CONTACT_COUNT), 3.0 * n);
+  EXPECT_NEAR(lammps.compute_vector("co", Q), 1.0, 1e-12);
+  EXPECT_NEAR(lammps.compute_vector("co", Q_LL), 1.0, 1e-12);
+  EXPECT_EQ(lammps.compute_vector("co", Q_SS), 0.0);
+  EXPECT_EQ(lammps.compute_vector("co", Z_MEAN), 6.0);
+  EXPECT_EQ(lammps.compute_vector("co", Z_S), 0.0);  // no small particles: 0, not NaN
+  EXPECT_EQ(lammps.compute_vector("co", N_L), 1.0);
+  EXPECT_EQ(lammps.compute_vector("co", RIGID_L), 1.0);
+  EXPECT_EQ(lammps.compute_vector("co", CONTACT_COUNT), 3.0 * n);
 }
 
 TEST(ComputeContactOrder, SquareLatticeHasNoSixfoldOrder) {
@@ -85,7 +72,7 @@ TEST(ComputeContactOrder, SquareLatticeHasNoSixfoldOrder) {
   lammps.load_plugin();
   lattice(lammps, "sq", 1.98);
   lammps.commands({"compute co all contactorder/atom", "compute co4 all contactorder/atom degree 4", "run 0"});
-  const std::vector<double> six = per_atom(lammps, "co", NCOLUMNS), four = per_atom(lammps, "co4", NCOLUMNS);
+  const std::vector<double> six = lammps.per_atom("c_co", NCOLUMNS), four = lammps.per_atom("c_co4", NCOLUMNS);
   for (size_t i = 0; i < six.size() / NCOLUMNS; ++i) {
     EXPECT_NEAR(six[i * NCOLUMNS + ORDER], 0.0, 1e-12);
     EXPECT_NEAR(four[i * NCOLUMNS + ORDER], 1.0, 1e-12);
@@ -100,16 +87,16 @@ TEST(ComputeContactOrder, BarelyApartLatticeHasNoContacts) {
   lattice(lammps, "hex", 2.0 * (1.0 + 1e-9));
   lammps.commands({"compute co all contactorder/atom", "compute skin all contactorder/atom contact/skin 1e-6",
                    "run 0"});
-  const std::vector<double> values = per_atom(lammps, "co", NCOLUMNS), skin = per_atom(lammps, "skin", NCOLUMNS);
+  const std::vector<double> values = lammps.per_atom("c_co", NCOLUMNS), skin = lammps.per_atom("c_skin", NCOLUMNS);
   for (size_t i = 0; i < values.size() / NCOLUMNS; ++i) {
     EXPECT_EQ(values[i * NCOLUMNS + ORDER], 0.0);
     EXPECT_EQ(values[i * NCOLUMNS + CONTACTS], 0.0);
     EXPECT_EQ(values[i * NCOLUMNS + RATTLER], 1.0);
     EXPECT_EQ(skin[i * NCOLUMNS + CONTACTS], 6.0);  // within the contact skin
   }
-  EXPECT_EQ(global(lammps, "co", N_L), 0.0);
-  EXPECT_EQ(global(lammps, "co", RIGID_L), 0.0);
-  EXPECT_EQ(global(lammps, "co", Z_RIGID), 0.0);
+  EXPECT_EQ(lammps.compute_vector("co", N_L), 0.0);
+  EXPECT_EQ(lammps.compute_vector("co", RIGID_L), 0.0);
+  EXPECT_EQ(lammps.compute_vector("co", Z_RIGID), 0.0);
 }
 
 // 3d: Steinhardt q6 over the contacts equals stock orientorder/atom over neighbours inside
@@ -127,7 +114,7 @@ TEST(ComputeContactOrder, CubicLatticesMatchOrientorderAtom) {
     lammps.commands({"compute co all contactorder/atom",
                      "compute oo all orientorder/atom degrees 2 6 4 nnn NULL cutoff 1.999",
                      "run 0"});
-    const std::vector<double> ours = per_atom(lammps, "co", NCOLUMNS), stock = per_atom(lammps, "oo", 2);  // columns q6, q4
+    const std::vector<double> ours = lammps.per_atom("c_co", NCOLUMNS), stock = lammps.per_atom("c_oo", 2);  // columns q6, q4
     for (size_t i = 0; i < stock.size() / 2; ++i) {
       EXPECT_EQ(ours[i * NCOLUMNS + CONTACTS], c.contacts) << c.style;
       EXPECT_NEAR(ours[i * NCOLUMNS + ORDER], stock[2 * i], 1e-12) << c.style;
@@ -233,7 +220,7 @@ TEST(ComputeContactOrder, RandomBidisperseMatchesBruteForce) {
                      "timestep 0.02", "run 200",  // relax the worst overlaps of the random insertion
                      "compute co all contactorder/atom", "run 0"});
     const BruteForce expected = brute_force(lammps, 3);
-    const std::vector<double> values = per_atom(lammps, "co", NCOLUMNS);
+    const std::vector<double> values = lammps.per_atom("c_co", NCOLUMNS);
     double total_contacts = 0;
     int rattlers = 0;
     for (size_t i = 0; i < expected.order.size(); ++i) {
@@ -247,17 +234,17 @@ TEST(ComputeContactOrder, RandomBidisperseMatchesBruteForce) {
     }
     EXPECT_GT(rattlers, 0);  // the packing exercises the removal
     EXPECT_LT(rattlers, 360);
-    EXPECT_NEAR(global(lammps, "co", Q), expected.q, 1e-12);
-    EXPECT_NEAR(global(lammps, "co", Q_LL), expected.q_ll, 1e-12);
-    EXPECT_NEAR(global(lammps, "co", Q_SS), expected.q_ss, 1e-12);
-    EXPECT_NEAR(global(lammps, "co", Q_LS), expected.q_ls, 1e-12);
-    EXPECT_NEAR(global(lammps, "co", Z_L), expected.z_large, 1e-12);
-    EXPECT_NEAR(global(lammps, "co", Z_S), expected.z_small, 1e-12);
-    EXPECT_NEAR(global(lammps, "co", N_L), expected.n_large, 1e-12);
-    EXPECT_NEAR(global(lammps, "co", RIGID_S), expected.rigid_small, 1e-12);
-    EXPECT_EQ(2.0 * global(lammps, "co", CONTACT_COUNT), total_contacts);  // Σ Z = 2 × contacts
+    EXPECT_NEAR(lammps.compute_vector("co", Q), expected.q, 1e-12);
+    EXPECT_NEAR(lammps.compute_vector("co", Q_LL), expected.q_ll, 1e-12);
+    EXPECT_NEAR(lammps.compute_vector("co", Q_SS), expected.q_ss, 1e-12);
+    EXPECT_NEAR(lammps.compute_vector("co", Q_LS), expected.q_ls, 1e-12);
+    EXPECT_NEAR(lammps.compute_vector("co", Z_L), expected.z_large, 1e-12);
+    EXPECT_NEAR(lammps.compute_vector("co", Z_S), expected.z_small, 1e-12);
+    EXPECT_NEAR(lammps.compute_vector("co", N_L), expected.n_large, 1e-12);
+    EXPECT_NEAR(lammps.compute_vector("co", RIGID_S), expected.rigid_small, 1e-12);
+    EXPECT_EQ(2.0 * lammps.compute_vector("co", CONTACT_COUNT), total_contacts);  // Σ Z = 2 × contacts
     // Species partials add up: Z_L N_L + Z_S N_S = Σ Z.
-    EXPECT_NEAR(global(lammps, "co", Z_L) * n_large + global(lammps, "co", Z_S) * n_small, total_contacts, 1e-9);
+    EXPECT_NEAR(lammps.compute_vector("co", Z_L) * n_large + lammps.compute_vector("co", Z_S) * n_small, total_contacts, 1e-9);
   }
 }
 
@@ -268,10 +255,10 @@ TEST(ComputeContactOrder, SpeciesByRadiusEqualsSpeciesByType) {
   lammps.commands({"set type 1 type/fraction 2 0.5 31", "set type 2 diameter 1.6",
                    "compute bytype all contactorder/atom species types 1 2",
                    "compute byradius all contactorder/atom species radius 0.9", "run 0"});
-  const std::vector<double> a = per_atom(lammps, "bytype", NCOLUMNS), b = per_atom(lammps, "byradius", NCOLUMNS);
+  const std::vector<double> a = lammps.per_atom("c_bytype", NCOLUMNS), b = lammps.per_atom("c_byradius", NCOLUMNS);
   for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]);
   for (int entry = 0; entry <= CONTACT_COUNT; ++entry)
-    EXPECT_EQ(global(lammps, "bytype", entry), global(lammps, "byradius", entry)) << "entry " << entry;
+    EXPECT_EQ(lammps.compute_vector("bytype", entry), lammps.compute_vector("byradius", entry)) << "entry " << entry;
 }
 
 TEST(ComputeContactOrder, BadInputIsALammpsErrorNamingTheArgument) {
@@ -325,7 +312,7 @@ TEST(ComputeContactOrder, RerunReproducesTheLiveValues) {
     lammps.commands({"fix integrate all nve/sphere", "fix damp all viscous 1.0",
                      "dump frames all custom 100 " + dump + " id type x y", "dump_modify frames format float %.17g",
                      "run 200"});
-    live = per_atom(lammps, "co", NCOLUMNS);
+    live = lammps.per_atom("c_co", NCOLUMNS);
   }
   double contacts = 0;
   for (size_t i = 0; i < live.size(); i += NCOLUMNS) contacts += live[i + CONTACTS];
@@ -334,6 +321,6 @@ TEST(ComputeContactOrder, RerunReproducesTheLiveValues) {
   LammpsInstance replay;
   setup(replay);
   replay.command("rerun " + dump + " dump x y box yes");
-  EXPECT_EQ(per_atom(replay, "co", NCOLUMNS), live);
+  EXPECT_EQ(replay.per_atom("c_co", NCOLUMNS), live);
   jamvib_test::remove_scratch(dump);
 }

@@ -18,18 +18,6 @@ using jamvib_test::LammpsInstance;
 
 namespace {
 
-std::vector<double> per_atom(LammpsInstance& lammps, const std::string& name, int columns) {
-  const auto natoms = static_cast<size_t>(lammps_get_natoms(lammps.lmp()));
-  std::vector<double> values(natoms * columns);
-  lammps_gather(lammps.lmp(), const_cast<char*>(name.c_str()), 1, columns, values.data());
-  return values;
-}
-
-double global(LammpsInstance& lammps, const std::string& compute, int entry) {
-  auto* values = static_cast<double*>(
-      lammps_extract_compute(lammps.lmp(), compute.c_str(), LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR));
-  return values ? values[entry] : NAN;
-}
 
 int columns_for(int dim) { return 1 + dim * dim + 4; }
 
@@ -80,10 +68,10 @@ TEST(ComputeNonaffine, AffineMapsGiveZero) {
     lammps.commands(c.map);
     lammps.command("run 0");
     const int columns = columns_for(c.dim);
-    const std::vector<double> values = per_atom(lammps, "c_na", columns);
+    const std::vector<double> values = lammps.per_atom("c_na", columns);
     const double scale = std::pow(c.strain * 2.5, 2);  // largest neighbour displacement, squared
     EXPECT_LE(max_column(values, columns, 0), 1e-20 * scale) << c.map.back();
-    EXPECT_EQ(global(lammps, "na", 4), 0.0) << "no invalid neighbourhoods";
+    EXPECT_EQ(lammps.compute_vector("na", 4), 0.0) << "no invalid neighbourhoods";
     for (size_t i = columns - 1; i < values.size(); i += columns) ASSERT_EQ(values[i], 1.0);
     double gradient = 0.0;
     for (int column = 1; column <= c.dim * c.dim; ++column) gradient = std::max(gradient, max_column(values, columns, column));
@@ -100,7 +88,7 @@ TEST(ComputeNonaffine, SingleDisplacedAtomClosedForm) {
   lammps.commands({"compute na all nonaffine/atom cutoff 2.5 reference now", "group one id 37",
                    "displace_atoms one move 0.03 -0.02 0 units box", "run 0"});
   const int columns = columns_for(2);
-  const std::vector<double> values = per_atom(lammps, "c_na", columns);
+  const std::vector<double> values = lammps.per_atom("c_na", columns);
   const std::vector<double> x = lammps.gather("x", 3);
   const double u2 = 0.03 * 0.03 + 0.02 * 0.02;
   const double L[2] = {lammps.box_length(0), lammps.box_length(1)};
@@ -123,7 +111,7 @@ TEST(ComputeNonaffine, SingleDisplacedAtomClosedForm) {
     }
   }
   EXPECT_EQ(neighbours, 6);
-  EXPECT_NEAR(global(lammps, "na", 0), 6.0 * u2 + 6.0 * u2 * (2.0 / 3.0), 1e-13);
+  EXPECT_NEAR(lammps.compute_vector("na", 0), 6.0 * u2 + 6.0 * u2 * (2.0 / 3.0), 1e-13);
 }
 
 // Where the definitions meet — neighbours in the current configuration within the same
@@ -138,7 +126,7 @@ TEST(ComputeNonaffine, MatchesStockFixNonaffineDisplacement) {
                    // step 0) and computes in post_force: move on from step 0 before displacing.
                    "run 1", "displace_atoms all random 0.04 0.04 0 991 units box", "run 1"});
   const int columns = columns_for(2);
-  const std::vector<double> ours = per_atom(lammps, "c_na", columns), stock = per_atom(lammps, "f_stock", 3);
+  const std::vector<double> ours = lammps.per_atom("c_na", columns), stock = lammps.per_atom("f_stock", 3);
   double moved = 0.0;
   for (size_t i = 0; i < stock.size() / 3; ++i) {
     EXPECT_NEAR(std::sqrt(ours[i * columns]), stock[3 * i], 1e-10) << "atom " << i + 1;
@@ -162,7 +150,7 @@ TEST(ComputeNonaffine, FileReferenceUnderRerunEqualsLiveReference) {
                      "displace_atoms all random 0.05 0.05 0 17 units box",
                      "change_box all x scale 1.02 y scale 1.02 remap",
                      "write_dump all custom " + frames + " id type x y modify format float %.17g", "run 0"});
-    live = per_atom(lammps, "c_na", columns_for(2));
+    live = lammps.per_atom("c_na", columns_for(2));
   }
   jamvib_test::barrier();
   LammpsInstance replay;
@@ -170,7 +158,7 @@ TEST(ComputeNonaffine, FileReferenceUnderRerunEqualsLiveReference) {
   lattice(replay, 2, 0.0);
   replay.commands({"compute na all nonaffine/atom radius 1.2 reference file " + reference,
                    "rerun " + frames + " dump x y box yes"});
-  const std::vector<double> replayed = per_atom(replay, "c_na", columns_for(2));
+  const std::vector<double> replayed = replay.per_atom("c_na", columns_for(2));
   ASSERT_EQ(replayed.size(), live.size());
   for (size_t i = 0; i < live.size(); ++i) EXPECT_NEAR(replayed[i], live[i], 1e-12 * (1 + std::fabs(live[i])));
   jamvib_test::remove_scratch(reference);
@@ -185,9 +173,9 @@ TEST(ComputeNonaffine, UpdatedReferenceFollowsTheConfiguration) {
   lattice(lammps, 2);
   lammps.commands({"compute na all nonaffine/atom cutoff 2.5 reference update 5", "thermo_style custom step c_na[1]",
                    "thermo 5", "displace_atoms all random 0.04 0.04 0 77 units box", "run 5"});
-  EXPECT_GT(global(lammps, "na", 0), 1e-4);  // step 5: against the step-0 reference
+  EXPECT_GT(lammps.compute_vector("na", 0), 1e-4);  // step 5: against the step-0 reference
   lammps.command("run 5");                   // step 10: against the displaced step-5 one
-  EXPECT_NEAR(global(lammps, "na", 0), 0.0, 1e-24);
+  EXPECT_NEAR(lammps.compute_vector("na", 0), 0.0, 1e-24);
 }
 
 // The stored reference survives write_restart / read_restart.
@@ -200,14 +188,14 @@ TEST(ComputeNonaffine, StoredReferenceSurvivesRestart) {
     lattice(lammps, 2);
     lammps.commands({"compute na all nonaffine/atom cutoff 2.5 reference now", "run 0",
                      "displace_atoms all random 0.04 0.04 0 5 units box", "write_restart " + restart, "run 0"});
-    expected = per_atom(lammps, "c_na", columns_for(2));
+    expected = lammps.per_atom("c_na", columns_for(2));
   }
   jamvib_test::barrier();
   LammpsInstance resumed;
   resumed.load_plugin();
   resumed.commands({"read_restart " + restart, "pair_style zero 3.2", "pair_coeff * *", "comm_modify cutoff 5.0",
                     "compute na all nonaffine/atom cutoff 2.5 reference now", "run 0"});
-  const std::vector<double> values = per_atom(resumed, "c_na", columns_for(2));
+  const std::vector<double> values = resumed.per_atom("c_na", columns_for(2));
   double chi = 0.0;
   for (size_t i = 0; i < values.size(); ++i) EXPECT_NEAR(values[i], expected[i], 1e-12 * (1 + std::fabs(expected[i])));
   for (size_t i = 0; i < values.size(); i += columns_for(2)) chi += values[i];
