@@ -2,15 +2,19 @@
 # which only parses arguments and calls the library.
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)
 
 add_library(jamvib_analyzer
   src/petsc_session.cpp
   src/eigensolver.cpp
+  src/frames.cpp
+  src/output.cpp
+  src/structure.cpp
 )
 add_library(jamvib::analyzer ALIAS jamvib_analyzer)
 target_include_directories(jamvib_analyzer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(jamvib_analyzer PUBLIC jamvib::core PkgConfig::SLEPC PkgConfig::PETSC MPI::MPI_CXX
-                                      PRIVATE ${CMAKE_DL_LIBS})
+                                      PRIVATE ZLIB::ZLIB ${CMAKE_DL_LIBS})
 target_compile_definitions(jamvib_analyzer PUBLIC JAMVIB_VERSION="${PROJECT_VERSION}")
 
 add_executable(jamvib src/main.cpp)

@@ -32,6 +32,15 @@ if(JAMVIB_BUILD_ANALYZER)
   target_link_libraries(test_analyzer_serial PRIVATE jamvib::analyzer GTest::gtest_main)
   gtest_discover_tests(test_analyzer_serial PROPERTIES LABELS analyzer)
 
+  if(JAMVIB_BUILD_PLUGIN AND LAMMPS_BINARY)
+    add_executable(test_analyzer_frames analyzer/test_frames_structure.cpp)
+    target_link_libraries(test_analyzer_frames PRIVATE jamvib::analyzer GTest::gtest_main)
+    target_compile_definitions(test_analyzer_frames PRIVATE
+      JAMVIB_PLUGIN_FILE="$<TARGET_FILE:jamvibplugin>" JAMVIB_LAMMPS_BINARY="${LAMMPS_BINARY}")
+    add_dependencies(test_analyzer_frames jamvibplugin)
+    gtest_discover_tests(test_analyzer_frames PROPERTIES LABELS analyzer)
+  endif()
+
   add_executable(test_analyzer_mpi analyzer/test_slepc_chain.cpp)
   target_link_libraries(test_analyzer_mpi PRIVATE jamvib::analyzer jamvib_mpi_gtest_main)
   jamvib_mpi_test(analyzer.slepc_chain test_analyzer_mpi RANKS 1 2 LABELS analyzer)

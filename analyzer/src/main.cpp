@@ -10,7 +10,12 @@
 #include <vector>
 
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/frames.hpp"
+#include "jamvib/analyzer/output.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
+#include "jamvib/analyzer/structure.hpp"
+
+#include <chrono>
 
 namespace {
 
@@ -28,6 +33,116 @@ int run_info(const jamvib::PetscSession& session) {
   return 0;
 }
 
+struct StructureCommand {
+  std::vector<std::string> dumps;
+  std::string output;
+  std::string summary;
+  int dimension = 0;
+  bool quiet = false;
+  jamvib::StructureOptions options;
+};
+
+void add_structure(CLI::App& app, StructureCommand& command) {
+  CLI::App* sub = app.add_subcommand(
+      "structure", "per frame: n_q, <Z_q>, rattlers, Q6 and partials, Z - Z_iso, pressure (seed Fig. 1) as CSV");
+  sub->add_option("dumps", command.dumps, "LAMMPS text dumps (plain or .gz, globs allowed), in timestep order")
+      ->required();
+  sub->add_option("-o,--output", command.output, "CSV table to write (one row per frame)")->required();
+  sub->add_option("--summary", command.summary, "JSON summary to write (default: OUTPUT with .json)");
+  sub->add_option("--dim", command.dimension, "2 or 3 (default: 2 when all z are equal)")->check(CLI::IsMember({0, 2, 3}));
+  sub->add_option("--degree", command.options.degree, "order L of Q_L")->check(CLI::Range(1, 32));
+  sub->add_option("--zmin", command.options.minimum_contacts, "rattlers have fewer contacts (default d + 1)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--contact-skin", command.options.contact_skin, "extra distance counted as contact")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--kn", command.options.stiffness, "normal stiffness k_n of f = k_n delta")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--large-types", command.options.large_types, "atom types of the large species (default 1)");
+  sub->add_option("--small-types", command.options.small_types, "atom types of the small species (default 2)");
+  sub->add_flag("--quiet", command.quiet, "no progress on stderr");
+}
+
+// Frames are independent: rank r analyses frames r, r + size, ...; rank 0 writes.
+int run_structure(const jamvib::PetscSession& session, StructureCommand& command) {
+  using clock = std::chrono::steady_clock;
+  const auto started = clock::now();
+  jamvib::FrameStream stream(command.dumps, jamvib::ReadOptions{command.dimension});
+  std::vector<jamvib::StructureResult> rows;
+  std::vector<char> mine;
+  jamvib::Frame frame;
+  double analysis_seconds = 0.0;
+  for (std::size_t k = 0; stream.next(frame); ++k) {
+    rows.emplace_back();
+    if (static_cast<int>(k % session.size()) != session.rank()) continue;
+    const auto begin = clock::now();
+    rows.back() = jamvib::analyse_structure(frame, command.options);
+    analysis_seconds += std::chrono::duration<double>(clock::now() - begin).count();
+    if (!command.quiet && session.rank() == 0) std::cerr << "\rstructure: frame " << k + 1 << std::flush;
+  }
+  if (!command.quiet && session.rank() == 0) std::cerr << "\rstructure: " << rows.size() << " frames\n";
+  // Each rank filled its own rows; the others are zero, so a sum gathers them.
+  const int width = 4 + static_cast<int>(jamvib::core::ContactSummary::kSize) + 2;
+  std::vector<double> packed(rows.size() * width, 0.0), gathered(packed.size(), 0.0);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (static_cast<int>(k % session.size()) != session.rank()) continue;
+    const auto& r = rows[k];
+    double* row = &packed[k * width];
+    row[0] = static_cast<double>(r.timestep);
+    row[1] = r.dimension;
+    row[2] = static_cast<double>(r.particles);
+    row[3] = r.phi;
+    const auto summary = r.summary.as_array();
+    std::copy(summary.begin(), summary.end(), row + 4);
+    row[width - 2] = r.isostatic_excess;
+    row[width - 1] = r.pressure;
+  }
+  MPI_Allreduce(packed.data(), gathered.data(), static_cast<int>(packed.size()), MPI_DOUBLE, MPI_SUM, session.comm());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const double* row = &gathered[k * width];
+    auto& r = rows[k];
+    r.timestep = static_cast<std::int64_t>(row[0]);
+    r.dimension = static_cast<int>(row[1]);
+    r.particles = static_cast<std::size_t>(row[2]);
+    r.phi = row[3];
+    auto& s = r.summary;
+    double* fields[] = {&s.q, &s.q_ll, &s.q_ss, &s.q_ls, &s.q_sl, &s.z_mean, &s.z_large, &s.z_small, &s.n_large,
+                        &s.n_small, &s.rigid_large, &s.rigid_small, &s.z_rigid, &s.contacts};
+    for (std::size_t f = 0; f < jamvib::core::ContactSummary::kSize; ++f) *fields[f] = row[4 + f];
+    r.isostatic_excess = row[width - 2];
+    r.pressure = row[width - 1];
+  }
+  if (session.rank() != 0) return 0;
+  if (!stream.precision_warning().empty()) std::cerr << "jamvib: warning: " << stream.precision_warning() << '\n';
+  jamvib::write_file_atomically(command.output, jamvib::structure_csv(rows));
+  const jamvib::StackVersions versions = jamvib::stack_versions();
+  nlohmann::json summary = {
+      {"command", "structure"},
+      {"inputs", stream.files()},
+      {"frames", rows.size()},
+      {"options",
+       {{"degree", command.options.degree},
+        {"zmin", command.options.minimum_contacts},
+        {"contact_skin", command.options.contact_skin},
+        {"kn", command.options.stiffness},
+        {"large_types", command.options.large_types},
+        {"small_types", command.options.small_types},
+        {"dim", command.dimension}}},
+      {"versions", {{"jamvib", JAMVIB_VERSION}, {"petsc", versions.petsc}, {"slepc", versions.slepc}}},
+      {"mpi_ranks", session.size()},
+      {"seconds",
+       {{"total", std::chrono::duration<double>(clock::now() - started).count()}, {"analysis_rank0", analysis_seconds}}},
+      {"warnings", stream.precision_warning().empty() ? nlohmann::json::array()
+                                                      : nlohmann::json::array({stream.precision_warning()})}};
+  std::string path = command.summary;
+  if (path.empty()) {
+    path = command.output;
+    const auto dot = path.rfind('.');
+    path = (dot == std::string::npos ? path : path.substr(0, dot)) + ".json";
+  }
+  jamvib::write_file_atomically(path, summary.dump(2) + "\n");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -39,6 +154,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("jamvib ") + JAMVIB_VERSION);
   app.require_subcommand(1);
   CLI::App* info = app.add_subcommand("info", "print the versions of jamvib, PETSc, SLEPc, MPI and BLAS/LAPACK as JSON");
+  StructureCommand structure;
+  add_structure(app, structure);
 
   std::vector<std::string> own_args(split.own.rbegin(), split.own.rend() - 1);
   try {
@@ -56,6 +173,7 @@ int main(int argc, char** argv) {
   try {
     jamvib::PetscSession session(&petsc_argc, &petsc_argv_data);
     if (*info) return run_info(session);
+    if (app.got_subcommand("structure")) return run_structure(session, structure);
   } catch (const std::exception& error) {
     std::cerr << "jamvib: " << error.what() << '\n';
     return 1;

@@ -262,3 +262,45 @@ TEST(Rattlers, PeelEqualsNaiveSweepsOnRandomGraphs) {
     }
   }
 }
+
+#include "jamvib/core/contact_search.hpp"
+
+// The cell list finds exactly the pairs an all-pairs minimum-image search finds, in 2d and
+// 3d, periodic and open, for boxes with few cells per axis too.
+TEST(ContactSearch, EqualsAllPairsSearch) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto check = [&](auto dimension_tag, double length, int n, bool periodic) {
+    constexpr int Dim = decltype(dimension_tag)::value;
+    Box<Dim> box;
+    box.lo.setConstant(-3.0);
+    box.length.setConstant(length);
+    box.periodic.fill(periodic);
+    std::vector<Vector<Dim>> x(n);
+    std::vector<double> r(n);
+    for (int i = 0; i < n; ++i) {
+      for (int d = 0; d < Dim; ++d) x[i][d] = box.lo[d] + length * (1.2 * unit(rng) - 0.1);  // some outside
+      r[i] = unit(rng) < 0.5 ? 1.0 : 0.73;
+    }
+    ContactGraph<Dim> graph;
+    find_contacts(x, r, box, 0.05, graph);
+    for (int i = 0; i < n; ++i) {
+      std::vector<int> expected, found;
+      for (int j = 0; j < n; ++j)
+        if (j != i && box.minimum_image(x[j] - x[i]).norm() < r[i] + r[j] + 0.05) expected.push_back(j);
+      for (auto c = graph.begin(i); c != graph.end(i); ++c) found.push_back(c->neighbor);
+      std::sort(found.begin(), found.end());
+      ASSERT_EQ(found, expected) << "particle " << i << ", d = " << Dim << ", L = " << length;
+    }
+  };
+  for (bool periodic : {true, false}) {
+    check(std::integral_constant<int, 2>{}, 30.0, 300, periodic);
+    check(std::integral_constant<int, 2>{}, 4.2, 12, periodic);  // two cells per axis
+    check(std::integral_constant<int, 3>{}, 12.0, 250, periodic);
+  }
+  ContactGraph<2> graph;
+  Box<2> tiny;
+  tiny.length.setConstant(3.0);
+  tiny.periodic.fill(true);
+  EXPECT_THROW(find_contacts<2>({Vector<2>(0, 0)}, {1.0}, tiny, 0.0, graph), std::invalid_argument);
+}

@@ -18,11 +18,13 @@ namespace jamvib::core {
 class DumpFormatError : public std::runtime_error {
  public:
   DumpFormatError(long line, const std::string& what)
-      : std::runtime_error("line " + std::to_string(line) + ": " + what), line_(line) {}
+      : std::runtime_error("line " + std::to_string(line) + ": " + what), line_(line), message_(what) {}
   long line() const { return line_; }
+  const std::string& message() const { return message_; }
 
  private:
   long line_;
+  std::string message_;
 };
 
 struct DumpFrame {
@@ -32,6 +34,10 @@ struct DumpFrame {
   bool has_z = false;                  // a z (zs, zu) column was present
   std::vector<std::int64_t> ids;
   std::vector<std::array<double, 3>> positions;  // box coordinates (scaled ones converted)
+  std::vector<int> types;              // empty without a type column
+  std::vector<double> radii;           // from radius, or diameter / 2; empty without either
+  std::vector<double> masses;          // empty without a mass column
+  int least_digits = 99;               // fewest significant digits seen in a coordinate
 };
 
 class DumpFrameReader {
@@ -80,8 +86,16 @@ class DumpFrameReader {
     }
     if (axis[0] < 0 || axis[1] < 0) throw DumpFormatError(line_, "no x/y (xs/ys, xu/yu) columns in the ATOMS header");
     frame.has_z = axis[2] >= 0;
+    const int type = find(columns, {"type"});
+    const int radius = find(columns, {"radius"});
+    const int diameter = radius < 0 ? find(columns, {"diameter"}) : -1;
+    const int mass = find(columns, {"mass"});
     frame.ids.resize(static_cast<std::size_t>(count));
     frame.positions.assign(static_cast<std::size_t>(count), {0.0, 0.0, 0.0});
+    frame.types.assign(type >= 0 ? static_cast<std::size_t>(count) : 0, 0);
+    frame.radii.assign(radius >= 0 || diameter >= 0 ? static_cast<std::size_t>(count) : 0, 0.0);
+    frame.masses.assign(mass >= 0 ? static_cast<std::size_t>(count) : 0, 0.0);
+    frame.least_digits = 99;
     std::vector<std::string> fields(columns.size());
     for (std::int64_t k = 0; k < count; ++k) {
       if (!read_line(line, true))
@@ -97,9 +111,20 @@ class DumpFrameReader {
           if (scaled[d]) value = frame.lo[d] + value * (frame.hi[d] - frame.lo[d]);
           if (!std::isfinite(value)) throw DumpFormatError(line_, "non-finite coordinate");
           frame.positions[k][d] = value;
+          if (k < 64) frame.least_digits = std::min(frame.least_digits, significant_digits(fields[axis[d]]));
+        }
+        if (type >= 0) frame.types[k] = std::stoi(fields[type]);
+        if (radius >= 0 || diameter >= 0) {
+          const double value = std::stod(fields[radius >= 0 ? radius : diameter]) * (radius >= 0 ? 1.0 : 0.5);
+          if (!(value > 0.0) || !std::isfinite(value)) throw DumpFormatError(line_, "radius must be positive and finite");
+          frame.radii[k] = value;
+        }
+        if (mass >= 0) {
+          frame.masses[k] = std::stod(fields[mass]);
+          if (!(frame.masses[k] > 0.0)) throw DumpFormatError(line_, "mass must be positive");
         }
       } catch (const std::logic_error&) {
-        throw DumpFormatError(line_, "expected numbers in the id and coordinate columns");
+        throw DumpFormatError(line_, "expected numbers in the id, type, coordinate, radius and mass columns");
       }
     }
     return true;
@@ -125,6 +150,20 @@ class DumpFrameReader {
     T result{};
     if (!(value >> result)) throw DumpFormatError(line_, "expected " + what);
     return result;
+  }
+  // Digits of the mantissa as written ("1.2345e-3" has 5; trailing zeros of an integer
+  // part do not count), to warn about LAMMPS's default %g (6 digits).
+  static int significant_digits(const std::string& text) {
+    int digits = 0;
+    bool leading = true;
+    for (char c : text) {
+      if (c == 'e' || c == 'E') break;
+      if (c < '0' || c > '9') continue;
+      if (leading && c == '0') continue;
+      leading = false;
+      ++digits;
+    }
+    return digits;
   }
   static int find(const std::vector<std::string>& columns, std::initializer_list<std::string> names) {
     for (const auto& name : names)

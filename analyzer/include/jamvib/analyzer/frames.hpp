@@ -1,0 +1,59 @@
+#pragma once
+// LAMMPS dump frames for the analyzer: many files (globs), plain or gzip, one or many
+// frames each, streamed in timestep order (memory O(N) whatever the file size), checked
+// for what the analysis relies on.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "jamvib/core/contact_search.hpp"
+#include "jamvib/core/dump_frame.hpp"
+
+namespace jamvib {
+
+// A frame as the analyses see it: d = 2 when every z is equal (or forced), else 3.
+struct Frame {
+  std::string source;        // file it came from
+  std::int64_t timestep = 0;
+  int dimension = 2;
+  core::Box<3> box;          // lo, length, periodic (z unused in 2d)
+  std::vector<std::int64_t> ids;
+  std::vector<int> types;
+  std::vector<std::array<double, 3>> positions;
+  std::vector<double> radii;
+  int least_digits = 99;
+
+  std::size_t size() const { return ids.size(); }
+  double packing_fraction() const;
+};
+
+struct ReadOptions {
+  int dimension = 0;         // 0: detect (2 when all z are equal), else 2 or 3
+};
+
+class FrameStream {
+ public:
+  // Patterns are paths or globs; files are ordered by their first timestep.
+  FrameStream(const std::vector<std::string>& patterns, ReadOptions options = {});
+  ~FrameStream();
+  FrameStream(const FrameStream&) = delete;
+  FrameStream& operator=(const FrameStream&) = delete;
+
+  // The next frame; false after the last. Throws InputError naming file and line.
+  bool next(Frame& frame);
+  const std::vector<std::string>& files() const { return files_; }
+  // One warning per stream, "" if none: coordinates with too few digits for overlaps.
+  const std::string& precision_warning() const { return precision_warning_; }
+
+ private:
+  struct Open;
+  std::vector<std::string> files_;
+  std::size_t current_ = 0;
+  std::unique_ptr<Open> open_;
+  ReadOptions options_;
+  std::string precision_warning_;
+};
+
+}  // namespace jamvib

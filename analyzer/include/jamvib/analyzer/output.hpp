@@ -1,0 +1,11 @@
+#pragma once
+// Outputs are never half-written: content goes to a temporary file beside the target,
+// which is renamed over it only when complete.
+
+#include <string>
+
+namespace jamvib {
+
+void write_file_atomically(const std::string& path, const std::string& content);
+
+}  // namespace jamvib

@@ -1,0 +1,49 @@
+#pragma once
+// The seed paper's Fig. 1 quantities of one frame, from the same core kernels as the
+// plugin's compute contactorder/atom: contacts, rattlers, n_q, ⟨Z_q⟩, Q_L with species
+// partials, the isostatic excess and the pressure of the linear contact law f = k_n δ.
+
+#include <vector>
+
+#include "jamvib/analyzer/frames.hpp"
+#include "jamvib/core/contact_order.hpp"
+
+namespace jamvib {
+
+struct StructureOptions {
+  int degree = 6;
+  int minimum_contacts = 0;          // rattler threshold; 0: d + 1
+  double contact_skin = 0.0;
+  double stiffness = 1.0;            // k_n of f = k_n δ
+  std::vector<int> large_types{1};
+  std::vector<int> small_types{2};
+};
+
+struct StructureResult {
+  std::int64_t timestep = 0;
+  int dimension = 2;
+  std::size_t particles = 0;
+  double phi = 0.0;
+  core::ContactSummary summary;
+  double isostatic_excess = 0.0;     // ⟨Z⟩ of the rigid network − 2d (frictionless isostaticity)
+  double pressure = 0.0;             // (1/(d V)) Σ_contacts k_n δ r
+};
+
+// Per-atom values in frame order, as the plugin compute's per-atom array.
+struct StructurePerAtom {
+  std::vector<double> order, contacts, order_same, order_other, rattler;
+};
+
+StructureResult analyse_structure(const Frame& frame, const StructureOptions& options,
+                                  StructurePerAtom* per_atom = nullptr);
+
+}  // namespace jamvib
+
+namespace jamvib {
+
+// The per-frame table: one row per frame with φ̂ and the branch, splitting the sequence at
+// its densest frame (compression φ̂ = φ − φ_max ≤ 0 up to it, decompression φ̂ = φ_max − φ
+// > 0 after it, as the seed paper's Fig. 1).
+std::string structure_csv(const std::vector<StructureResult>& rows);
+
+}  // namespace jamvib

@@ -1,0 +1,161 @@
+#include "jamvib/analyzer/frames.hpp"
+
+#include <glob.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <istream>
+#include <streambuf>
+#include <unordered_set>
+
+#include "jamvib/analyzer/errors.hpp"
+#include "jamvib/core/geometry.hpp"
+
+namespace jamvib {
+
+double Frame::packing_fraction() const {
+  double solid = 0.0;
+  for (double r : radii) solid += core::particle_measure(dimension, r);
+  double measure = 1.0;
+  for (int d = 0; d < dimension; ++d) measure *= box.length[d];
+  return solid / measure;
+}
+
+namespace {
+
+// A std::streambuf over zlib's gzFile, which reads gzip and plain files alike.
+class GzipBuffer : public std::streambuf {
+ public:
+  explicit GzipBuffer(const std::string& path) : file_(gzopen(path.c_str(), "rb")) {
+    if (file_) gzbuffer(file_, 1 << 17);
+  }
+  ~GzipBuffer() override {
+    if (file_) gzclose(file_);
+  }
+  bool ok() const { return file_ != nullptr; }
+
+ protected:
+  int_type underflow() override {
+    if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+    const int count = gzread(file_, buffer_, sizeof buffer_);
+    if (count <= 0) return traits_type::eof();
+    setg(buffer_, buffer_, buffer_ + count);
+    return traits_type::to_int_type(*gptr());
+  }
+
+ private:
+  gzFile file_;
+  char buffer_[1 << 16];
+};
+
+std::vector<std::string> expand(const std::vector<std::string>& patterns) {
+  std::vector<std::string> files;
+  for (const auto& pattern : patterns) {
+    glob_t matches{};
+    const int status = glob(pattern.c_str(), 0, nullptr, &matches);
+    if (status == 0) {
+      for (std::size_t k = 0; k < matches.gl_pathc; ++k) files.emplace_back(matches.gl_pathv[k]);
+    }
+    globfree(&matches);
+    if (status != 0) throw InputError(pattern, 0, "no such dump file (or no file matches the pattern)");
+  }
+  return files;
+}
+
+std::int64_t first_timestep(const std::string& path) {
+  GzipBuffer buffer(path);
+  if (!buffer.ok()) throw InputError(path, 0, "cannot open");
+  std::istream in(&buffer);
+  std::string item;
+  std::int64_t step = 0;
+  if (!std::getline(in, item) || item.rfind("ITEM: TIMESTEP", 0) != 0 || !(in >> step))
+    throw InputError(path, 1, "not a LAMMPS text dump: expected 'ITEM: TIMESTEP' and a timestep");
+  return step;
+}
+
+}  // namespace
+
+struct FrameStream::Open {
+  explicit Open(const std::string& path) : buffer(path), in(&buffer), reader(in) {}
+  GzipBuffer buffer;
+  std::istream in;
+  core::DumpFrameReader reader;
+};
+
+FrameStream::FrameStream(const std::vector<std::string>& patterns, ReadOptions options) : options_(options) {
+  if (options.dimension != 0 && options.dimension != 2 && options.dimension != 3)
+    throw UsageError("--dim must be 2 or 3");
+  files_ = expand(patterns);
+  if (files_.empty()) throw UsageError("no dump files given");
+  std::vector<std::pair<std::int64_t, std::string>> ordered;
+  for (const auto& file : files_) ordered.emplace_back(first_timestep(file), file);
+  std::stable_sort(ordered.begin(), ordered.end());
+  files_.clear();
+  for (auto& [step, file] : ordered) files_.push_back(file);
+}
+
+FrameStream::~FrameStream() = default;
+
+bool FrameStream::next(Frame& frame) {
+  core::DumpFrame raw;
+  while (true) {
+    if (!open_) {
+      if (current_ >= files_.size()) return false;
+      open_ = std::make_unique<Open>(files_[current_]);
+      if (!open_->buffer.ok()) throw InputError(files_[current_], 0, "cannot open");
+    }
+    bool got = false;
+    try {
+      got = open_->reader.next(raw);
+    } catch (const core::DumpFormatError& error) {
+      throw InputError(files_[current_], error.line(), error.message());
+    }
+    if (got) break;
+    open_.reset();
+    ++current_;
+  }
+  const std::string& file = files_[current_];
+  if (raw.ids.empty()) throw InputError(file, 0, "frame at timestep " + std::to_string(raw.timestep) + " has no atoms");
+  if (raw.radii.empty()) throw InputError(file, 0, "no 'radius' or 'diameter' column: contacts need radii");
+  for (int d = 0; d < 3; ++d)
+    if (!raw.periodic[d] && (d < 2 || options_.dimension == 3))
+      throw InputError(file, 0, "non-periodic boundary along " + std::string(1, "xyz"[d]) + ": the analyses need a periodic box");
+  frame.source = file;
+  frame.timestep = raw.timestep;
+  frame.ids = std::move(raw.ids);
+  frame.types = raw.types.empty() ? std::vector<int>(frame.ids.size(), 1) : std::move(raw.types);
+  frame.positions = std::move(raw.positions);
+  frame.radii = std::move(raw.radii);
+  frame.least_digits = raw.least_digits;
+  for (int d = 0; d < 3; ++d) {
+    frame.box.lo[d] = raw.lo[d];
+    frame.box.length[d] = raw.hi[d] - raw.lo[d];
+    frame.box.periodic[d] = raw.periodic[d];
+  }
+  int dimension = options_.dimension;
+  if (dimension == 0) {
+    dimension = 2;
+    if (raw.has_z)
+      for (const auto& x : frame.positions)
+        if (x[2] != frame.positions.front()[2]) dimension = 3;
+  }
+  frame.dimension = dimension;
+  std::unordered_set<std::int64_t> seen;
+  seen.reserve(frame.ids.size());
+  for (std::size_t k = 0; k < frame.ids.size(); ++k) {
+    if (!seen.insert(frame.ids[k]).second)
+      throw InputError(file, 0, "atom id " + std::to_string(frame.ids[k]) + " appears twice in the frame at timestep " +
+                                    std::to_string(frame.timestep));
+    for (int d = 0; d < dimension; ++d) {
+      const double s = (frame.positions[k][d] - frame.box.lo[d]) / frame.box.length[d];
+      if (s < -1.0 || s > 2.0)
+        throw InputError(file, 0, "atom " + std::to_string(frame.ids[k]) + " lies more than a box length outside the box");
+    }
+  }
+  if (precision_warning_.empty() && frame.least_digits <= 8)
+    precision_warning_ = file + ": coordinates carry only " + std::to_string(frame.least_digits) +
+                         " significant digits; overlaps of 1e-4 are then noise (use dump_modify format float %.17g)";
+  return true;
+}
+
+}  // namespace jamvib

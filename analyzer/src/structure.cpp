@@ -1,0 +1,112 @@
+#include "jamvib/analyzer/structure.hpp"
+
+#include <algorithm>
+
+#include "jamvib/analyzer/errors.hpp"
+#include "jamvib/core/contact_search.hpp"
+
+namespace jamvib {
+
+namespace {
+
+template <int Dim>
+StructureResult analyse(const Frame& frame, const StructureOptions& options, StructurePerAtom* per_atom) {
+  const int n = static_cast<int>(frame.size());
+  core::Box<Dim> box;
+  std::vector<core::Vector<Dim>> positions(n);
+  for (int d = 0; d < Dim; ++d) {
+    box.lo[d] = frame.box.lo[d];
+    box.length[d] = frame.box.length[d];
+    box.periodic[d] = frame.box.periodic[d];
+  }
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < Dim; ++d) positions[i][d] = frame.positions[i][d];
+  std::vector<int> species(n, -1);
+  for (int i = 0; i < n; ++i) {
+    const int type = frame.types[i];
+    if (std::find(options.large_types.begin(), options.large_types.end(), type) != options.large_types.end())
+      species[i] = core::kLarge;
+    else if (std::find(options.small_types.begin(), options.small_types.end(), type) != options.small_types.end())
+      species[i] = core::kSmall;
+  }
+
+  core::ContactGraph<Dim> graph;
+  try {
+    core::find_contacts(positions, frame.radii, box, options.contact_skin, graph);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(frame.source, 0, std::string("timestep ") + std::to_string(frame.timestep) + ": " + error.what());
+  }
+  std::vector<char> rattler(n, 0);
+  core::RattlerPeeler peel;
+  peel(graph, rattler, options.minimum_contacts > 0 ? options.minimum_contacts : Dim + 1);
+
+  core::ContactOrderKernel<Dim> kernel(options.degree);
+  core::ContactTotals totals;
+  double virial = 0.0;
+  if (per_atom) *per_atom = StructurePerAtom{};
+  for (int i = 0; i < n; ++i) {
+    const core::ParticleOrder order = kernel.particle(graph, species, i);
+    totals.add_particle(species[i], order, rattler[i] != 0, core::live_contacts(graph, rattler, i));
+    for (auto c = graph.begin(i); c != graph.end(i); ++c)
+      if (c->overlap > 0.0) virial += options.stiffness * c->overlap * c->distance;  // each pair twice
+    if (per_atom) {
+      per_atom->order.push_back(order.all);
+      per_atom->contacts.push_back(order.contacts);
+      per_atom->order_same.push_back(order.same);
+      per_atom->order_other.push_back(order.other);
+      per_atom->rattler.push_back(rattler[i] ? 1.0 : 0.0);
+    }
+  }
+  StructureResult result;
+  result.timestep = frame.timestep;
+  result.dimension = Dim;
+  result.particles = frame.size();
+  result.phi = frame.packing_fraction();
+  result.summary = core::summarize(totals);
+  result.isostatic_excess = result.summary.z_rigid - 2.0 * Dim;
+  result.pressure = 0.5 * virial / (Dim * box.measure());
+  return result;
+}
+
+}  // namespace
+
+StructureResult analyse_structure(const Frame& frame, const StructureOptions& options, StructurePerAtom* per_atom) {
+  if (options.degree < 1 || options.degree > 32) throw UsageError("--degree must be in 1..32");
+  if (options.minimum_contacts < 0) throw UsageError("--zmin must be >= 0");
+  if (!(options.stiffness > 0.0)) throw UsageError("--kn must be positive");
+  return frame.dimension == 2 ? analyse<2>(frame, options, per_atom) : analyse<3>(frame, options, per_atom);
+}
+
+}  // namespace jamvib
+
+#include <cstdio>
+#include <string>
+
+namespace jamvib {
+
+std::string structure_csv(const std::vector<StructureResult>& rows) {
+  std::string csv =
+      "step,phi,phi_hat,branch,n_L,n_S,Z,Z_L,Z_S,rigid_L,rigid_S,Z_rigid,Z_minus_Ziso,Q6,Q6_LL,Q6_SS,Q6_LS,Q6_SL,"
+      "contacts,pressure\n";
+  std::size_t densest = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    if (rows[k].phi > rows[densest].phi) densest = k;
+  const double phi_max = rows.empty() ? 0.0 : rows[densest].phi;
+  char line[1024];
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const StructureResult& r = rows[k];
+    const bool compression = k <= densest;
+    const core::ContactSummary& s = r.summary;
+    std::snprintf(line, sizeof line,
+                  "%lld,%.17g,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+                  "%.17g,%.17g,%.17g\n",
+                  static_cast<long long>(r.timestep), r.phi, compression ? r.phi - phi_max : phi_max - r.phi,
+                  compression ? "compression" : "decompression", s.n_large, s.n_small, s.z_mean, s.z_large, s.z_small,
+                  s.rigid_large, s.rigid_small, s.z_rigid, r.isostatic_excess, s.q, s.q_ll, s.q_ss, s.q_ls, s.q_sl,
+                  s.contacts, r.pressure);
+    csv += line;
+  }
+  return csv;
+}
+
+}  // namespace jamvib

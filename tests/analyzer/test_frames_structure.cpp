@@ -1,0 +1,193 @@
+// The analyzer's dump reader and structure analysis against the host LAMMPS with the
+// plugin: the same frame through `jamvib` kernels and through compute contactorder/atom
+// must agree per atom; dumps in every coordinate flavour and gzip read the same.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/frames.hpp"
+#include "jamvib/analyzer/structure.hpp"
+
+namespace {
+
+std::string scratch(const std::string& stem) { return "/tmp/jamvib-analyzer-" + std::to_string(getpid()) + "-" + stem; }
+
+int run(const std::string& command) { return std::system(command.c_str()); }
+
+// Runs the host lmp with the plugin on a relaxed random bidisperse packing and writes:
+// per-atom dumps in several flavours, and the compute's global vector.
+class LammpsFrame : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const std::string input = scratch("frame.in");
+    std::ofstream in(input);
+    in << "units lj\ndimension 2\natom_style sphere\natom_modify map array\nboundary p p p\ncomm_modify vel yes\n"
+          "region box block 0 32 0 32 -0.5 0.5\ncreate_box 2 box\ncreate_atoms 1 random 200 4821 NULL\n"
+          "create_atoms 2 random 200 9137 NULL\nset type 1 diameter 2.0\nset type 2 diameter 1.46\n"
+          "set group all density 1.0\npair_style gran/hooke 1.0 NULL 0.5 NULL 0.0 0\npair_coeff * *\n"
+          "neighbor 0.3 bin\nfix integrate all nve/sphere\nfix damp all viscous 1.0\nfix flat all enforce2d\n"
+          "timestep 0.02\nvelocity all create 0.5 11\nrun 300\n"
+          "plugin load " JAMVIB_PLUGIN_FILE "\ncompute co all contactorder/atom\n"
+          "dump a all custom 100 " << scratch("plain.dump") << " id type x y radius c_co[1] c_co[2] c_co[3] c_co[4] c_co[5]\n"
+          "dump_modify a format float %.17g\n"
+          "dump b all custom 100 " << scratch("scaled.dump") << " radius xs ys type id\ndump_modify b format float %.17g\n"
+          "dump c all custom 100 " << scratch("unwrapped.dump.gz") << " id xu yu diameter type\ndump_modify c format float %.17g\n"
+          "dump d all custom 100 " << scratch("default.dump") << " id type x y radius\n"
+          "run 200\n"
+          "print \"$(c_co[1]:%.17g) $(c_co[6]:%.17g) $(c_co[7]:%.17g) $(c_co[9]:%.17g) $(c_co[13]:%.17g)\" file "
+       << scratch("global.txt") << "\n";
+    in.close();
+    ASSERT_EQ(run(std::string(JAMVIB_LAMMPS_BINARY) + " -nocite -log none -screen none -in " + input), 0);
+    std::remove(input.c_str());
+  }
+  static void TearDownTestSuite() {
+    for (const char* stem : {"plain.dump", "scaled.dump", "unwrapped.dump.gz", "default.dump", "global.txt"})
+      std::remove(scratch(stem).c_str());
+  }
+};
+
+std::vector<jamvib::Frame> read_all(const std::string& pattern) {
+  jamvib::FrameStream stream({pattern});
+  std::vector<jamvib::Frame> frames;
+  jamvib::Frame frame;
+  while (stream.next(frame)) frames.push_back(frame);
+  return frames;
+}
+
+}  // namespace
+
+// Three frames (steps 300, 400, 500) in each flavour; box coordinates agree exactly for
+// x y, to round-off for the scaled ones, and up to whole box lengths for unwrapped ones.
+TEST_F(LammpsFrame, EveryFlavourReadsTheSamePositions) {
+  const auto plain = read_all(scratch("plain.dump")), scaled = read_all(scratch("scaled.dump")),
+             unwrapped = read_all(scratch("unwrapped.dump.gz"));
+  ASSERT_EQ(plain.size(), 3u);
+  ASSERT_EQ(scaled.size(), 3u);
+  ASSERT_EQ(unwrapped.size(), 3u);
+  for (size_t f = 0; f < 3; ++f) {
+    EXPECT_EQ(plain[f].timestep, 300 + 100 * static_cast<int>(f));
+    EXPECT_EQ(plain[f].dimension, 2);
+    ASSERT_EQ(plain[f].size(), 400u);
+    const double L = plain[f].box.length[0];
+    for (size_t k = 0; k < 400; ++k) {
+      // LAMMPS writes atoms in the same order in every dump of one run.
+      ASSERT_EQ(plain[f].ids[k], scaled[f].ids[k]);
+      ASSERT_EQ(plain[f].ids[k], unwrapped[f].ids[k]);
+      EXPECT_EQ(plain[f].radii[k], scaled[f].radii[k]);
+      EXPECT_EQ(plain[f].radii[k], unwrapped[f].radii[k]);  // diameter / 2
+      EXPECT_EQ(plain[f].types[k], unwrapped[f].types[k]);
+      for (int d = 0; d < 2; ++d) {
+        EXPECT_NEAR(scaled[f].positions[k][d], plain[f].positions[k][d], 1e-13 * L);
+        const double shift = unwrapped[f].positions[k][d] - plain[f].positions[k][d];
+        EXPECT_NEAR(shift - L * std::round(shift / L), 0.0, 1e-12 * L);
+      }
+    }
+  }
+  EXPECT_NEAR(plain[0].packing_fraction(), 400 * 0.0 + (200 * M_PI + 200 * M_PI * 0.73 * 0.73) / (32.0 * 32.0), 1e-12);
+}
+
+TEST_F(LammpsFrame, WarnsOnceAboutDefaultPrecision) {
+  jamvib::FrameStream coarse({scratch("default.dump")}), fine({scratch("plain.dump")});
+  jamvib::Frame frame;
+  while (coarse.next(frame)) {
+  }
+  while (fine.next(frame)) {
+  }
+  EXPECT_NE(coarse.precision_warning().find("significant digits"), std::string::npos);
+  EXPECT_EQ(fine.precision_warning(), "");
+}
+
+// The analyzer's structure equals compute contactorder/atom on the same frame.
+TEST_F(LammpsFrame, StructureEqualsThePluginCompute) {
+  const auto frames = read_all(scratch("plain.dump"));
+  const jamvib::Frame& last = frames.back();
+  jamvib::StructurePerAtom per_atom;
+  const jamvib::StructureResult result = jamvib::analyse_structure(last, jamvib::StructureOptions{}, &per_atom);
+  // The plugin's per-atom columns, straight from the dump text.
+  std::ifstream dump(scratch("plain.dump"));
+  std::string line;
+  std::vector<std::vector<double>> plugin;
+  int items = 0;
+  while (std::getline(dump, line)) {
+    if (line.rfind("ITEM: ATOMS", 0) == 0) {
+      ++items;
+      plugin.clear();
+      continue;
+    }
+    if (items == 3 && line.rfind("ITEM", 0) != 0) {
+      std::istringstream row(line);
+      std::vector<double> values;
+      for (double v; row >> v;) values.push_back(v);
+      plugin.push_back(values);
+    }
+  }
+  ASSERT_EQ(plugin.size(), last.size());
+  int contacts = 0;
+  for (size_t k = 0; k < plugin.size(); ++k) {
+    EXPECT_NEAR(per_atom.order[k], plugin[k][5], 1e-12) << "atom " << last.ids[k];
+    EXPECT_EQ(per_atom.contacts[k], plugin[k][6]) << "atom " << last.ids[k];
+    EXPECT_NEAR(per_atom.order_same[k], plugin[k][7], 1e-12) << "atom " << last.ids[k];
+    EXPECT_NEAR(per_atom.order_other[k], plugin[k][8], 1e-12) << "atom " << last.ids[k];
+    EXPECT_EQ(per_atom.rattler[k], plugin[k][9]) << "atom " << last.ids[k];
+    contacts += static_cast<int>(plugin[k][6]);
+  }
+  EXPECT_GT(contacts, 100);
+  std::ifstream global(scratch("global.txt"));
+  double q, z, z_large, n_large, z_rigid;
+  ASSERT_TRUE(global >> q >> z >> z_large >> n_large >> z_rigid);
+  EXPECT_NEAR(result.summary.q, q, 1e-12);
+  EXPECT_NEAR(result.summary.z_mean, z, 1e-12);
+  EXPECT_NEAR(result.summary.z_large, z_large, 1e-12);
+  EXPECT_NEAR(result.summary.n_large, n_large, 1e-12);
+  EXPECT_NEAR(result.summary.z_rigid, z_rigid, 1e-12);
+  EXPECT_NEAR(result.isostatic_excess, z_rigid - 4.0, 1e-12);
+}
+
+namespace {
+std::string bad_dump(const std::string& stem, const std::string& text) {
+  const std::string path = scratch(stem);
+  std::ofstream(path) << text;
+  return path;
+}
+std::string error_reading(const std::string& path) {
+  try {
+    read_all(path);
+  } catch (const jamvib::InputError& error) {
+    std::remove(path.c_str());
+    return error.what();
+  }
+  std::remove(path.c_str());
+  return "";
+}
+const char* kHead = "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n-0.5 0.5\n";
+}  // namespace
+
+// Bad input: one clear message naming the file, the line where it applies, and what
+// was expected.
+TEST(FrameStream, BadInputNamesFileLineAndExpectation) {
+  auto expect = [](const std::string& stem, const std::string& text, const std::string& wanted) {
+    const std::string message = error_reading(bad_dump(stem, text));
+    EXPECT_NE(message.find(wanted), std::string::npos) << stem << ": " << message;
+    EXPECT_NE(message.find(scratch(stem)), std::string::npos) << stem << ": " << message;
+  };
+  const std::string atoms = "ITEM: ATOMS id type x y radius\n";
+  expect("truncated", std::string(kHead) + atoms + "1 1 1 1 0.5\n", "truncated frame");
+  expect("noradius", std::string(kHead) + "ITEM: ATOMS id type x y\n1 1 1 1\n2 1 2 2\n", "radius");
+  expect("duplicate", std::string(kHead) + atoms + "1 1 1 1 0.5\n1 1 2 2 0.5\n", "appears twice");
+  expect("nan", std::string(kHead) + atoms + "1 1 nan 1 0.5\n2 1 2 2 0.5\n", "non-finite");
+  expect("outside", std::string(kHead) + atoms + "1 1 35 1 0.5\n2 1 2 2 0.5\n", "outside the box");
+  expect("zeroradius", std::string(kHead) + atoms + "1 1 1 1 0\n2 1 2 2 0.5\n", "radius must be positive");
+  expect("walls", "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS ff pp pp\n0 10\n0 10\n-0.5 0.5\n" +
+                      atoms + "1 1 1 1 0.5\n2 1 2 2 0.5\n",
+         "non-periodic");
+  expect("empty", "", "not a LAMMPS text dump");
+  expect("garbage", std::string(kHead) + atoms + "1 1 one 1 0.5\n2 1 2 2 0.5\n", "expected numbers");
+  EXPECT_THROW(jamvib::FrameStream({scratch("does-not-exist-*.dump")}), jamvib::InputError);
+}
