@@ -8,6 +8,7 @@ add_library(jamvib_analyzer
   src/petsc_session.cpp
   src/eigensolver.cpp
   src/frames.cpp
+  src/jamming.cpp
   src/output.cpp
   src/structure.cpp
 )

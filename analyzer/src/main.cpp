@@ -11,6 +11,7 @@
 
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/frames.hpp"
+#include "jamvib/analyzer/jamming.hpp"
 #include "jamvib/analyzer/output.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
 #include "jamvib/analyzer/structure.hpp"
@@ -143,6 +144,18 @@ int run_structure(const jamvib::PetscSession& session, StructureCommand& command
   return 0;
 }
 
+nlohmann::json density_json(const jamvib::BranchDensity& density) {
+  auto point = [](const jamvib::JammingPoint& p) {
+    return p.found ? nlohmann::json{{"phi", p.phi}, {"peak_slope", p.peak_slope}, {"grid_spacing", p.grid_spacing}}
+                   : nlohmann::json(nullptr);
+  };
+  const bool found = density.large.found || density.small.found;
+  return {{"phi", found ? nlohmann::json(density.phi) : nlohmann::json(nullptr)},
+          {"uncertainty", density.uncertainty},
+          {"large", point(density.large)},
+          {"small", point(density.small)}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -156,6 +169,12 @@ int main(int argc, char** argv) {
   CLI::App* info = app.add_subcommand("info", "print the versions of jamvib, PETSc, SLEPc, MPI and BLAS/LAPACK as JSON");
   StructureCommand structure;
   add_structure(app, structure);
+  std::string jamming_table, jamming_on = "rigid", jamming_output;
+  CLI::App* jamming = app.add_subcommand(
+      "jamming", "phi_J and phi_uJ from a `jamvib structure` table: peak of dn/dphi by the five-point stencil");
+  jamming->add_option("table", jamming_table, "CSV written by `jamvib structure`")->required();
+  jamming->add_option("--on", jamming_on, "rigid (non-rattler fractions, default) or contact (n_q)");
+  jamming->add_option("-o,--output", jamming_output, "JSON file to write (default: stdout only)");
 
   std::vector<std::string> own_args(split.own.rbegin(), split.own.rend() - 1);
   try {
@@ -174,6 +193,18 @@ int main(int argc, char** argv) {
     jamvib::PetscSession session(&petsc_argc, &petsc_argv_data);
     if (*info) return run_info(session);
     if (app.got_subcommand("structure")) return run_structure(session, structure);
+    if (*jamming) {
+      const jamvib::JammingReport report = jamvib::jamming_from_table(jamming_table, jamming_on);
+      const nlohmann::json out = {{"table", jamming_table},
+                                  {"detected_on", report.on == "rigid" ? "rigid (non-rattler) fraction" : "fraction with a contact"},
+                                  {"phi_J", density_json(report.jamming)},
+                                  {"phi_uJ", density_json(report.unjamming)}};
+      if (session.rank() == 0) {
+        std::cout << out.dump(2) << '\n';
+        if (!jamming_output.empty()) jamvib::write_file_atomically(jamming_output, out.dump(2) + "\n");
+      }
+      return 0;
+    }
   } catch (const std::exception& error) {
     std::cerr << "jamvib: " << error.what() << '\n';
     return 1;

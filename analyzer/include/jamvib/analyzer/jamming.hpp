@@ -1,0 +1,54 @@
+#pragma once
+// Jamming and unjamming densities from a fraction n(φ) along one branch (seed,
+// Supplemental Sec. II): the peak of dn/dφ by the five-point finite-difference stencil,
+// O(Δφ⁴) (Fornberg's weights, so uneven φ steps are exact to the same order), refined
+// between grid points by the parabola through the peak and its neighbours.
+
+#include <string>
+#include <vector>
+
+namespace jamvib {
+
+// Weights w_k with f'(x0) ≈ Σ w_k f(x_k) for any distinct nodes x_k (Fornberg, Math.
+// Comp. 51, 699 (1988)); five nodes give the five-point stencil.
+std::vector<double> derivative_weights(double x0, const std::vector<double>& nodes);
+
+// dn/dφ at every point of a branch sorted by φ (one-sided five-point stencils at the ends).
+std::vector<double> five_point_derivative(const std::vector<double>& phi, const std::vector<double>& n);
+
+struct JammingPoint {
+  double phi = 0.0;          // location of the peak of |dn/dφ|
+  double peak_slope = 0.0;   // dn/dφ there
+  double grid_spacing = 0.0; // local φ step at the peak
+  bool found = false;
+};
+
+// Peak of |dn/dφ| on one branch (points in any order; they are sorted by φ).
+JammingPoint locate_jamming(std::vector<double> phi, std::vector<double> n);
+
+// The density of one branch from two species' fractions: the mean of the two peaks, with
+// an uncertainty from the grid spacing (half a step at each peak) and from the species
+// (half their distance), added in quadrature. A species absent (empty) is left out.
+struct BranchDensity {
+  double phi = 0.0;
+  double uncertainty = 0.0;
+  JammingPoint large, small;
+};
+BranchDensity branch_density(const std::vector<double>& phi, const std::vector<double>& n_large,
+                             const std::vector<double>& n_small);
+
+}  // namespace jamvib
+
+namespace jamvib {
+
+// φ_J (compression branch) and φ_uJ (decompression branch) from a `jamvib structure`
+// table. `on` = "rigid" (non-rattler fractions rigid_L, rigid_S: the default, since the
+// fraction with any contact jumps at the start of a dynamic compression, long before the
+// packing is rigid) or "contact" (n_L, n_S, the seed paper's n_q).
+struct JammingReport {
+  std::string on;
+  BranchDensity jamming, unjamming;
+};
+JammingReport jamming_from_table(const std::string& csv_path, const std::string& on);
+
+}  // namespace jamvib

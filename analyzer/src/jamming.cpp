@@ -1,0 +1,155 @@
+#include "jamvib/analyzer/jamming.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "jamvib/analyzer/errors.hpp"
+
+namespace jamvib {
+
+std::vector<double> derivative_weights(double x0, const std::vector<double>& nodes) {
+  // Fornberg's recursion for derivative orders 0 and 1.
+  const int n = static_cast<int>(nodes.size());
+  std::vector<std::vector<double>> c(n, std::vector<double>(2, 0.0));
+  double c1 = 1.0, c4 = nodes[0] - x0;
+  c[0][0] = 1.0;
+  for (int i = 1; i < n; ++i) {
+    const int mn = std::min(i, 1);
+    double c2 = 1.0;
+    const double c5 = c4;
+    c4 = nodes[i] - x0;
+    for (int j = 0; j < i; ++j) {
+      const double c3 = nodes[i] - nodes[j];
+      if (c3 == 0.0) throw UsageError("five-point derivative: repeated packing fraction in the branch");
+      c2 *= c3;
+      if (j == i - 1) {
+        for (int k = mn; k >= 1; --k) c[i][k] = c1 * (k * c[i - 1][k - 1] - c5 * c[i - 1][k]) / c2;
+        c[i][0] = -c1 * c5 * c[i - 1][0] / c2;
+      }
+      for (int k = mn; k >= 1; --k) c[j][k] = (c4 * c[j][k] - k * c[j][k - 1]) / c3;
+      c[j][0] = c4 * c[j][0] / c3;
+    }
+    c1 = c2;
+  }
+  std::vector<double> weights(n);
+  for (int i = 0; i < n; ++i) weights[i] = c[i][1];
+  return weights;
+}
+
+std::vector<double> five_point_derivative(const std::vector<double>& phi, const std::vector<double>& n) {
+  const int size = static_cast<int>(phi.size());
+  if (size < 5) throw UsageError("five-point derivative: a branch needs at least 5 frames, got " + std::to_string(size));
+  std::vector<double> slope(size);
+  for (int i = 0; i < size; ++i) {
+    const int first = std::min(std::max(i - 2, 0), size - 5);
+    std::vector<double> nodes(phi.begin() + first, phi.begin() + first + 5);
+    const std::vector<double> w = derivative_weights(phi[i], nodes);
+    slope[i] = 0.0;
+    for (int k = 0; k < 5; ++k) slope[i] += w[k] * n[first + k];
+  }
+  return slope;
+}
+
+JammingPoint locate_jamming(std::vector<double> phi, std::vector<double> n) {
+  JammingPoint point;
+  if (phi.size() != n.size() || phi.size() < 5) return point;
+  std::vector<std::size_t> order(phi.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return phi[a] < phi[b]; });
+  std::vector<double> x, y;
+  for (std::size_t k : order) {
+    if (!x.empty() && phi[k] == x.back()) continue;  // a repeated φ (rest at the turning point)
+    x.push_back(phi[k]);
+    y.push_back(n[k]);
+  }
+  if (x.size() < 5) return point;
+  const std::vector<double> slope = five_point_derivative(x, y);
+  std::size_t peak = 0;
+  for (std::size_t k = 1; k < slope.size(); ++k)
+    if (std::fabs(slope[k]) > std::fabs(slope[peak])) peak = k;
+  if (slope[peak] == 0.0) return point;
+  point.found = true;
+  point.phi = x[peak];
+  point.peak_slope = slope[peak];
+  const std::size_t left = peak > 0 ? peak - 1 : peak, right = peak + 1 < x.size() ? peak + 1 : peak;
+  point.grid_spacing = right > left ? (x[right] - x[left]) / (right - left) : 0.0;
+  if (peak > 0 && peak + 1 < x.size()) {
+    // Vertex of the parabola through the three points around the peak of |slope|.
+    const double x0 = x[peak - 1], x1 = x[peak], x2 = x[peak + 1];
+    const double y0 = std::fabs(slope[peak - 1]), y1 = std::fabs(slope[peak]), y2 = std::fabs(slope[peak + 1]);
+    const double denominator = (x0 - x1) * (x0 - x2) * (x1 - x2);
+    const double a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / denominator;
+    const double b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / denominator;
+    if (a < 0.0) point.phi = std::min(std::max(-b / (2.0 * a), x0), x2);
+  }
+  return point;
+}
+
+BranchDensity branch_density(const std::vector<double>& phi, const std::vector<double>& n_large,
+                             const std::vector<double>& n_small) {
+  BranchDensity density;
+  density.large = locate_jamming(phi, n_large);
+  density.small = locate_jamming(phi, n_small);
+  std::vector<const JammingPoint*> found;
+  for (const JammingPoint* p : {&density.large, &density.small})
+    if (p->found) found.push_back(p);
+  if (found.empty()) return density;
+  double sum = 0.0, grid = 0.0;
+  for (const JammingPoint* p : found) {
+    sum += p->phi;
+    grid = std::max(grid, 0.5 * p->grid_spacing);
+  }
+  density.phi = sum / found.size();
+  const double species = found.size() == 2 ? 0.5 * std::fabs(found[0]->phi - found[1]->phi) : 0.0;
+  density.uncertainty = std::hypot(grid, species);
+  return density;
+}
+
+}  // namespace jamvib
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace jamvib {
+
+JammingReport jamming_from_table(const std::string& csv_path, const std::string& on) {
+  if (on != "rigid" && on != "contact") throw UsageError("--on must be 'rigid' or 'contact', got '" + on + "'");
+  std::ifstream in(csv_path);
+  if (!in) throw InputError(csv_path, 0, "cannot open");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(csv_path, 1, "empty table: expected a header row");
+  std::map<std::string, int> column;
+  {
+    std::istringstream header(line);
+    std::string name;
+    for (int k = 0; std::getline(header, name, ','); ++k) column[name] = k;
+  }
+  const std::string large = on == "rigid" ? "rigid_L" : "n_L", small = on == "rigid" ? "rigid_S" : "n_S";
+  for (const std::string& name : {std::string("phi"), std::string("branch"), large, small})
+    if (!column.count(name)) throw InputError(csv_path, 1, "no '" + name + "' column (is it a `jamvib structure` table?)");
+  std::vector<double> phi[2], n_large[2], n_small[2];
+  for (long number = 2; std::getline(in, line); ++number) {
+    std::vector<std::string> fields;
+    std::istringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    if (fields.size() < column.size()) throw InputError(csv_path, number, "expected " + std::to_string(column.size()) + " fields");
+    const int branch = fields[column["branch"]] == "compression" ? 0 : 1;
+    try {
+      phi[branch].push_back(std::stod(fields[column["phi"]]));
+      n_large[branch].push_back(std::stod(fields[column[large]]));
+      n_small[branch].push_back(std::stod(fields[column[small]]));
+    } catch (const std::logic_error&) {
+      throw InputError(csv_path, number, "expected numbers in phi, " + large + " and " + small);
+    }
+  }
+  JammingReport report;
+  report.on = on;
+  // A species that never changes (monodisperse: no small particles) has no peak.
+  report.jamming = branch_density(phi[0], n_large[0], n_small[0]);
+  report.unjamming = branch_density(phi[1], n_large[1], n_small[1]);
+  return report;
+}
+
+}  // namespace jamvib

@@ -1,0 +1,56 @@
+// The jamming detector: exact stencil weights, and recovery of a known φ_J from noisy
+// synthetic fractions on even and uneven grids.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "jamvib/analyzer/jamming.hpp"
+
+// Five-point weights differentiate quartics exactly on any nodes; on an even grid they
+// are the textbook (1, -8, 0, 8, -1)/(12 h).
+TEST(Jamming, StencilIsExactForQuartics) {
+  const std::vector<double> even = {0.0, 0.1, 0.2, 0.3, 0.4};
+  const auto w = jamvib::derivative_weights(0.2, even);
+  const double expected[5] = {1.0 / 1.2, -8.0 / 1.2, 0.0, 8.0 / 1.2, -1.0 / 1.2};
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(w[k], expected[k], 1e-12);
+  const std::vector<double> uneven = {0.8, 0.803, 0.811, 0.812, 0.83};
+  auto f = [](double x) { return 3 * x * x * x * x - 2 * x * x * x + x - 5; };
+  auto df = [](double x) { return 12 * x * x * x - 6 * x * x + 1; };
+  for (double x0 : {0.8, 0.811, 0.83}) {
+    const auto v = jamvib::derivative_weights(x0, uneven);
+    double d = 0;
+    for (int k = 0; k < 5; ++k) d += v[k] * f(uneven[k]);
+    EXPECT_NEAR(d, df(x0), 1e-7);
+  }
+}
+
+// n(φ) = 1/(1 + exp(−(φ − φ_J)/w)) sampled every Δφ (even, or jittered by up to 40%),
+// noise 1e-3: the detected φ_J lies within the reported uncertainty of the true one.
+TEST(Jamming, RecoversAKnownJammingDensity) {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  std::uniform_real_distribution<double> jitter(-0.4, 0.4);
+  for (bool uneven : {false, true}) {
+    for (double phi_j : {0.8312, 0.8467}) {
+      std::vector<double> phi, n_large, n_small;
+      for (double x = 0.80; x <= 0.95; x += 0.002) {
+        const double at = x + (uneven ? jitter(rng) * 0.002 : 0.0);
+        phi.push_back(at);
+        n_large.push_back(1.0 / (1.0 + std::exp(-(at - phi_j) / 0.002)) + noise(rng));
+        n_small.push_back(1.0 / (1.0 + std::exp(-(at - phi_j - 0.001) / 0.002)) + noise(rng));
+      }
+      const jamvib::BranchDensity density = jamvib::branch_density(phi, n_large, n_small);
+      ASSERT_TRUE(density.large.found && density.small.found);
+      EXPECT_NEAR(density.phi, phi_j + 0.0005, density.uncertainty) << "uneven " << uneven;
+      EXPECT_LT(density.uncertainty, 0.003);
+      EXPECT_GT(density.large.peak_slope, 0.0);
+    }
+  }
+}
+
+TEST(Jamming, FlatOrShortBranchesFindNothing) {
+  EXPECT_FALSE(jamvib::locate_jamming({0.8, 0.81, 0.82}, {0, 0, 1}).found);
+  EXPECT_FALSE(jamvib::locate_jamming({0.8, 0.81, 0.82, 0.83, 0.84, 0.85}, {0, 0, 0, 0, 0, 0}).found);
+  EXPECT_EQ(jamvib::branch_density({0.8, 0.81}, {}, {}).phi, 0.0);
+}
