@@ -31,19 +31,28 @@ mkdir -p "$out"
 stage="$out/.partial"
 rm -rf "$stage"
 mkdir -p "$stage/bidisperse"
-echo "main.sh: [1/2] LAMMPS protocol, bidisperse N=500 (log: $stage/bidisperse/log.lammps)" >&2
+echo "main.sh: [1/3] LAMMPS protocol, bidisperse N=500 (log: $stage/bidisperse/log.lammps)" >&2
 start=$(date +%s)
 (cd "$stage/bidisperse" && LAMMPS_PLUGIN_PATH="$build" "$lmp" -nocite -in "$here/protocol.lmp" \
    -var out . "${extra[@]}" -log log.lammps -screen none) || die "LAMMPS failed; see $stage/bidisperse/log.lammps"
 md_seconds=$(( $(date +%s) - start ))
-echo "main.sh: [2/2] analyzer environment" >&2
+echo "main.sh: [2/3] structure per frame (n_q, Z_q, rattlers, Q6 partials, pressure)" >&2
+start=$(date +%s)
+"$build/analyzer/jamvib" structure "$stage/bidisperse/cycle.*.dump" -o "$stage/bidisperse/structure.csv" --quiet \
+  || die "jamvib structure failed"
+echo "main.sh: [3/3] jamming and unjamming densities" >&2
+"$build/analyzer/jamvib" jamming "$stage/bidisperse/structure.csv" -o "$stage/bidisperse/jamming.json" >/dev/null \
+  || die "jamvib jamming failed"
+analysis_seconds=$(( $(date +%s) - start ))
 "$build/analyzer/jamvib" info > "$stage/stack.json"
 frames=$(ls "$stage/bidisperse"/cycle.*.dump | wc -l)
+phi_j=$(python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print('%.4f +- %.4f, phi_uJ %.4f +- %.4f' % (d['phi_J']['phi'], d['phi_J']['uncertainty'], d['phi_uJ']['phi'], d['phi_uJ']['uncertainty']))" "$stage/bidisperse/jamming.json" 2>/dev/null || echo "n/a")
 phi_max=$(awk '/^ *Step /{n=0; for(i=1;i<=NF;i++) if($i=="f_cycle") c=i; next} c && $1 ~ /^[0-9]+$/ {if ($c>m) m=$c} END{printf "%.6f", m}' "$stage/bidisperse/log.lammps")
 cat > "$stage/summary.json" <<JSON
 {"scene": "default", "system": "bidisperse", "N": 500, "frames": $frames,
- "phi_max_reached": $phi_max, "seconds": {"md": $md_seconds}}
+ "phi_max_reached": $phi_max, "jamming": "$phi_j",
+ "seconds": {"md": $md_seconds, "analysis": $analysis_seconds}}
 JSON
 rm -rf "$out/bidisperse" "$out/stack.json" "$out/summary.json"
 mv "$stage"/* "$out"/ && rmdir "$stage"
-echo "main.sh: done: $out (frames: $frames, phi_max reached: $phi_max, MD $md_seconds s)" >&2
+echo "main.sh: done: $out (frames: $frames, phi_max reached: $phi_max, phi_J $phi_j; MD $md_seconds s, analysis $analysis_seconds s)" >&2
