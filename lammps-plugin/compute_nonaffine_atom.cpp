@@ -64,7 +64,7 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), region(Region::Cutoff), region_value(0.0), reference_mode(Reference::Now),
     update_every(0), next_update(0), neighbors_in_reference(true), normalize(false),
     min_neighbors(domain->dimension), species(lmp), store(nullptr), box_store(nullptr), list(nullptr),
-    list_cutoff(0.0), nmax(0), output(nullptr), reference(nullptr)
+    list_cutoff(0.0), built_cutoff(0.0), nmax(0), output(nullptr), reference(nullptr)
 {
   const std::string style = "Compute nonaffine/atom";
   if (narg < 4) utils::missing_cmd_args(FLERR, "compute nonaffine/atom", error);
@@ -158,7 +158,7 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
     store = dynamic_cast<FixStoreAtom *>(modify->get_fix_by_id(id_store));
     if (!store)
       store = dynamic_cast<FixStoreAtom *>(
-          modify->add_fix(fmt::format("{} {} STORE/ATOM 3 0 0 1", id_store, group->names[igroup])));
+          modify->add_fix(fmt::format("{} {} STORE/ATOM 4 0 0 1", id_store, group->names[igroup])));
     box_store = dynamic_cast<FixStoreGlobal *>(modify->get_fix_by_id(id_box));
     if (!box_store)
       box_store = dynamic_cast<FixStoreGlobal *>(modify->add_fix(fmt::format("{} all STORE/GLOBAL 8 1", id_box)));
@@ -206,6 +206,9 @@ void ComputeNonaffineAtom::read_reference_file(const std::string &path)
       } catch (const core::DumpFormatError &failure) {
         status = 1;
         message = "reference file " + path + ":" + failure.what();
+      } catch (const std::exception &failure) {    // never leave rank 0 alone with the others in MPI_Bcast
+        status = 1;
+        message = "reference file " + path + ": " + failure.what();
       }
     }
   }
@@ -258,9 +261,12 @@ void ComputeNonaffineAtom::read_reference_file(const std::string &path)
 // Stores the current positions and box as the reference (now / update).
 void ComputeNonaffineAtom::store_reference()
 {
+  // The 4th slot holds the atom's id: rows of atoms added later hold anything else.
   double **x = atom->x;
-  for (int i = 0; i < atom->nlocal; i++)
+  for (int i = 0; i < atom->nlocal; i++) {
     for (int d = 0; d < 3; d++) store->astore[i][d] = x[i][d];
+    store->astore[i][3] = static_cast<double>(atom->tag[i]);
+  }
   box_store->vstore[0] = 1.0;
   for (int k = 0; k < 6; k++) box_store->vstore[1 + k] = domain->h[k];
   if (reference_mode == Reference::Update)
@@ -291,8 +297,14 @@ void ComputeNonaffineAtom::load_reference()
     if (any) error->all(FLERR, "Compute nonaffine/atom: atoms were added that the reference file does not have");
     return;
   }
-  for (int i = 0; i < nlocal; i++)
+  int missing = 0, any = 0;
+  for (int i = 0; i < nlocal; i++) {
     for (int d = 0; d < 3; d++) reference[i][d] = store->astore[i][d];
+    if (store->astore[i][3] != static_cast<double>(atom->tag[i])) missing = 1;
+  }
+  MPI_Allreduce(&missing, &any, 1, MPI_INT, MPI_MAX, world);
+  if (any)
+    error->all(FLERR, "Compute nonaffine/atom: atoms were added after the reference was taken; they have none");
   comm->forward_comm(this);
 }
 
@@ -320,6 +332,15 @@ void ComputeNonaffineAtom::init()
   // the strict reach stretched by the box change and a 20% margin for nonaffine motion.
   list_cutoff = reach() * (neighbors_in_reference ? kSearchMargin * box_stretch() : 1.0);
   const double ghost = comm->get_comm_cutoff();
+  // rerun calls init() per frame but builds the list once: search as far as the ghosts
+  // allow, up to 1.5 times the need, so later frames of a growing box stay covered.
+  if (neighbors_in_reference) list_cutoff = std::max(list_cutoff, std::min(ghost, 1.5 * list_cutoff));
+  for (int d = 0; d < domain->dimension; d++)
+    if (domain->periodicity[d] && list_cutoff >= 0.5 * domain->prd[d])
+      error->all(FLERR,
+                 "Compute nonaffine/atom: the neighbor search reaches {:.6g}, at least half the box length {:.6g}; "
+                 "periodic images would be counted twice (use a smaller neighbourhood or a larger box)",
+                 list_cutoff, domain->prd[d]);
   if (list_cutoff > ghost)
     error->all(FLERR,
                "Compute nonaffine/atom: the neighbourhood needs a neighbor search to {:.6g} but ghost atoms reach "
@@ -331,6 +352,7 @@ void ComputeNonaffineAtom::init()
 void ComputeNonaffineAtom::init_list(int, NeighList *ptr)
 {
   list = ptr;
+  built_cutoff = list_cutoff;
 }
 
 void ComputeNonaffineAtom::compute_peratom()
@@ -344,11 +366,11 @@ void ComputeNonaffineAtom::compute_peratom()
     memory->create(reference, nmax, 3, "nonaffine/atom:reference");
     array_atom = output;
   }
-  if (neighbors_in_reference && reach() * box_stretch() > list_cutoff)
+  if (neighbors_in_reference && reach() * kSearchMargin * box_stretch() > built_cutoff)
     error->all(FLERR,
-               "Compute nonaffine/atom: the box has grown by {:.3g} relative to the reference since the run started, "
-               "beyond the neighbor search set up then; start a new run",
-               box_stretch());
+               "Compute nonaffine/atom: the box has grown by {:.3g} relative to the reference, beyond the neighbor "
+               "search of {:.6g} set up when the run (or rerun) began; raise comm_modify cutoff to at least {:.6g}",
+               box_stretch(), built_cutoff, reach() * kSearchMargin * box_stretch());
   load_reference();
   neighbor->build_one(list);
   if (domain->dimension == 2)
@@ -370,10 +392,10 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension()
 
   core::NonaffineFitter<Dim> fitter;
   const int columns = size_peratom_cols;
+  for (int i = 0; i < atom->nlocal; i++) std::fill(output[i], output[i] + columns, 0.0);
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     double *row = output[i];
-    std::fill(row, row + columns, 0.0);
     if (!(mask[i] & groupbit)) continue;
     fitter.clear();
     const int *neighbors = list->firstneigh[i];

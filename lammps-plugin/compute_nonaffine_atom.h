@@ -48,7 +48,8 @@ class ComputeNonaffineAtom : public Compute {
   double file_box[6];
 
   class NeighList *list;
-  double list_cutoff;
+  double list_cutoff;             // asked for at init()
+  double built_cutoff;            // of the list actually set up (init_list)
   int nmax;
   double **output;
   double **reference;             // reference positions of local + ghost atoms

@@ -62,8 +62,8 @@ jamvib_detail::ParentArguments::ParentArguments(LAMMPS *lmp, int narg, char **ar
 FixDeformCosine::FixDeformCosine(LAMMPS *lmp, int narg, char **arg) :
     jamvib_detail::ParentArguments(lmp, narg, arg),
     FixDeform(lmp, static_cast<int>(pointers.size()), pointers.data()), mode(Mode::PackingFraction),
-    phi_target(0.0), scale_target(0.0), period(0.0), cycles(1.0), start_time(0.0), phi_initial(0.0),
-    ndeformed(domain->dimension)
+    phi_target(0.0), scale_target(0.0), period(0.0), cycles(1.0), start_time(0.0), definition_time(0.0),
+    phi_initial(0.0), ndeformed(domain->dimension), restored(false)
 {
   if (narg < 6) utils::missing_cmd_args(FLERR, "fix deform/cosine", error);
   if (domain->triclinic)
@@ -122,13 +122,8 @@ FixDeformCosine::FixDeformCosine(LAMMPS *lmp, int narg, char **arg) :
   if (!have_target) error->all(FLERR, "Fix deform/cosine: missing 'phi PHI_MAX' or 'scale S'");
   if (!have_period) error->all(FLERR, "Fix deform/cosine: missing 'period T'");
 
-  const double now = current_time();
-  if (!have_start) start_time = now;
-  if (start_time < now - 1e-12 * std::max(1.0, std::fabs(now)))
-    error->all(FLERR,
-               "Fix deform/cosine: start {} lies before the current time {}; a profile is continued across "
-               "runs by keeping the fix defined, or across restarts by write_restart/read_restart",
-               start_time, now);
+  definition_time = current_time();
+  if (!have_start) start_time = definition_time;
 
   for (int i = 0; i < 3; i++) {
     length_initial[i] = domain->boxhi[i] - domain->boxlo[i];
@@ -179,6 +174,13 @@ double FixDeformCosine::measure_phi() const
 
 void FixDeformCosine::init()
 {
+  // Checked here, not in the constructor: after read_restart, restart() has replaced the
+  // start time by the stored one before the first run.
+  if (!restored && start_time < definition_time - 1e-12 * std::max(1.0, std::fabs(definition_time)))
+    error->all(FLERR,
+               "Fix deform/cosine: start {} lies before the time {} the fix was defined at; a profile is "
+               "continued across runs by keeping the fix defined, or across restarts by write_restart/read_restart",
+               start_time, definition_time);
   FixDeform::init();    // one-deform-fix check, kspace flag, rigid bodies, h_rate pointers
   set_targets(current_time());
   check_step_size();
@@ -292,6 +294,7 @@ void FixDeformCosine::restart(char *buf)
                mode == Mode::Scale ? "scale" : "phi");
   start_time = record.start_time;
   phi_initial = record.phi_initial;
+  restored = true;
   for (int i = 0; i < 3; i++) {
     length_initial[i] = record.length_initial[i];
     center[i] = record.center[i];

@@ -47,10 +47,12 @@ class FixDeformCosine : private jamvib_detail::ParentArguments, public FixDeform
   double scale_target;      // L_f / L_0 as given (Mode::Scale)
   double period, cycles;
   double start_time;        // t0: profile origin in absolute simulation time
+  double definition_time;   // when the fix command was given
   double phi_initial;       // phi at t0, measured over all atoms (0 without radii)
   double length_initial[3]; // L_0 per dimension
   double center[3];         // the box shrinks about its centre
   int ndeformed;            // periodic dimensions driven: d (x, y in 2d; x, y, z in 3d)
+  bool restored;            // the origin came from a restart file
 
   jamvib::core::CosineProfile profile() const;
   double current_time() const;

@@ -178,6 +178,44 @@ TEST(ComputeNonaffine, UpdatedReferenceFollowsTheConfiguration) {
   EXPECT_NEAR(lammps.compute_vector("na", 0), 0.0, 1e-24);
 }
 
+// Under rerun the neighbour list is set up once: frames whose box keeps growing must
+// still find every reference neighbour (none invalid), and atoms created after a stored
+// reference are an error, not garbage.
+TEST(ComputeNonaffine, GrowingBoxUnderRerunAndAtomsWithoutReference) {
+  const std::string reference = jamvib_test::scratch_file("grow-ref.dump");
+  const std::string frames = jamvib_test::scratch_file("grow-frames.dump");
+  {
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    lattice(lammps, 2);
+    lammps.commands({"write_dump all custom " + reference + " id type x y modify format float %.17g",
+                     "change_box all x scale 1.05 y scale 1.05 remap",
+                     "write_dump all custom " + frames + " id type x y modify format float %.17g",
+                     "change_box all x scale 1.15 y scale 1.15 remap",
+                     "write_dump all custom " + frames + " id type x y modify append yes format float %.17g"});
+  }
+  jamvib_test::barrier();
+  {
+    LammpsInstance replay;
+    replay.load_plugin();
+    lattice(replay, 2, 0.0);
+    replay.commands({"compute na all nonaffine/atom radius 1.2 reference file " + reference,
+                     "thermo_style custom step c_na[5]", "rerun " + frames + " dump x y box yes"});
+    EXPECT_EQ(replay.compute_vector("na", 4), 0.0);  // the last, most stretched frame
+    EXPECT_LE(replay.compute_vector("na", 0), 1e-20);  // an affine stretch
+  }
+  {
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    lattice(lammps, 2);
+    lammps.commands({"compute na all nonaffine/atom cutoff 2.5 reference now", "create_atoms 1 single 0.5 0.5 0",
+                     "thermo_style custom step c_na[1]"});
+    EXPECT_NE(error_of(lammps, "run 0").find("added after the reference"), std::string::npos);
+  }
+  jamvib_test::remove_scratch(reference);
+  jamvib_test::remove_scratch(frames);
+}
+
 // The stored reference survives write_restart / read_restart.
 TEST(ComputeNonaffine, StoredReferenceSurvivesRestart) {
   const std::string restart = jamvib_test::scratch_file("nonaffine.restart");
@@ -222,8 +260,11 @@ TEST(ComputeNonaffine, BadInputIsALammpsErrorNamingWhat) {
     EXPECT_NE(error_of(lammps, "compute c all nonaffine/atom cutoff 2.5 reference now zmin 1").find("zmin"),
               std::string::npos);
     lammps.command("compute big all nonaffine/atom cutoff 9.0 reference now");
-    EXPECT_NE(error_of(lammps, "run 0").find("comm_modify cutoff"), std::string::npos);
+    EXPECT_NE(error_of(lammps, "run 0").find("half the box length"), std::string::npos);
     lammps.command("uncompute big");
+    lammps.command("compute far all nonaffine/atom cutoff 5.5 reference now neighbors current");
+    EXPECT_NE(error_of(lammps, "run 0").find("comm_modify cutoff"), std::string::npos);
+    lammps.command("uncompute far");
     // A reference with fewer atoms, and one with an id the system lacks.
     lammps.command("group some id 1:50");
     lammps.command("write_dump some custom " + wrong + " id type x y");

@@ -255,7 +255,7 @@ Snapshot squeezed_crystal(const std::vector<std::string>& runs) {
   LammpsInstance lammps;
   lammps.load_plugin();
   granular_crystal(lammps);
-  lammps.command("fix squeeze all deform/cosine 1 phi 0.95 period 25 remap x");
+  lammps.command("fix squeeze all deform/cosine 1 phi 0.95 period 25 start 0 remap x");
   lammps.commands(runs);
   return snapshot(lammps, "squeeze");
 }
@@ -280,7 +280,8 @@ TEST(FixDeformCosine, ContinuousAcrossRestart) {
                      "neigh_modify every 1 delay 0 check yes", "timestep 0.02",
                      "pair_style gran/hooke 1.0 NULL 0.5 NULL 0.0 0", "pair_coeff * *",
                      "fix integrate all nve/sphere", "fix damp all viscous 0.1", "fix flat all enforce2d",
-                     "fix squeeze all deform/cosine 1 phi 0.95 period 25 remap x", "run 400"});
+                     // the original command again, start included: the stored origin is used
+                     "fix squeeze all deform/cosine 1 phi 0.95 period 25 start 0 remap x", "run 400"});
     resumed = snapshot(second, "squeeze");
   }
   expect_same_trajectory(whole, resumed, 2, true, remap_split_bound(crystal_phi(), 0.95, 25.0) / whole.box[0]);
@@ -364,8 +365,8 @@ TEST(FixDeformCosine, BadInputIsALammpsErrorNamingTheArgument) {
     LammpsInstance lammps;
     fresh(lammps);
     lammps.command("run 10");
-    EXPECT_NE(error_of(lammps, "fix s all deform/cosine 1 phi 0.9 period 5 start 0").find("start"),
-              std::string::npos);
+    lammps.command("fix s all deform/cosine 1 phi 0.9 period 5 start 0");
+    EXPECT_NE(error_of(lammps, "run 0").find("start"), std::string::npos);  // checked when the run begins
   }
   {  // a second fix changing the same box dimensions
     LammpsInstance lammps;

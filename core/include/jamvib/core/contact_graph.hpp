@@ -23,12 +23,13 @@ using Vector = Eigen::Matrix<double, Dim, 1>;
 // Two discs (spheres) of radii r_i, r_j whose centres are `separation` apart are in contact
 // when |separation| < r_i + r_j + skin (skin 0: overlapping). Returns the centre distance
 // and the overlap r_i + r_j - distance (negative within the skin) through the pointers.
+// Coincident centres define no contact normal and are not a contact.
 template <int Dim>
 bool in_contact(const Vector<Dim>& separation, double radius_i, double radius_j, double skin, double* distance,
                 double* overlap) {
   const double reach = radius_i + radius_j;
   const double distance_squared = separation.squaredNorm();
-  if (distance_squared >= (reach + skin) * (reach + skin)) return false;
+  if (distance_squared >= (reach + skin) * (reach + skin) || distance_squared == 0.0) return false;
   *distance = std::sqrt(distance_squared);
   *overlap = reach - *distance;
   return true;

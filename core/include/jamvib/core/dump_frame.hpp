@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace jamvib::core {
@@ -90,11 +91,12 @@ class DumpFrameReader {
     const int radius = find(columns, {"radius"});
     const int diameter = radius < 0 ? find(columns, {"diameter"}) : -1;
     const int mass = find(columns, {"mass"});
-    frame.ids.resize(static_cast<std::size_t>(count));
-    frame.positions.assign(static_cast<std::size_t>(count), {0.0, 0.0, 0.0});
-    frame.types.assign(type >= 0 ? static_cast<std::size_t>(count) : 0, 0);
-    frame.radii.assign(radius >= 0 || diameter >= 0 ? static_cast<std::size_t>(count) : 0, 0.0);
-    frame.masses.assign(mass >= 0 ? static_cast<std::size_t>(count) : 0, 0.0);
+    // Sized as rows arrive: the count in the header is not trusted with an allocation.
+    frame.ids.clear();
+    frame.positions.clear();
+    frame.types.clear();
+    frame.radii.clear();
+    frame.masses.clear();
     frame.least_digits = 99;
     std::vector<std::string> fields(columns.size());
     for (std::int64_t k = 0; k < count; ++k) {
@@ -104,24 +106,25 @@ class DumpFrameReader {
       for (auto& field : fields)
         if (!(row >> field)) throw DumpFormatError(line_, "expected " + std::to_string(columns.size()) + " columns");
       try {
-        frame.ids[k] = std::stoll(fields[id]);
+        frame.ids.push_back(whole<long long>(fields[id]));
+        frame.positions.push_back({0.0, 0.0, 0.0});
         for (int d = 0; d < 3; ++d) {
           if (axis[d] < 0) continue;
-          double value = std::stod(fields[axis[d]]);
+          double value = whole<double>(fields[axis[d]]);
           if (scaled[d]) value = frame.lo[d] + value * (frame.hi[d] - frame.lo[d]);
           if (!std::isfinite(value)) throw DumpFormatError(line_, "non-finite coordinate");
           frame.positions[k][d] = value;
           if (k < 64) frame.least_digits = std::min(frame.least_digits, significant_digits(fields[axis[d]]));
         }
-        if (type >= 0) frame.types[k] = std::stoi(fields[type]);
+        if (type >= 0) frame.types.push_back(static_cast<int>(whole<long long>(fields[type])));
         if (radius >= 0 || diameter >= 0) {
-          const double value = std::stod(fields[radius >= 0 ? radius : diameter]) * (radius >= 0 ? 1.0 : 0.5);
+          const double value = whole<double>(fields[radius >= 0 ? radius : diameter]) * (radius >= 0 ? 1.0 : 0.5);
           if (!(value > 0.0) || !std::isfinite(value)) throw DumpFormatError(line_, "radius must be positive and finite");
-          frame.radii[k] = value;
+          frame.radii.push_back(value);
         }
         if (mass >= 0) {
-          frame.masses[k] = std::stod(fields[mass]);
-          if (!(frame.masses[k] > 0.0)) throw DumpFormatError(line_, "mass must be positive");
+          frame.masses.push_back(whole<double>(fields[mass]));
+          if (!(frame.masses.back() > 0.0)) throw DumpFormatError(line_, "mass must be positive");
         }
       } catch (const std::logic_error&) {
         throw DumpFormatError(line_, "expected numbers in the id, type, coordinate, radius and mass columns");
@@ -150,6 +153,19 @@ class DumpFrameReader {
     T result{};
     if (!(value >> result)) throw DumpFormatError(line_, "expected " + what);
     return result;
+  }
+  // The whole field must be the number: "1abc" or a type "1.5" is an error, not 1.
+  template <typename T>
+  static T whole(const std::string& text) {
+    std::size_t used = 0;
+    T value{};
+    if constexpr (std::is_same_v<T, double>) {
+      value = std::stod(text, &used);
+    } else {
+      value = std::stoll(text, &used);
+    }
+    if (used != text.size()) throw std::invalid_argument(text);
+    return value;
   }
   // Digits of the mantissa as written ("1.2345e-3" has 5; trailing zeros of an integer
   // part do not count), to warn about LAMMPS's default %g (6 digits).

@@ -1,0 +1,63 @@
+// The dump frame parser on good and malformed text: errors name the line, never crash.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "jamvib/core/contact_graph.hpp"
+#include "jamvib/core/dump_frame.hpp"
+
+using jamvib::core::DumpFormatError;
+using jamvib::core::DumpFrame;
+using jamvib::core::DumpFrameReader;
+
+namespace {
+const char* kHead = "ITEM: TIMESTEP\n7\nITEM: NUMBER OF ATOMS\n";
+const char* kBox = "ITEM: BOX BOUNDS pp pp pp\n0 10\n-5 5\n-0.5 0.5\n";
+
+long error_line(const std::string& text) {
+  std::istringstream in(text);
+  DumpFrameReader reader(in);
+  DumpFrame frame;
+  try {
+    while (reader.next(frame)) {
+    }
+  } catch (const DumpFormatError& error) {
+    return error.line();
+  }
+  return 0;
+}
+}  // namespace
+
+TEST(DumpFrame, ReadsScaledAndDiameterColumns) {
+  std::istringstream in(std::string(kHead) + "2\n" + kBox +
+                        "ITEM: ATOMS diameter xs ys type id\n2.0 0.25 0.5 1 4\n1.46 0.5 0.75 2 9\n");
+  DumpFrameReader reader(in);
+  DumpFrame frame;
+  ASSERT_TRUE(reader.next(frame));
+  EXPECT_EQ(frame.timestep, 7);
+  EXPECT_EQ(frame.ids, (std::vector<std::int64_t>{4, 9}));
+  EXPECT_DOUBLE_EQ(frame.positions[0][0], 2.5);
+  EXPECT_DOUBLE_EQ(frame.positions[1][1], 2.5);
+  EXPECT_DOUBLE_EQ(frame.radii[1], 0.73);
+  EXPECT_EQ(frame.types[1], 2);
+  EXPECT_FALSE(frame.has_z);
+  EXPECT_FALSE(reader.next(frame));
+}
+
+TEST(DumpFrame, MalformedTextIsAnErrorAtItsLine) {
+  const std::string atoms = "ITEM: ATOMS id type x y radius\n";
+  EXPECT_EQ(error_line(std::string(kHead) + "4000000000000000000\n" + kBox + atoms + "1 1 1 1 1\n"), 10);  // truncated after the last line
+  EXPECT_EQ(error_line(std::string(kHead) + "1\n" + kBox + atoms + "1abc 1 1 1 1\n"), 10);
+  EXPECT_EQ(error_line(std::string(kHead) + "1\n" + kBox + atoms + "1 1.5 1 1 1\n"), 10);  // type must be whole
+  EXPECT_EQ(error_line(std::string(kHead) + "1\n" + kBox + atoms + "1 1 0.5x 1 1\n"), 10);
+  EXPECT_EQ(error_line(std::string(kHead) + "1\n" + kBox + atoms + "1 1 1 1\n"), 10);     // missing column
+  EXPECT_EQ(error_line(std::string(kHead) + "-3\n"), 4);
+  EXPECT_EQ(error_line(std::string(kHead) + "1\nITEM: BOX BOUNDS xy xz yz pp pp pp\n"), 5);
+  EXPECT_EQ(error_line(std::string(kHead) + "1\n" + kBox + "ITEM: ATOMS type x y\n1 1 1\n"), 9);  // no id
+  EXPECT_EQ(error_line("ITEM: TIMESTEP\n"), 1);
+}
+
+TEST(Contact, CoincidentCentresAreNoContact) {
+  double distance = 1.0, overlap = 1.0;
+  EXPECT_FALSE(jamvib::core::in_contact<2>(jamvib::core::Vector<2>(0.0, 0.0), 1.0, 1.0, 0.0, &distance, &overlap));
+}
