@@ -15,8 +15,11 @@
 #include "jamvib/analyzer/output.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
 #include "jamvib/analyzer/structure.hpp"
+#include "jamvib/core/structure_factor.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 
 namespace {
 
@@ -144,6 +147,65 @@ int run_structure(const jamvib::PetscSession& session, StructureCommand& command
   return 0;
 }
 
+struct SqCommand {
+  std::vector<std::string> dumps;
+  std::string output;
+  long long step = -1;
+  double q_max = 20.0;
+  double bin_width = 0.05;
+  int dimension = 0;
+  std::vector<int> large_types{1}, small_types{2};
+};
+
+template <int Dim>
+jamvib::core::StructureFactor frame_structure_factor(const jamvib::Frame& frame, const SqCommand& command) {
+  std::vector<Eigen::Matrix<double, Dim, 1>> x(frame.size());
+  std::vector<int> species(frame.size(), -1);
+  Eigen::Matrix<double, Dim, 1> length;
+  for (int d = 0; d < Dim; ++d) length[d] = frame.box.length[d];
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    for (int d = 0; d < Dim; ++d) x[i][d] = frame.positions[i][d] - frame.box.lo[d];
+    const int type = frame.types[i];
+    auto has = [type](const std::vector<int>& types) { return std::find(types.begin(), types.end(), type) != types.end(); };
+    species[i] = has(command.large_types) ? jamvib::core::kLarge : has(command.small_types) ? jamvib::core::kSmall : -1;
+  }
+  return jamvib::core::structure_factor<Dim>(x, species, length, command.q_max, command.bin_width);
+}
+
+int run_sq(const jamvib::PetscSession& session, const SqCommand& command) {
+  const auto started = std::chrono::steady_clock::now();
+  jamvib::FrameStream stream(command.dumps, jamvib::ReadOptions{command.dimension});
+  jamvib::Frame frame;
+  bool found = false;
+  while (stream.next(frame))
+    if (command.step < 0 || frame.timestep == command.step) {
+      found = true;
+      break;
+    }
+  if (!found) throw jamvib::UsageError("no frame with timestep " + std::to_string(command.step) + " in the dumps");
+  if (session.rank() != 0) return 0;
+  const auto s = frame.dimension == 2 ? frame_structure_factor<2>(frame, command) : frame_structure_factor<3>(frame, command);
+  std::string csv = "q_lo,q_hi,q,wavevectors,S_LL,S_SS,S_mix,S\n";
+  char line[512];
+  for (std::size_t b = 0; b < s.s_total.size(); ++b) {
+    if (s.wavevectors[b] == 0) continue;
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%ld,%.17g,%.17g,%.17g,%.17g\n", s.q_lo[b], s.q_hi[b],
+                  0.5 * (s.q_lo[b] + s.q_hi[b]), s.wavevectors[b], s.s_ll[b], s.s_ss[b], s.s_mix[b], s.s_total[b]);
+    csv += line;
+  }
+  jamvib::write_file_atomically(command.output, csv);
+  const nlohmann::json summary = {
+      {"command", "sq"}, {"input", frame.source}, {"timestep", frame.timestep}, {"particles", frame.size()},
+      {"phi", frame.packing_fraction()}, {"q_max", command.q_max}, {"bin_width", command.bin_width},
+      {"normalisation", "1/N; S = S_LL + S_SS + 2 S_mix"},
+      {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()}};
+  std::string path = command.output;
+  const auto dot = path.rfind('.');
+  path = (dot == std::string::npos ? path : path.substr(0, dot)) + ".json";
+  jamvib::write_file_atomically(path, summary.dump(2) + "\n");
+  return 0;
+}
+
 nlohmann::json density_json(const jamvib::BranchDensity& density) {
   auto point = [](const jamvib::JammingPoint& p) {
     return p.found ? nlohmann::json{{"phi", p.phi}, {"peak_slope", p.peak_slope}, {"grid_spacing", p.grid_spacing}}
@@ -169,6 +231,16 @@ int main(int argc, char** argv) {
   CLI::App* info = app.add_subcommand("info", "print the versions of jamvib, PETSc, SLEPc, MPI and BLAS/LAPACK as JSON");
   StructureCommand structure;
   add_structure(app, structure);
+  SqCommand sq;
+  CLI::App* sq_app = app.add_subcommand("sq", "partial structure factors S_LL, S_SS, S_mix and S(q) of one frame (seed Sec. III)");
+  sq_app->add_option("dumps", sq.dumps, "LAMMPS text dumps (plain or .gz, globs allowed)")->required();
+  sq_app->add_option("-o,--output", sq.output, "CSV table to write (one row per |q| bin)")->required();
+  sq_app->add_option("--step", sq.step, "timestep of the frame (default: the first)");
+  sq_app->add_option("--qmax", sq.q_max, "largest |q| (1/length)")->check(CLI::PositiveNumber);
+  sq_app->add_option("--dq", sq.bin_width, "width of the |q| bins")->check(CLI::PositiveNumber);
+  sq_app->add_option("--dim", sq.dimension, "2 or 3 (default: 2 when all z are equal)")->check(CLI::IsMember({0, 2, 3}));
+  sq_app->add_option("--large-types", sq.large_types, "atom types of the large species (default 1)");
+  sq_app->add_option("--small-types", sq.small_types, "atom types of the small species (default 2)");
   std::string jamming_table, jamming_on = "rigid", jamming_output;
   CLI::App* jamming = app.add_subcommand(
       "jamming", "phi_J and phi_uJ from a `jamvib structure` table: peak of dn/dphi by the five-point stencil");
@@ -193,6 +265,7 @@ int main(int argc, char** argv) {
     jamvib::PetscSession session(&petsc_argc, &petsc_argv_data);
     if (*info) return run_info(session);
     if (app.got_subcommand("structure")) return run_structure(session, structure);
+    if (*sq_app) return run_sq(session, sq);
     if (*jamming) {
       const jamvib::JammingReport report = jamvib::jamming_from_table(jamming_table, jamming_on);
       const nlohmann::json out = {{"table", jamming_table},
