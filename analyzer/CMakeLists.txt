@@ -9,6 +9,7 @@ add_library(jamvib_analyzer
   src/eigensolver.cpp
   src/frames.cpp
   src/jamming.cpp
+  src/nonaffine.cpp
   src/output.cpp
   src/structure.cpp
 )

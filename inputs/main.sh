@@ -40,7 +40,10 @@ echo "main.sh: [2/3] structure per frame (n_q, Z_q, rattlers, Q6 partials, press
 start=$(date +%s)
 "$build/analyzer/jamvib" structure "$stage/bidisperse/cycle.*.dump" -o "$stage/bidisperse/structure.csv" --quiet \
   || die "jamvib structure failed"
-echo "main.sh: [3/3] jamming and unjamming densities" >&2
+echo "main.sh: [3/3] jamming and unjamming densities; X_q against the phi_max frame" >&2
+densest=$(awk -F, 'NR > 1 && $2 > best {best = $2; step = $1} END {print step}' "$stage/bidisperse/structure.csv")
+"$build/analyzer/jamvib" chi "$stage/bidisperse/cycle.*.dump" --reference "$stage/bidisperse/cycle.$densest.dump" \
+  -o "$stage/bidisperse/chi.csv" || die "jamvib chi failed"
 "$build/analyzer/jamvib" jamming "$stage/bidisperse/structure.csv" -o "$stage/bidisperse/jamming.json" >/dev/null \
   || die "jamvib jamming failed"
 analysis_seconds=$(( $(date +%s) - start ))

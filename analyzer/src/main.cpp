@@ -12,12 +12,14 @@
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/frames.hpp"
 #include "jamvib/analyzer/jamming.hpp"
+#include "jamvib/analyzer/nonaffine.hpp"
 #include "jamvib/analyzer/output.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
 #include "jamvib/analyzer/structure.hpp"
 #include "jamvib/core/structure_factor.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 
@@ -206,6 +208,65 @@ int run_sq(const jamvib::PetscSession& session, const SqCommand& command) {
   return 0;
 }
 
+struct ChiCommand {
+  std::vector<std::string> dumps;
+  std::string reference, output;
+  long long reference_step = -1;
+  double cutoff = 0.0, radius_factor = 1.2;
+  bool contacts = false, current = false;
+  int dimension = 0;
+  jamvib::NonaffineOptions options;
+};
+
+// X_q per frame against one reference frame (e.g. the phi_max frame): frames over ranks.
+int run_chi(const jamvib::PetscSession& session, ChiCommand& command) {
+  if (command.cutoff > 0.0) {
+    command.options.region = jamvib::NonaffineOptions::Region::Cutoff;
+    command.options.value = command.cutoff;
+  } else if (command.contacts) {
+    command.options.region = jamvib::NonaffineOptions::Region::Contacts;
+  } else {
+    command.options.region = jamvib::NonaffineOptions::Region::Radius;
+    command.options.value = command.radius_factor;
+  }
+  command.options.neighbors_in_reference = !command.current;
+  jamvib::Frame reference;
+  {
+    jamvib::FrameStream stream({command.reference}, jamvib::ReadOptions{command.dimension});
+    bool found = false;
+    while (stream.next(reference))
+      if (command.reference_step < 0 || reference.timestep == command.reference_step) {
+        found = true;
+        break;
+      }
+    if (!found) throw jamvib::UsageError("no reference frame with timestep " + std::to_string(command.reference_step));
+  }
+  jamvib::FrameStream stream(command.dumps, jamvib::ReadOptions{command.dimension});
+  std::vector<std::array<double, 7>> rows;
+  jamvib::Frame frame;
+  for (std::size_t k = 0; stream.next(frame); ++k) {
+    rows.push_back({});
+    if (static_cast<int>(k % session.size()) != session.rank()) continue;
+    const jamvib::NonaffineResult r = jamvib::analyse_nonaffine(reference, frame, command.options);
+    rows.back() = {static_cast<double>(r.timestep), frame.packing_fraction(), r.total, r.large, r.small, r.mean,
+                   static_cast<double>(r.invalid)};
+  }
+  std::vector<double> packed(rows.size() * 7), gathered(rows.size() * 7);
+  for (std::size_t k = 0; k < rows.size(); ++k) std::copy(rows[k].begin(), rows[k].end(), packed.begin() + 7 * k);
+  MPI_Allreduce(packed.data(), gathered.data(), static_cast<int>(packed.size()), MPI_DOUBLE, MPI_SUM, session.comm());
+  if (session.rank() != 0) return 0;
+  std::string csv = "step,phi,X,X_L,X_S,mean_chi,invalid\n";
+  char line[512];
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const double* r = &gathered[7 * k];
+    std::snprintf(line, sizeof line, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%lld\n", static_cast<long long>(r[0]), r[1],
+                  r[2], r[3], r[4], r[5], static_cast<long long>(r[6]));
+    csv += line;
+  }
+  jamvib::write_file_atomically(command.output, csv);
+  return 0;
+}
+
 nlohmann::json density_json(const jamvib::BranchDensity& density) {
   auto point = [](const jamvib::JammingPoint& p) {
     return p.found ? nlohmann::json{{"phi", p.phi}, {"peak_slope", p.peak_slope}, {"grid_spacing", p.grid_spacing}}
@@ -231,6 +292,20 @@ int main(int argc, char** argv) {
   CLI::App* info = app.add_subcommand("info", "print the versions of jamvib, PETSc, SLEPc, MPI and BLAS/LAPACK as JSON");
   StructureCommand structure;
   add_structure(app, structure);
+  ChiCommand chi;
+  CLI::App* chi_app = app.add_subcommand("chi", "cumulative nonaffine parameter X, X_L, X_S per frame against a reference frame");
+  chi_app->add_option("dumps", chi.dumps, "frames to analyse (plain or .gz, globs allowed)")->required();
+  chi_app->add_option("--reference", chi.reference, "dump holding the reference frame (e.g. phi_max)")->required();
+  chi_app->add_option("--reference-step", chi.reference_step, "timestep of the reference frame (default: its first)");
+  chi_app->add_option("-o,--output", chi.output, "CSV table to write")->required();
+  chi_app->add_option("--cutoff", chi.cutoff, "neighbourhood: closer than this distance");
+  chi_app->add_option("--radius", chi.radius_factor, "neighbourhood: closer than F (r_i + r_j) (default 1.2)");
+  chi_app->add_flag("--contacts", chi.contacts, "neighbourhood: the contacts");
+  chi_app->add_flag("--current", chi.current, "choose neighbours in the current frame, not the reference");
+  chi_app->add_flag("--normalize", chi.options.normalize, "divide chi by the number of neighbours");
+  chi_app->add_option("--dim", chi.dimension, "2 or 3 (default: 2 when all z are equal)")->check(CLI::IsMember({0, 2, 3}));
+  chi_app->add_option("--large-types", chi.options.large_types, "atom types of the large species (default 1)");
+  chi_app->add_option("--small-types", chi.options.small_types, "atom types of the small species (default 2)");
   SqCommand sq;
   CLI::App* sq_app = app.add_subcommand("sq", "partial structure factors S_LL, S_SS, S_mix and S(q) of one frame (seed Sec. III)");
   sq_app->add_option("dumps", sq.dumps, "LAMMPS text dumps (plain or .gz, globs allowed)")->required();
@@ -266,6 +341,7 @@ int main(int argc, char** argv) {
     if (*info) return run_info(session);
     if (app.got_subcommand("structure")) return run_structure(session, structure);
     if (*sq_app) return run_sq(session, sq);
+    if (*chi_app) return run_chi(session, chi);
     if (*jamming) {
       const jamvib::JammingReport report = jamvib::jamming_from_table(jamming_table, jamming_on);
       const nlohmann::json out = {{"table", jamming_table},

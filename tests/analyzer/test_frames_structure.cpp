@@ -13,6 +13,7 @@
 
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/frames.hpp"
+#include "jamvib/analyzer/nonaffine.hpp"
 #include "jamvib/analyzer/structure.hpp"
 
 namespace {
@@ -28,14 +29,16 @@ class LammpsFrame : public ::testing::Test {
   static void SetUpTestSuite() {
     const std::string input = scratch("frame.in");
     std::ofstream in(input);
-    in << "units lj\ndimension 2\natom_style sphere\natom_modify map array\nboundary p p p\ncomm_modify vel yes\n"
+    in << "units lj\ndimension 2\natom_style sphere\natom_modify map array\nboundary p p p\n"
+          "comm_modify vel yes cutoff 4.0\n"
           "region box block 0 32 0 32 -0.5 0.5\ncreate_box 2 box\ncreate_atoms 1 random 200 4821 NULL\n"
           "create_atoms 2 random 200 9137 NULL\nset type 1 diameter 2.0\nset type 2 diameter 1.46\n"
           "set group all density 1.0\npair_style gran/hooke 1.0 NULL 0.5 NULL 0.0 0\npair_coeff * *\n"
           "neighbor 0.3 bin\nfix integrate all nve/sphere\nfix damp all viscous 1.0\nfix flat all enforce2d\n"
           "timestep 0.02\nvelocity all create 0.5 11\nrun 300\n"
           "plugin load " JAMVIB_PLUGIN_FILE "\ncompute co all contactorder/atom\n"
-          "dump a all custom 100 " << scratch("plain.dump") << " id type x y radius c_co[1] c_co[2] c_co[3] c_co[4] c_co[5]\n"
+          "compute na all nonaffine/atom radius 1.2 reference now\n"
+          "dump a all custom 100 " << scratch("plain.dump") << " id type x y radius c_co[1] c_co[2] c_co[3] c_co[4] c_co[5] c_na[1]\n"
           "dump_modify a format float %.17g\n"
           "dump b all custom 100 " << scratch("scaled.dump") << " radius xs ys type id\ndump_modify b format float %.17g\n"
           "dump c all custom 100 " << scratch("unwrapped.dump.gz") << " id xu yu diameter type\ndump_modify c format float %.17g\n"
@@ -104,6 +107,38 @@ TEST_F(LammpsFrame, WarnsOnceAboutDefaultPrecision) {
   EXPECT_EQ(fine.precision_warning(), "");
 }
 
+// χ between the first and the last frame equals compute nonaffine/atom defined at the first.
+TEST_F(LammpsFrame, NonaffineEqualsThePluginCompute) {
+  const auto frames = read_all(scratch("plain.dump"));
+  const jamvib::NonaffineResult result = jamvib::analyse_nonaffine(frames.front(), frames.back(), {});
+  std::ifstream dump(scratch("plain.dump"));
+  std::string line;
+  std::vector<double> plugin;
+  int items = 0;
+  while (std::getline(dump, line)) {
+    if (line.rfind("ITEM: ATOMS", 0) == 0) {
+      ++items;
+      plugin.clear();
+      continue;
+    }
+    if (items == 3 && line.rfind("ITEM", 0) != 0) {
+      std::istringstream row(line);
+      std::vector<double> values;
+      for (double v; row >> v;) values.push_back(v);
+      plugin.push_back(values.back());
+    }
+  }
+  ASSERT_EQ(plugin.size(), result.chi.size());
+  double total = 0.0;
+  for (size_t k = 0; k < plugin.size(); ++k) {
+    EXPECT_NEAR(result.chi[k], plugin[k], 1e-12 * (1.0 + plugin[k])) << "atom " << frames.back().ids[k];
+    total += plugin[k];
+  }
+  EXPECT_GT(total, 0.0);
+  EXPECT_NEAR(result.total, total, 1e-10 * total);
+  EXPECT_NEAR(result.large + result.small, result.total, 1e-12 * total);
+}
+
 // The analyzer's structure equals compute contactorder/atom on the same frame.
 TEST_F(LammpsFrame, StructureEqualsThePluginCompute) {
   const auto frames = read_all(scratch("plain.dump"));
@@ -135,7 +170,7 @@ TEST_F(LammpsFrame, StructureEqualsThePluginCompute) {
     EXPECT_EQ(per_atom.contacts[k], plugin[k][6]) << "atom " << last.ids[k];
     EXPECT_NEAR(per_atom.order_same[k], plugin[k][7], 1e-12) << "atom " << last.ids[k];
     EXPECT_NEAR(per_atom.order_other[k], plugin[k][8], 1e-12) << "atom " << last.ids[k];
-    EXPECT_EQ(per_atom.rattler[k], plugin[k][9]) << "atom " << last.ids[k];
+    EXPECT_EQ(per_atom.rattler[k], plugin[k][9]) << "atom " << last.ids[k];  // column 10 is chi
     contacts += static_cast<int>(plugin[k][6]);
   }
   EXPECT_GT(contacts, 100);

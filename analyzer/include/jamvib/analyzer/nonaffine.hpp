@@ -1,0 +1,30 @@
+#pragma once
+// χ of every atom of a frame against a reference frame (matched by atom id), with the
+// same kernel and options as the plugin's compute nonaffine/atom; the cumulative
+// X = Σ χ per species (seed, Supplemental Sec. VI).
+
+#include <vector>
+
+#include "jamvib/analyzer/frames.hpp"
+
+namespace jamvib {
+
+struct NonaffineOptions {
+  enum class Region { Cutoff, Radius, Contacts } region = Region::Radius;
+  double value = 1.2;              // cutoff length, or F of F (r_i + r_j)
+  bool neighbors_in_reference = true;
+  bool normalize = false;
+  int minimum_neighbors = 0;       // 0: d
+  std::vector<int> large_types{1}, small_types{2};
+};
+
+struct NonaffineResult {
+  std::int64_t timestep = 0;
+  double total = 0.0, large = 0.0, small = 0.0, mean = 0.0;
+  long invalid = 0;
+  std::vector<double> chi;         // per atom in the frame's order (0 when invalid)
+};
+
+NonaffineResult analyse_nonaffine(const Frame& reference, const Frame& frame, const NonaffineOptions& options);
+
+}  // namespace jamvib

@@ -1,0 +1,105 @@
+#include "jamvib/analyzer/nonaffine.hpp"
+
+#include <algorithm>
+#include <unordered_map>
+
+#include "jamvib/analyzer/errors.hpp"
+#include "jamvib/core/contact_order.hpp"
+#include "jamvib/core/contact_search.hpp"
+#include "jamvib/core/nonaffine.hpp"
+
+namespace jamvib {
+
+namespace {
+
+template <int Dim>
+core::Box<Dim> box_of(const Frame& frame) {
+  core::Box<Dim> box;
+  for (int d = 0; d < Dim; ++d) {
+    box.lo[d] = frame.box.lo[d];
+    box.length[d] = frame.box.length[d];
+    box.periodic[d] = frame.box.periodic[d];
+  }
+  return box;
+}
+
+template <int Dim>
+NonaffineResult analyse(const Frame& reference, const Frame& frame, const NonaffineOptions& options) {
+  const int n = static_cast<int>(frame.size());
+  std::unordered_map<std::int64_t, int> in_reference;
+  for (int k = 0; k < static_cast<int>(reference.size()); ++k) in_reference[reference.ids[k]] = k;
+  std::vector<int> partner(n);
+  for (int i = 0; i < n; ++i) {
+    auto found = in_reference.find(frame.ids[i]);
+    if (found == in_reference.end())
+      throw InputError(frame.source, 0, "atom id " + std::to_string(frame.ids[i]) + " is absent from the reference frame");
+    partner[i] = found->second;
+  }
+  const core::Box<Dim> now = box_of<Dim>(frame), then = box_of<Dim>(reference);
+  std::vector<core::Vector<Dim>> x(n), x0(n);
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < Dim; ++d) {
+      x[i][d] = frame.positions[i][d];
+      x0[i][d] = reference.positions[partner[i]][d];
+    }
+  // Ω as a contact search with scaled radii: a cutoff C is a contact of radius C/2 discs;
+  // F (r_i + r_j) one of radius F r_i discs.
+  std::vector<double> reach(n);
+  for (int i = 0; i < n; ++i) {
+    const double r = frame.radii[i];
+    reach[i] = options.region == NonaffineOptions::Region::Cutoff ? 0.5 * options.value
+               : options.region == NonaffineOptions::Region::Radius ? options.value * r
+                                                                    : r;
+  }
+  core::ContactGraph<Dim> neighbours;
+  try {
+    core::find_contacts(options.neighbors_in_reference ? x0 : x, reach, options.neighbors_in_reference ? then : now, 0.0,
+                        neighbours);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(frame.source, 0, error.what());
+  }
+  NonaffineResult result;
+  result.timestep = frame.timestep;
+  result.chi.assign(n, 0.0);
+  core::NonaffineFitter<Dim> fitter;
+  const int minimum = options.minimum_neighbors > 0 ? options.minimum_neighbors : Dim;
+  long valid = 0;
+  for (int i = 0; i < n; ++i) {
+    fitter.clear();
+    for (auto c = neighbours.begin(i); c != neighbours.end(i); ++c) {
+      const int j = c->neighbor;
+      fitter.add(then.minimum_image(x0[j] - x0[i]), now.minimum_image(x[j] - x[i]));
+    }
+    const core::NonaffineFit<Dim> fit = fitter.fit();
+    if (!fit.valid || fit.neighbors < minimum) {
+      ++result.invalid;
+      continue;
+    }
+    const double chi = options.normalize ? fit.chi / fit.neighbors : fit.chi;
+    result.chi[i] = chi;
+    result.total += chi;
+    const int type = frame.types[i];
+    if (std::find(options.large_types.begin(), options.large_types.end(), type) != options.large_types.end())
+      result.large += chi;
+    else if (std::find(options.small_types.begin(), options.small_types.end(), type) != options.small_types.end())
+      result.small += chi;
+    ++valid;
+  }
+  result.mean = valid > 0 ? result.total / valid : 0.0;
+  return result;
+}
+
+}  // namespace
+
+NonaffineResult analyse_nonaffine(const Frame& reference, const Frame& frame, const NonaffineOptions& options) {
+  if (reference.size() != frame.size())
+    throw InputError(frame.source, 0, "frame has " + std::to_string(frame.size()) + " atoms, the reference " +
+                                          std::to_string(reference.size()));
+  if (reference.dimension != frame.dimension)
+    throw InputError(frame.source, 0, "frame is " + std::to_string(frame.dimension) + "d, the reference " +
+                                          std::to_string(reference.dimension) + "d");
+  if (!(options.value > 0.0)) throw UsageError("the neighbourhood size must be positive");
+  return frame.dimension == 2 ? analyse<2>(reference, frame, options) : analyse<3>(reference, frame, options);
+}
+
+}  // namespace jamvib
