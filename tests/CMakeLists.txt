@@ -39,6 +39,11 @@ if(JAMVIB_BUILD_ANALYZER)
       JAMVIB_PLUGIN_FILE="$<TARGET_FILE:jamvibplugin>" JAMVIB_LAMMPS_BINARY="${LAMMPS_BINARY}")
     add_dependencies(test_analyzer_frames jamvibplugin)
     gtest_discover_tests(test_analyzer_frames PROPERTIES LABELS analyzer)
+
+    add_test(NAME analyzer.frames_over_ranks
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_frames_over_ranks.sh ${LAMMPS_BINARY}
+                     $<TARGET_FILE:jamvib> ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
+    set_tests_properties(analyzer.frames_over_ranks PROPERTIES PROCESSORS 2 LABELS "analyzer;mpi")
   endif()
 
   add_executable(test_analyzer_mpi analyzer/test_slepc_chain.cpp)
