@@ -79,3 +79,7 @@ add_test(NAME toolchain.build_lammps_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/toolchain/test_build_lammps_errors.sh
                  ${PROJECT_SOURCE_DIR}/cmake/build-lammps.sh)
 set_tests_properties(toolchain.build_lammps_errors PROPERTIES LABELS toolchain)
+
+# Benchmarks: built with the project, run by tests/benchmarks/run.sh, never by ctest.
+add_executable(bench_structure_factor benchmarks/bench_structure_factor.cpp)
+target_link_libraries(bench_structure_factor PRIVATE jamvib::core)

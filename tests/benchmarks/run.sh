@@ -74,3 +74,12 @@ compare "fix deform/cosine vs fix deform variable" "$here/deform_cosine.lmp" cos
 compare "compute contactorder/atom vs hexorder/atom (nnn 6), every step" "$here/contactorder.lmp" contactorder hexorder none
 compare "compute contactorder/atom vs contact/atom, every step" "$here/contactorder.lmp" contactorder contact none
 compare "compute nonaffine/atom vs fix nonaffine/displacement d2min, every step" "$here/nonaffine.lmp" nonaffine stock none
+
+# S(q) of a 3000-disc frame up to q_max = 20/r_L: recurrences vs the direct cos/sin sum.
+if [[ -z "$only" || "sq" == *"$only"* || "structure factor" == *"$only"* ]]; then
+  echo "benchmark: S(q) recurrences vs direct sum" >&2
+  read -r n om omin omax pm pmin pmax ratio worst < <("$build/tests/bench_structure_factor" 3000 "$repeats")
+  printf '| %s | S(q) to q_max = 20/r_L: jamvib recurrences vs direct cos/sin sum (max |ΔS| %s) | `tests/benchmarks/run.sh%s` | %s | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
+    "$(date -u +%F)" "$worst" "$flag" "$n" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
+  echo "S(q): ratio $ratio (medians $om s vs $pm s, max |dS| $worst)" >&2
+fi
