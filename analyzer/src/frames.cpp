@@ -66,11 +66,14 @@ std::int64_t first_timestep(const std::string& path) {
   GzipBuffer buffer(path);
   if (!buffer.ok()) throw InputError(path, 0, "cannot open");
   std::istream in(&buffer);
-  std::string item;
-  std::int64_t step = 0;
-  if (!std::getline(in, item) || item.rfind("ITEM: TIMESTEP", 0) != 0 || !(in >> step))
-    throw InputError(path, 1, "not a LAMMPS text dump: expected 'ITEM: TIMESTEP' and a timestep");
-  return step;
+  core::DumpFrameReader reader(in);
+  core::DumpFrame frame;
+  try {
+    if (!reader.next(frame)) throw InputError(path, 1, "not a LAMMPS text dump: the file is empty");
+  } catch (const core::DumpFormatError& error) {
+    throw InputError(path, error.line(), "not a LAMMPS text dump: " + error.message());
+  }
+  return frame.timestep;
 }
 
 }  // namespace
@@ -122,6 +125,7 @@ bool FrameStream::next(Frame& frame) {
       throw InputError(file, 0, "non-periodic boundary along " + std::string(1, "xyz"[d]) + ": the analyses need a periodic box");
   frame.source = file;
   frame.timestep = raw.timestep;
+  frame.time = raw.time;
   frame.ids = std::move(raw.ids);
   frame.types = raw.types.empty() ? std::vector<int>(frame.ids.size(), 1) : std::move(raw.types);
   frame.positions = std::move(raw.positions);
@@ -140,6 +144,11 @@ bool FrameStream::next(Frame& frame) {
         if (x[2] != frame.positions.front()[2]) dimension = 3;
   }
   frame.dimension = dimension;
+  if (dimension_ == 0) dimension_ = dimension;
+  if (dimension != dimension_)
+    throw InputError(file, 0, "the frame at timestep " + std::to_string(frame.timestep) + " is " +
+                                  std::to_string(dimension) + "d, earlier frames are " + std::to_string(dimension_) +
+                                  "d (use --dim to force one)");
   std::unordered_set<std::int64_t> seen;
   seen.reserve(frame.ids.size());
   for (std::size_t k = 0; k < frame.ids.size(); ++k) {

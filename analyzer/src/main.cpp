@@ -87,7 +87,7 @@ int run_structure(const jamvib::PetscSession& session, StructureCommand& command
   }
   if (!command.quiet && session.rank() == 0) std::cerr << "\rstructure: " << rows.size() << " frames\n";
   // Each rank filled its own rows; the others are zero, so a sum gathers them.
-  const int width = 4 + static_cast<int>(jamvib::core::ContactSummary::kSize) + 2;
+  const int width = 5 + static_cast<int>(jamvib::core::ContactSummary::kSize) + 2;
   std::vector<double> packed(rows.size() * width, 0.0), gathered(packed.size(), 0.0);
   for (std::size_t k = 0; k < rows.size(); ++k) {
     if (static_cast<int>(k % session.size()) != session.rank()) continue;
@@ -97,8 +97,9 @@ int run_structure(const jamvib::PetscSession& session, StructureCommand& command
     row[1] = r.dimension;
     row[2] = static_cast<double>(r.particles);
     row[3] = r.phi;
+    row[4] = r.time;
     const auto summary = r.summary.as_array();
-    std::copy(summary.begin(), summary.end(), row + 4);
+    std::copy(summary.begin(), summary.end(), row + 5);
     row[width - 2] = r.isostatic_excess;
     row[width - 1] = r.pressure;
   }
@@ -110,10 +111,11 @@ int run_structure(const jamvib::PetscSession& session, StructureCommand& command
     r.dimension = static_cast<int>(row[1]);
     r.particles = static_cast<std::size_t>(row[2]);
     r.phi = row[3];
+    r.time = row[4];
     auto& s = r.summary;
     double* fields[] = {&s.q, &s.q_ll, &s.q_ss, &s.q_ls, &s.q_sl, &s.z_mean, &s.z_large, &s.z_small, &s.n_large,
                         &s.n_small, &s.rigid_large, &s.rigid_small, &s.z_rigid, &s.contacts};
-    for (std::size_t f = 0; f < jamvib::core::ContactSummary::kSize; ++f) *fields[f] = row[4 + f];
+    for (std::size_t f = 0; f < jamvib::core::ContactSummary::kSize; ++f) *fields[f] = row[5 + f];
     r.isostatic_excess = row[width - 2];
     r.pressure = row[width - 1];
   }

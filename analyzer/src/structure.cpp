@@ -59,6 +59,7 @@ StructureResult analyse(const Frame& frame, const StructureOptions& options, Str
   }
   StructureResult result;
   result.timestep = frame.timestep;
+  result.time = frame.time;
   result.dimension = Dim;
   result.particles = frame.size();
   result.phi = frame.packing_fraction();
@@ -79,14 +80,24 @@ StructureResult analyse_structure(const Frame& frame, const StructureOptions& op
 
 }  // namespace jamvib
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
 namespace jamvib {
 
+namespace {
+std::string time_text(double time) {  // empty when the dump did not say
+  if (std::isnan(time)) return "";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", time);
+  return text;
+}
+}  // namespace
+
 std::string structure_csv(const std::vector<StructureResult>& rows) {
   std::string csv =
-      "step,phi,phi_hat,branch,n_L,n_S,Z,Z_L,Z_S,rigid_L,rigid_S,Z_rigid,Z_minus_Ziso,Q6,Q6_LL,Q6_SS,Q6_LS,Q6_SL,"
+      "step,time,phi,phi_hat,branch,n_L,n_S,Z,Z_L,Z_S,rigid_L,rigid_S,Z_rigid,Z_minus_Ziso,Q6,Q6_LL,Q6_SS,Q6_LS,Q6_SL,"
       "contacts,pressure\n";
   std::size_t densest = 0;
   for (std::size_t k = 0; k < rows.size(); ++k)
@@ -98,9 +109,9 @@ std::string structure_csv(const std::vector<StructureResult>& rows) {
     const bool compression = k <= densest;
     const core::ContactSummary& s = r.summary;
     std::snprintf(line, sizeof line,
-                  "%lld,%.17g,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
+                  "%lld,%s,%.17g,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
                   "%.17g,%.17g,%.17g\n",
-                  static_cast<long long>(r.timestep), r.phi, compression ? r.phi - phi_max : phi_max - r.phi,
+                  static_cast<long long>(r.timestep), time_text(r.time).c_str(), r.phi, compression ? r.phi - phi_max : phi_max - r.phi,
                   compression ? "compression" : "decompression", s.n_large, s.n_small, s.z_mean, s.z_large, s.z_small,
                   s.rigid_large, s.rigid_small, s.z_rigid, r.isostatic_excess, s.q, s.q_ll, s.q_ss, s.q_ls, s.q_sl,
                   s.contacts, r.pressure);

@@ -223,6 +223,11 @@ TEST(FrameStream, BadInputNamesFileLineAndExpectation) {
                       atoms + "1 1 1 1 0.5\n2 1 2 2 0.5\n",
          "non-periodic");
   expect("empty", "", "not a LAMMPS text dump");
+  expect("dimensions",
+         std::string(kHead) + atoms.substr(0, atoms.size() - 1) + "\n1 1 1 1 0.5\n2 1 2 2 0.5\n" +
+             "ITEM: TIMESTEP\n6\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+             "ITEM: ATOMS id type x y z radius\n1 1 1 1 1 0.5\n2 1 2 2 3 0.5\n",
+         "earlier frames are 2d");
   expect("garbage", std::string(kHead) + atoms + "1 1 one 1 0.5\n2 1 2 2 0.5\n", "expected numbers");
   EXPECT_THROW(jamvib::FrameStream({scratch("does-not-exist-*.dump")}), jamvib::InputError);
 }

@@ -1,6 +1,7 @@
 // The dump frame parser on good and malformed text: errors name the line, never crash.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "jamvib/core/contact_graph.hpp"
@@ -42,6 +43,17 @@ TEST(DumpFrame, ReadsScaledAndDiameterColumns) {
   EXPECT_EQ(frame.types[1], 2);
   EXPECT_FALSE(frame.has_z);
   EXPECT_FALSE(reader.next(frame));
+}
+
+TEST(DumpFrame, ReadsTheTimeItem) {
+  std::istringstream in(std::string("ITEM: TIME\n12.5\n") + kHead + "1\n" + kBox + "ITEM: ATOMS id x y\n3 1 2\n" +
+                        kHead + "1\n" + kBox + "ITEM: ATOMS id x y\n3 1 2\n");
+  DumpFrameReader reader(in);
+  DumpFrame frame;
+  ASSERT_TRUE(reader.next(frame));
+  EXPECT_DOUBLE_EQ(frame.time, 12.5);
+  ASSERT_TRUE(reader.next(frame));
+  EXPECT_TRUE(std::isnan(frame.time));  // this frame did not say
 }
 
 TEST(DumpFrame, MalformedTextIsAnErrorAtItsLine) {

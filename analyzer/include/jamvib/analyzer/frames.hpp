@@ -17,6 +17,7 @@ namespace jamvib {
 struct Frame {
   std::string source;        // file it came from
   std::int64_t timestep = 0;
+  double time = 0.0;         // NaN unless the dump carries ITEM: TIME
   int dimension = 2;
   core::Box<3> box;          // lo, length, periodic (z unused in 2d)
   std::vector<std::int64_t> ids;
@@ -54,6 +55,7 @@ class FrameStream {
   std::unique_ptr<Open> open_;
   ReadOptions options_;
   std::string precision_warning_;
+  int dimension_ = 0;        // of the first frame: all must match
 };
 
 }  // namespace jamvib

@@ -21,6 +21,7 @@ struct StructureOptions {
 
 struct StructureResult {
   std::int64_t timestep = 0;
+  double time = 0.0;                 // NaN when the dump has no ITEM: TIME
   int dimension = 2;
   std::size_t particles = 0;
   double phi = 0.0;

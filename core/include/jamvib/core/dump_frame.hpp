@@ -30,6 +30,7 @@ class DumpFormatError : public std::runtime_error {
 
 struct DumpFrame {
   std::int64_t timestep = 0;
+  double time = std::nan("");          // from ITEM: TIME (dump_modify time yes), else NaN
   std::array<double, 3> lo{}, hi{};
   std::array<bool, 3> periodic{};
   bool has_z = false;                  // a z (zs, zu) column was present
@@ -49,6 +50,11 @@ class DumpFrameReader {
   bool next(DumpFrame& frame) {
     std::string line;
     if (!read_line(line, /*allow_eof=*/true)) return false;
+    frame.time = std::nan("");
+    if (line.rfind("ITEM: TIME", 0) == 0 && line.rfind("ITEM: TIMESTEP", 0) != 0) {
+      frame.time = number<double>("a time");
+      read_line(line);
+    }
     expect(line, "ITEM: TIMESTEP");
     frame.timestep = number<std::int64_t>("a timestep");
     read_line(line);
