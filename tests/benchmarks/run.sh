@@ -83,3 +83,28 @@ if [[ -z "$only" || "sq" == *"$only"* || "structure factor" == *"$only"* ]]; the
     "$(date -u +%F)" "$worst" "$flag" "$n" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
   echo "S(q): ratio $ratio (medians $om s vs $pm s, max |dS| $worst)" >&2
 fi
+
+# jamvib structure: frames per second at N = 3000 (10 copies of a frame) and N = 10^6.
+if [[ -z "$only" || "structure" == *"$only"* ]]; then
+  for n in 3000 1000000; do
+    (cd "$work" && "$lmp" -nocite -screen none -log none -in "$here/frames.lmp" -var N "$n" -var out "frames$n" >/dev/null)
+    copies=$([ "$n" = 3000 ] && echo 10 || echo 1)
+    files=()
+    for ((c = 0; c < copies; c++)); do
+      sed "2s/.*/$c/" "$work/frames$n.dump" > "$work/frames$n.$c.dump"
+      files+=("$work/frames$n.$c.dump")
+    done
+    times=()
+    for ((i = 0; i < repeats; i++)); do
+      start=$(date +%s.%N)
+      "$build/analyzer/jamvib" structure "${files[@]}" -o "$work/structure.csv" --quiet
+      times+=("$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN {print b - a}')")
+    done
+    read -r m mn mx < <(stats "${times[@]}")
+    rate=$(awk -v f="$copies" -v t="$m" 'BEGIN {printf "%.3g", f / t}')
+    printf '| %s | jamvib structure (read + contacts + rattlers + Q6 partials), %s frame(s): %s frames/s | `tests/benchmarks/run.sh%s` | %s | - | %s | %.4g [%.4g–%.4g] | - | - |\n' \
+      "$(date -u +%F)" "$copies" "$rate" "$flag" "$n" "$machine" "$m" "$mn" "$mx" >> "$results"
+    echo "structure N=$n: $rate frames/s (median $m s for $copies frames)" >&2
+    rm -f "$work"/frames$n*.dump
+  done
+fi
