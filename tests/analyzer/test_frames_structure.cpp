@@ -56,6 +56,27 @@ class LammpsFrame : public ::testing::Test {
   }
 };
 
+// The numbers of every atom row of a dump's last (here: third) frame, as written.
+std::vector<std::vector<double>> last_frame_rows(const std::string& path) {
+  std::ifstream dump(path);
+  std::string line;
+  std::vector<std::vector<double>> rows;
+  bool in_atoms = false;
+  while (std::getline(dump, line)) {
+    if (line.rfind("ITEM:", 0) == 0) {
+      in_atoms = line.rfind("ITEM: ATOMS", 0) == 0;
+      if (in_atoms) rows.clear();
+      continue;
+    }
+    if (!in_atoms) continue;
+    std::istringstream row(line);
+    std::vector<double> values;
+    for (double v; row >> v;) values.push_back(v);
+    rows.push_back(values);
+  }
+  return rows;
+}
+
 std::vector<jamvib::Frame> read_all(const std::string& pattern) {
   jamvib::FrameStream stream({pattern});
   std::vector<jamvib::Frame> frames;
@@ -111,23 +132,8 @@ TEST_F(LammpsFrame, WarnsOnceAboutDefaultPrecision) {
 TEST_F(LammpsFrame, NonaffineEqualsThePluginCompute) {
   const auto frames = read_all(scratch("plain.dump"));
   const jamvib::NonaffineResult result = jamvib::analyse_nonaffine(frames.front(), frames.back(), {});
-  std::ifstream dump(scratch("plain.dump"));
-  std::string line;
   std::vector<double> plugin;
-  int items = 0;
-  while (std::getline(dump, line)) {
-    if (line.rfind("ITEM: ATOMS", 0) == 0) {
-      ++items;
-      plugin.clear();
-      continue;
-    }
-    if (items == 3 && line.rfind("ITEM", 0) != 0) {
-      std::istringstream row(line);
-      std::vector<double> values;
-      for (double v; row >> v;) values.push_back(v);
-      plugin.push_back(values.back());
-    }
-  }
+  for (const auto& row : last_frame_rows(scratch("plain.dump"))) plugin.push_back(row.back());  // c_na[1]
   ASSERT_EQ(plugin.size(), result.chi.size());
   double total = 0.0;
   for (size_t k = 0; k < plugin.size(); ++k) {
@@ -146,23 +152,7 @@ TEST_F(LammpsFrame, StructureEqualsThePluginCompute) {
   jamvib::StructurePerAtom per_atom;
   const jamvib::StructureResult result = jamvib::analyse_structure(last, jamvib::StructureOptions{}, &per_atom);
   // The plugin's per-atom columns, straight from the dump text.
-  std::ifstream dump(scratch("plain.dump"));
-  std::string line;
-  std::vector<std::vector<double>> plugin;
-  int items = 0;
-  while (std::getline(dump, line)) {
-    if (line.rfind("ITEM: ATOMS", 0) == 0) {
-      ++items;
-      plugin.clear();
-      continue;
-    }
-    if (items == 3 && line.rfind("ITEM", 0) != 0) {
-      std::istringstream row(line);
-      std::vector<double> values;
-      for (double v; row >> v;) values.push_back(v);
-      plugin.push_back(values);
-    }
-  }
+  const std::vector<std::vector<double>> plugin = last_frame_rows(scratch("plain.dump"));
   ASSERT_EQ(plugin.size(), last.size());
   int contacts = 0;
   for (size_t k = 0; k < plugin.size(); ++k) {
