@@ -7,6 +7,7 @@ find_package(ZLIB REQUIRED)
 add_library(jamvib_analyzer
   src/petsc_session.cpp
   src/eigensolver.cpp
+  src/dynamical_matrix.cpp
   src/frames.cpp
   src/jamming.cpp
   src/nonaffine.cpp

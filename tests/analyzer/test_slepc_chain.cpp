@@ -89,3 +89,81 @@ TEST_F(SlepcChain, RejectsImpossibleRequest) {
   EXPECT_THROW(jamvib::solve_lowest(matrix, request), jamvib::UsageError);
   MatDestroy(&matrix);
 }
+
+#include <Eigen/Dense>
+
+#include <random>
+
+#include "jamvib/analyzer/dynamical_matrix.hpp"
+#include "jamvib/core/contact_order.hpp"
+#include "jamvib/core/contact_search.hpp"
+#include "jamvib/core/hessian.hpp"
+
+namespace {
+// A triangular crystal of overlapping discs (spacing 1.96, radius 1), perturbed by 1% of
+// the spacing (same on every rank): rigid, with only the two translations as zero modes.
+jamvib::Frame perturbed_crystal(int cells, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.0196, 0.0196);
+  jamvib::Frame frame;
+  const double a = 1.96, h = a * std::sqrt(3.0) / 2.0;
+  for (int row = 0; row < 2 * cells; ++row)
+    for (int col = 0; col < cells; ++col) {
+      frame.ids.push_back(static_cast<std::int64_t>(frame.ids.size()) + 1);
+      frame.types.push_back(1);
+      frame.radii.push_back(1.0);
+      frame.positions.push_back({a * (col + 0.5 * (row % 2)) + u(rng), h * row + u(rng), 0.0});
+    }
+  frame.box.length = jamvib::core::Vector<3>(a * cells, 2 * h * cells, 1.0);
+  frame.box.periodic = {true, true, true};
+  frame.dimension = 2;
+  return frame;
+}
+}  // namespace
+
+// The distributed PETSc assembly has the spectrum of the dense matrix built from the same
+// core blocks (rattler removal included). The unstressed matrix is positive semi-definite,
+// so the lowest eigenvalues are well posed.
+TEST_F(SlepcChain, DynamicalMatrixMatchesDenseAssembly) {
+  // Degenerate null spaces (floppy modes) are a separate solver problem (issue 7).
+  const jamvib::Frame frame = perturbed_crystal(8, 21);
+  jamvib::DynamicalMatrixOptions options;
+  options.stressed = false;
+  const jamvib::DynamicalMatrix dynamical(PETSC_COMM_WORLD, frame, options);
+
+  // Dense reference from the core kernels alone.
+  std::vector<jamvib::core::Vector<2>> x;
+  for (const auto& p : frame.positions) x.emplace_back(p[0], p[1]);
+  jamvib::core::Box<2> box;
+  box.length = jamvib::core::Vector<2>(frame.box.length[0], frame.box.length[1]);
+  box.periodic = {true, true};
+  jamvib::core::ContactGraph<2> graph;
+  jamvib::core::find_contacts(x, frame.radii, box, 0.0, graph);
+  const std::vector<char> rattler = jamvib::core::rattler_mask(graph, 3);
+  std::vector<int> row(frame.size(), -1);
+  int rows = 0;
+  for (std::size_t i = 0; i < frame.size(); ++i)
+    if (!rattler[i]) row[i] = rows++;
+  ASSERT_EQ(static_cast<int>(dynamical.particles().size()), rows);
+  ASSERT_GT(rows, 20);
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(2 * rows, 2 * rows);
+  jamvib::core::for_each_block(graph, 1.0, false, rattler, [&](int i, int j, const jamvib::core::Block<2>& b) {
+    dense.block<2, 2>(2 * row[i], 2 * row[j]) += b;
+  });
+  PetscReal frobenius = 0.0;
+  jamvib_petsc_check(MatNorm(dynamical.matrix(), NORM_FROBENIUS, &frobenius));
+  EXPECT_NEAR(frobenius, dense.norm(), 1e-12 * dense.norm());
+
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(dense);
+  jamvib::LowestRequest request;
+  request.count = 12;
+  request.tolerance = 1e-12;
+  const jamvib::EigenSolution solution = jamvib::solve_lowest(dynamical.matrix(), request);
+  ASSERT_EQ(solution.eigenvalues.size(), 12u);
+  const double scale = eigen.eigenvalues().maxCoeff();
+  for (int k = 0; k < 12; ++k) EXPECT_NEAR(solution.eigenvalues[k], eigen.eigenvalues()[k], 1e-9 * scale) << "k = " << k;
+  EXPECT_LT(solution.max_relative_residual(), 1e-10);
+  // Two translations are exact zero modes of any periodic contact network.
+  EXPECT_NEAR(solution.eigenvalues[0], 0.0, 1e-9 * scale);
+  EXPECT_NEAR(solution.eigenvalues[1], 0.0, 1e-9 * scale);
+}

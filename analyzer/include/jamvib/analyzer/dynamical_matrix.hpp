@@ -1,0 +1,41 @@
+#pragma once
+// The sparse dynamical matrix of a frame in PETSc (AIJ with block size d, preallocated
+// exactly, block rows distributed over the ranks of the communicator), from the contact
+// graph of the core kernels (core/hessian.hpp). Unit masses (the seed paper's choice).
+
+#include <petscmat.h>
+
+#include <vector>
+
+#include "jamvib/analyzer/frames.hpp"
+
+namespace jamvib {
+
+struct DynamicalMatrixOptions {
+  double stiffness = 1.0;       // k_n
+  bool stressed = true;         // keep the (f/r)(I − n n) term
+  bool remove_rattlers = true;  // drop rattlers (their zero modes) before assembly
+  int minimum_contacts = 0;     // rattler threshold; 0: d + 1
+};
+
+class DynamicalMatrix {
+ public:
+  DynamicalMatrix(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& options);
+  ~DynamicalMatrix();
+  DynamicalMatrix(const DynamicalMatrix&) = delete;
+  DynamicalMatrix& operator=(const DynamicalMatrix&) = delete;
+
+  Mat matrix() const { return matrix_; }
+  int dimension() const { return dimension_; }
+  // Frame index of the particle behind each block row (rattlers removed).
+  const std::vector<int>& particles() const { return particles_; }
+  std::size_t contacts() const { return contacts_; }
+
+ private:
+  Mat matrix_ = nullptr;
+  int dimension_ = 2;
+  std::vector<int> particles_;
+  std::size_t contacts_ = 0;
+};
+
+}  // namespace jamvib

@@ -1,0 +1,107 @@
+#include "jamvib/analyzer/dynamical_matrix.hpp"
+
+#include <algorithm>
+
+#include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/petsc_session.hpp"
+#include "jamvib/core/contact_order.hpp"
+#include "jamvib/core/contact_search.hpp"
+#include "jamvib/core/hessian.hpp"
+
+namespace jamvib {
+
+namespace {
+
+template <int Dim>
+void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& options, Mat* matrix,
+              std::vector<int>& particles, std::size_t& contacts) {
+  const int n = static_cast<int>(frame.size());
+  core::Box<Dim> box;
+  std::vector<core::Vector<Dim>> x(n);
+  for (int d = 0; d < Dim; ++d) {
+    box.lo[d] = frame.box.lo[d];
+    box.length[d] = frame.box.length[d];
+    box.periodic[d] = frame.box.periodic[d];
+  }
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < Dim; ++d) x[i][d] = frame.positions[i][d];
+  // Every rank builds the whole contact graph (O(N), cheap next to the solve) and sets
+  // only its own block rows.
+  core::ContactGraph<Dim> graph;
+  try {
+    core::find_contacts(x, frame.radii, box, 0.0, graph);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(frame.source, 0, error.what());
+  }
+  contacts = graph.contact_count() / 2;
+  std::vector<char> excluded(n, 0);
+  if (options.remove_rattlers) core::remove_rattlers(graph, excluded, options.minimum_contacts > 0 ? options.minimum_contacts : Dim + 1);
+  std::vector<int> row_of(n, -1);
+  particles.clear();
+  for (int i = 0; i < n; ++i)
+    if (!excluded[i]) {
+      row_of[i] = static_cast<int>(particles.size());
+      particles.push_back(i);
+    }
+  const PetscInt blocks = static_cast<PetscInt>(particles.size());
+  PetscInt local = PETSC_DECIDE, global = blocks;
+  jamvib_petsc_check(PetscSplitOwnership(comm, &local, &global));
+  PetscInt first = 0;
+  MPI_Scan(&local, &first, 1, MPIU_INT, MPI_SUM, comm);
+  first -= local;
+  const PetscInt last = first + local;
+
+  // Exact preallocation: distinct block columns per block row, inside and outside the
+  // diagonal part.
+  std::vector<PetscInt> diagonal_nnz(local, 0), off_nnz(local, 0);
+  std::vector<int> columns;
+  for (PetscInt row = first; row < last; ++row) {
+    const int i = particles[row];
+    columns.assign(1, static_cast<int>(row));
+    for (auto c = graph.begin(i); c != graph.end(i); ++c)
+      if (row_of[c->neighbor] >= 0) columns.push_back(row_of[c->neighbor]);
+    std::sort(columns.begin(), columns.end());
+    columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
+    for (int column : columns) (column >= first && column < last ? diagonal_nnz : off_nnz)[row - first]++;
+  }
+  jamvib_petsc_check(MatCreate(comm, matrix));
+  jamvib_petsc_check(MatSetSizes(*matrix, local * Dim, local * Dim, blocks * Dim, blocks * Dim));
+  jamvib_petsc_check(MatSetType(*matrix, MATAIJ));
+  jamvib_petsc_check(MatSetBlockSize(*matrix, Dim));
+  jamvib_petsc_check(MatXAIJSetPreallocation(*matrix, Dim, diagonal_nnz.data(), off_nnz.data(), nullptr, nullptr));
+  jamvib_petsc_check(MatSetOption(*matrix, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+
+  for (PetscInt row = first; row < last; ++row) {
+    const int i = particles[row];
+    core::Block<Dim> diagonal = core::Block<Dim>::Zero();
+    for (auto c = graph.begin(i); c != graph.end(i); ++c) {
+      const int column = row_of[c->neighbor];
+      if (column < 0) continue;
+      const core::Block<Dim> block = core::contact_block<Dim>(*c, options.stiffness, options.stressed);
+      diagonal -= block;
+      const PetscInt block_column = column;
+      jamvib_petsc_check(MatSetValuesBlocked(*matrix, 1, &row, 1, &block_column, block.data(), ADD_VALUES));
+    }
+    jamvib_petsc_check(MatSetValuesBlocked(*matrix, 1, &row, 1, &row, diagonal.data(), ADD_VALUES));
+  }
+  jamvib_petsc_check(MatAssemblyBegin(*matrix, MAT_FINAL_ASSEMBLY));
+  jamvib_petsc_check(MatAssemblyEnd(*matrix, MAT_FINAL_ASSEMBLY));
+  jamvib_petsc_check(MatSetOption(*matrix, MAT_SYMMETRIC, PETSC_TRUE));  // blocks D_ij = D_ji are symmetric
+}
+
+}  // namespace
+
+DynamicalMatrix::DynamicalMatrix(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& options)
+    : dimension_(frame.dimension) {
+  if (!(options.stiffness > 0.0)) throw UsageError("--kn must be positive");
+  if (frame.dimension == 2)
+    assemble<2>(comm, frame, options, &matrix_, particles_, contacts_);
+  else
+    assemble<3>(comm, frame, options, &matrix_, particles_, contacts_);
+}
+
+DynamicalMatrix::~DynamicalMatrix() {
+  if (matrix_) MatDestroy(&matrix_);
+}
+
+}  // namespace jamvib
