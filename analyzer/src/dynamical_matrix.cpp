@@ -16,15 +16,8 @@ template <int Dim>
 void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& options, Mat* matrix,
               std::vector<int>& particles, std::size_t& contacts) {
   const int n = static_cast<int>(frame.size());
-  core::Box<Dim> box;
-  std::vector<core::Vector<Dim>> x(n);
-  for (int d = 0; d < Dim; ++d) {
-    box.lo[d] = frame.box.lo[d];
-    box.length[d] = frame.box.length[d];
-    box.periodic[d] = frame.box.periodic[d];
-  }
-  for (int i = 0; i < n; ++i)
-    for (int d = 0; d < Dim; ++d) x[i][d] = frame.positions[i][d];
+  const core::Box<Dim> box = frame.box_of_dimension<Dim>();
+  const std::vector<core::Vector<Dim>> x = frame.positions_of_dimension<Dim>();
   // Every rank builds the whole contact graph (O(N), cheap next to the solve) and sets
   // only its own block rows.
   core::ContactGraph<Dim> graph;

@@ -13,17 +13,6 @@ namespace jamvib {
 namespace {
 
 template <int Dim>
-core::Box<Dim> box_of(const Frame& frame) {
-  core::Box<Dim> box;
-  for (int d = 0; d < Dim; ++d) {
-    box.lo[d] = frame.box.lo[d];
-    box.length[d] = frame.box.length[d];
-    box.periodic[d] = frame.box.periodic[d];
-  }
-  return box;
-}
-
-template <int Dim>
 NonaffineResult analyse(const Frame& reference, const Frame& frame, const NonaffineOptions& options) {
   const int n = static_cast<int>(frame.size());
   std::unordered_map<std::int64_t, int> in_reference;
@@ -35,13 +24,11 @@ NonaffineResult analyse(const Frame& reference, const Frame& frame, const Nonaff
       throw InputError(frame.source, 0, "atom id " + std::to_string(frame.ids[i]) + " is absent from the reference frame");
     partner[i] = found->second;
   }
-  const core::Box<Dim> now = box_of<Dim>(frame), then = box_of<Dim>(reference);
-  std::vector<core::Vector<Dim>> x(n), x0(n);
-  for (int i = 0; i < n; ++i)
-    for (int d = 0; d < Dim; ++d) {
-      x[i][d] = frame.positions[i][d];
-      x0[i][d] = reference.positions[partner[i]][d];
-    }
+  const core::Box<Dim> now = frame.box_of_dimension<Dim>(), then = reference.box_of_dimension<Dim>();
+  const std::vector<core::Vector<Dim>> x = frame.positions_of_dimension<Dim>(), in_reference_order =
+                                                                                  reference.positions_of_dimension<Dim>();
+  std::vector<core::Vector<Dim>> x0(n);
+  for (int i = 0; i < n; ++i) x0[i] = in_reference_order[partner[i]];
   // Ω as a contact search with scaled radii: a cutoff C is a contact of radius C/2 discs;
   // F (r_i + r_j) one of radius F r_i discs.
   std::vector<double> reach(n);

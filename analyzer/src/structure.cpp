@@ -12,15 +12,8 @@ namespace {
 template <int Dim>
 StructureResult analyse(const Frame& frame, const StructureOptions& options, StructurePerAtom* per_atom) {
   const int n = static_cast<int>(frame.size());
-  core::Box<Dim> box;
-  std::vector<core::Vector<Dim>> positions(n);
-  for (int d = 0; d < Dim; ++d) {
-    box.lo[d] = frame.box.lo[d];
-    box.length[d] = frame.box.length[d];
-    box.periodic[d] = frame.box.periodic[d];
-  }
-  for (int i = 0; i < n; ++i)
-    for (int d = 0; d < Dim; ++d) positions[i][d] = frame.positions[i][d];
+  const core::Box<Dim> box = frame.box_of_dimension<Dim>();
+  const std::vector<core::Vector<Dim>> positions = frame.positions_of_dimension<Dim>();
   std::vector<int> species(n, -1);
   for (int i = 0; i < n; ++i) {
     const int type = frame.types[i];

@@ -28,6 +28,25 @@ struct Frame {
 
   std::size_t size() const { return ids.size(); }
   double packing_fraction() const;
+
+  // The box and the positions in the d-dimensional form the core kernels take.
+  template <int Dim>
+  core::Box<Dim> box_of_dimension() const {
+    core::Box<Dim> result;
+    for (int d = 0; d < Dim; ++d) {
+      result.lo[d] = box.lo[d];
+      result.length[d] = box.length[d];
+      result.periodic[d] = box.periodic[d];
+    }
+    return result;
+  }
+  template <int Dim>
+  std::vector<core::Vector<Dim>> positions_of_dimension() const {
+    std::vector<core::Vector<Dim>> result(size());
+    for (std::size_t i = 0; i < size(); ++i)
+      for (int d = 0; d < Dim; ++d) result[i][d] = positions[i][d];
+    return result;
+  }
 };
 
 struct ReadOptions {
