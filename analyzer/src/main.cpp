@@ -141,12 +141,7 @@ int run_structure(const jamvib::PetscSession& session, StructureCommand& command
        {{"total", std::chrono::duration<double>(clock::now() - started).count()}, {"analysis_rank0", analysis_seconds}}},
       {"warnings", stream.precision_warning().empty() ? nlohmann::json::array()
                                                       : nlohmann::json::array({stream.precision_warning()})}};
-  std::string path = command.summary;
-  if (path.empty()) {
-    path = command.output;
-    const auto dot = path.rfind('.');
-    path = (dot == std::string::npos ? path : path.substr(0, dot)) + ".json";
-  }
+  const std::string path = command.summary.empty() ? jamvib::with_extension(command.output, ".json") : command.summary;
   jamvib::write_file_atomically(path, summary.dump(2) + "\n");
   return 0;
 }
@@ -203,10 +198,7 @@ int run_sq(const jamvib::PetscSession& session, const SqCommand& command) {
       {"phi", frame.packing_fraction()}, {"q_max", command.q_max}, {"bin_width", command.bin_width},
       {"normalisation", "1/N; S = S_LL + S_SS + 2 S_mix"},
       {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()}};
-  std::string path = command.output;
-  const auto dot = path.rfind('.');
-  path = (dot == std::string::npos ? path : path.substr(0, dot)) + ".json";
-  jamvib::write_file_atomically(path, summary.dump(2) + "\n");
+  jamvib::write_file_atomically(jamvib::with_extension(command.output, ".json"), summary.dump(2) + "\n");
   return 0;
 }
 

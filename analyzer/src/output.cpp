@@ -27,4 +27,11 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   }
 }
 
+std::string with_extension(const std::string& path, const std::string& extension) {
+  const auto slash = path.rfind('/');
+  const auto dot = path.rfind('.');
+  const bool has_extension = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  return (has_extension ? path.substr(0, dot) : path) + extension;
+}
+
 }  // namespace jamvib

@@ -35,6 +35,16 @@ void lattice(LammpsInstance& lammps, int dim, double jitter = 0.05) {
                    (dim == 2 ? "0" : std::to_string(jitter)) + " 8123 units box");
 }
 
+// Atoms 1 and 2 at (1, 1[, 1]) and (2, 2[, 2]) in a periodic box of side 10.
+void two_atoms(LammpsInstance& lammps, int dim) {
+  const bool three = dim == 3;
+  lammps.commands({"units lj", "dimension " + std::to_string(dim), "atom_style sphere", "atom_modify map array",
+                   "boundary p p p", std::string("region box block 0 10 0 10 ") + (three ? "0 10" : "-0.5 0.5"),
+                   "create_box 1 box", std::string("create_atoms 1 single 1 1 ") + (three ? "1" : "0"),
+                   std::string("create_atoms 1 single 2 2 ") + (three ? "2" : "0"), "pair_style zero 3.0",
+                   "pair_coeff * *"});
+}
+
 double max_column(const std::vector<double>& values, int columns, int column) {
   double worst = 0.0;
   for (size_t i = column; i < values.size(); i += columns) worst = std::max(worst, std::fabs(values[i]));
@@ -281,18 +291,14 @@ TEST(ComputeNonaffine, BadInputIsALammpsErrorNamingWhat) {
   {
     LammpsInstance lammps;
     lammps.load_plugin();
-    lammps.commands({"units lj", "dimension 3", "atom_style sphere", "atom_modify map array", "boundary p p p",
-                     "region box block 0 10 0 10 0 10", "create_box 1 box", "create_atoms 1 single 1 1 1",
-                     "create_atoms 1 single 2 2 2", "pair_style zero 3.0", "pair_coeff * *"});
+    two_atoms(lammps, 3);
     EXPECT_NE(error_of(lammps, "compute c all nonaffine/atom cutoff 2.5 reference file " + wrong).find("no z column"),
               std::string::npos);
   }
   {  // the same two-atom file against a 2d system whose second atom has id 2, not 9
     LammpsInstance lammps;
     lammps.load_plugin();
-    lammps.commands({"units lj", "dimension 2", "atom_style sphere", "atom_modify map array", "boundary p p p",
-                     "region box block 0 10 0 10 -0.5 0.5", "create_box 1 box", "create_atoms 1 single 1 1 0",
-                     "create_atoms 1 single 2 2 0", "pair_style zero 3.0", "pair_coeff * *"});
+    two_atoms(lammps, 2);
     EXPECT_NE(error_of(lammps, "compute c all nonaffine/atom cutoff 2.5 reference file " + wrong).find("absent"),
               std::string::npos);
   }

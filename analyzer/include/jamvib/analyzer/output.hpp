@@ -8,4 +8,8 @@ namespace jamvib {
 
 void write_file_atomically(const std::string& path, const std::string& content);
 
+// The file beside `path` with its extension replaced (table.csv -> table.json): where a
+// command's JSON summary goes unless asked otherwise.
+std::string with_extension(const std::string& path, const std::string& extension);
+
 }  // namespace jamvib
