@@ -3,6 +3,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(LAPACK REQUIRED)  # Debian's liblapack.so.3 alternative, OpenBLAS by cmake/install-deps.sh
 
 add_library(jamvib_analyzer
   src/petsc_session.cpp
@@ -13,11 +14,13 @@ add_library(jamvib_analyzer
   src/nonaffine.cpp
   src/output.cpp
   src/structure.cpp
+  src/vibrations.cpp
+  src/vibrations_output.cpp
 )
 add_library(jamvib::analyzer ALIAS jamvib_analyzer)
 target_include_directories(jamvib_analyzer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(jamvib_analyzer PUBLIC jamvib::core PkgConfig::SLEPC PkgConfig::PETSC MPI::MPI_CXX
-                                      PRIVATE ZLIB::ZLIB ${CMAKE_DL_LIBS})
+                                      PRIVATE ZLIB::ZLIB LAPACK::LAPACK nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(jamvib_analyzer PUBLIC JAMVIB_VERSION="${PROJECT_VERSION}")
 
 add_executable(jamvib src/main.cpp)

@@ -49,6 +49,28 @@ if(JAMVIB_BUILD_ANALYZER)
   add_executable(test_analyzer_mpi analyzer/test_slepc_chain.cpp)
   target_link_libraries(test_analyzer_mpi PRIVATE jamvib::analyzer jamvib_mpi_gtest_main)
   jamvib_mpi_test(analyzer.slepc_chain test_analyzer_mpi RANKS 1 2 LABELS analyzer)
+
+  add_executable(test_vibrations analyzer/test_vibrations.cpp)
+  target_link_libraries(test_vibrations PRIVATE jamvib::analyzer jamvib_mpi_gtest_main)
+  jamvib_mpi_test(analyzer.vibrations test_vibrations RANKS 1 2 LABELS analyzer)
+
+  # Disordered packings at force balance from the host LAMMPS (FIRE), made once per test run.
+  if(LAMMPS_BINARY)
+    set(_packings ${CMAKE_CURRENT_BINARY_DIR}/packings)
+    add_test(NAME analyzer.make_packings
+             COMMAND bash -c "set -e; mkdir -p '${_packings}'; cd '${_packings}'
+               '${LAMMPS_BINARY}' -in '${CMAKE_CURRENT_SOURCE_DIR}/analyzer/jammed_packing.lmp' -log none -screen none -var out jammed.dump
+               '${LAMMPS_BINARY}' -in '${CMAKE_CURRENT_SOURCE_DIR}/analyzer/jammed_packing.lmp' -log none -screen none -var out floppy.dump -var phi 0.80 -var steps 300")
+    set_tests_properties(analyzer.make_packings PROPERTIES FIXTURES_SETUP packings LABELS analyzer)
+    add_executable(test_vibrations_jammed analyzer/test_vibrations_jammed.cpp)
+    target_link_libraries(test_vibrations_jammed PRIVATE jamvib::analyzer jamvib_mpi_gtest_main)
+    target_compile_definitions(test_vibrations_jammed PRIVATE
+      JAMVIB_JAMMED_DUMP="${_packings}/jammed.dump" JAMVIB_FLOPPY_DUMP="${_packings}/floppy.dump")
+    jamvib_mpi_test(analyzer.vibrations_jammed test_vibrations_jammed RANKS 1 2 LABELS analyzer)
+    foreach(ranks 1 2)
+      set_tests_properties(analyzer.vibrations_jammed.np${ranks} PROPERTIES FIXTURES_REQUIRED packings)
+    endforeach()
+  endif()
 endif()
 
 if(JAMVIB_BUILD_PLUGIN)

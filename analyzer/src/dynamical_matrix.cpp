@@ -1,11 +1,13 @@
 #include "jamvib/analyzer/dynamical_matrix.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
 #include "jamvib/core/contact_order.hpp"
 #include "jamvib/core/contact_search.hpp"
+#include "jamvib/core/geometry.hpp"
 #include "jamvib/core/hessian.hpp"
 
 namespace jamvib {
@@ -14,7 +16,7 @@ namespace {
 
 template <int Dim>
 void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& options, Mat* matrix,
-              std::vector<int>& particles, std::size_t& contacts) {
+              std::vector<int>& particles, std::vector<double>& masses, std::size_t& contacts) {
   const int n = static_cast<int>(frame.size());
   const core::Box<Dim> box = frame.box_of_dimension<Dim>();
   const std::vector<core::Vector<Dim>> x = frame.positions_of_dimension<Dim>();
@@ -36,6 +38,17 @@ void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& o
       row_of[i] = static_cast<int>(particles.size());
       particles.push_back(i);
     }
+  masses.resize(particles.size());
+  for (std::size_t row = 0; row < particles.size(); ++row) {
+    const int i = particles[row];
+    switch (options.masses) {
+      case DynamicalMatrixOptions::Masses::Unit: masses[row] = 1.0; break;
+      case DynamicalMatrixOptions::Masses::Dump: masses[row] = frame.masses[i]; break;
+      case DynamicalMatrixOptions::Masses::Density:
+        masses[row] = options.density * core::particle_measure<Dim>(frame.radii[i]);
+        break;
+    }
+  }
   const PetscInt blocks = static_cast<PetscInt>(particles.size());
   PetscInt local = PETSC_DECIDE, global = blocks;
   jamvib_petsc_check(PetscSplitOwnership(comm, &local, &global));
@@ -72,9 +85,12 @@ void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& o
       if (column < 0) continue;
       const core::Block<Dim> block = core::contact_block<Dim>(*c, options.stiffness, options.stressed);
       diagonal -= block;
+      // M^{-1/2} H M^{-1/2}: the diagonal sum rule holds for H, before the scaling.
+      const core::Block<Dim> scaled = block / std::sqrt(masses[row] * masses[column]);
       const PetscInt block_column = column;
-      jamvib_petsc_check(MatSetValuesBlocked(*matrix, 1, &row, 1, &block_column, block.data(), ADD_VALUES));
+      jamvib_petsc_check(MatSetValuesBlocked(*matrix, 1, &row, 1, &block_column, scaled.data(), ADD_VALUES));
     }
+    diagonal /= masses[row];
     jamvib_petsc_check(MatSetValuesBlocked(*matrix, 1, &row, 1, &row, diagonal.data(), ADD_VALUES));
   }
   jamvib_petsc_check(MatAssemblyBegin(*matrix, MAT_FINAL_ASSEMBLY));
@@ -86,14 +102,39 @@ void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& o
 
 DynamicalMatrix::DynamicalMatrix(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& options)
     : dimension_(frame.dimension) {
-  if (!(options.stiffness > 0.0)) throw UsageError("--kn must be positive");
+  if (!(options.stiffness > 0.0) || !std::isfinite(options.stiffness)) throw UsageError("--kn must be positive and finite");
+  if (options.masses == DynamicalMatrixOptions::Masses::Dump && frame.masses.size() != frame.size())
+    throw InputError(frame.source, 0, "masses from the dump were asked for, but the frame at timestep " +
+                                          std::to_string(frame.timestep) + " has no 'mass' column");
+  if (options.masses == DynamicalMatrixOptions::Masses::Density && !(options.density > 0.0 && std::isfinite(options.density)))
+    throw UsageError("--density must be positive and finite");
   if (frame.dimension == 2)
-    assemble<2>(comm, frame, options, &matrix_, particles_, contacts_);
+    assemble<2>(comm, frame, options, &matrix_, particles_, masses_, contacts_);
   else
-    assemble<3>(comm, frame, options, &matrix_, particles_, contacts_);
+    assemble<3>(comm, frame, options, &matrix_, particles_, masses_, contacts_);
+}
+
+const std::vector<Vec>& DynamicalMatrix::translations() const {
+  if (!translations_.empty() || particles_.empty()) return translations_;
+  PetscInt first = 0, last = 0;
+  jamvib_petsc_check(MatGetOwnershipRange(matrix_, &first, &last));
+  double total_mass = 0.0;
+  for (double m : masses_) total_mass += m;
+  for (int axis = 0; axis < dimension_; ++axis) {
+    Vec v = nullptr;
+    jamvib_petsc_check(MatCreateVecs(matrix_, &v, nullptr));
+    translations_.push_back(v);
+    for (PetscInt row = first; row < last; ++row)
+      if (row % dimension_ == axis)
+        jamvib_petsc_check(VecSetValue(v, row, std::sqrt(masses_[row / dimension_] / total_mass), INSERT_VALUES));
+    jamvib_petsc_check(VecAssemblyBegin(v));
+    jamvib_petsc_check(VecAssemblyEnd(v));
+  }
+  return translations_;
 }
 
 DynamicalMatrix::~DynamicalMatrix() {
+  for (Vec& v : translations_) VecDestroy(&v);
   if (matrix_) MatDestroy(&matrix_);
 }
 

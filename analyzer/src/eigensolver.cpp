@@ -1,26 +1,154 @@
 #include "jamvib/analyzer/eigensolver.hpp"
 
 #include <slepceps.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
 
+extern "C" void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a, const int* lda, double* w,
+                        double* work, const int* lwork, int* iwork, const int* liwork, int* info);
+
 namespace jamvib {
 
 namespace {
+
+using clock_type = std::chrono::steady_clock;
+double since(clock_type::time_point start) { return std::chrono::duration<double>(clock_type::now() - start).count(); }
 
 // Destroys a PETSc object on scope exit, also when a check throws.
 template <typename Handle, PetscErrorCode (*Destroy)(Handle*)>
 struct Owned {
   Handle handle = nullptr;
+  Owned() = default;
+  Owned(const Owned&) = delete;
+  Owned& operator=(const Owned&) = delete;
+  Owned(Owned&& other) noexcept : handle(other.handle) { other.handle = nullptr; }
   ~Owned() {
     if (handle) Destroy(&handle);
   }
 };
+using OwnedVec = Owned<Vec, VecDestroy>;
+
+MPI_Comm communicator(Mat matrix) {
+  MPI_Comm comm = MPI_COMM_NULL;
+  jamvib_petsc_check(PetscObjectGetComm(reinterpret_cast<PetscObject>(matrix), &comm));
+  return comm;
+}
+
+PetscInt square_size(Mat matrix, const char* method) {
+  PetscInt rows = 0, columns = 0;
+  jamvib_petsc_check(MatGetSize(matrix, &rows, &columns));
+  if (rows != columns) throw UsageError(std::string(method) + ": the matrix is not square");
+  return rows;
+}
+
+double infinity_norm(Mat matrix) {
+  PetscReal norm = 0.0;
+  jamvib_petsc_check(MatNorm(matrix, NORM_INFINITY, &norm));
+  return norm;
+}
+
+// ‖A v − λ v‖ / (‖A‖_∞ ‖v‖).
+double relative_residual(Mat matrix, Vec vector, double value, double norm) {
+  OwnedVec product;
+  jamvib_petsc_check(VecDuplicate(vector, &product.handle));
+  jamvib_petsc_check(MatMult(matrix, vector, product.handle));
+  jamvib_petsc_check(VecAXPY(product.handle, -value, vector));
+  PetscReal residual = 0.0, length = 0.0;
+  jamvib_petsc_check(VecNorm(product.handle, NORM_2, &residual));
+  jamvib_petsc_check(VecNorm(vector, NORM_2, &length));
+  return norm > 0.0 ? residual / (norm * length) : 0.0;
+}
+
+// The whole vector on rank 0 (empty elsewhere).
+std::vector<double> gather_on_zero(Vec vector) {
+  Owned<VecScatter, VecScatterDestroy> scatter;
+  OwnedVec whole;
+  jamvib_petsc_check(VecScatterCreateToZero(vector, &scatter.handle, &whole.handle));
+  jamvib_petsc_check(VecScatterBegin(scatter.handle, vector, whole.handle, INSERT_VALUES, SCATTER_FORWARD));
+  jamvib_petsc_check(VecScatterEnd(scatter.handle, vector, whole.handle, INSERT_VALUES, SCATTER_FORWARD));
+  PetscInt length = 0;
+  jamvib_petsc_check(VecGetLocalSize(whole.handle, &length));
+  const PetscScalar* data = nullptr;
+  jamvib_petsc_check(VecGetArrayRead(whole.handle, &data));
+  std::vector<double> result(data, data + length);
+  jamvib_petsc_check(VecRestoreArrayRead(whole.handle, &data));
+  return result;
+}
+
+// Eigenpairs from an EPS, ascending, with true residuals, orthogonality and (if asked)
+// the vectors gathered on rank 0.
+void collect_pairs(EPS eps, Mat matrix, PetscInt wanted, bool keep_vectors, EigenSolution& solution) {
+  PetscInt converged = 0, iterations = 0;
+  jamvib_petsc_check(EPSGetConverged(eps, &converged));
+  jamvib_petsc_check(EPSGetIterationNumber(eps, &iterations));
+  solution.converged = static_cast<int>(converged);
+  solution.iterations = static_cast<int>(iterations);
+  const PetscInt kept = wanted > 0 ? std::min(converged, wanted) : converged;
+  std::vector<OwnedVec> vectors(static_cast<std::size_t>(kept));
+  std::vector<double> values(static_cast<std::size_t>(kept));
+  for (PetscInt i = 0; i < kept; ++i) {
+    jamvib_petsc_check(MatCreateVecs(matrix, &vectors[i].handle, nullptr));
+    PetscScalar value = 0.0;
+    jamvib_petsc_check(EPSGetEigenpair(eps, i, &value, nullptr, vectors[i].handle, nullptr));
+    jamvib_petsc_check(VecNormalize(vectors[i].handle, nullptr));
+    values[i] = PetscRealPart(value);
+  }
+  std::vector<std::size_t> order(static_cast<std::size_t>(kept));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
+  solution.eigenvalues.clear();
+  solution.relative_residuals.clear();
+  solution.vectors.clear();
+  std::vector<Vec> handles;
+  for (std::size_t k : order) {
+    solution.eigenvalues.push_back(values[k]);
+    solution.relative_residuals.push_back(relative_residual(matrix, vectors[k].handle, values[k], solution.matrix_norm));
+    handles.push_back(vectors[k].handle);
+  }
+  // max |VᵀV − I|: K dot products per vector, O(K² n).
+  std::vector<PetscScalar> dots(handles.size());
+  double loss = 0.0;
+  for (std::size_t i = 0; i < handles.size(); ++i) {
+    jamvib_petsc_check(VecMDot(handles[i], static_cast<PetscInt>(i + 1), handles.data(), dots.data()));
+    for (std::size_t j = 0; j <= i; ++j) loss = std::max(loss, std::abs(PetscRealPart(dots[j]) - (i == j ? 1.0 : 0.0)));
+  }
+  solution.orthogonality_loss = loss;
+  if (keep_vectors) {
+    int rank = 0;
+    MPI_Comm_rank(communicator(matrix), &rank);
+    for (Vec v : handles) {
+      std::vector<double> whole = gather_on_zero(v);
+      if (rank == 0) solution.vectors.push_back(std::move(whole));
+    }
+  }
+}
+
+// Shift-and-invert with an LDLᵀ (MUMPS) factorisation: the solver behind near and lowest.
+void configure_shift_invert(EPS eps) {
+  ST st = nullptr;
+  KSP ksp = nullptr;
+  PC pc = nullptr;
+  jamvib_petsc_check(EPSGetST(eps, &st));
+  jamvib_petsc_check(STSetType(st, STSINVERT));
+  jamvib_petsc_check(STGetKSP(st, &ksp));
+  jamvib_petsc_check(KSPSetType(ksp, KSPPREONLY));
+  jamvib_petsc_check(KSPGetPC(ksp, &pc));
+  jamvib_petsc_check(PCSetType(pc, PCCHOLESKY));
+  jamvib_petsc_check(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+}
+
+double physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
 
 }  // namespace
 
@@ -28,83 +156,267 @@ double EigenSolution::max_relative_residual() const {
   return relative_residuals.empty() ? 0.0 : *std::max_element(relative_residuals.begin(), relative_residuals.end());
 }
 
-EigenSolution solve_lowest(Mat matrix, const LowestRequest& request) {
-  const auto started = std::chrono::steady_clock::now();
-  PetscInt rows = 0, columns = 0;
-  jamvib_petsc_check(MatGetSize(matrix, &rows, &columns));
-  if (rows != columns) throw UsageError("lowest eigenvalues: the matrix is not square");
-  if (request.count < 1 || request.count > rows)
-    throw UsageError("lowest eigenvalues: asked for " + std::to_string(request.count) + " eigenpairs of a " +
-                     std::to_string(rows) + "x" + std::to_string(rows) + " matrix (need 1 <= count <= size)");
-  if (!(request.tolerance > 0.0) || !(request.shift_fraction > 0.0))
-    throw UsageError("lowest eigenvalues: tolerance and shift fraction must be positive");
+double dense_memory_bytes(std::int64_t n, bool vectors) {
+  const double m = static_cast<double>(n);
+  // The matrix (overwritten by the vectors), dsyevd's work array (1 + 6n + 2n² with
+  // vectors, 2n + 1 without) and its integer work.
+  return 8.0 * (m * m + (vectors ? 1.0 + 6.0 * m + 2.0 * m * m : 2.0 * m + 1.0)) + 4.0 * (vectors ? 3.0 + 5.0 * m : 1.0);
+}
+
+EigenSolution solve_dense(Mat matrix, const DenseRequest& request) {
+  const auto started = clock_type::now();
+  const PetscInt n = square_size(matrix, "dense eigenvalues");
+  EigenSolution solution;
+  solution.method = "dense";
+  solution.matrix_norm = infinity_norm(matrix);
+  const double limit = request.memory_limit_bytes > 0.0 ? request.memory_limit_bytes : 0.5 * physical_memory_bytes();
+  const double needed = dense_memory_bytes(n, request.vectors);
+  if (limit > 0.0 && needed > limit)
+    throw UsageError("dense eigenvalues: " + std::to_string(n) + " degrees of freedom need " +
+                     std::to_string(needed / (1 << 30)) + " GiB, above the limit of " + std::to_string(limit / (1 << 30)) +
+                     " GiB (use --method inertia, lowest or window, or raise --memory-limit)");
+  if (n > std::numeric_limits<int>::max() / 2) throw UsageError("dense eigenvalues: the matrix is too large for LAPACK");
+  const MPI_Comm comm = communicator(matrix);
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+
+  // Gather the distributed rows on rank 0 as (row, column, value).
+  PetscInt first = 0, last = 0;
+  jamvib_petsc_check(MatGetOwnershipRange(matrix, &first, &last));
+  std::vector<long long> rows_and_columns;
+  std::vector<double> values;
+  for (PetscInt row = first; row < last; ++row) {
+    PetscInt count = 0;
+    const PetscInt* columns = nullptr;
+    const PetscScalar* entries = nullptr;
+    jamvib_petsc_check(MatGetRow(matrix, row, &count, &columns, &entries));
+    for (PetscInt k = 0; k < count; ++k) {
+      rows_and_columns.push_back(row);
+      rows_and_columns.push_back(columns[k]);
+      values.push_back(PetscRealPart(entries[k]));
+    }
+    jamvib_petsc_check(MatRestoreRow(matrix, row, &count, &columns, &entries));
+  }
+  const int local = static_cast<int>(values.size());
+  std::vector<int> counts(ranks), offsets(ranks, 0);
+  MPI_Gather(&local, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  int total = 0;
+  for (int r = 0; r < ranks; ++r) {
+    offsets[r] = total;
+    total += counts[r];
+  }
+  std::vector<double> all_values(rank == 0 ? total : 0);
+  std::vector<long long> all_indices(rank == 0 ? 2 * static_cast<std::size_t>(total) : 0);
+  MPI_Gatherv(values.data(), local, MPI_DOUBLE, all_values.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, comm);
+  for (int r = 0; r < ranks; ++r) {
+    counts[r] *= 2;
+    offsets[r] *= 2;
+  }
+  MPI_Gatherv(rows_and_columns.data(), 2 * local, MPI_LONG_LONG, all_indices.data(), counts.data(), offsets.data(),
+              MPI_LONG_LONG, 0, comm);
+
+  solution.eigenvalues.assign(static_cast<std::size_t>(n), 0.0);
+  int info = 0;
+  if (rank == 0 && n > 0) {
+    const int size = static_cast<int>(n);
+    std::vector<double> a(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0);
+    for (int k = 0; k < total; ++k)
+      a[static_cast<std::size_t>(all_indices[2 * k + 1]) * n + static_cast<std::size_t>(all_indices[2 * k])] += all_values[k];
+    const char job = request.vectors ? 'V' : 'N', uplo = 'L';
+    int lwork = -1, liwork = -1, iwork_query = 0;
+    double work_query = 0.0;
+    dsyevd_(&job, &uplo, &size, a.data(), &size, solution.eigenvalues.data(), &work_query, &lwork, &iwork_query, &liwork,
+            &info);
+    if (info == 0) {
+      lwork = static_cast<int>(work_query);
+      liwork = iwork_query;
+      std::vector<double> work(static_cast<std::size_t>(std::max(lwork, 1)));
+      std::vector<int> iwork(static_cast<std::size_t>(std::max(liwork, 1)));
+      dsyevd_(&job, &uplo, &size, a.data(), &size, solution.eigenvalues.data(), work.data(), &lwork, iwork.data(),
+              &liwork, &info);
+    }
+    if (info == 0 && request.vectors) {
+      // True residuals with the sparse matrix (O(n · nnz)) and orthogonality of every vector
+      // against a sample of 32 evenly spaced ones (the full VᵀV is another O(n³)).
+      solution.vectors.resize(static_cast<std::size_t>(n));
+      for (PetscInt j = 0; j < n; ++j) solution.vectors[j].assign(a.begin() + j * n, a.begin() + (j + 1) * n);
+      std::vector<double> product(static_cast<std::size_t>(n));
+      for (PetscInt j = 0; j < n; ++j) {
+        const std::vector<double>& v = solution.vectors[j];
+        for (PetscInt i = 0; i < n; ++i) product[i] = -solution.eigenvalues[j] * v[i];
+        for (int k = 0; k < total; ++k) product[all_indices[2 * k]] += all_values[k] * v[all_indices[2 * k + 1]];
+        double residual = 0.0;
+        for (double p : product) residual += p * p;
+        solution.relative_residuals.push_back(solution.matrix_norm > 0.0 ? std::sqrt(residual) / solution.matrix_norm : 0.0);
+      }
+      const PetscInt stride = std::max<PetscInt>(1, n / 32);
+      for (PetscInt s = 0; s < n; s += stride)
+        for (PetscInt j = 0; j < n; ++j) {
+          double dot = 0.0;
+          for (PetscInt i = 0; i < n; ++i) dot += solution.vectors[s][i] * solution.vectors[j][i];
+          solution.orthogonality_loss = std::max(solution.orthogonality_loss, std::abs(dot - (s == j ? 1.0 : 0.0)));
+        }
+    }
+  }
+  MPI_Bcast(&info, 1, MPI_INT, 0, comm);
+  if (info != 0) throw UsageError("dense eigenvalues: LAPACK dsyevd failed with info = " + std::to_string(info));
+  MPI_Bcast(solution.eigenvalues.data(), static_cast<int>(n), MPI_DOUBLE, 0, comm);
+  int residual_count = static_cast<int>(solution.relative_residuals.size());
+  MPI_Bcast(&residual_count, 1, MPI_INT, 0, comm);
+  solution.relative_residuals.resize(static_cast<std::size_t>(residual_count));
+  MPI_Bcast(solution.relative_residuals.data(), residual_count, MPI_DOUBLE, 0, comm);
+  MPI_Bcast(&solution.orthogonality_loss, 1, MPI_DOUBLE, 0, comm);
+  solution.error_bound = static_cast<double>(n) * std::numeric_limits<double>::epsilon();
+  solution.converged = static_cast<int>(n);
+  solution.seconds = since(started);
+  return solution;
+}
+
+EigenSolution solve_near(Mat matrix, const NearRequest& request) {
+  const auto started = clock_type::now();
+  const PetscInt rows = square_size(matrix, "eigenvalues near a target");
+  const PetscInt deflated = static_cast<PetscInt>(request.deflation.size());
+  if (request.count < 1 || request.count > rows - deflated)
+    throw UsageError("eigenvalues near a target: asked for " + std::to_string(request.count) + " eigenpairs of a " +
+                     std::to_string(rows) + "x" + std::to_string(rows) + " matrix with " + std::to_string(deflated) +
+                     " deflated vectors (need 1 <= count <= " + std::to_string(rows - deflated) + ")");
+  if (!(request.settings.tolerance > 0.0)) throw UsageError("eigenvalues: the tolerance must be positive");
+  if (!std::isfinite(request.target)) throw UsageError("eigenvalues near a target: the target is not finite");
 
   EigenSolution solution;
-  solution.tolerance = request.tolerance;
-  PetscReal norm = 0.0;
-  jamvib_petsc_check(MatNorm(matrix, NORM_INFINITY, &norm));
-  solution.matrix_norm = norm;
-  if (norm == 0.0) {  // the zero matrix: every eigenvalue is 0, every vector exact
-    solution.eigenvalues.assign(static_cast<size_t>(request.count), 0.0);
-    solution.relative_residuals.assign(static_cast<size_t>(request.count), 0.0);
+  solution.method = "near";
+  solution.tolerance = request.settings.tolerance;
+  solution.target = request.target;
+  solution.deflated = static_cast<int>(deflated);
+  solution.matrix_norm = infinity_norm(matrix);
+  if (solution.matrix_norm == 0.0) {  // the zero matrix: every eigenvalue is 0, every vector exact
+    solution.eigenvalues.assign(static_cast<std::size_t>(request.count), 0.0);
+    solution.relative_residuals.assign(static_cast<std::size_t>(request.count), 0.0);
     solution.converged = request.count;
+    solution.seconds = since(started);
     return solution;
   }
-  solution.target = -request.shift_fraction * norm;
 
-  MPI_Comm comm = MPI_COMM_NULL;
-  jamvib_petsc_check(PetscObjectGetComm(reinterpret_cast<PetscObject>(matrix), &comm));
   Owned<EPS, EPSDestroy> eps;
-  jamvib_petsc_check(EPSCreate(comm, &eps.handle));
+  jamvib_petsc_check(EPSCreate(communicator(matrix), &eps.handle));
   jamvib_petsc_check(EPSSetOperators(eps.handle, matrix, nullptr));
   jamvib_petsc_check(EPSSetProblemType(eps.handle, EPS_HEP));
   jamvib_petsc_check(EPSSetWhichEigenpairs(eps.handle, EPS_TARGET_MAGNITUDE));
-  jamvib_petsc_check(EPSSetTarget(eps.handle, solution.target));
+  jamvib_petsc_check(EPSSetTarget(eps.handle, request.target));
   jamvib_petsc_check(EPSSetDimensions(eps.handle, request.count, PETSC_DEFAULT, PETSC_DEFAULT));
-  jamvib_petsc_check(EPSSetTolerances(eps.handle, request.tolerance,
-                                      request.max_iterations > 0 ? request.max_iterations : PETSC_DEFAULT));
-  ST st = nullptr;
-  KSP ksp = nullptr;
-  PC pc = nullptr;
-  jamvib_petsc_check(EPSGetST(eps.handle, &st));
-  jamvib_petsc_check(STSetType(st, STSINVERT));
-  jamvib_petsc_check(STGetKSP(st, &ksp));
-  jamvib_petsc_check(KSPSetType(ksp, KSPPREONLY));
-  jamvib_petsc_check(KSPGetPC(ksp, &pc));
-  jamvib_petsc_check(PCSetType(pc, PCCHOLESKY));
-  jamvib_petsc_check(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
-  if (!request.options_prefix.empty())
-    jamvib_petsc_check(EPSSetOptionsPrefix(eps.handle, request.options_prefix.c_str()));
+  jamvib_petsc_check(EPSSetTolerances(eps.handle, request.settings.tolerance,
+                                      request.settings.max_iterations > 0 ? request.settings.max_iterations : PETSC_DEFAULT));
+  if (deflated > 0) {
+    std::vector<Vec> space = request.deflation;
+    jamvib_petsc_check(EPSSetDeflationSpace(eps.handle, deflated, space.data()));
+  }
+  configure_shift_invert(eps.handle);
+  if (!request.settings.options_prefix.empty())
+    jamvib_petsc_check(EPSSetOptionsPrefix(eps.handle, request.settings.options_prefix.c_str()));
   jamvib_petsc_check(EPSSetFromOptions(eps.handle));
   jamvib_petsc_check(EPSSolve(eps.handle));
-
-  PetscInt converged = 0, iterations = 0;
-  jamvib_petsc_check(EPSGetConverged(eps.handle, &converged));
-  jamvib_petsc_check(EPSGetIterationNumber(eps.handle, &iterations));
-  solution.converged = static_cast<int>(converged);
-  solution.iterations = static_cast<int>(iterations);
-
-  Owned<Vec, VecDestroy> vector, product;
-  jamvib_petsc_check(MatCreateVecs(matrix, &vector.handle, &product.handle));
-  const PetscInt kept = std::min<PetscInt>(converged, request.count);
-  std::vector<std::pair<double, double>> pairs;
-  for (PetscInt i = 0; i < kept; ++i) {
-    PetscScalar value = 0.0;
-    jamvib_petsc_check(EPSGetEigenpair(eps.handle, i, &value, nullptr, vector.handle, nullptr));
-    jamvib_petsc_check(MatMult(matrix, vector.handle, product.handle));
-    jamvib_petsc_check(VecAXPY(product.handle, -value, vector.handle));
-    PetscReal residual = 0.0, length = 0.0;
-    jamvib_petsc_check(VecNorm(product.handle, NORM_2, &residual));
-    jamvib_petsc_check(VecNorm(vector.handle, NORM_2, &length));
-    pairs.emplace_back(PetscRealPart(value), residual / (norm * length));
-  }
-  std::sort(pairs.begin(), pairs.end());
-  for (const auto& [value, residual] : pairs) {
-    solution.eigenvalues.push_back(value);
-    solution.relative_residuals.push_back(residual);
-  }
-  solution.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  collect_pairs(eps.handle, matrix, request.count, request.settings.vectors, solution);
+  solution.seconds = since(started);
   return solution;
+}
+
+EigenSolution solve_lowest(Mat matrix, const LowestRequest& request) {
+  if (!(request.shift_fraction > 0.0)) throw UsageError("lowest eigenvalues: the shift fraction must be positive");
+  NearRequest near;
+  near.count = request.count;
+  near.target = -request.shift_fraction * infinity_norm(matrix);
+  near.deflation = request.deflation;
+  near.settings.tolerance = request.tolerance;
+  near.settings.max_iterations = request.max_iterations;
+  near.settings.options_prefix = request.options_prefix;
+  near.settings.vectors = request.vectors;
+  EigenSolution solution = solve_near(matrix, near);
+  solution.method = "lowest";
+  return solution;
+}
+
+EigenSolution solve_window(Mat matrix, double lower, double upper, const SolverSettings& settings) {
+  const auto started = clock_type::now();
+  square_size(matrix, "eigenvalues in a window");
+  if (!(lower < upper) || !std::isfinite(lower) || !std::isfinite(upper))
+    throw UsageError("eigenvalues in a window: need a finite window with lower < upper");
+  if (!(settings.tolerance > 0.0)) throw UsageError("eigenvalues: the tolerance must be positive");
+  EigenSolution solution;
+  solution.method = "window";
+  solution.tolerance = settings.tolerance;
+  solution.interval[0] = lower;
+  solution.interval[1] = upper;
+  solution.matrix_norm = infinity_norm(matrix);
+
+  Owned<EPS, EPSDestroy> eps;
+  jamvib_petsc_check(EPSCreate(communicator(matrix), &eps.handle));
+  jamvib_petsc_check(EPSSetOperators(eps.handle, matrix, nullptr));
+  jamvib_petsc_check(EPSSetProblemType(eps.handle, EPS_HEP));
+  jamvib_petsc_check(EPSSetType(eps.handle, EPSKRYLOVSCHUR));
+  jamvib_petsc_check(EPSSetWhichEigenpairs(eps.handle, EPS_ALL));
+  jamvib_petsc_check(EPSSetInterval(eps.handle, lower, upper));
+  jamvib_petsc_check(EPSSetTolerances(eps.handle, settings.tolerance,
+                                      settings.max_iterations > 0 ? settings.max_iterations : PETSC_DEFAULT));
+  configure_shift_invert(eps.handle);
+  if (!settings.options_prefix.empty())
+    jamvib_petsc_check(EPSSetOptionsPrefix(eps.handle, settings.options_prefix.c_str()));
+  // Slicing counts eigenvalues by MUMPS inertia: over several ranks that needs ICNTL(13) = 1
+  // (no ScaLAPACK on the root front). SLEPc creates the factor inside EPSSetUp, so it goes
+  // through the options database under the solver's prefix, unless the user set it.
+  // (Null-pivot detection, ICNTL(24), is left off: it perturbs the factor and costs
+  // accuracy, and a shift landing on an eigenvalue to rounding has probability zero.)
+  const std::string st_prefix = settings.options_prefix + "st_";
+  for (const char* key : {"mat_mumps_icntl_13"}) {
+    const std::string name = "-" + st_prefix + key;
+    PetscBool set = PETSC_FALSE;
+    jamvib_petsc_check(PetscOptionsHasName(nullptr, nullptr, name.c_str(), &set));
+    if (!set) jamvib_petsc_check(PetscOptionsSetValue(nullptr, name.c_str(), "1"));
+  }
+  jamvib_petsc_check(EPSSetFromOptions(eps.handle));
+  jamvib_petsc_check(EPSSolve(eps.handle));
+  collect_pairs(eps.handle, matrix, 0, settings.vectors, solution);
+  solution.seconds = since(started);
+  return solution;
+}
+
+InertiaCounts count_below(Mat matrix, const std::vector<double>& shifts) {
+  const auto started = clock_type::now();
+  square_size(matrix, "eigenvalue counts");
+  InertiaCounts counts;
+  counts.matrix_norm = infinity_norm(matrix);
+  if (shifts.empty()) return counts;
+  for (double s : shifts)
+    if (!std::isfinite(s)) throw UsageError("eigenvalue counts: a shift is not finite");
+  Owned<Mat, MatDestroy> shifted, factor;
+  Owned<IS, ISDestroy> row_order, column_order;
+  jamvib_petsc_check(MatDuplicate(matrix, MAT_COPY_VALUES, &shifted.handle));
+  jamvib_petsc_check(MatShift(shifted.handle, -shifts.front()));
+  jamvib_petsc_check(MatGetFactor(shifted.handle, MATSOLVERMUMPS, MAT_FACTOR_CHOLESKY, &factor.handle));
+  // The inertia of a factorisation spread over ranks is only exact without ScaLAPACK on
+  // the root front (MUMPS ICNTL(13) = 1).
+  jamvib_petsc_check(MatMumpsSetIcntl(factor.handle, 13, 1));
+  MatFactorInfo info;
+  jamvib_petsc_check(MatFactorInfoInitialize(&info));
+  jamvib_petsc_check(MatGetOrdering(shifted.handle, MATORDERINGNATURAL, &row_order.handle, &column_order.handle));
+  jamvib_petsc_check(MatCholeskyFactorSymbolic(factor.handle, shifted.handle, row_order.handle, &info));
+  counts.seconds_symbolic = since(started);
+  const auto numeric = clock_type::now();
+  for (std::size_t k = 0; k < shifts.size(); ++k) {
+    if (k > 0) {
+      jamvib_petsc_check(MatCopy(matrix, shifted.handle, SAME_NONZERO_PATTERN));
+      jamvib_petsc_check(MatShift(shifted.handle, -shifts[k]));
+    }
+    jamvib_petsc_check(MatCholeskyFactorNumeric(factor.handle, shifted.handle, &info));
+    // Only the negative pivots: zero pivots would need MUMPS's null-pivot detection
+    // (ICNTL(24)), which perturbs the factorisation; a shift is never an eigenvalue here.
+    PetscInt negative = 0;
+    jamvib_petsc_check(MatGetInertia(factor.handle, &negative, nullptr, nullptr));
+    counts.below.push_back(static_cast<std::int64_t>(negative));
+    ++counts.factorisations;
+  }
+  counts.seconds_numeric = since(numeric);
+  return counts;
 }
 
 }  // namespace jamvib

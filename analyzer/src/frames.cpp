@@ -130,6 +130,7 @@ bool FrameStream::next(Frame& frame) {
   frame.types = raw.types.empty() ? std::vector<int>(frame.ids.size(), 1) : std::move(raw.types);
   frame.positions = std::move(raw.positions);
   frame.radii = std::move(raw.radii);
+  frame.masses = std::move(raw.masses);
   frame.least_digits = raw.least_digits;
   for (int d = 0; d < 3; ++d) {
     frame.box.lo[d] = raw.lo[d];

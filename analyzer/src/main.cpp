@@ -16,6 +16,7 @@
 #include "jamvib/analyzer/output.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
 #include "jamvib/analyzer/structure.hpp"
+#include "jamvib/analyzer/vibrations.hpp"
 #include "jamvib/core/structure_factor.hpp"
 
 #include <algorithm>
@@ -261,6 +262,219 @@ int run_chi(const jamvib::PetscSession& session, ChiCommand& command) {
   return 0;
 }
 
+struct ModesCommand {
+  std::vector<std::string> dumps;
+  std::string output;
+  std::string method = "auto";
+  std::string masses = "unit";
+  std::vector<long long> steps;
+  std::vector<double> window, alpha_window;
+  double memory_limit_gib = 0.0;
+  bool linear = false, unstressed = false, keep_rattlers = false, quiet = false, vectors = false;
+  std::string distribute = "matrix";
+  int dimension = 0;
+  jamvib::ModesOptions options;
+};
+
+void add_modes(CLI::App& app, ModesCommand& command) {
+  CLI::App* sub = app.add_subcommand(
+      "modes", "dynamical matrix spectrum per frame: DOS g(omega), zero/negative modes, low-omega exponent alpha, "
+               "eigenvectors near a target omega (seed Figs. 3-5)");
+  auto& o = command.options;
+  sub->add_option("dumps", command.dumps, "LAMMPS text dumps (plain or .gz, globs allowed)")->required();
+  sub->add_option("-o,--output", command.output,
+                  "output prefix: PREFIX.csv (one row per frame), PREFIX.json, PREFIX.<step>.{dos,eigenvalues,modes}.csv")
+      ->required();
+  sub->add_option("--method", command.method, "auto, dense, lowest, window, inertia or target (default auto)")
+      ->check(CLI::IsMember({"auto", "dense", "lowest", "window", "inertia", "target"}));
+  sub->add_option("--nev", o.count, "lowest/target: number of modes K; auto: lowest modes beside the counts (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--target-omega", o.target_omega, "target: frequency the modes are nearest to (default 0.05)");
+  sub->add_option("--window", command.window, "window: omega_a omega_b")->expected(2);
+  sub->add_option("--bins", o.bins, "DOS bins (default 40)")->check(CLI::PositiveNumber);
+  sub->add_flag("--linear", command.linear, "linear DOS bins (default logarithmic)");
+  sub->add_option("--omega-min", o.omega_min, "lowest DOS edge (default 1e-3 omega_max, 0 with --linear)");
+  sub->add_option("--omega-max", o.omega_max, "highest DOS edge (default sqrt(||D||_inf): above every mode)");
+  sub->add_option("--zero-tol", o.zero_tolerance, "|lambda| <= tol ||D||_inf is a zero mode (default 1e-10)");
+  sub->add_option("--alpha-window", command.alpha_window,
+                  "omega range of the alpha fit (default: lowest mode to 0.1 sqrt(||D||_inf))")->expected(2);
+  sub->add_option("--bootstrap", o.bootstrap, "bootstrap replicates for alpha's error (default 200)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--tol", o.settings.tolerance, "eigensolver relative tolerance (default 1e-10)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--max-it", o.settings.max_iterations, "eigensolver iteration limit (default SLEPc's)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--vectors", command.vectors, "write eigenvectors per atom (the --nev modes nearest --target-omega)");
+  sub->add_option("--kn", o.matrix.stiffness, "normal stiffness k_n (default 1)")->check(CLI::PositiveNumber);
+  sub->add_flag("--unstressed", command.unstressed, "drop the (f/r)(I - nn) stress term");
+  sub->add_flag("--keep-rattlers", command.keep_rattlers, "keep rattlers in the matrix (their zero modes included)");
+  sub->add_option("--zmin", o.matrix.minimum_contacts, "rattlers have fewer contacts (default d + 1)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--masses", command.masses, "unit (the paper's choice, default), dump (mass column) or density")
+      ->check(CLI::IsMember({"unit", "dump", "density"}));
+  sub->add_option("--density", o.matrix.density, "with --masses density: m = rho * area (volume in 3d)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--memory-limit", command.memory_limit_gib, "dense: refuse above this many GiB (default half the RAM)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--auto-dense-dofs", o.auto_dense_dofs, "auto: dense up to this many degrees of freedom (default 5000)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--step", command.steps, "analyse only these timesteps (repeatable)");
+  sub->add_option("--distribute", command.distribute,
+                  "matrix: every frame over all ranks (default); frames: one frame per rank at a time")
+      ->check(CLI::IsMember({"matrix", "frames"}));
+  sub->add_option("--dim", command.dimension, "2 or 3 (default: 2 when all z are equal)")->check(CLI::IsMember({0, 2, 3}));
+  sub->add_flag("--quiet", command.quiet, "no progress on stderr");
+}
+
+// Gathers one string per rank on rank 0, in rank order.
+std::vector<std::string> gather_strings(MPI_Comm comm, const std::string& mine) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const int length = static_cast<int>(mine.size());
+  std::vector<int> lengths(size), offsets(size, 0);
+  MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, comm);
+  int total = 0;
+  for (int r = 0; r < size; ++r) {
+    offsets[r] = total;
+    total += lengths[r];
+  }
+  std::string all(rank == 0 ? total : 0, '\0');
+  MPI_Gatherv(mine.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR, 0, comm);
+  std::vector<std::string> parts;
+  if (rank == 0)
+    for (int r = 0; r < size; ++r) parts.push_back(all.substr(offsets[r], lengths[r]));
+  return parts;
+}
+
+int run_modes(const jamvib::PetscSession& session, ModesCommand& command) {
+  using clock = std::chrono::steady_clock;
+  const auto started = clock::now();
+  auto& o = command.options;
+  o.method = jamvib::parse_modes_method(command.method);
+  o.log_bins = !command.linear;
+  o.matrix.stressed = !command.unstressed;
+  o.matrix.remove_rattlers = !command.keep_rattlers;
+  o.matrix.masses = command.masses == "dump"      ? jamvib::DynamicalMatrixOptions::Masses::Dump
+                    : command.masses == "density" ? jamvib::DynamicalMatrixOptions::Masses::Density
+                                                  : jamvib::DynamicalMatrixOptions::Masses::Unit;
+  o.memory_limit_bytes = command.memory_limit_gib * 1073741824.0;
+  o.settings.vectors = command.vectors || o.method == jamvib::ModesMethod::Target;
+  if (!command.window.empty()) {
+    o.window_lower = command.window[0];
+    o.window_upper = command.window[1];
+  } else if (o.method == jamvib::ModesMethod::Window) {
+    throw jamvib::UsageError("--method window needs --window omega_a omega_b");
+  }
+  if (!command.alpha_window.empty()) {
+    o.alpha_lower = command.alpha_window[0];
+    o.alpha_upper = command.alpha_window[1];
+    if (!(o.alpha_lower >= 0.0 && o.alpha_upper > o.alpha_lower))
+      throw jamvib::UsageError("--alpha-window needs 0 <= omega_a < omega_b");
+  }
+  if (o.method == jamvib::ModesMethod::Target && !(o.target_omega >= 0.0))
+    throw jamvib::UsageError("--target-omega must be >= 0: omega = sqrt(lambda) is never negative");
+  if ((o.method == jamvib::ModesMethod::Lowest || o.method == jamvib::ModesMethod::Target) && o.count < 1)
+    throw jamvib::UsageError("--method " + command.method + " needs --nev >= 1");
+
+  const bool by_frames = command.distribute == "frames" && session.size() > 1;
+  const MPI_Comm solve_comm = by_frames ? PETSC_COMM_SELF : session.comm();
+  jamvib::FrameStream stream(command.dumps, jamvib::ReadOptions{command.dimension});
+  std::string my_rows, my_json;
+  std::size_t frames = 0;
+  jamvib::Frame frame;
+  for (std::size_t k = 0; stream.next(frame);) {
+    if (!command.steps.empty() &&
+        std::find(command.steps.begin(), command.steps.end(), static_cast<long long>(frame.timestep)) == command.steps.end())
+      continue;
+    const std::size_t index = k++;
+    ++frames;
+    if (by_frames && static_cast<int>(index % session.size()) != session.rank()) continue;
+    const auto begin = clock::now();
+    const jamvib::ModesResult result = jamvib::analyse_modes(solve_comm, frame, o);
+    const bool writer = by_frames || session.rank() == 0;
+    if (writer) {
+      const std::string stem = command.output + "." + std::to_string(frame.timestep);
+      if (!result.dos.edges.empty()) jamvib::write_file_atomically(stem + ".dos.csv", jamvib::dos_csv(result));
+      if (!result.solution.eigenvalues.empty())
+        jamvib::write_file_atomically(stem + ".eigenvalues.csv", jamvib::eigenvalues_csv(result));
+      if (o.settings.vectors && !result.solution.vectors.empty())
+        jamvib::write_file_atomically(
+            stem + ".modes.csv",
+            jamvib::mode_vectors_csv(result, frame, jamvib::modes_near(result, o.target_omega, o.count)));
+      my_rows += std::to_string(index) + " " + jamvib::modes_table_row(result);
+      my_json += jamvib::modes_json(result) + "\n\x1e";
+      if (!command.quiet) {
+        std::cerr << "modes: step " << frame.timestep << ": " << result.method << ", " << result.dofs << " dofs, "
+                  << result.zero_modes << " zero modes";
+        if (result.alpha.valid) std::cerr << ", alpha = " << result.alpha.alpha << " +- " << result.alpha.error;
+        std::cerr << " (" << std::chrono::duration<double>(clock::now() - begin).count() << " s)\n";
+        for (const std::string& warning : result.warnings) std::cerr << "jamvib: warning: step " << frame.timestep << ": " << warning << '\n';
+        if (!result.message.empty()) std::cerr << "jamvib: step " << frame.timestep << ": " << result.message << '\n';
+      }
+    }
+  }
+  if (frames == 0) throw jamvib::UsageError("no frame to analyse (check the dumps and --step)");
+  // Rows come back as "index row"; order them by frame index.
+  std::vector<std::string> row_parts = gather_strings(session.comm(), by_frames || session.rank() == 0 ? my_rows : "");
+  std::vector<std::string> json_parts = gather_strings(session.comm(), by_frames || session.rank() == 0 ? my_json : "");
+  if (session.rank() != 0) return 0;
+  std::vector<std::pair<std::size_t, std::string>> rows;
+  std::vector<std::pair<std::size_t, nlohmann::json>> per_frame;
+  for (std::size_t r = 0; r < row_parts.size(); ++r) {
+    std::size_t position = 0;
+    std::vector<std::size_t> indices;
+    while (position < row_parts[r].size()) {
+      const std::size_t end = row_parts[r].find('\n', position);
+      const std::string line = row_parts[r].substr(position, end - position + 1);
+      const std::size_t space = line.find(' ');
+      indices.push_back(std::stoul(line.substr(0, space)));
+      rows.emplace_back(indices.back(), line.substr(space + 1));
+      position = end + 1;
+    }
+    std::size_t begin = 0, n = 0;
+    for (std::size_t end; (end = json_parts[r].find('\x1e', begin)) != std::string::npos; begin = end + 1)
+      per_frame.emplace_back(indices.at(n++), nlohmann::json::parse(json_parts[r].substr(begin, end - begin)));
+  }
+  std::sort(rows.begin(), rows.end());
+  std::sort(per_frame.begin(), per_frame.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::string table = jamvib::modes_table_header();
+  for (const auto& row : rows) table += row.second;
+  jamvib::write_file_atomically(command.output + ".csv", table);
+  nlohmann::json frames_json = nlohmann::json::array();
+  for (auto& entry : per_frame) frames_json.push_back(std::move(entry.second));
+  const jamvib::StackVersions versions = jamvib::stack_versions();
+  const nlohmann::json summary = {
+      {"command", "modes"},
+      {"inputs", stream.files()},
+      {"options",
+       {{"method", command.method},
+        {"nev", o.count},
+        {"target_omega", o.target_omega},
+        {"window", command.window},
+        {"bins", o.bins},
+        {"log_bins", o.log_bins},
+        {"omega_min", o.omega_min},
+        {"omega_max", o.omega_max},
+        {"zero_tolerance", o.zero_tolerance},
+        {"alpha_window", command.alpha_window},
+        {"tolerance", o.settings.tolerance},
+        {"kn", o.matrix.stiffness},
+        {"stressed", o.matrix.stressed},
+        {"rattlers_removed", o.matrix.remove_rattlers},
+        {"masses", command.masses},
+        {"distribute", by_frames ? "frames" : "matrix"}}},
+      {"versions", {{"jamvib", JAMVIB_VERSION}, {"petsc", versions.petsc}, {"slepc", versions.slepc}, {"blas", versions.blas}}},
+      {"mpi_ranks", session.size()},
+      {"frames", frames_json},
+      {"seconds_total", std::chrono::duration<double>(clock::now() - started).count()},
+      {"warnings", stream.precision_warning().empty() ? nlohmann::json::array()
+                                                      : nlohmann::json::array({stream.precision_warning()})}};
+  jamvib::write_file_atomically(command.output + ".json", summary.dump(2) + "\n");
+  if (!stream.precision_warning().empty()) std::cerr << "jamvib: warning: " << stream.precision_warning() << '\n';
+  return 0;
+}
+
 nlohmann::json density_json(const jamvib::BranchDensity& density) {
   auto point = [](const jamvib::JammingPoint& p) {
     return p.found ? nlohmann::json{{"phi", p.phi}, {"peak_slope", p.peak_slope}, {"grid_spacing", p.grid_spacing}}
@@ -310,6 +524,8 @@ int main(int argc, char** argv) {
   sq_app->add_option("--dim", sq.dimension, "2 or 3 (default: 2 when all z are equal)")->check(CLI::IsMember({0, 2, 3}));
   sq_app->add_option("--large-types", sq.large_types, "atom types of the large species (default 1)");
   sq_app->add_option("--small-types", sq.small_types, "atom types of the small species (default 2)");
+  ModesCommand modes;
+  add_modes(app, modes);
   std::string jamming_table, jamming_on = "rigid", jamming_output;
   CLI::App* jamming = app.add_subcommand(
       "jamming", "phi_J and phi_uJ from a `jamvib structure` table: peak of dn/dphi by the five-point stencil");
@@ -336,6 +552,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("structure")) return run_structure(session, structure);
     if (*sq_app) return run_sq(session, sq);
     if (*chi_app) return run_chi(session, chi);
+    if (app.got_subcommand("modes")) return run_modes(session, modes);
     if (*jamming) {
       const jamvib::JammingReport report = jamvib::jamming_from_table(jamming_table, jamming_on);
       const nlohmann::json out = {{"table", jamming_table},

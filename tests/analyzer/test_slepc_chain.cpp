@@ -98,35 +98,16 @@ TEST_F(SlepcChain, RejectsImpossibleRequest) {
 #include "jamvib/core/contact_order.hpp"
 #include "jamvib/core/contact_search.hpp"
 #include "jamvib/core/hessian.hpp"
+#include "packings.h"
 
-namespace {
-// A triangular crystal of overlapping discs (spacing 1.96, radius 1), perturbed by 1% of
-// the spacing (same on every rank): rigid, with only the two translations as zero modes.
-jamvib::Frame perturbed_crystal(int cells, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-0.0196, 0.0196);
-  jamvib::Frame frame;
-  const double a = 1.96, h = a * std::sqrt(3.0) / 2.0;
-  for (int row = 0; row < 2 * cells; ++row)
-    for (int col = 0; col < cells; ++col) {
-      frame.ids.push_back(static_cast<std::int64_t>(frame.ids.size()) + 1);
-      frame.types.push_back(1);
-      frame.radii.push_back(1.0);
-      frame.positions.push_back({a * (col + 0.5 * (row % 2)) + u(rng), h * row + u(rng), 0.0});
-    }
-  frame.box.length = jamvib::core::Vector<3>(a * cells, 2 * h * cells, 1.0);
-  frame.box.periodic = {true, true, true};
-  frame.dimension = 2;
-  return frame;
-}
-}  // namespace
 
 // The distributed PETSc assembly has the spectrum of the dense matrix built from the same
 // core blocks (rattler removal included). The unstressed matrix is positive semi-definite,
 // so the lowest eigenvalues are well posed.
 TEST_F(SlepcChain, DynamicalMatrixMatchesDenseAssembly) {
-  // Degenerate null spaces (floppy modes) are a separate solver problem (issue 7).
-  const jamvib::Frame frame = perturbed_crystal(8, 21);
+  // Spacing 1.96, radius 1, every coordinate moved by up to 1% of the spacing: rigid, with
+  // only the two translations as zero modes.
+  const jamvib::Frame frame = jamvib::testing::triangular_crystal(8, 1.96, 1.0, 0.0196, 21);
   jamvib::DynamicalMatrixOptions options;
   options.stressed = false;
   const jamvib::DynamicalMatrix dynamical(PETSC_COMM_WORLD, frame, options);

@@ -1,7 +1,8 @@
 #pragma once
 // The sparse dynamical matrix of a frame in PETSc (AIJ with block size d, preallocated
 // exactly, block rows distributed over the ranks of the communicator), from the contact
-// graph of the core kernels (core/hessian.hpp). Unit masses (the seed paper's choice).
+// graph of the core kernels (core/hessian.hpp). Unit masses are the seed paper's choice;
+// with real masses the matrix is M^{-1/2} H M^{-1/2}, whose eigenvalues are ω².
 
 #include <petscmat.h>
 
@@ -12,7 +13,10 @@
 namespace jamvib {
 
 struct DynamicalMatrixOptions {
+  enum class Masses { Unit, Dump, Density };
   double stiffness = 1.0;       // k_n
+  Masses masses = Masses::Unit;  // Dump: the dump's mass column; Density: ρ × disc area (sphere volume in 3d)
+  double density = 1.0;
   bool stressed = true;         // keep the (f/r)(I − n n) term
   bool remove_rattlers = true;  // drop rattlers (their zero modes) before assembly
   int minimum_contacts = 0;     // rattler threshold; 0: d + 1
@@ -30,12 +34,19 @@ class DynamicalMatrix {
   // Frame index of the particle behind each block row (rattlers removed).
   const std::vector<int>& particles() const { return particles_; }
   std::size_t contacts() const { return contacts_; }
+  // Mass of each block row's particle (all 1 for unit masses).
+  const std::vector<double>& masses() const { return masses_; }
+  // The d rigid translations M^{1/2} e_α, unit norm: exact null vectors of any periodic
+  // contact network, for deflation. Owned by this object.
+  const std::vector<Vec>& translations() const;
 
  private:
   Mat matrix_ = nullptr;
   int dimension_ = 2;
   std::vector<int> particles_;
   std::size_t contacts_ = 0;
+  std::vector<double> masses_;
+  mutable std::vector<Vec> translations_;
 };
 
 }  // namespace jamvib

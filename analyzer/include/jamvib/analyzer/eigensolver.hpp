@@ -1,39 +1,100 @@
 #pragma once
-// Symmetric eigenproblems on PETSc matrices, solved by SLEPc.
+// Symmetric eigenproblems on distributed PETSc matrices: what part of the spectrum each
+// method gives, at what cost, and how accurate it was.
 //
-// `lowest`: the K eigenvalues nearest to a target just below the bottom of the spectrum,
-// by shift-and-invert with a Cholesky factorisation (MUMPS, so it runs distributed).
-// The target is negative and scaled with the matrix norm, so A - σI is positive definite
-// even with zero modes, for any stiffness. Every solve reports the true relative residual
-// ‖A v − λ v‖ / ‖A‖_∞ of each returned pair, which it computes itself.
+//   dense     every eigenvalue (and optionally vector) by LAPACK dsyevd on OpenBLAS, on
+//             rank 0 — the reference; refused, with the memory it would need, above a limit.
+//   near      the K eigenpairs nearest a target σ by shift-and-invert Krylov–Schur: SLEPc
+//             with an LDLᵀ factorisation of A − σI by MUMPS (so it runs distributed and σ
+//             may lie inside the spectrum). Known null vectors can be deflated.
+//   lowest    `near` with σ just below the bottom (σ = −f‖A‖_∞): K lowest eigenpairs.
+//   window    every eigenpair in [a, b] by spectrum slicing (Krylov–Schur with
+//             EPSSetInterval, MUMPS inertia), distributed.
+//   count     the exact number of eigenvalues below each shift s, without eigenvectors,
+//             from the inertia of an LDLᵀ factorisation of A − sI (Sylvester's law). One
+//             symbolic factorisation serves all shifts.
+//
+// Shifts and tolerances are relative to ‖A‖_∞ (a bound on |λ|), never absolute, so the
+// same request works for any stiffness. Every solve that returns vectors reports the true
+// relative residual ‖A v − λ v‖ / ‖A‖_∞ of each pair (computed here, not SLEPc's estimate)
+// and the loss of orthogonality max |VᵀV − I|.
 
 #include <petscmat.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace jamvib {
 
-struct LowestRequest {
-  int count = 10;               // number of eigenpairs wanted
+struct SolverSettings {
   double tolerance = 1e-10;     // SLEPc's relative convergence tolerance
   int max_iterations = 0;       // 0: SLEPc's default
-  double shift_fraction = 1e-3; // σ = -shift_fraction · ‖A‖_∞
   std::string options_prefix;   // read -<prefix>eps_*, -<prefix>st_* from the options database
+  bool vectors = false;         // keep the eigenvectors (gathered on rank 0)
 };
 
 struct EigenSolution {
+  std::string method;
   std::vector<double> eigenvalues;         // ascending
-  std::vector<double> relative_residuals;  // ‖A v − λ v‖ / ‖A‖_∞ per eigenvalue
+  std::vector<double> relative_residuals;  // ‖A v − λ v‖ / ‖A‖_∞ per eigenvalue (when vectors exist)
+  // Rank 0 only, when asked: eigenvectors in the matrix's global row order, unit 2-norm.
+  std::vector<std::vector<double>> vectors;
+  double orthogonality_loss = 0.0;         // max |VᵀV − I| over the returned vectors
+  // Dense without vectors: LAPACK's a-priori backward bound n·ε relative to ‖A‖ (no
+  // residual exists without vectors).
+  double error_bound = 0.0;
   double matrix_norm = 0.0;                // ‖A‖_∞
-  double target = 0.0;                     // the shift σ used
+  double target = 0.0;                     // the shift σ used (near, lowest)
+  double interval[2] = {0.0, 0.0};         // window only
   int iterations = 0;
   int converged = 0;
+  int deflated = 0;                        // null vectors projected out (their eigenvalue is 0)
   double tolerance = 0.0;
   double seconds = 0.0;
   double max_relative_residual() const;
 };
 
+struct DenseRequest {
+  bool vectors = false;
+  // Refuse above this many bytes of working memory; 0: half of the machine's memory.
+  double memory_limit_bytes = 0.0;
+};
+// Bytes dsyevd needs for an n×n problem (matrix and workspace), for the refusal message
+// and for `auto`.
+double dense_memory_bytes(std::int64_t n, bool vectors);
+EigenSolution solve_dense(Mat matrix, const DenseRequest& request);
+
+struct NearRequest {
+  int count = 10;
+  double target = 0.0;          // σ, absolute (in the matrix's units)
+  std::vector<Vec> deflation;   // orthonormal null vectors to project out (optional)
+  SolverSettings settings;
+};
+EigenSolution solve_near(Mat matrix, const NearRequest& request);
+
+struct LowestRequest {
+  int count = 10;               // number of eigenpairs wanted
+  double tolerance = 1e-10;
+  int max_iterations = 0;
+  double shift_fraction = 1e-3; // σ = -shift_fraction · ‖A‖_∞
+  std::string options_prefix;
+  std::vector<Vec> deflation;   // e.g. the d rigid translations of a periodic packing
+  bool vectors = false;
+};
 EigenSolution solve_lowest(Mat matrix, const LowestRequest& request);
+
+// Every eigenpair with a <= λ <= b. Endpoints should not be eigenvalues (put them
+// between, e.g. a = −τ‖A‖ to include zero modes).
+EigenSolution solve_window(Mat matrix, double lower, double upper, const SolverSettings& settings);
+
+struct InertiaCounts {
+  std::vector<std::int64_t> below;  // number of eigenvalues < shift, per shift
+  double matrix_norm = 0.0;
+  double seconds_symbolic = 0.0;
+  double seconds_numeric = 0.0;     // all numeric factorisations together
+  int factorisations = 0;
+};
+InertiaCounts count_below(Mat matrix, const std::vector<double>& shifts);
 
 }  // namespace jamvib

@@ -24,6 +24,7 @@ struct Frame {
   std::vector<int> types;
   std::vector<std::array<double, 3>> positions;
   std::vector<double> radii;
+  std::vector<double> masses;  // empty unless the dump has a mass column
   int least_digits = 99;
 
   std::size_t size() const { return ids.size(); }

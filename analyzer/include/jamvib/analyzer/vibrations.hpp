@@ -1,0 +1,123 @@
+#pragma once
+// Vibrations of one frame: the dynamical matrix (dynamical_matrix.hpp), the part of its
+// spectrum a request needs (eigensolver.hpp), and what the seed paper reads off it —
+// zero and negative modes, the DOS g(ω) and the low-frequency exponent α of
+// g(ω) ~ ω^α (seed Sec. IV, Figs. 3-5).
+//
+// Frequencies are ω = √λ of the eigenvalues λ of D (unit masses) or M^{-1/2} H M^{-1/2}.
+// An eigenvalue with |λ| ≤ τ ‖D‖_∞ is a zero mode (τ = zero_tolerance, relative so that it
+// scales with k_n); λ < −τ ‖D‖_∞ is negative (a packing not at force balance). g(ω) is
+// normalised over the nonzero modes: Σ_b g_b Δω_b = 1 when every mode falls in a bin.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "jamvib/analyzer/dynamical_matrix.hpp"
+#include "jamvib/analyzer/eigensolver.hpp"
+#include "jamvib/analyzer/frames.hpp"
+
+namespace jamvib {
+
+enum class ModesMethod { Auto, Dense, Lowest, Window, Inertia, Target };
+ModesMethod parse_modes_method(const std::string& name);
+const char* method_name(ModesMethod method);
+
+struct ModesOptions {
+  DynamicalMatrixOptions matrix;
+  ModesMethod method = ModesMethod::Auto;
+  int count = 100;                     // lowest, target: number of modes K
+  double target_omega = 0.05;          // target: ω_t
+  double window_lower = 0.0;           // window: ω range
+  double window_upper = 0.0;
+  int bins = 40;                       // DOS
+  bool log_bins = true;
+  double omega_min = 0.0;              // 0: 1e-3 ω_max for log bins, 0 for linear
+  double omega_max = 0.0;              // 0: √‖D‖_∞ (Gershgorin: no mode above)
+  double zero_tolerance = 1e-10;
+  double alpha_lower = 0.0;            // α fit window in ω; 0 and 0: from the lowest
+  double alpha_upper = 0.0;            //   nonzero mode to 0.1 √‖D‖_∞
+  int bootstrap = 200;                 // Poisson bootstrap replicates for α's error
+  SolverSettings settings;             // tolerance, iterations, options prefix, vectors
+  double memory_limit_bytes = 0.0;     // dense: 0 is half the machine's memory
+  std::int64_t auto_dense_dofs = 5000; // auto: dense up to this many degrees of freedom
+};
+
+// Counts of nonzero modes per bin; exact when they come from eigenvalue counts or a full
+// spectrum. complete[b] is false for a bin that a partial spectrum does not cover.
+struct DosHistogram {
+  std::vector<double> edges;           // bins + 1 frequencies
+  std::vector<std::int64_t> counts;
+  std::vector<char> complete;
+  std::int64_t below = 0;              // nonzero modes under the first edge
+  std::int64_t above = 0;              // and above the last (-1: unknown)
+  std::int64_t nonzero_modes = 0;      // the normalisation
+  double density(std::size_t bin) const;  // g_b = counts_b / (nonzero_modes Δω_b)
+};
+
+// α from the cumulative count N(ω) ~ ω^{α+1} over [lower, upper]: least squares on
+// log N against log ω at every mode (or bin edge) in the window — no binning choice.
+// The error is the standard deviation over Poisson-bootstrap replicates of the counts.
+struct AlphaFit {
+  bool valid = false;
+  double alpha = 0.0;
+  double error = 0.0;
+  double lower = 0.0;
+  double upper = 0.0;
+  int points = 0;
+  std::string source;                  // "modes" or "counts"
+  std::string note;                    // why it is invalid or truncated
+};
+
+// The fit itself, on points (ω_k ascending, increment_k) with `base` modes below the
+// first point: N_k = base + Σ_{j ≤ k} increment_j.
+AlphaFit fit_alpha(const std::vector<double>& omega, const std::vector<std::int64_t>& increments, std::int64_t base,
+                   double lower, double upper, int bootstrap, unsigned seed = 20250204u);
+
+// Participation ratio (Σ_i |e_i|²)² / (N Σ_i |e_i|⁴) of a mode over its N particles.
+double participation_ratio(const std::vector<double>& vector, int dimension);
+
+struct ModesResult {
+  std::int64_t timestep = 0;
+  double phi = 0.0;
+  int dimension = 2;
+  std::size_t particles = 0;           // in the frame
+  std::size_t rattlers = 0;            // removed before assembly
+  std::size_t contacts = 0;
+  std::int64_t dofs = 0;
+  std::string method;                  // the one that ran
+  std::string method_reason;
+  double matrix_norm = 0.0;
+  double zero_threshold = 0.0;         // τ ‖D‖_∞
+  std::int64_t zero_modes = 0;
+  std::int64_t negative_modes = 0;
+  EigenSolution solution;              // empty for inertia
+  DosHistogram dos;
+  AlphaFit alpha;
+  // lowest, target, auto: the number of eigenvalues between the smallest and the largest
+  // returned, by inertia. Krylov-Schur may return only part of a degenerate level; then the
+  // range is solved again by spectrum slicing (method_reason says so), and `complete` is
+  // false, with a warning, only if even that falls short.
+  std::int64_t counted_below_last = -1;
+  bool complete = true;
+  std::vector<std::string> warnings;
+  std::vector<int> rows_particle;      // frame index of the particle of each block row
+  double seconds_assembly = 0.0, seconds_counts = 0.0, seconds_solve = 0.0;
+  std::string message;                 // e.g. "no vibrational modes"
+};
+
+ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions& options);
+
+// Writers (tidy CSV, JSON text) of a result; `jamvib modes` puts them in files.
+std::string modes_table_header();
+std::string modes_table_row(const ModesResult& result);     // one line per frame
+std::string eigenvalues_csv(const ModesResult& result);     // index, lambda, omega, relative_residual
+std::string dos_csv(const ModesResult& result);             // bins: edges, centre, count, g, complete
+// Per-atom eigenvectors of the chosen modes (indices into result.solution) over the
+// frame's particles; rattlers, which are not in the matrix, have e = 0 and rattler = 1.
+std::string mode_vectors_csv(const ModesResult& result, const Frame& frame, const std::vector<std::size_t>& modes);
+// The modes to write: the `count` computed ones nearest the frequency `omega`.
+std::vector<std::size_t> modes_near(const ModesResult& result, double omega, int count);
+std::string modes_json(const ModesResult& result);          // counts, α, accuracy, timings, warnings
+
+}  // namespace jamvib

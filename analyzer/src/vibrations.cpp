@@ -1,0 +1,468 @@
+#include "jamvib/analyzer/vibrations.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/petsc_session.hpp"
+
+namespace jamvib {
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+double since(clock_type::time_point start) { return std::chrono::duration<double>(clock_type::now() - start).count(); }
+
+// Slope of least squares y = a + s x; NaN with fewer than 2 distinct x.
+double least_squares_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::size_t n = x.size();
+  if (n < 2) return std::nan("");
+  double mx = 0.0, my = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    mx += x[k];
+    my += y[k];
+  }
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  double sxx = 0.0, sxy = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    sxx += (x[k] - mx) * (x[k] - mx);
+    sxy += (x[k] - mx) * (y[k] - my);
+  }
+  return sxx > 0.0 ? sxy / sxx : std::nan("");
+}
+
+// α = slope − 1 of log N against log ω over the window; NaN when under 3 usable points.
+double alpha_of(const std::vector<double>& omega, const std::vector<std::int64_t>& increments, std::int64_t base,
+                double lower, double upper, int* points) {
+  std::vector<double> x, y;
+  std::int64_t cumulative = base;
+  for (std::size_t k = 0; k < omega.size(); ++k) {
+    cumulative += increments[k];
+    if (omega[k] < lower || omega[k] > upper || cumulative <= 0 || !(omega[k] > 0.0)) continue;
+    if (!x.empty() && std::log(omega[k]) == x.back()) {  // equal frequencies: keep the upper corner
+      y.back() = std::log(static_cast<double>(cumulative));
+      continue;
+    }
+    x.push_back(std::log(omega[k]));
+    y.push_back(std::log(static_cast<double>(cumulative)));
+  }
+  if (points) *points = static_cast<int>(x.size());
+  if (x.size() < 3) return std::nan("");
+  return least_squares_slope(x, y) - 1.0;
+}
+
+// Nonzero frequencies (ascending) of a list of eigenvalues, with the zero and negative counts.
+struct Classified {
+  std::vector<double> omega;
+  std::int64_t zero = 0, negative = 0;
+};
+Classified classify(const std::vector<double>& eigenvalues, double threshold) {
+  Classified c;
+  for (double lambda : eigenvalues) {
+    if (lambda < -threshold)
+      ++c.negative;
+    else if (lambda <= threshold)
+      ++c.zero;
+    else
+      c.omega.push_back(std::sqrt(lambda));
+  }
+  std::sort(c.omega.begin(), c.omega.end());
+  return c;
+}
+
+std::vector<double> bin_edges(int bins, bool logarithmic, double lower, double upper) {
+  std::vector<double> edges(static_cast<std::size_t>(bins) + 1);
+  for (int b = 0; b <= bins; ++b) {
+    const double t = static_cast<double>(b) / bins;
+    edges[b] = logarithmic ? lower * std::pow(upper / lower, t) : lower + (upper - lower) * t;
+  }
+  edges.back() = upper;
+  return edges;
+}
+
+// Histogram of a sorted frequency list; bins above `covered` are incomplete.
+void histogram_of_modes(const std::vector<double>& omega, double covered_lower, double covered_upper, DosHistogram& dos) {
+  const std::size_t bins = dos.edges.size() - 1;
+  dos.counts.assign(bins, 0);
+  dos.complete.assign(bins, 0);
+  for (std::size_t b = 0; b < bins; ++b) {
+    dos.complete[b] = dos.edges[b] >= covered_lower && dos.edges[b + 1] <= covered_upper;
+    const auto first = std::lower_bound(omega.begin(), omega.end(), dos.edges[b]);
+    const auto last = b + 1 == bins ? std::upper_bound(omega.begin(), omega.end(), dos.edges[b + 1])
+                                    : std::lower_bound(omega.begin(), omega.end(), dos.edges[b + 1]);
+    dos.counts[b] = last - first;
+  }
+  dos.below = std::lower_bound(omega.begin(), omega.end(), dos.edges.front()) - omega.begin();
+  dos.above = omega.end() - std::upper_bound(omega.begin(), omega.end(), dos.edges.back());
+}
+
+AlphaFit alpha_from_modes(const std::vector<double>& omega, std::int64_t base, double lower, double upper,
+                          double covered_upper, int bootstrap) {
+  std::string note;
+  if (covered_upper < upper) {
+    note = "window truncated at the largest computed frequency " + std::to_string(covered_upper);
+    upper = covered_upper;
+  }
+  AlphaFit fit = fit_alpha(omega, std::vector<std::int64_t>(omega.size(), 1), base, lower, upper, bootstrap);
+  fit.source = "modes";
+  if (!note.empty()) fit.note = fit.note.empty() ? note : fit.note + "; " + note;
+  return fit;
+}
+
+
+// Keeps the pairs at `indices` (ascending eigenvalue order preserved by the caller).
+void keep_pairs(EigenSolution& solution, const std::vector<std::size_t>& indices) {
+  EigenSolution kept = solution;
+  kept.eigenvalues.clear();
+  kept.relative_residuals.clear();
+  kept.vectors.clear();
+  for (std::size_t i : indices) {
+    kept.eigenvalues.push_back(solution.eigenvalues[i]);
+    if (i < solution.relative_residuals.size()) kept.relative_residuals.push_back(solution.relative_residuals[i]);
+    if (i < solution.vectors.size()) kept.vectors.push_back(std::move(solution.vectors[i]));
+  }
+  solution = std::move(kept);
+}
+
+// The K eigenpairs nearest σ, checked by inertia: every eigenvalue between the smallest
+// and the largest returned must be among them. Krylov–Schur can return only part of a
+// degenerate level (a perfect crystal's 6- and 12-fold shells); then the interval is
+// solved again by spectrum slicing, which counts by inertia and so returns every member.
+struct CheckedNear {
+  EigenSolution solution;
+  std::int64_t counted = -1;  // eigenvalues in the returned range, by inertia
+  bool complete = true;
+  std::string note;
+  double seconds_counts = 0.0;
+};
+CheckedNear solve_near_checked(Mat matrix, const NearRequest& request, double threshold, double norm) {
+  CheckedNear out;
+  out.solution = solve_near(matrix, request);
+  if (out.solution.eigenvalues.empty()) return out;
+  const double margin = std::max(threshold, 10.0 * request.settings.tolerance * norm);
+  const double lower = out.solution.eigenvalues.front() - margin, upper = out.solution.eigenvalues.back() + margin;
+  const auto counting = clock_type::now();
+  const InertiaCounts counts = count_below(matrix, {lower, upper});
+  out.seconds_counts = since(counting);
+  out.counted = counts.below[1] - counts.below[0];
+  const bool holds_zero = lower < 0.0 && upper > 0.0;
+  const std::int64_t deflated = holds_zero ? out.solution.deflated : 0;
+  const std::int64_t returned = static_cast<std::int64_t>(out.solution.eigenvalues.size());
+  if (out.counted == returned + deflated) return out;
+
+  out.note = "Krylov-Schur returned " + std::to_string(returned + deflated) + " of the " + std::to_string(out.counted) +
+             " eigenvalues in [" + std::to_string(lower) + ", " + std::to_string(upper) +
+             "] (part of a degenerate level); recomputed by spectrum slicing";
+  // Slicing factorises at its endpoints: keep them off the returned eigenvalues (a shift
+  // within rounding of an eigenvalue costs the solves their accuracy). The selection
+  // below keeps the K nearest σ whatever else the wider interval holds.
+  const double widen = 0.01 * (upper - lower) + 1e-6 * norm;
+  EigenSolution sliced = solve_window(matrix, lower - widen, upper + widen, request.settings);
+  std::vector<std::size_t> order(sliced.eigenvalues.size());
+  std::iota(order.begin(), order.end(), 0);
+  // The deflated translations are exact zeros: drop as many of the eigenvalues nearest 0.
+  const std::size_t translations =
+      lower - widen < 0.0 && upper + widen > 0.0 ? static_cast<std::size_t>(out.solution.deflated) : 0;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return std::abs(sliced.eigenvalues[a]) < std::abs(sliced.eigenvalues[b]); });
+  order.erase(order.begin(), order.begin() + std::min(order.size(), translations));
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::abs(sliced.eigenvalues[a] - request.target) < std::abs(sliced.eigenvalues[b] - request.target);
+  });
+  out.complete = static_cast<std::int64_t>(sliced.eigenvalues.size() - translations) >= out.counted - deflated;
+  if (order.size() > static_cast<std::size_t>(request.count)) order.resize(static_cast<std::size_t>(request.count));
+  std::sort(order.begin(), order.end());
+  sliced.deflated = out.solution.deflated;
+  sliced.target = request.target;
+  sliced.seconds += out.solution.seconds;
+  sliced.method = "near+slicing";
+  keep_pairs(sliced, order);
+  out.solution = std::move(sliced);
+  return out;
+}
+
+}  // namespace
+
+ModesMethod parse_modes_method(const std::string& name) {
+  if (name == "auto") return ModesMethod::Auto;
+  if (name == "dense") return ModesMethod::Dense;
+  if (name == "lowest") return ModesMethod::Lowest;
+  if (name == "window") return ModesMethod::Window;
+  if (name == "inertia") return ModesMethod::Inertia;
+  if (name == "target") return ModesMethod::Target;
+  throw UsageError("unknown method '" + name + "' (expected auto, dense, lowest, window, inertia or target)");
+}
+
+const char* method_name(ModesMethod method) {
+  switch (method) {
+    case ModesMethod::Auto: return "auto";
+    case ModesMethod::Dense: return "dense";
+    case ModesMethod::Lowest: return "lowest";
+    case ModesMethod::Window: return "window";
+    case ModesMethod::Inertia: return "inertia";
+    case ModesMethod::Target: return "target";
+  }
+  return "?";
+}
+
+double DosHistogram::density(std::size_t bin) const {
+  const double width = edges[bin + 1] - edges[bin];
+  return nonzero_modes > 0 && width > 0.0 ? static_cast<double>(counts[bin]) / (static_cast<double>(nonzero_modes) * width) : 0.0;
+}
+
+AlphaFit fit_alpha(const std::vector<double>& omega, const std::vector<std::int64_t>& increments, std::int64_t base,
+                   double lower, double upper, int bootstrap, unsigned seed) {
+  AlphaFit fit;
+  fit.lower = lower;
+  fit.upper = upper;
+  fit.alpha = alpha_of(omega, increments, base, lower, upper, &fit.points);
+  if (!std::isfinite(fit.alpha)) {
+    fit.note = "fewer than 3 frequencies with modes below them in [" + std::to_string(lower) + ", " +
+               std::to_string(upper) + "]";
+    fit.alpha = 0.0;
+    return fit;
+  }
+  fit.valid = true;
+  // Poisson bootstrap: every count (a mode, a bin, the modes below the window) redrawn as
+  // Poisson of itself, which for single modes is the usual resampling with replacement.
+  std::mt19937_64 rng(seed);
+  std::vector<double> replicas;
+  std::vector<std::int64_t> drawn(increments.size());
+  for (int r = 0; r < bootstrap; ++r) {
+    for (std::size_t k = 0; k < increments.size(); ++k)
+      drawn[k] = increments[k] > 0 ? std::poisson_distribution<std::int64_t>(static_cast<double>(increments[k]))(rng) : 0;
+    const std::int64_t drawn_base = base > 0 ? std::poisson_distribution<std::int64_t>(static_cast<double>(base))(rng) : 0;
+    const double a = alpha_of(omega, drawn, drawn_base, lower, upper, nullptr);
+    if (std::isfinite(a)) replicas.push_back(a);
+  }
+  if (replicas.size() >= 2) {
+    double mean = 0.0, square = 0.0;
+    for (double a : replicas) mean += a;
+    mean /= static_cast<double>(replicas.size());
+    for (double a : replicas) square += (a - mean) * (a - mean);
+    fit.error = std::sqrt(square / static_cast<double>(replicas.size() - 1));
+  }
+  return fit;
+}
+
+double participation_ratio(const std::vector<double>& vector, int dimension) {
+  const std::size_t n = vector.size() / static_cast<std::size_t>(dimension);
+  double second = 0.0, fourth = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double e2 = 0.0;
+    for (int a = 0; a < dimension; ++a) e2 += vector[i * dimension + a] * vector[i * dimension + a];
+    second += e2;
+    fourth += e2 * e2;
+  }
+  return fourth > 0.0 ? second * second / (static_cast<double>(n) * fourth) : 0.0;
+}
+
+ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions& options) {
+  if (options.bins < 1) throw UsageError("--bins must be at least 1");
+  if (!(options.zero_tolerance > 0.0 && options.zero_tolerance < 1e-2))
+    throw UsageError("--zero-tol must lie in (0, 1e-2) (a fraction of ||D||)");
+  if (options.method == ModesMethod::Target && !(options.target_omega >= 0.0 && std::isfinite(options.target_omega)))
+    throw UsageError("--target-omega must be a finite frequency >= 0 (omega = sqrt(lambda) cannot be negative)");
+  if (options.method == ModesMethod::Window &&
+      !(options.window_lower >= 0.0 && options.window_upper > options.window_lower && std::isfinite(options.window_upper)))
+    throw UsageError("--window needs 0 <= omega_a < omega_b");
+  if ((options.omega_min != 0.0 || options.omega_max != 0.0) && options.omega_max != 0.0 &&
+      !(options.omega_max > options.omega_min && options.omega_min >= 0.0))
+    throw UsageError("the DOS range needs 0 <= --omega-min < --omega-max");
+
+  ModesResult result;
+  result.timestep = frame.timestep;
+  result.phi = frame.packing_fraction();
+  result.dimension = frame.dimension;
+  result.particles = frame.size();
+  const int d = frame.dimension;
+
+  auto started = clock_type::now();
+  const DynamicalMatrix dynamical(comm, frame, options.matrix);
+  result.seconds_assembly = since(started);
+  result.rows_particle = dynamical.particles();
+  result.rattlers = options.matrix.remove_rattlers ? frame.size() - dynamical.particles().size() : 0;
+  result.contacts = dynamical.contacts();
+  result.dofs = static_cast<std::int64_t>(dynamical.particles().size()) * d;
+  Mat matrix = dynamical.matrix();
+  if (result.dofs == 0) {
+    result.method = "none";
+    result.message = "no vibrational modes: every particle is a rattler (no rigid contact network)";
+    return result;
+  }
+  PetscReal norm = 0.0;
+  jamvib_petsc_check(MatNorm(matrix, NORM_INFINITY, &norm));
+  result.matrix_norm = norm;
+  if (norm == 0.0) {
+    result.method = "none";
+    result.zero_modes = result.dofs;
+    result.message = "no contact carries stiffness: all " + std::to_string(result.dofs) + " modes are zero modes";
+    return result;
+  }
+  const double threshold = options.zero_tolerance * norm;
+  result.zero_threshold = threshold;
+
+  ModesMethod method = options.method;
+  if (method == ModesMethod::Auto) {
+    const bool fits = options.memory_limit_bytes <= 0.0 ||
+                      dense_memory_bytes(result.dofs, options.settings.vectors) <= options.memory_limit_bytes;
+    if (result.dofs <= options.auto_dense_dofs && fits) {
+      method = ModesMethod::Dense;
+      result.method_reason = std::to_string(result.dofs) + " degrees of freedom <= " +
+                             std::to_string(options.auto_dense_dofs) + ": the whole spectrum by LAPACK";
+    } else {
+      method = ModesMethod::Inertia;
+      result.method_reason = std::to_string(result.dofs) + " degrees of freedom > " +
+                             std::to_string(options.auto_dense_dofs) +
+                             ": exact DOS counts by inertia, and the lowest " + std::to_string(options.count) +
+                             " modes by shift-and-invert";
+    }
+  }
+  const bool add_lowest = options.method == ModesMethod::Auto && method == ModesMethod::Inertia && options.count > 0;
+  result.method = method_name(method);
+  if (add_lowest) result.method += "+lowest";
+
+  DosHistogram& dos = result.dos;
+  const double omega_max = options.omega_max > 0.0 ? options.omega_max : std::sqrt(norm);
+  const double omega_min = options.omega_min > 0.0 ? options.omega_min : (options.log_bins ? 1e-3 * omega_max : 0.0);
+  if (options.log_bins && !(omega_min > 0.0)) throw UsageError("logarithmic DOS bins need --omega-min > 0");
+  if (method != ModesMethod::Target) dos.edges = bin_edges(options.bins, options.log_bins, omega_min, omega_max);
+  const double alpha_lower = options.alpha_lower;
+  const double alpha_upper = options.alpha_upper > 0.0 ? options.alpha_upper : 0.1 * std::sqrt(norm);
+  const std::int64_t deflatable = std::max<std::int64_t>(0, result.dofs - d);
+
+  started = clock_type::now();
+  switch (method) {
+    case ModesMethod::Dense: {
+      DenseRequest request;
+      request.vectors = options.settings.vectors;
+      request.memory_limit_bytes = options.memory_limit_bytes;
+      result.solution = solve_dense(matrix, request);
+      result.seconds_solve = since(started);
+      const Classified c = classify(result.solution.eigenvalues, threshold);
+      result.zero_modes = c.zero;
+      result.negative_modes = c.negative;
+      dos.nonzero_modes = static_cast<std::int64_t>(c.omega.size());
+      histogram_of_modes(c.omega, 0.0, HUGE_VAL, dos);
+      result.alpha = alpha_from_modes(c.omega, 0, alpha_lower, alpha_upper, HUGE_VAL, options.bootstrap);
+      break;
+    }
+    case ModesMethod::Lowest:
+    case ModesMethod::Target: {
+      NearRequest request;
+      request.settings = options.settings;
+      if (method == ModesMethod::Lowest) {
+        if (deflatable == 0) throw UsageError("lowest: the matrix has only the d translation modes");
+        request.count = static_cast<int>(std::min<std::int64_t>(options.count, deflatable));
+        request.target = -1e-3 * norm;
+        request.deflation = dynamical.translations();
+      } else {
+        request.count = static_cast<int>(std::min<std::int64_t>(options.count, result.dofs));
+        request.target = options.target_omega * options.target_omega;
+      }
+      CheckedNear near = solve_near_checked(matrix, request, threshold, norm);
+      result.solution = std::move(near.solution);
+      result.counted_below_last = near.counted;
+      result.complete = near.complete;
+      if (!near.note.empty()) result.method_reason += (result.method_reason.empty() ? "" : "; ") + near.note;
+      if (!near.complete) result.warnings.push_back("eigenpairs incomplete: " + near.note + " did not recover them all");
+      result.seconds_solve = since(started) - near.seconds_counts;
+      const auto counting = clock_type::now();
+      const InertiaCounts counts = count_below(matrix, {-threshold, threshold});
+      result.seconds_counts = since(counting) + near.seconds_counts;
+      result.negative_modes = counts.below[0];
+      result.zero_modes = counts.below[1] - counts.below[0];
+      dos.nonzero_modes = result.dofs - counts.below[1];
+      if (method == ModesMethod::Lowest) {
+        const Classified c = classify(result.solution.eigenvalues, threshold);
+        const double covered = c.omega.empty() ? 0.0 : c.omega.back();
+        histogram_of_modes(c.omega, 0.0, covered, dos);
+        dos.above = -1;
+        result.alpha = alpha_from_modes(c.omega, 0, alpha_lower, alpha_upper, covered, options.bootstrap);
+      }
+      break;
+    }
+    case ModesMethod::Window: {
+      const double lower = options.window_lower > 0.0 ? options.window_lower * options.window_lower : -threshold;
+      result.solution = solve_window(matrix, lower, options.window_upper * options.window_upper, options.settings);
+      result.seconds_solve = since(started);
+      std::vector<double> shifts{-threshold, threshold};
+      if (options.window_lower > 0.0) shifts.push_back(lower);
+      const auto counting = clock_type::now();
+      const InertiaCounts counts = count_below(matrix, shifts);
+      result.seconds_counts = since(counting);
+      result.negative_modes = counts.below[0];
+      result.zero_modes = counts.below[1] - counts.below[0];
+      dos.nonzero_modes = result.dofs - counts.below[1];
+      const Classified c = classify(result.solution.eigenvalues, threshold);
+      const std::int64_t base = options.window_lower > 0.0 ? counts.below[2] - counts.below[1] : 0;
+      histogram_of_modes(c.omega, options.window_lower, options.window_upper, dos);
+      dos.below = -1;
+      dos.above = -1;
+      result.alpha = alpha_from_modes(c.omega, base, std::max(alpha_lower, options.window_lower), alpha_upper,
+                                      options.window_upper, options.bootstrap);
+      break;
+    }
+    case ModesMethod::Inertia: {
+      std::vector<double> shifts{-threshold, threshold};
+      for (double edge : dos.edges) shifts.push_back(std::max(edge * edge, threshold));
+      const InertiaCounts counts = count_below(matrix, shifts);
+      result.seconds_counts = since(started);
+      result.negative_modes = counts.below[0];
+      result.zero_modes = counts.below[1] - counts.below[0];
+      dos.nonzero_modes = result.dofs - counts.below[1];
+      const std::size_t bins = dos.edges.size() - 1;
+      dos.counts.resize(bins);
+      dos.complete.assign(bins, 1);
+      std::vector<std::int64_t> below_edge(bins + 1);
+      for (std::size_t b = 0; b <= bins; ++b) below_edge[b] = counts.below[2 + b] - counts.below[1];
+      for (std::size_t b = 0; b < bins; ++b) dos.counts[b] = below_edge[b + 1] - below_edge[b];
+      dos.below = below_edge[0];
+      dos.above = dos.nonzero_modes - below_edge[bins];
+      if (add_lowest) {
+        const auto solving = clock_type::now();
+        NearRequest request;
+        request.count = static_cast<int>(std::min<std::int64_t>(options.count, deflatable));
+        request.target = -1e-3 * norm;
+        request.settings = options.settings;
+        request.deflation = dynamical.translations();
+        if (request.count > 0) {
+          CheckedNear near = solve_near_checked(matrix, request, threshold, norm);
+          result.solution = std::move(near.solution);
+          result.counted_below_last = near.counted;
+          result.complete = near.complete;
+          if (!near.note.empty()) result.method_reason += "; " + near.note;
+          if (!near.complete) result.warnings.push_back("eigenpairs incomplete: " + near.note + " did not recover them all");
+        }
+        result.seconds_solve = since(solving);
+        const Classified c = classify(result.solution.eigenvalues, threshold);
+        const double covered = c.omega.empty() ? 0.0 : c.omega.back();
+        result.alpha = alpha_from_modes(c.omega, 0, alpha_lower, alpha_upper, covered, options.bootstrap);
+      } else {
+        std::vector<double> edge_omega(dos.edges.begin() + 1, dos.edges.end());
+        result.alpha = fit_alpha(edge_omega, dos.counts, dos.below, alpha_lower, alpha_upper, options.bootstrap);
+        result.alpha.source = "counts";
+      }
+      break;
+    }
+    case ModesMethod::Auto: break;  // resolved above
+  }
+
+  if (options.matrix.remove_rattlers && result.zero_modes != d)
+    result.warnings.push_back(std::to_string(result.zero_modes) + " zero modes after rattler removal, expected " +
+                              std::to_string(d) + " (the rigid translations): the contact network is floppy");
+  if (result.negative_modes > 0)
+    result.warnings.push_back(std::to_string(result.negative_modes) +
+                              " negative eigenvalues: the packing is not at force balance (or not at an energy minimum)");
+  const double tolerance = method == ModesMethod::Dense ? 1e3 * result.solution.error_bound : 100.0 * options.settings.tolerance;
+  if (result.solution.max_relative_residual() > tolerance)
+    result.warnings.push_back("largest relative residual " + std::to_string(result.solution.max_relative_residual()) +
+                              " exceeds " + std::to_string(tolerance));
+  return result;
+}
+
+}  // namespace jamvib

@@ -1,0 +1,146 @@
+// Vibrations of disordered packings at force balance (made by the host LAMMPS with FIRE,
+// tests/analyzer/jammed_packing.lmp, before this suite runs), on 1 and 2 MPI ranks:
+// every method agrees with the dense reference — counts exactly, eigenvalues to the
+// solver tolerance — and the floppy state below jamming breaks nothing.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "jamvib/analyzer/frames.hpp"
+#include "jamvib/analyzer/petsc_session.hpp"
+#include "jamvib/analyzer/vibrations.hpp"
+
+namespace {
+
+class PetscEnvironment : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    static int argc = 1;
+    static char name[] = "test_vibrations_jammed";
+    static char* argv_storage[] = {name, nullptr};
+    static char** argv = argv_storage;
+    session_ = new jamvib::PetscSession(&argc, &argv);
+  }
+  void TearDown() override { delete session_; }
+
+ private:
+  jamvib::PetscSession* session_ = nullptr;
+};
+::testing::Environment* const petsc_environment = ::testing::AddGlobalTestEnvironment(new PetscEnvironment);
+
+jamvib::Frame read_frame(const std::string& path) {
+  jamvib::FrameStream stream({path});
+  jamvib::Frame frame;
+  if (!stream.next(frame)) throw std::runtime_error("no frame in " + path);
+  return frame;
+}
+
+jamvib::ModesOptions options_for(jamvib::ModesMethod method) {
+  jamvib::ModesOptions options;
+  options.method = method;
+  options.settings.tolerance = 1e-12;
+  options.bootstrap = 20;
+  return options;
+}
+
+}  // namespace
+
+TEST(JammedPacking, EveryMethodAgreesWithDense) {
+  const jamvib::Frame frame = read_frame(JAMVIB_JAMMED_DUMP);
+  const jamvib::ModesResult dense = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options_for(jamvib::ModesMethod::Dense));
+  ASSERT_GT(dense.dofs, 400);
+  const double norm = dense.matrix_norm;
+  // An energy minimum: positive semi-definite, only the two translations are zero modes.
+  EXPECT_EQ(dense.negative_modes, 0);
+  EXPECT_EQ(dense.zero_modes, 2);
+  EXPECT_TRUE(dense.warnings.empty()) << dense.warnings.front();
+  const std::vector<double>& all = dense.solution.eigenvalues;
+
+  const jamvib::ModesResult inertia = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options_for(jamvib::ModesMethod::Inertia));
+  EXPECT_EQ(inertia.zero_modes, dense.zero_modes);
+  EXPECT_EQ(inertia.negative_modes, dense.negative_modes);
+  EXPECT_EQ(inertia.dos.counts, dense.dos.counts);
+  EXPECT_EQ(inertia.dos.below, dense.dos.below);
+  EXPECT_EQ(inertia.dos.above, 0);
+  EXPECT_EQ(dense.dos.above, 0);  // √‖D‖_∞ bounds every frequency (Gershgorin)
+
+  jamvib::ModesOptions lowest_options = options_for(jamvib::ModesMethod::Lowest);
+  lowest_options.count = 60;
+  const jamvib::ModesResult lowest = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, lowest_options);
+  ASSERT_EQ(lowest.solution.eigenvalues.size(), 60u);
+  EXPECT_TRUE(lowest.complete);
+  for (int i = 0; i < 60; ++i) EXPECT_NEAR(lowest.solution.eigenvalues[i], all[i + 2], 1e-10 * norm) << i;
+  EXPECT_LT(lowest.solution.max_relative_residual(), 1e-10);
+  EXPECT_EQ(lowest.zero_modes, 2);
+  // α from the same modes over a window both cover is the same number.
+  ASSERT_TRUE(dense.alpha.valid);
+  if (lowest.alpha.upper >= dense.alpha.upper) {
+    EXPECT_NEAR(lowest.alpha.alpha, dense.alpha.alpha, 1e-8);
+  }
+
+  // A window in the bulk of the spectrum: the same eigenvalues as dense.
+  jamvib::ModesOptions window_options = options_for(jamvib::ModesMethod::Window);
+  const double a = std::sqrt(0.5 * (all[100] + all[101])), b = std::sqrt(0.5 * (all[160] + all[161]));
+  window_options.window_lower = a;
+  window_options.window_upper = b;
+  const jamvib::ModesResult window = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, window_options);
+  ASSERT_EQ(window.solution.eigenvalues.size(), 60u);
+  for (int i = 0; i < 60; ++i) EXPECT_NEAR(window.solution.eigenvalues[i], all[101 + i], 1e-10 * norm) << i;
+
+  // The modes nearest ω = 0.5 (inside the spectrum: an indefinite factorisation).
+  jamvib::ModesOptions target_options = options_for(jamvib::ModesMethod::Target);
+  target_options.target_omega = 0.5;
+  target_options.count = 8;
+  target_options.settings.vectors = true;
+  const jamvib::ModesResult target = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, target_options);
+  std::vector<double> nearest = all;
+  std::sort(nearest.begin(), nearest.end(), [](double x, double y) { return std::abs(x - 0.25) < std::abs(y - 0.25); });
+  nearest.resize(8);
+  std::sort(nearest.begin(), nearest.end());
+  ASSERT_EQ(target.solution.eigenvalues.size(), 8u);
+  for (int i = 0; i < 8; ++i) EXPECT_NEAR(target.solution.eigenvalues[i], nearest[i], 1e-10 * norm) << i;
+  int rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  if (rank == 0) {
+    ASSERT_EQ(target.solution.vectors.size(), 8u);
+    for (const auto& v : target.solution.vectors) {
+      const double pr = jamvib::participation_ratio(v, 2);
+      EXPECT_GT(pr, 0.0);
+      EXPECT_LE(pr, 1.0 + 1e-12);
+    }
+  }
+
+  // auto on a "large" system: exact counts plus the lowest modes.
+  jamvib::ModesOptions automatic = options_for(jamvib::ModesMethod::Auto);
+  automatic.auto_dense_dofs = 100;
+  automatic.count = 30;
+  const jamvib::ModesResult chosen = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, automatic);
+  EXPECT_EQ(chosen.method, "inertia+lowest");
+  EXPECT_EQ(chosen.dos.counts, dense.dos.counts);
+  EXPECT_EQ(chosen.solution.eigenvalues.size(), 30u);
+  EXPECT_TRUE(chosen.complete);
+}
+
+// Below jamming (φ = 0.80, short of force balance), rattlers kept, unstressed: a huge null
+// space — each contact adds one to the rank, so at least dofs − contacts zero modes.
+// Dense and inertia count the same zero modes and the same bins, and nothing breaks.
+TEST(FloppyPacking, ZeroModesCountedExactly) {
+  const jamvib::Frame frame = read_frame(JAMVIB_FLOPPY_DUMP);
+  jamvib::ModesOptions dense_options = options_for(jamvib::ModesMethod::Dense);
+  dense_options.matrix.remove_rattlers = false;
+  dense_options.matrix.stressed = false;
+  const jamvib::ModesResult dense = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, dense_options);
+  jamvib::ModesOptions inertia_options = dense_options;
+  inertia_options.method = jamvib::ModesMethod::Inertia;
+  const jamvib::ModesResult inertia = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, inertia_options);
+  EXPECT_GE(dense.zero_modes, dense.dofs - static_cast<std::int64_t>(dense.contacts));
+  EXPECT_GT(dense.zero_modes, 100);
+  EXPECT_EQ(dense.negative_modes, 0);
+  EXPECT_EQ(inertia.zero_modes, dense.zero_modes);
+  EXPECT_EQ(inertia.negative_modes, dense.negative_modes);
+  EXPECT_EQ(inertia.dos.counts, dense.dos.counts);
+  const jamvib::ModesResult removed = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options_for(jamvib::ModesMethod::Auto));
+  EXPECT_LT(removed.dofs, dense.dofs);
+}
