@@ -70,6 +70,10 @@ if(JAMVIB_BUILD_ANALYZER)
     foreach(ranks 1 2)
       set_tests_properties(analyzer.vibrations_jammed.np${ranks} PROPERTIES FIXTURES_REQUIRED packings)
     endforeach()
+    add_test(NAME analyzer.modes_cli
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_modes_cli.sh $<TARGET_FILE:jamvib>
+                     ${_packings}/jammed.dump ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
+    set_tests_properties(analyzer.modes_cli PROPERTIES FIXTURES_REQUIRED packings PROCESSORS 2 LABELS "analyzer;mpi")
   endif()
 endif()
 

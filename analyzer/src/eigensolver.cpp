@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/output.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
 
 extern "C" void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a, const int* lda, double* w,
@@ -163,6 +165,66 @@ double dense_memory_bytes(std::int64_t n, bool vectors) {
   return 8.0 * (m * m + (vectors ? 1.0 + 6.0 * m + 2.0 * m * m : 2.0 * m + 1.0)) + 4.0 * (vectors ? 3.0 + 5.0 * m : 1.0);
 }
 
+GatheredMatrix gather_matrix(Mat matrix) {
+  GatheredMatrix out;
+  out.size = square_size(matrix, "gathering a matrix");
+  const MPI_Comm comm = communicator(matrix);
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  PetscInt first = 0, last = 0;
+  jamvib_petsc_check(MatGetOwnershipRange(matrix, &first, &last));
+  std::vector<long long> rows, columns;
+  std::vector<double> values;
+  for (PetscInt row = first; row < last; ++row) {
+    PetscInt count = 0;
+    const PetscInt* cols = nullptr;
+    const PetscScalar* entries = nullptr;
+    jamvib_petsc_check(MatGetRow(matrix, row, &count, &cols, &entries));
+    for (PetscInt k = 0; k < count; ++k) {
+      rows.push_back(row);
+      columns.push_back(cols[k]);
+      values.push_back(PetscRealPart(entries[k]));
+    }
+    jamvib_petsc_check(MatRestoreRow(matrix, row, &count, &cols, &entries));
+  }
+  const int local = static_cast<int>(values.size());
+  std::vector<int> counts(ranks), offsets(ranks, 0);
+  MPI_Gather(&local, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  int total = 0;
+  for (int r = 0; r < ranks; ++r) {
+    offsets[r] = total;
+    total += counts[r];
+  }
+  if (rank == 0) {
+    out.rows.resize(total);
+    out.columns.resize(total);
+    out.values.resize(total);
+  }
+  MPI_Gatherv(values.data(), local, MPI_DOUBLE, out.values.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, comm);
+  MPI_Gatherv(rows.data(), local, MPI_LONG_LONG, out.rows.data(), counts.data(), offsets.data(), MPI_LONG_LONG, 0, comm);
+  MPI_Gatherv(columns.data(), local, MPI_LONG_LONG, out.columns.data(), counts.data(), offsets.data(), MPI_LONG_LONG, 0,
+              comm);
+  return out;
+}
+
+void write_matrix_market(Mat matrix, const std::string& path) {
+  const GatheredMatrix gathered = gather_matrix(matrix);
+  int rank = 0;
+  MPI_Comm_rank(communicator(matrix), &rank);
+  if (rank != 0) return;
+  std::string text = "%%MatrixMarket matrix coordinate real general\n% jamvib dynamical matrix\n";
+  char line[96];
+  std::snprintf(line, sizeof line, "%lld %lld %zu\n", static_cast<long long>(gathered.size),
+                static_cast<long long>(gathered.size), gathered.values.size());
+  text += line;
+  for (std::size_t k = 0; k < gathered.values.size(); ++k) {
+    std::snprintf(line, sizeof line, "%lld %lld %.17g\n", gathered.rows[k] + 1, gathered.columns[k] + 1, gathered.values[k]);
+    text += line;
+  }
+  write_file_atomically(path, text);
+}
+
 EigenSolution solve_dense(Mat matrix, const DenseRequest& request) {
   const auto started = clock_type::now();
   const PetscInt n = square_size(matrix, "dense eigenvalues");
@@ -175,54 +237,20 @@ EigenSolution solve_dense(Mat matrix, const DenseRequest& request) {
     throw UsageError("dense eigenvalues: " + std::to_string(n) + " degrees of freedom need " +
                      std::to_string(needed / (1 << 30)) + " GiB, above the limit of " + std::to_string(limit / (1 << 30)) +
                      " GiB (use --method inertia, lowest or window, or raise --memory-limit)");
-  if (n > std::numeric_limits<int>::max() / 2) throw UsageError("dense eigenvalues: the matrix is too large for LAPACK");
+  if (n > std::numeric_limits<int>::max()) throw UsageError("dense eigenvalues: the matrix is too large for LAPACK");
   const MPI_Comm comm = communicator(matrix);
-  int rank = 0, ranks = 1;
+  int rank = 0;
   MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &ranks);
 
-  // Gather the distributed rows on rank 0 as (row, column, value).
-  PetscInt first = 0, last = 0;
-  jamvib_petsc_check(MatGetOwnershipRange(matrix, &first, &last));
-  std::vector<long long> rows_and_columns;
-  std::vector<double> values;
-  for (PetscInt row = first; row < last; ++row) {
-    PetscInt count = 0;
-    const PetscInt* columns = nullptr;
-    const PetscScalar* entries = nullptr;
-    jamvib_petsc_check(MatGetRow(matrix, row, &count, &columns, &entries));
-    for (PetscInt k = 0; k < count; ++k) {
-      rows_and_columns.push_back(row);
-      rows_and_columns.push_back(columns[k]);
-      values.push_back(PetscRealPart(entries[k]));
-    }
-    jamvib_petsc_check(MatRestoreRow(matrix, row, &count, &columns, &entries));
-  }
-  const int local = static_cast<int>(values.size());
-  std::vector<int> counts(ranks), offsets(ranks, 0);
-  MPI_Gather(&local, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
-  int total = 0;
-  for (int r = 0; r < ranks; ++r) {
-    offsets[r] = total;
-    total += counts[r];
-  }
-  std::vector<double> all_values(rank == 0 ? total : 0);
-  std::vector<long long> all_indices(rank == 0 ? 2 * static_cast<std::size_t>(total) : 0);
-  MPI_Gatherv(values.data(), local, MPI_DOUBLE, all_values.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, comm);
-  for (int r = 0; r < ranks; ++r) {
-    counts[r] *= 2;
-    offsets[r] *= 2;
-  }
-  MPI_Gatherv(rows_and_columns.data(), 2 * local, MPI_LONG_LONG, all_indices.data(), counts.data(), offsets.data(),
-              MPI_LONG_LONG, 0, comm);
-
+  const GatheredMatrix gathered = gather_matrix(matrix);
+  const std::size_t total = gathered.values.size();
   solution.eigenvalues.assign(static_cast<std::size_t>(n), 0.0);
   int info = 0;
   if (rank == 0 && n > 0) {
     const int size = static_cast<int>(n);
     std::vector<double> a(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0);
-    for (int k = 0; k < total; ++k)
-      a[static_cast<std::size_t>(all_indices[2 * k + 1]) * n + static_cast<std::size_t>(all_indices[2 * k])] += all_values[k];
+    for (std::size_t k = 0; k < total; ++k)
+      a[static_cast<std::size_t>(gathered.columns[k]) * n + static_cast<std::size_t>(gathered.rows[k])] += gathered.values[k];
     const char job = request.vectors ? 'V' : 'N', uplo = 'L';
     int lwork = -1, liwork = -1, iwork_query = 0;
     double work_query = 0.0;
@@ -245,7 +273,7 @@ EigenSolution solve_dense(Mat matrix, const DenseRequest& request) {
       for (PetscInt j = 0; j < n; ++j) {
         const std::vector<double>& v = solution.vectors[j];
         for (PetscInt i = 0; i < n; ++i) product[i] = -solution.eigenvalues[j] * v[i];
-        for (int k = 0; k < total; ++k) product[all_indices[2 * k]] += all_values[k] * v[all_indices[2 * k + 1]];
+        for (std::size_t k = 0; k < total; ++k) product[gathered.rows[k]] += gathered.values[k] * v[gathered.columns[k]];
         double residual = 0.0;
         for (double p : product) residual += p * p;
         solution.relative_residuals.push_back(solution.matrix_norm > 0.0 ? std::sqrt(residual) / solution.matrix_norm : 0.0);

@@ -272,6 +272,7 @@ struct ModesCommand {
   double memory_limit_gib = 0.0;
   bool linear = false, unstressed = false, keep_rattlers = false, quiet = false, vectors = false;
   std::string distribute = "matrix";
+  std::string export_matrix;
   int dimension = 0;
   jamvib::ModesOptions options;
 };
@@ -319,6 +320,8 @@ void add_modes(CLI::App& app, ModesCommand& command) {
   sub->add_option("--auto-dense-dofs", o.auto_dense_dofs, "auto: dense up to this many degrees of freedom (default 5000)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--step", command.steps, "analyse only these timesteps (repeatable)");
+  sub->add_option("--export-matrix", command.export_matrix,
+                  "also write each frame's dynamical matrix as Matrix Market: PREFIX.<step>.mtx (give the PREFIX)");
   sub->add_option("--distribute", command.distribute,
                   "matrix: every frame over all ranks (default); frames: one frame per rank at a time")
       ->check(CLI::IsMember({"matrix", "frames"}));
@@ -391,7 +394,10 @@ int run_modes(const jamvib::PetscSession& session, ModesCommand& command) {
     ++frames;
     if (by_frames && static_cast<int>(index % session.size()) != session.rank()) continue;
     const auto begin = clock::now();
-    const jamvib::ModesResult result = jamvib::analyse_modes(solve_comm, frame, o);
+    jamvib::ModesOptions frame_options = o;
+    if (!command.export_matrix.empty())
+      frame_options.matrix_market = command.export_matrix + "." + std::to_string(frame.timestep) + ".mtx";
+    const jamvib::ModesResult result = jamvib::analyse_modes(solve_comm, frame, frame_options);
     const bool writer = by_frames || session.rank() == 0;
     if (writer) {
       const std::string stem = command.output + "." + std::to_string(frame.timestep);

@@ -289,6 +289,7 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
   result.contacts = dynamical.contacts();
   result.dofs = static_cast<std::int64_t>(dynamical.particles().size()) * d;
   Mat matrix = dynamical.matrix();
+  if (!options.matrix_market.empty()) write_matrix_market(matrix, options.matrix_market);
   if (result.dofs == 0) {
     result.method = "none";
     result.message = "no vibrational modes: every particle is a rattler (no rigid contact network)";

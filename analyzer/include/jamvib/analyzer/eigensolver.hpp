@@ -88,6 +88,16 @@ EigenSolution solve_lowest(Mat matrix, const LowestRequest& request);
 // between, e.g. a = −τ‖A‖ to include zero modes).
 EigenSolution solve_window(Mat matrix, double lower, double upper, const SolverSettings& settings);
 
+// The nonzeros of a distributed matrix, gathered on rank 0 (empty elsewhere).
+struct GatheredMatrix {
+  std::int64_t size = 0;
+  std::vector<long long> rows, columns;
+  std::vector<double> values;
+};
+GatheredMatrix gather_matrix(Mat matrix);
+// Matrix Market coordinate file (1-based, %.17g) written by rank 0, e.g. for SciPy's mmread.
+void write_matrix_market(Mat matrix, const std::string& path);
+
 struct InertiaCounts {
   std::vector<std::int64_t> below;  // number of eigenvalues < shift, per shift
   double matrix_norm = 0.0;

@@ -41,6 +41,7 @@ struct ModesOptions {
   SolverSettings settings;             // tolerance, iterations, options prefix, vectors
   double memory_limit_bytes = 0.0;     // dense: 0 is half the machine's memory
   std::int64_t auto_dense_dofs = 5000; // auto: dense up to this many degrees of freedom
+  std::string matrix_market;           // write the assembled matrix there ("": no)
 };
 
 // Counts of nonzero modes per bin; exact when they come from eigenvalue counts or a full
