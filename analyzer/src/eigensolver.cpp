@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <numeric>
 
 #include "jamvib/analyzer/errors.hpp"
@@ -133,8 +134,10 @@ void collect_pairs(EPS eps, Mat matrix, PetscInt wanted, bool keep_vectors, Eige
   }
 }
 
-// Shift-and-invert with an LDLᵀ (MUMPS) factorisation: the solver behind near and lowest.
-void configure_shift_invert(EPS eps) {
+// Shift-and-invert with a sparse direct factorisation: the solver behind near, lowest and
+// window. MUMPS LDLᵀ (distributed, any inertia) unless CHOLMOD can serve (one rank, A − σI
+// positive definite, PETSc built with SuiteSparse).
+void configure_shift_invert(EPS eps, bool cholmod_allowed = false) {
   ST st = nullptr;
   KSP ksp = nullptr;
   PC pc = nullptr;
@@ -144,7 +147,17 @@ void configure_shift_invert(EPS eps) {
   jamvib_petsc_check(KSPSetType(ksp, KSPPREONLY));
   jamvib_petsc_check(KSPGetPC(ksp, &pc));
   jamvib_petsc_check(PCSetType(pc, PCCHOLESKY));
-  jamvib_petsc_check(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+  const char* solver = MATSOLVERMUMPS;
+  if (cholmod_allowed) {
+    int ranks = 1;
+    MPI_Comm_size(PetscObjectComm(reinterpret_cast<PetscObject>(eps)), &ranks);
+    PetscBool type_found = PETSC_FALSE, solver_found = PETSC_FALSE;
+    MatSolverFunction create = nullptr;
+    jamvib_petsc_check(
+        MatSolverTypeGet(MATSOLVERCHOLMOD, MATSEQAIJ, MAT_FACTOR_CHOLESKY, &type_found, &solver_found, &create));
+    if (ranks == 1 && solver_found && create) solver = MATSOLVERCHOLMOD;
+  }
+  jamvib_petsc_check(PCFactorSetMatSolverType(pc, solver));
 }
 
 double physical_memory_bytes() {
@@ -339,7 +352,7 @@ EigenSolution solve_near(Mat matrix, const NearRequest& request) {
     std::vector<Vec> space = request.deflation;
     jamvib_petsc_check(EPSSetDeflationSpace(eps.handle, deflated, space.data()));
   }
-  configure_shift_invert(eps.handle);
+  configure_shift_invert(eps.handle, request.positive_definite);
   if (!request.settings.options_prefix.empty())
     jamvib_petsc_check(EPSSetOptionsPrefix(eps.handle, request.settings.options_prefix.c_str()));
   jamvib_petsc_check(EPSSetFromOptions(eps.handle));
@@ -408,42 +421,53 @@ EigenSolution solve_window(Mat matrix, double lower, double upper, const SolverS
   return solution;
 }
 
-InertiaCounts count_below(Mat matrix, const std::vector<double>& shifts) {
+struct InertiaCounter::Factor {
+  Owned<Mat, MatDestroy> shifted, factor;
+  MatFactorInfo info;
+};
+
+InertiaCounter::InertiaCounter(Mat matrix) : matrix_(matrix), factor_(std::make_unique<Factor>()) {
   const auto started = clock_type::now();
   square_size(matrix, "eigenvalue counts");
+  Owned<IS, ISDestroy> row_order, column_order;
+  jamvib_petsc_check(MatDuplicate(matrix, MAT_COPY_VALUES, &factor_->shifted.handle));
+  jamvib_petsc_check(MatGetFactor(factor_->shifted.handle, MATSOLVERMUMPS, MAT_FACTOR_CHOLESKY, &factor_->factor.handle));
+  // The inertia of a factorisation spread over ranks is only exact without ScaLAPACK on
+  // the root front (MUMPS ICNTL(13) = 1).
+  jamvib_petsc_check(MatMumpsSetIcntl(factor_->factor.handle, 13, 1));
+  jamvib_petsc_check(MatFactorInfoInitialize(&factor_->info));
+  jamvib_petsc_check(MatGetOrdering(factor_->shifted.handle, MATORDERINGNATURAL, &row_order.handle, &column_order.handle));
+  jamvib_petsc_check(
+      MatCholeskyFactorSymbolic(factor_->factor.handle, factor_->shifted.handle, row_order.handle, &factor_->info));
+  seconds_symbolic_ = since(started);
+}
+
+InertiaCounter::~InertiaCounter() = default;
+
+std::int64_t InertiaCounter::below(double shift) {
+  if (!std::isfinite(shift)) throw UsageError("eigenvalue counts: a shift is not finite");
+  const auto started = clock_type::now();
+  jamvib_petsc_check(MatCopy(matrix_, factor_->shifted.handle, SAME_NONZERO_PATTERN));
+  jamvib_petsc_check(MatShift(factor_->shifted.handle, -shift));
+  jamvib_petsc_check(MatCholeskyFactorNumeric(factor_->factor.handle, factor_->shifted.handle, &factor_->info));
+  // Only the negative pivots: zero pivots would need MUMPS's null-pivot detection
+  // (ICNTL(24)), which perturbs the factorisation; a shift is never an eigenvalue here.
+  PetscInt negative = 0;
+  jamvib_petsc_check(MatGetInertia(factor_->factor.handle, &negative, nullptr, nullptr));
+  seconds_numeric_ += since(started);
+  ++factorisations_;
+  return static_cast<std::int64_t>(negative);
+}
+
+InertiaCounts count_below(Mat matrix, const std::vector<double>& shifts) {
   InertiaCounts counts;
   counts.matrix_norm = infinity_norm(matrix);
   if (shifts.empty()) return counts;
-  for (double s : shifts)
-    if (!std::isfinite(s)) throw UsageError("eigenvalue counts: a shift is not finite");
-  Owned<Mat, MatDestroy> shifted, factor;
-  Owned<IS, ISDestroy> row_order, column_order;
-  jamvib_petsc_check(MatDuplicate(matrix, MAT_COPY_VALUES, &shifted.handle));
-  jamvib_petsc_check(MatShift(shifted.handle, -shifts.front()));
-  jamvib_petsc_check(MatGetFactor(shifted.handle, MATSOLVERMUMPS, MAT_FACTOR_CHOLESKY, &factor.handle));
-  // The inertia of a factorisation spread over ranks is only exact without ScaLAPACK on
-  // the root front (MUMPS ICNTL(13) = 1).
-  jamvib_petsc_check(MatMumpsSetIcntl(factor.handle, 13, 1));
-  MatFactorInfo info;
-  jamvib_petsc_check(MatFactorInfoInitialize(&info));
-  jamvib_petsc_check(MatGetOrdering(shifted.handle, MATORDERINGNATURAL, &row_order.handle, &column_order.handle));
-  jamvib_petsc_check(MatCholeskyFactorSymbolic(factor.handle, shifted.handle, row_order.handle, &info));
-  counts.seconds_symbolic = since(started);
-  const auto numeric = clock_type::now();
-  for (std::size_t k = 0; k < shifts.size(); ++k) {
-    if (k > 0) {
-      jamvib_petsc_check(MatCopy(matrix, shifted.handle, SAME_NONZERO_PATTERN));
-      jamvib_petsc_check(MatShift(shifted.handle, -shifts[k]));
-    }
-    jamvib_petsc_check(MatCholeskyFactorNumeric(factor.handle, shifted.handle, &info));
-    // Only the negative pivots: zero pivots would need MUMPS's null-pivot detection
-    // (ICNTL(24)), which perturbs the factorisation; a shift is never an eigenvalue here.
-    PetscInt negative = 0;
-    jamvib_petsc_check(MatGetInertia(factor.handle, &negative, nullptr, nullptr));
-    counts.below.push_back(static_cast<std::int64_t>(negative));
-    ++counts.factorisations;
-  }
-  counts.seconds_numeric = since(numeric);
+  InertiaCounter counter(matrix);
+  for (double shift : shifts) counts.below.push_back(counter.below(shift));
+  counts.seconds_symbolic = counter.seconds_symbolic();
+  counts.seconds_numeric = counter.seconds_numeric();
+  counts.factorisations = counter.factorisations();
   return counts;
 }
 

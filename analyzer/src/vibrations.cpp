@@ -135,25 +135,42 @@ void keep_pairs(EigenSolution& solution, const std::vector<std::size_t>& indices
 struct CheckedNear {
   EigenSolution solution;
   std::int64_t counted = -1;  // eigenvalues in the returned range, by inertia
+  std::int64_t negative = 0, zero = 0;  // eigenvalues below −τ‖D‖ and within ±τ‖D‖
   bool complete = true;
   std::string note;
   double seconds_counts = 0.0;
 };
-CheckedNear solve_near_checked(Mat matrix, const NearRequest& request, double threshold, double norm) {
+CheckedNear solve_near_checked(Mat matrix, NearRequest request, double threshold, double norm) {
   CheckedNear out;
+  double lower = 0.0, upper = 0.0;
+  // Counts first: with no eigenvalue below −τ‖D‖ and σ below that, A − σI is positive
+  // definite, and the faster LLᵀ factorisation serves the solve.
+  InertiaCounter counter(matrix);
+  out.negative = counter.below(-threshold);
+  out.zero = counter.below(threshold) - out.negative;
+  request.positive_definite = request.target < -threshold && out.negative == 0;
   out.solution = solve_near(matrix, request);
+  if (!out.solution.eigenvalues.empty()) {
+    const double margin = std::max(threshold, 10.0 * request.settings.tolerance * norm);
+    lower = out.solution.eigenvalues.front() - margin;
+    upper = out.solution.eigenvalues.back() + margin;
+    out.counted = counter.below(upper) - counter.below(lower);
+  }
+  out.seconds_counts = counter.seconds_symbolic() + counter.seconds_numeric();
   if (out.solution.eigenvalues.empty()) return out;
-  const double margin = std::max(threshold, 10.0 * request.settings.tolerance * norm);
-  const double lower = out.solution.eigenvalues.front() - margin, upper = out.solution.eigenvalues.back() + margin;
-  const auto counting = clock_type::now();
-  const InertiaCounts counts = count_below(matrix, {lower, upper});
-  out.seconds_counts = since(counting);
-  out.counted = counts.below[1] - counts.below[0];
   const bool holds_zero = lower < 0.0 && upper > 0.0;
   const std::int64_t deflated = holds_zero ? out.solution.deflated : 0;
   const std::int64_t returned = static_cast<std::int64_t>(out.solution.eigenvalues.size());
   if (out.counted == returned + deflated) return out;
-
+  if (holds_zero && out.zero > out.solution.deflated) {
+    // A floppy network: zero modes beyond the translations fill the range. Slicing
+    // through a null space of that size would factorise on an eigenvalue; report instead.
+    out.complete = false;
+    out.note = std::to_string(out.zero) + " zero modes (a floppy network) crowd the " + std::to_string(returned) +
+               " modes nearest the target; inertia counts " + std::to_string(out.counted) +
+               " eigenvalues in their range. Use --method inertia or dense";
+    return out;
+  }
   out.note = "Krylov-Schur returned " + std::to_string(returned + deflated) + " of the " + std::to_string(out.counted) +
              " eigenvalues in [" + std::to_string(lower) + ", " + std::to_string(upper) +
              "] (part of a degenerate level); recomputed by spectrum slicing";
@@ -174,6 +191,7 @@ CheckedNear solve_near_checked(Mat matrix, const NearRequest& request, double th
     return std::abs(sliced.eigenvalues[a] - request.target) < std::abs(sliced.eigenvalues[b] - request.target);
   });
   out.complete = static_cast<std::int64_t>(sliced.eigenvalues.size() - translations) >= out.counted - deflated;
+  if (!out.complete) out.note += ", which still fell short";
   if (order.size() > static_cast<std::size_t>(request.count)) order.resize(static_cast<std::size_t>(request.count));
   std::sort(order.begin(), order.end());
   sliced.deflated = out.solution.deflated;
@@ -369,21 +387,24 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       result.solution = std::move(near.solution);
       result.counted_below_last = near.counted;
       result.complete = near.complete;
-      if (!near.note.empty()) result.method_reason += (result.method_reason.empty() ? "" : "; ") + near.note;
-      if (!near.complete) result.warnings.push_back("eigenpairs incomplete: " + near.note + " did not recover them all");
+      if (near.complete && !near.note.empty())
+        result.method_reason += (result.method_reason.empty() ? "" : "; ") + near.note;
+      if (!near.complete) result.warnings.push_back("eigenpairs incomplete: " + near.note);
       result.seconds_solve = since(started) - near.seconds_counts;
-      const auto counting = clock_type::now();
-      const InertiaCounts counts = count_below(matrix, {-threshold, threshold});
-      result.seconds_counts = since(counting) + near.seconds_counts;
-      result.negative_modes = counts.below[0];
-      result.zero_modes = counts.below[1] - counts.below[0];
-      dos.nonzero_modes = result.dofs - counts.below[1];
+      result.seconds_counts = near.seconds_counts;
+      result.negative_modes = near.negative;
+      result.zero_modes = near.zero;
+      dos.nonzero_modes = result.dofs - near.negative - near.zero;
       if (method == ModesMethod::Lowest) {
         const Classified c = classify(result.solution.eigenvalues, threshold);
         const double covered = c.omega.empty() ? 0.0 : c.omega.back();
         histogram_of_modes(c.omega, 0.0, covered, dos);
         dos.above = -1;
         result.alpha = alpha_from_modes(c.omega, 0, alpha_lower, alpha_upper, covered, options.bootstrap);
+        if (!result.complete) {
+          result.alpha.valid = false;
+          result.alpha.note = "no fit: the lowest modes are incomplete";
+        }
       }
       break;
     }
@@ -436,13 +457,19 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
           result.solution = std::move(near.solution);
           result.counted_below_last = near.counted;
           result.complete = near.complete;
-          if (!near.note.empty()) result.method_reason += "; " + near.note;
-          if (!near.complete) result.warnings.push_back("eigenpairs incomplete: " + near.note + " did not recover them all");
+          if (near.complete && !near.note.empty()) result.method_reason += "; " + near.note;
+          if (!near.complete) result.warnings.push_back("eigenpairs incomplete: " + near.note);
         }
         result.seconds_solve = since(solving);
-        const Classified c = classify(result.solution.eigenvalues, threshold);
-        const double covered = c.omega.empty() ? 0.0 : c.omega.back();
-        result.alpha = alpha_from_modes(c.omega, 0, alpha_lower, alpha_upper, covered, options.bootstrap);
+        if (result.complete) {
+          const Classified c = classify(result.solution.eigenvalues, threshold);
+          const double covered = c.omega.empty() ? 0.0 : c.omega.back();
+          result.alpha = alpha_from_modes(c.omega, 0, alpha_lower, alpha_upper, covered, options.bootstrap);
+        } else {
+          std::vector<double> edge_omega(dos.edges.begin() + 1, dos.edges.end());
+          result.alpha = fit_alpha(edge_omega, dos.counts, dos.below, alpha_lower, alpha_upper, options.bootstrap);
+          result.alpha.source = "counts";
+        }
       } else {
         std::vector<double> edge_omega(dos.edges.begin() + 1, dos.edges.end());
         result.alpha = fit_alpha(edge_omega, dos.counts, dos.below, alpha_lower, alpha_upper, options.bootstrap);

@@ -22,6 +22,7 @@
 #include <petscmat.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,10 @@ EigenSolution solve_dense(Mat matrix, const DenseRequest& request);
 struct NearRequest {
   int count = 10;
   double target = 0.0;          // σ, absolute (in the matrix's units)
+  // A − σI is known to be positive definite (no eigenvalue below σ, e.g. by inertia): on one
+  // rank the factorisation is then CHOLMOD's supernodal LLᵀ, whose solves are several times
+  // faster than MUMPS's; otherwise MUMPS LDLᵀ. -st_pc_factor_mat_solver_type overrides.
+  bool positive_definite = false;
   std::vector<Vec> deflation;   // orthonormal null vectors to project out (optional)
   SolverSettings settings;
 };
@@ -106,5 +111,26 @@ struct InertiaCounts {
   int factorisations = 0;
 };
 InertiaCounts count_below(Mat matrix, const std::vector<double>& shifts);
+
+// The same, one shift at a time, keeping the symbolic factorisation between calls (for
+// counts whose shifts depend on earlier results).
+class InertiaCounter {
+ public:
+  explicit InertiaCounter(Mat matrix);
+  ~InertiaCounter();
+  InertiaCounter(const InertiaCounter&) = delete;
+  InertiaCounter& operator=(const InertiaCounter&) = delete;
+  std::int64_t below(double shift);  // number of eigenvalues < shift
+  double seconds_symbolic() const { return seconds_symbolic_; }
+  double seconds_numeric() const { return seconds_numeric_; }
+  int factorisations() const { return factorisations_; }
+
+ private:
+  struct Factor;
+  Mat matrix_;
+  std::unique_ptr<Factor> factor_;
+  double seconds_symbolic_ = 0.0, seconds_numeric_ = 0.0;
+  int factorisations_ = 0;
+};
 
 }  // namespace jamvib
