@@ -31,21 +31,43 @@ mkdir -p "$out"
 stage="$out/.partial"
 rm -rf "$stage"
 mkdir -p "$stage/bidisperse"
-echo "main.sh: [1/3] LAMMPS protocol, bidisperse N=500 (log: $stage/bidisperse/log.lammps)" >&2
+echo "main.sh: [1/4] LAMMPS protocol, bidisperse N=500 (log: $stage/bidisperse/log.lammps)" >&2
 start=$(date +%s)
 (cd "$stage/bidisperse" && LAMMPS_PLUGIN_PATH="$build" "$lmp" -nocite -in "$here/protocol.lmp" \
    -var out . "${extra[@]}" -log log.lammps -screen none) || die "LAMMPS failed; see $stage/bidisperse/log.lammps"
 md_seconds=$(( $(date +%s) - start ))
-echo "main.sh: [2/3] structure per frame (n_q, Z_q, rattlers, Q6 partials, pressure)" >&2
+echo "main.sh: [2/4] structure per frame (n_q, Z_q, rattlers, Q6 partials, pressure)" >&2
 start=$(date +%s)
 "$build/analyzer/jamvib" structure "$stage/bidisperse/cycle.*.dump" -o "$stage/bidisperse/structure.csv" --quiet \
   || die "jamvib structure failed"
-echo "main.sh: [3/3] jamming and unjamming densities; X_q against the phi_max frame" >&2
+echo "main.sh: [3/4] jamming and unjamming densities; X_q against the phi_max frame" >&2
 densest=$(awk -F, 'NR > 1 && $2 > best {best = $2; step = $1} END {print step}' "$stage/bidisperse/structure.csv")
 "$build/analyzer/jamvib" chi "$stage/bidisperse/cycle.*.dump" --reference "$stage/bidisperse/cycle.$densest.dump" \
   -o "$stage/bidisperse/chi.csv" || die "jamvib chi failed"
 "$build/analyzer/jamvib" jamming "$stage/bidisperse/structure.csv" -o "$stage/bidisperse/jamming.json" >/dev/null \
   || die "jamvib jamming failed"
+echo "main.sh: [4/4] vibrations per frame (DOS, zero/negative modes, alpha); modes at omega = 0.05 near phi_J, phi_max, phi_uJ" >&2
+"$build/analyzer/jamvib" modes "$stage/bidisperse/cycle.*.dump" -o "$stage/bidisperse/modes" --quiet \
+  || die "jamvib modes failed"
+# The frames nearest phi_J (compression), phi_max and phi_uJ (decompression).
+states=$(python3 - "$stage/bidisperse/structure.csv" "$stage/bidisperse/jamming.json" <<'PY'
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+jam = json.load(open(sys.argv[2]))
+def nearest(branch, phi):
+    pool = [r for r in rows if r["branch"] == branch] or rows
+    return min(pool, key=lambda r: abs(float(r["phi"]) - phi))["step"]
+densest = max(rows, key=lambda r: float(r["phi"]))["step"]
+steps = [densest]
+for key, branch in (("phi_J", "compression"), ("phi_uJ", "decompression")):
+    if jam[key]["phi"] is not None:
+        steps.append(nearest(branch, jam[key]["phi"]))
+print(" ".join("--step " + s for s in steps))
+PY
+) || die "choosing the jamming/unjamming frames failed"
+# shellcheck disable=SC2086
+"$build/analyzer/jamvib" modes "$stage/bidisperse/cycle.*.dump" $states -o "$stage/bidisperse/modes_w005" --method target \
+  --target-omega 0.05 --nev 4 --quiet || die "jamvib modes --method target failed"
 analysis_seconds=$(( $(date +%s) - start ))
 "$build/analyzer/jamvib" info > "$stage/stack.json"
 frames=$(ls "$stage/bidisperse"/cycle.*.dump | wc -l)

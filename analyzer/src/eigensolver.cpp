@@ -264,7 +264,7 @@ EigenSolution solve_dense(Mat matrix, const DenseRequest& request) {
     std::vector<double> a(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0);
     for (std::size_t k = 0; k < total; ++k)
       a[static_cast<std::size_t>(gathered.columns[k]) * n + static_cast<std::size_t>(gathered.rows[k])] += gathered.values[k];
-    const char job = request.vectors ? 'V' : 'N', uplo = 'L';
+    const char job = request.vectors ? 'V' : 'N', uplo = 'U';
     int lwork = -1, liwork = -1, iwork_query = 0;
     double work_query = 0.0;
     dsyevd_(&job, &uplo, &size, a.data(), &size, solution.eigenvalues.data(), &work_query, &lwork, &iwork_query, &liwork,

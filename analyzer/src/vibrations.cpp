@@ -288,8 +288,8 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
   if (options.method == ModesMethod::Window &&
       !(options.window_lower >= 0.0 && options.window_upper > options.window_lower && std::isfinite(options.window_upper)))
     throw UsageError("--window needs 0 <= omega_a < omega_b");
-  if ((options.omega_min != 0.0 || options.omega_max != 0.0) && options.omega_max != 0.0 &&
-      !(options.omega_max > options.omega_min && options.omega_min >= 0.0))
+  if (!(options.omega_min >= 0.0) || !(options.omega_max >= 0.0) ||
+      (options.omega_max > 0.0 && !(options.omega_max > options.omega_min)))
     throw UsageError("the DOS range needs 0 <= --omega-min < --omega-max");
 
   ModesResult result;
@@ -349,6 +349,9 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
   const double omega_max = options.omega_max > 0.0 ? options.omega_max : std::sqrt(norm);
   const double omega_min = options.omega_min > 0.0 ? options.omega_min : (options.log_bins ? 1e-3 * omega_max : 0.0);
   if (options.log_bins && !(omega_min > 0.0)) throw UsageError("logarithmic DOS bins need --omega-min > 0");
+  if (!(omega_max > omega_min))
+    throw UsageError("--omega-min " + std::to_string(omega_min) + " is above the DOS's upper edge " +
+                     std::to_string(omega_max) + " (sqrt(||D||_inf) unless --omega-max is given)");
   if (method != ModesMethod::Target) dos.edges = bin_edges(options.bins, options.log_bins, omega_min, omega_max);
   const double alpha_lower = options.alpha_lower;
   const double alpha_upper = options.alpha_upper > 0.0 ? options.alpha_upper : 0.1 * std::sqrt(norm);

@@ -54,7 +54,8 @@ std::string eigenvalues_csv(const ModesResult& r) {
   const auto& values = r.solution.eigenvalues;
   const auto& residuals = r.solution.relative_residuals;
   for (std::size_t k = 0; k < values.size(); ++k) {
-    const double omega = values[k] > 0.0 ? std::sqrt(values[k]) : 0.0;
+    // Signed: an unstable (negative) mode shows as −√−λ.
+    const double omega = values[k] >= 0.0 ? std::sqrt(values[k]) : -std::sqrt(-values[k]);
     csv += std::to_string(k) + "," + number(values[k]) + "," + number(omega) + "," +
            (k < residuals.size() ? number(residuals[k]) : std::string()) + "\n";
   }

@@ -11,25 +11,10 @@
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
 #include "jamvib/analyzer/vibrations.hpp"
+#include "petsc_environment.h"
 #include "packings.h"
 
 namespace {
-
-class PetscEnvironment : public ::testing::Environment {
- public:
-  void SetUp() override {
-    static int argc = 1;
-    static char name[] = "test_vibrations";
-    static char* argv_storage[] = {name, nullptr};
-    static char** argv = argv_storage;
-    session_ = new jamvib::PetscSession(&argc, &argv);
-  }
-  void TearDown() override { delete session_; }
-
- private:
-  jamvib::PetscSession* session_ = nullptr;
-};
-::testing::Environment* const petsc_environment = ::testing::AddGlobalTestEnvironment(new PetscEnvironment);
 
 // Phonons of the triangular lattice with nearest-neighbour contacts (spacing a, contact
 // force f = k (2r − a)): D(q) = Σ_{δ ∈ 3 bonds} 2 (1 − cos q·δ) [k n n − (f/a)(I − n n)],
@@ -189,6 +174,35 @@ TEST(Vibrations, SpectrumScalesWithStiffness) {
       for (std::size_t i = 0; i < result.solution.eigenvalues.size(); ++i)
         EXPECT_NEAR(result.solution.eigenvalues[i] / k, reference.solution.eigenvalues[i], 1e-10 * scale)
             << jamvib::method_name(method) << " k = " << k << " eigenvalue " << i;
+    }
+  }
+}
+
+// Lengths drop out of D (k n n and k δ/r are scale-free): a packing scaled to box sizes of
+// 1e-6 and 1e6 has the same spectrum and the same counts.
+TEST(Vibrations, SpectrumDoesNotDependOnTheLengthUnit) {
+  jamvib::ModesOptions options = options_for(jamvib::ModesMethod::Dense, 1.0);
+  const jamvib::ModesResult reference =
+      jamvib::analyse_modes(PETSC_COMM_WORLD, jamvib::testing::triangular_crystal(5, 1.9, 1.0, 0.02, 11), options);
+  for (double scale : {1e-6, 1e6}) {
+    jamvib::Frame frame = jamvib::testing::triangular_crystal(5, 1.9, 1.0, 0.02, 11);
+    for (auto& x : frame.positions)
+      for (double& c : x) c *= scale;
+    for (double& r : frame.radii) r *= scale;
+    for (int d = 0; d < 3; ++d) frame.box.length[d] *= scale;
+    for (auto method : {jamvib::ModesMethod::Dense, jamvib::ModesMethod::Inertia}) {
+      options.method = method;
+      const jamvib::ModesResult result = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options);
+      EXPECT_EQ(result.zero_modes, 2);
+      EXPECT_EQ(result.negative_modes, 0);
+      if (method == jamvib::ModesMethod::Inertia) {
+        EXPECT_EQ(result.dos.counts, reference.dos.counts) << "scale " << scale;
+        continue;
+      }
+      ASSERT_EQ(result.solution.eigenvalues.size(), reference.solution.eigenvalues.size());
+      for (std::size_t i = 0; i < result.solution.eigenvalues.size(); ++i)
+        EXPECT_NEAR(result.solution.eigenvalues[i], reference.solution.eigenvalues[i], 1e-10 * reference.matrix_norm)
+            << "scale " << scale << " eigenvalue " << i;
     }
   }
 }

@@ -11,24 +11,9 @@
 #include "jamvib/analyzer/frames.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
 #include "jamvib/analyzer/vibrations.hpp"
+#include "petsc_environment.h"
 
 namespace {
-
-class PetscEnvironment : public ::testing::Environment {
- public:
-  void SetUp() override {
-    static int argc = 1;
-    static char name[] = "test_vibrations_jammed";
-    static char* argv_storage[] = {name, nullptr};
-    static char** argv = argv_storage;
-    session_ = new jamvib::PetscSession(&argc, &argv);
-  }
-  void TearDown() override { delete session_; }
-
- private:
-  jamvib::PetscSession* session_ = nullptr;
-};
-::testing::Environment* const petsc_environment = ::testing::AddGlobalTestEnvironment(new PetscEnvironment);
 
 jamvib::Frame read_frame(const std::string& path) {
   jamvib::FrameStream stream({path});

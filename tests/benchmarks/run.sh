@@ -108,3 +108,95 @@ if [[ -z "$only" || "structure" == *"$only"* ]]; then
     rm -f "$work"/frames$n*.dump
   done
 fi
+
+# jamvib modes on a 3000-disc jammed bidisperse packing (FIRE, force balance), peers on the
+# exported matrix; times are each side's own in-process solve timer, alternated.
+if [[ -z "$only" || "modes" == *"$only"* ]]; then
+  echo "benchmark: jamvib modes vs numpy/scipy (making the 3000-disc packing, ~40 s)" >&2
+  (cd "$work" && "$lmp" -nocite -screen none -log none -in "$root/tests/analyzer/jammed_packing.lmp" -var n 3000 \
+     -var out jammed3000.dump >/dev/null)
+  jamvib="$build/analyzer/jamvib"
+  peer="/usr/bin/python3 $here/peer_eigen.py"
+  "$jamvib" modes "$work/jammed3000.dump" -o "$work/export" --method inertia --export-matrix "$work/m" --quiet
+  mtx=$(ls "$work"/m.*.mtx)
+  column() {  # CSV FIELD -> value of FIELD in the first data row
+    awk -F, -v f="$2" 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == f) c = i} NR == 2 {print $c}' "$1"
+  }
+  ours_time() {  # jamvib modes arguments... -> solve + counts seconds of the run
+    "$jamvib" modes "$work/jammed3000.dump" -o "$work/ours" --quiet "$@"
+    awk -v a="$(column "$work/ours.csv" seconds_solve)" -v b="$(column "$work/ours.csv" seconds_counts)" 'BEGIN {print a + b}'
+  }
+  row() {  # TITLE ours... -- peer...
+    local title=$1
+    shift
+    local ours=() theirs=() args=() peer_args=() side=ours
+    for a in "$@"; do
+      if [ "$a" = "--" ]; then side=peer; continue; fi
+      if [ $side = ours ]; then args+=("$a"); else peer_args+=("$a"); fi
+    done
+    for ((i = 0; i < repeats; i++)); do
+      ours+=("$(ours_time "${args[@]}")")
+      theirs+=("$($peer "$mtx" "${peer_args[@]}")")
+    done
+    read -r om omin omax < <(stats "${ours[@]}")
+    read -r pm pmin pmax < <(stats "${theirs[@]}")
+    local ratio
+    ratio=$(awk -v a="$om" -v b="$pm" 'BEGIN {printf "%.3f", a/b}')
+    printf '| %s | %s | `tests/benchmarks/run.sh%s` | 3000 | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
+      "$(date -u +%F)" "$title" "$flag" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
+    echo "$title: ratio $ratio (medians $om s vs $pm s)" >&2
+  }
+  # Agreement of the eigenvalues with the peers', relative to the largest.
+  agreement() {  # OURS_EIGENVALUES_CSV PEER_TXT SKIP -> max relative difference
+    /usr/bin/python3 -c "
+import numpy as np, sys
+a = np.loadtxt('$1', delimiter=',', skiprows=1, usecols=1); b = np.loadtxt('$2')[$3:]
+print('%.1e' % (np.abs(a - b[:len(a)]).max() / np.abs(b).max()))"
+  }
+  row "jamvib modes --method dense (LAPACK dsyevd, values) vs numpy.linalg.eigvalsh" --method dense -- eigvalsh
+  step=$(awk -F, 'NR == 2 {print $1}' "$work/ours.csv")
+  cp "$work/ours.$step.dos.csv" "$work/dense.dos.csv"
+  dense_solve=$(column "$work/ours.csv" seconds_solve)
+  echo "  dense vs numpy eigenvalues: max relative difference $(agreement "$work/ours.$step.eigenvalues.csv" "$mtx.eigvalsh.txt" 0)" >&2
+  row "jamvib modes --method lowest --nev 100 (shift-invert, deflated translations, inertia check) vs scipy eigsh shift-invert k = 100" \
+    --method lowest --nev 100 -- eigsh 100
+  echo "  lowest vs scipy eigenvalues: max relative difference $(agreement "$work/ours.$step.eigenvalues.csv" "$mtx.eigsh.txt" 2)" >&2
+  # inertia DOS (40 log bins) against the dense solve of the same session: identical counts.
+  times=()
+  for ((i = 0; i < repeats; i++)); do times+=("$(ours_time --method inertia --bins 40)"); done
+  read -r im imin imax < <(stats "${times[@]}")
+  same=$(cmp -s <(cut -d, -f1-5 "$work/dense.dos.csv") <(cut -d, -f1-5 "$work/ours.$step.dos.csv") && echo identical || echo DIFFERENT)
+  ratio=$(awk -v a="$im" -v b="$dense_solve" 'BEGIN {printf "%.3f", a/b}')
+  printf '| %s | jamvib modes --method inertia (40 bins, exact counts) vs --method dense; bin counts %s | `tests/benchmarks/run.sh%s` | 3000 | - | %s | %.4g [%.4g–%.4g] | %.4g (last dense run) | %s |\n' \
+    "$(date -u +%F)" "$same" "$flag" "$machine" "$im" "$imin" "$imax" "$dense_solve" "$ratio" >> "$results"
+  echo "inertia vs dense: ratio $ratio, bins $same" >&2
+fi
+
+# Scaling of inertia (4 bins) and lowest (K = 100) with N on a jittered crystal (rigid:
+# 2 zero modes), 1 and 2 ranks; the exponent of time against N by least squares.
+if [[ -z "$only" || "scaling" == *"$only"* ]]; then
+  sizes=(1000 10000 100000)
+  [ "$repeats" -ge 5 ] && sizes+=(1000000)
+  mpiexec=$(sed -n 's/^MPIEXEC_EXECUTABLE:FILEPATH=//p' "$build/CMakeCache.txt")
+  for method in inertia lowest; do
+    for ranks in 1 2; do
+      points=()
+      for n in "${sizes[@]}"; do
+        [ "$method" = lowest ] && [ "$n" -gt 100000 ] && continue
+        (cd "$work" && "$lmp" -nocite -screen none -log none -in "$here/crystal.lmp" -var N "$n" -var out crystal >/dev/null)
+        "$mpiexec" -n "$ranks" --oversubscribe --allow-run-as-root "$build/analyzer/jamvib" modes "$work/crystal.dump" \
+          -o "$work/scale" --method "$method" --bins 4 --nev 100 --quiet
+        t=$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i} NR == 2 {print $h["seconds_solve"] + $h["seconds_counts"]}' "$work/scale.csv")
+        dofs=$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i} NR == 2 {print $h["dofs"]}' "$work/scale.csv")
+        points+=("$dofs $t")
+        echo "  $method, $ranks rank(s): $dofs dofs in $t s" >&2
+      done
+      fit=$(printf '%s\n' "${points[@]}" | awk '{x = log($1); y = log($2); sx += x; sy += y; sxx += x*x; sxy += x*y; n++}
+        END {printf "%.2f", (n*sxy - sx*sy) / (n*sxx - sx*sx)}')
+      list=$(printf '%s\n' "${points[@]}" | awk '{printf "%s%d dofs: %.3g s", (NR > 1 ? "; " : ""), $1, $2}')
+      printf '| %s | scaling of jamvib modes --method %s on %s rank(s): time ~ dofs^%s (%s) | `tests/benchmarks/run.sh%s` | - | - | %s | - | - | - |\n' \
+        "$(date -u +%F)" "$method" "$ranks" "$fit" "$list" "$flag" "$machine" >> "$results"
+      echo "scaling $method on $ranks rank(s): exponent $fit" >&2
+    done
+  done
+fi
