@@ -68,16 +68,19 @@ PY
 # shellcheck disable=SC2086
 "$build/analyzer/jamvib" modes "$stage/bidisperse/cycle.*.dump" $states -o "$stage/bidisperse/modes_w005" --method target \
   --target-omega 0.05 --nev 4 --quiet || die "jamvib modes --method target failed"
+"$build/analyzer/jamvib" alpha "$stage/bidisperse/modes.csv" --jamming "$stage/bidisperse/jamming.json" \
+  -o "$stage/bidisperse/alpha.json" >/dev/null || die "jamvib alpha failed"
 analysis_seconds=$(( $(date +%s) - start ))
 "$build/analyzer/jamvib" info > "$stage/stack.json"
 frames=$(ls "$stage/bidisperse"/cycle.*.dump | wc -l)
 phi_j=$(python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print('%.4f +- %.4f, phi_uJ %.4f +- %.4f' % (d['phi_J']['phi'], d['phi_J']['uncertainty'], d['phi_uJ']['phi'], d['phi_uJ']['uncertainty']))" "$stage/bidisperse/jamming.json" 2>/dev/null || echo "n/a")
 phi_max=$(awk '/^ *Step /{n=0; for(i=1;i<=NF;i++) if($i=="f_cycle") c=i; next} c && $1 ~ /^[0-9]+$/ {if ($c>m) m=$c} END{printf "%.6f", m}' "$stage/bidisperse/log.lammps")
+nu=$(python3 -c "import json,sys; d=json.load(open(sys.argv[1])); f=lambda b: ('%.2f +- %.2f' % (d[b]['nu'], d[b]['nu_error'])) if d[b]['valid'] else 'n/a'; print('compression %s, decompression %s' % (f('compression'), f('decompression')))" "$stage/bidisperse/alpha.json" 2>/dev/null || echo "n/a")
 cat > "$stage/summary.json" <<JSON
 {"scene": "default", "system": "bidisperse", "N": 500, "frames": $frames,
- "phi_max_reached": $phi_max, "jamming": "$phi_j",
+ "phi_max_reached": $phi_max, "jamming": "$phi_j", "alpha_nu": "$nu",
  "seconds": {"md": $md_seconds, "analysis": $analysis_seconds}}
 JSON
 rm -rf "$out/bidisperse" "$out/stack.json" "$out/summary.json"
 mv "$stage"/* "$out"/ && rmdir "$stage"
-echo "main.sh: done: $out (frames: $frames, phi_max reached: $phi_max, phi_J $phi_j; MD $md_seconds s, analysis $analysis_seconds s)" >&2
+echo "main.sh: done: $out (frames: $frames, phi_max reached: $phi_max, phi_J $phi_j; nu $nu; MD $md_seconds s, analysis $analysis_seconds s)" >&2

@@ -28,7 +28,8 @@ target_link_libraries(test_core PRIVATE jamvib::core GTest::gtest_main)
 gtest_discover_tests(test_core PROPERTIES LABELS core)
 
 if(JAMVIB_BUILD_ANALYZER)
-  add_executable(test_analyzer_serial analyzer/test_stack.cpp analyzer/test_command_line.cpp analyzer/test_jamming.cpp)
+  add_executable(test_analyzer_serial analyzer/test_stack.cpp analyzer/test_command_line.cpp analyzer/test_jamming.cpp
+                                      analyzer/test_alpha_law.cpp)
   target_link_libraries(test_analyzer_serial PRIVATE jamvib::analyzer GTest::gtest_main)
   gtest_discover_tests(test_analyzer_serial PROPERTIES LABELS analyzer)
 

@@ -4,11 +4,13 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "jamvib/analyzer/alpha_law.hpp"
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/frames.hpp"
 #include "jamvib/analyzer/jamming.hpp"
@@ -481,6 +483,24 @@ int run_modes(const jamvib::PetscSession& session, ModesCommand& command) {
   return 0;
 }
 
+nlohmann::json law_json(const jamvib::AlphaLawFit& fit) {
+  if (!fit.valid) return {{"valid", false}, {"points", fit.points}, {"note", fit.note}};
+  nlohmann::json out = {{"valid", true},
+                        {"law", fit.law == jamvib::AlphaLaw::Offset ? "alpha0 + A dphi^nu" : "alpha0 dphi^nu"},
+                        {"alpha0", fit.alpha0},
+                        {"alpha0_error", fit.alpha0_error},
+                        {"nu", fit.nu},
+                        {"nu_error", fit.nu_error},
+                        {"chi2_reduced", fit.chi2_reduced},
+                        {"points", fit.points},
+                        {"note", fit.note}};
+  if (fit.law == jamvib::AlphaLaw::Offset) {
+    out["A"] = fit.amplitude;
+    out["A_error"] = fit.amplitude_error;
+  }
+  return out;
+}
+
 nlohmann::json density_json(const jamvib::BranchDensity& density) {
   auto point = [](const jamvib::JammingPoint& p) {
     return p.found ? nlohmann::json{{"phi", p.phi}, {"peak_slope", p.peak_slope}, {"grid_spacing", p.grid_spacing}}
@@ -532,6 +552,15 @@ int main(int argc, char** argv) {
   sq_app->add_option("--small-types", sq.small_types, "atom types of the small species (default 2)");
   ModesCommand modes;
   add_modes(app, modes);
+  std::string alpha_table, alpha_jamming, alpha_law = "power", alpha_output;
+  CLI::App* alpha_app = app.add_subcommand(
+      "alpha", "fits of alpha(dphi) per branch (seed Fig. 4): alpha0 dphi^nu (power) or alpha0 + A dphi^nu (offset)");
+  alpha_app->add_option("table", alpha_table, "CSV written by `jamvib modes` (frames in cycle order)")->required();
+  alpha_app->add_option("--jamming", alpha_jamming, "JSON written by `jamvib jamming` (phi_J, phi_uJ)")->required();
+  alpha_app->add_option("--law", alpha_law, "power (bidisperse, default) or offset (monodisperse)")
+      ->check(CLI::IsMember({"power", "offset"}));
+  alpha_app->add_option("-o,--output", alpha_output, "JSON to write; the per-frame dphi table goes beside it as CSV")
+      ->required();
   std::string jamming_table, jamming_on = "rigid", jamming_output;
   CLI::App* jamming = app.add_subcommand(
       "jamming", "phi_J and phi_uJ from a `jamvib structure` table: peak of dn/dphi by the five-point stencil");
@@ -559,6 +588,33 @@ int main(int argc, char** argv) {
     if (*sq_app) return run_sq(session, sq);
     if (*chi_app) return run_chi(session, chi);
     if (app.got_subcommand("modes")) return run_modes(session, modes);
+    if (*alpha_app) {
+      std::ifstream in(alpha_jamming);
+      if (!in) throw jamvib::InputError(alpha_jamming, 0, "cannot open the jamming summary");
+      nlohmann::json jam;
+      try {
+        jam = nlohmann::json::parse(in);
+      } catch (const nlohmann::json::exception& error) {
+        throw jamvib::InputError(alpha_jamming, 0, std::string("not JSON: ") + error.what());
+      }
+      auto density = [&](const char* key) {
+        if (!jam.contains(key) || !jam[key].contains("phi") || !jam[key]["phi"].is_number())
+          throw jamvib::InputError(alpha_jamming, 0, std::string("no ") + key + ".phi (was the density found?)");
+        return jam[key]["phi"].get<double>();
+      };
+      const double phi_j = density("phi_J"), phi_uj = density("phi_uJ");
+      const jamvib::AlphaBranches fits = jamvib::fit_alpha_branches(
+          alpha_table, phi_j, phi_uj, alpha_law == "offset" ? jamvib::AlphaLaw::Offset : jamvib::AlphaLaw::Power);
+      if (session.rank() == 0) {
+        const nlohmann::json out = {{"table", alpha_table}, {"phi_J", phi_j}, {"phi_uJ", phi_uj},
+                                    {"compression", law_json(fits.compression)},
+                                    {"decompression", law_json(fits.decompression)}};
+        jamvib::write_file_atomically(jamvib::with_extension(alpha_output, ".csv"), fits.csv);
+        jamvib::write_file_atomically(alpha_output, out.dump(2) + "\n");
+        std::cout << out.dump(2) << '\n';
+      }
+      return 0;
+    }
     if (*jamming) {
       const jamvib::JammingReport report = jamvib::jamming_from_table(jamming_table, jamming_on);
       const nlohmann::json out = {{"table", jamming_table},

@@ -1,0 +1,204 @@
+#include "jamvib/analyzer/alpha_law.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "jamvib/analyzer/errors.hpp"
+
+namespace jamvib {
+
+namespace {
+
+struct Data {
+  std::vector<double> x, y, w;
+};
+
+// Best linear parameters for a fixed ν and the χ² they leave.
+struct Profile {
+  double chi2 = HUGE_VAL;
+  Eigen::VectorXd linear;
+};
+Profile profile(const Data& d, AlphaLaw law, double nu) {
+  const int n = static_cast<int>(d.x.size());
+  const int p = law == AlphaLaw::Offset ? 2 : 1;
+  Eigen::MatrixXd design(n, p);
+  Eigen::VectorXd target(n);
+  for (int i = 0; i < n; ++i) {
+    const double s = std::sqrt(d.w[i]), power = std::pow(d.x[i], nu);
+    if (law == AlphaLaw::Offset) {
+      design(i, 0) = s;
+      design(i, 1) = s * power;
+    } else {
+      design(i, 0) = s * power;
+    }
+    target[i] = s * d.y[i];
+  }
+  Profile out;
+  out.linear = design.colPivHouseholderQr().solve(target);
+  out.chi2 = (design * out.linear - target).squaredNorm();
+  return out;
+}
+
+}  // namespace
+
+AlphaLawFit fit_alpha_law(const std::vector<double>& dphi, const std::vector<double>& alpha,
+                          const std::vector<double>& error, AlphaLaw law) {
+  AlphaLawFit fit;
+  fit.law = law;
+  Data d;
+  bool weighted = false;
+  for (std::size_t i = 0; i < dphi.size(); ++i)
+    if (dphi[i] > 0.0 && std::isfinite(dphi[i]) && std::isfinite(alpha[i])) {
+      d.x.push_back(dphi[i]);
+      d.y.push_back(alpha[i]);
+      const double s = i < error.size() ? error[i] : 0.0;
+      d.w.push_back(s > 0.0 && std::isfinite(s) ? 1.0 / (s * s) : 0.0);
+      weighted = weighted || d.w.back() > 0.0;
+    }
+  if (!weighted) std::fill(d.w.begin(), d.w.end(), 1.0);
+  // A point without an error among points with errors gets the largest error given.
+  double smallest_weight = HUGE_VAL;
+  for (double w : d.w)
+    if (w > 0.0) smallest_weight = std::min(smallest_weight, w);
+  for (double& w : d.w)
+    if (!(w > 0.0)) w = smallest_weight;
+  const int parameters = law == AlphaLaw::Offset ? 3 : 2;
+  fit.points = static_cast<int>(d.x.size());
+  if (fit.points <= parameters) {
+    fit.note = std::to_string(fit.points) + " points with delta phi > 0: need more than " + std::to_string(parameters);
+    return fit;
+  }
+  // Profiled χ²(ν) on a log grid over [0.01, 10], then golden-section refinement.
+  const int grid = 400;
+  double best_nu = 0.0, best = HUGE_VAL;
+  for (int k = 0; k <= grid; ++k) {
+    const double nu = 0.01 * std::pow(1000.0, static_cast<double>(k) / grid);
+    const double c = profile(d, law, nu).chi2;
+    if (c < best) {
+      best = c;
+      best_nu = nu;
+    }
+  }
+  const double step = std::pow(1000.0, 1.0 / grid);
+  double a = best_nu / step, b = best_nu * step;
+  const double golden = (std::sqrt(5.0) - 1.0) / 2.0;
+  for (int it = 0; it < 200 && (b - a) > 1e-14 * b; ++it) {
+    const double c1 = b - golden * (b - a), c2 = a + golden * (b - a);
+    if (profile(d, law, c1).chi2 < profile(d, law, c2).chi2)
+      b = c2;
+    else
+      a = c1;
+  }
+  fit.nu = 0.5 * (a + b);
+  const Profile at = profile(d, law, fit.nu);
+  if (law == AlphaLaw::Offset) {
+    fit.alpha0 = at.linear[0];
+    fit.amplitude = at.linear[1];
+  } else {
+    fit.alpha0 = at.linear[0];
+  }
+  // Covariance from the Jacobian of all parameters at the optimum.
+  const int n = fit.points;
+  Eigen::MatrixXd jacobian(n, parameters);
+  for (int i = 0; i < n; ++i) {
+    const double s = std::sqrt(d.w[i]), power = std::pow(d.x[i], fit.nu), log_x = std::log(d.x[i]);
+    if (law == AlphaLaw::Offset) {
+      jacobian(i, 0) = s;
+      jacobian(i, 1) = s * power;
+      jacobian(i, 2) = s * fit.amplitude * power * log_x;
+    } else {
+      jacobian(i, 0) = s * power;
+      jacobian(i, 1) = s * fit.alpha0 * power * log_x;
+    }
+  }
+  fit.chi2_reduced = at.chi2 / (n - parameters);
+  const Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(normal);
+  if (!lu.isInvertible()) {
+    fit.note = "the parameters are not determined by these points (singular normal matrix)";
+    return fit;
+  }
+  const Eigen::MatrixXd covariance = lu.inverse() * (weighted ? std::max(1.0, fit.chi2_reduced) : fit.chi2_reduced);
+  fit.alpha0_error = std::sqrt(covariance(0, 0));
+  if (law == AlphaLaw::Offset) {
+    fit.amplitude_error = std::sqrt(covariance(1, 1));
+    fit.nu_error = std::sqrt(covariance(2, 2));
+  } else {
+    fit.nu_error = std::sqrt(covariance(1, 1));
+  }
+  if (fit.nu <= 0.0101 || fit.nu >= 9.9) fit.note = "nu at the edge of the searched range [0.01, 10]";
+  if (!weighted) fit.note += std::string(fit.note.empty() ? "" : "; ") + "no errors given: unweighted, errors from the scatter";
+  fit.valid = true;
+  return fit;
+}
+
+AlphaBranches fit_alpha_branches(const std::string& modes_csv, double phi_jamming, double phi_unjamming, AlphaLaw law) {
+  std::ifstream in(modes_csv);
+  if (!in) throw InputError(modes_csv, 0, "cannot open the modes table");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(modes_csv, 1, "empty file: expected a `jamvib modes` table");
+  std::map<std::string, int> column;
+  {
+    std::stringstream header(line);
+    std::string name;
+    for (int k = 0; std::getline(header, name, ','); ++k) column[name] = k;
+  }
+  for (const char* name : {"step", "phi", "alpha", "alpha_error"})
+    if (!column.count(name)) throw InputError(modes_csv, 1, std::string("no '") + name + "' column (is it a `jamvib modes` table?)");
+  struct Row {
+    std::string step;
+    double phi, alpha, error;
+    bool valid;
+  };
+  std::vector<Row> rows;
+  for (long number = 2; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    std::vector<std::string> fields;
+    std::stringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) fields.push_back(cell);
+    if (line.back() == ',') fields.emplace_back();
+    if (fields.size() != column.size())
+      throw InputError(modes_csv, number, "expected " + std::to_string(column.size()) + " fields, found " + std::to_string(fields.size()));
+    Row row;
+    row.step = fields[column["step"]];
+    try {
+      row.phi = std::stod(fields[column["phi"]]);
+      row.valid = !fields[column["alpha"]].empty();
+      row.alpha = row.valid ? std::stod(fields[column["alpha"]]) : 0.0;
+      row.error = row.valid && !fields[column["alpha_error"]].empty() ? std::stod(fields[column["alpha_error"]]) : 0.0;
+    } catch (const std::exception&) {
+      throw InputError(modes_csv, number, "expected numbers in phi, alpha and alpha_error");
+    }
+    rows.push_back(row);
+  }
+  if (rows.empty()) throw InputError(modes_csv, 2, "no frames in the table");
+  const std::size_t densest =
+      std::max_element(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.phi < b.phi; }) - rows.begin();
+  AlphaBranches out;
+  out.csv = "step,phi,branch,dphi,alpha,alpha_error\n";
+  std::vector<double> x[2], y[2], s[2];
+  char text[256];
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (!rows[k].valid) continue;
+    const int branch = k <= densest ? 0 : 1;
+    const double dphi = rows[k].phi - (branch == 0 ? phi_jamming : phi_unjamming);
+    x[branch].push_back(dphi);
+    y[branch].push_back(rows[k].alpha);
+    s[branch].push_back(rows[k].error);
+    std::snprintf(text, sizeof text, "%s,%.17g,%s,%.17g,%.17g,%.17g\n", rows[k].step.c_str(), rows[k].phi,
+                  branch == 0 ? "compression" : "decompression", dphi, rows[k].alpha, rows[k].error);
+    out.csv += text;
+  }
+  out.compression = fit_alpha_law(x[0], y[0], s[0], law);
+  out.decompression = fit_alpha_law(x[1], y[1], s[1], law);
+  return out;
+}
+
+}  // namespace jamvib

@@ -1,0 +1,99 @@
+// Fits of α(Δφ) (seed Fig. 4): exact laws are recovered to rounding; on noisy data the
+// reported errors are honest — the pulls (fit − truth)/error over many noise draws have
+// unit spread.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <vector>
+
+#include "jamvib/analyzer/alpha_law.hpp"
+#include "jamvib/analyzer/errors.hpp"
+
+namespace {
+std::vector<double> grid() {
+  std::vector<double> x;
+  for (int k = 0; k < 30; ++k) x.push_back(0.002 * std::pow(60.0, k / 29.0));  // Δφ from 0.002 to 0.12
+  return x;
+}
+}  // namespace
+
+TEST(AlphaLaw, ExactLawsAreRecovered) {
+  const std::vector<double> x = grid();
+  std::vector<double> power, offset, sigma(x.size(), 0.05);
+  for (double v : x) {
+    power.push_back(2.1 * std::pow(v, 0.62));
+    offset.push_back(0.2 + 3.0 * std::pow(v, 0.6));
+  }
+  const jamvib::AlphaLawFit p = jamvib::fit_alpha_law(x, power, sigma, jamvib::AlphaLaw::Power);
+  ASSERT_TRUE(p.valid) << p.note;
+  EXPECT_NEAR(p.alpha0, 2.1, 1e-8);
+  EXPECT_NEAR(p.nu, 0.62, 1e-8);
+  EXPECT_LT(p.chi2_reduced, 1e-12);
+  const jamvib::AlphaLawFit o = jamvib::fit_alpha_law(x, offset, sigma, jamvib::AlphaLaw::Offset);
+  ASSERT_TRUE(o.valid) << o.note;
+  EXPECT_NEAR(o.alpha0, 0.2, 1e-7);
+  EXPECT_NEAR(o.amplitude, 3.0, 1e-7);
+  EXPECT_NEAR(o.nu, 0.6, 1e-7);
+}
+
+TEST(AlphaLaw, ErrorsMatchTheScatterOfRepeatedFits) {
+  const std::vector<double> x = grid();
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<double> pulls;
+  for (int draw = 0; draw < 300; ++draw) {
+    std::vector<double> y, s;
+    for (double v : x) {
+      const double sd = 0.03;
+      y.push_back(2.0 * std::pow(v, 0.65) + sd * noise(rng));
+      s.push_back(sd);
+    }
+    const jamvib::AlphaLawFit fit = jamvib::fit_alpha_law(x, y, s, jamvib::AlphaLaw::Power);
+    ASSERT_TRUE(fit.valid);
+    pulls.push_back((fit.nu - 0.65) / fit.nu_error);
+  }
+  double mean = 0.0, square = 0.0;
+  for (double p : pulls) mean += p;
+  mean /= pulls.size();
+  for (double p : pulls) square += (p - mean) * (p - mean);
+  const double spread = std::sqrt(square / (pulls.size() - 1));
+  // 300 draws: the spread of a unit normal is known to ±~4% (1 sigma); allow ±20%.
+  EXPECT_NEAR(spread, 1.0, 0.2);
+  EXPECT_NEAR(mean, 0.0, 0.25);
+}
+
+TEST(AlphaLaw, TooFewPointsIsInvalidNotACrash) {
+  const jamvib::AlphaLawFit fit = jamvib::fit_alpha_law({0.01, -0.02, 0.03}, {0.5, 0.4, 0.7}, {0.1, 0.1, 0.1},
+                                                        jamvib::AlphaLaw::Offset);
+  EXPECT_FALSE(fit.valid);
+  EXPECT_FALSE(fit.note.empty());
+}
+
+// Branches split at the densest frame of a modes table; Δφ from each branch's density.
+TEST(AlphaLaw, BranchesFromAModesTable) {
+  const char* path = "alpha_law_modes.csv";
+  {
+    std::ofstream out(path);
+    out.precision(17);
+    out << "step,phi,alpha,alpha_error,other\n";
+    const double phis[] = {0.84, 0.86, 0.88, 0.90, 0.92, 0.95, 0.93, 0.91, 0.89, 0.87, 0.85};
+    for (int k = 0; k < 11; ++k) {
+      const bool compression = k <= 5;
+      const double dphi = phis[k] - (compression ? 0.83 : 0.84);
+      out << k << "," << phis[k] << "," << 1.5 * std::pow(dphi, compression ? 0.5 : 0.7) << ",0.01,x\n";
+    }
+    out << "99,0.80,,,x\n";  // no α below jamming
+  }
+  const jamvib::AlphaBranches b = jamvib::fit_alpha_branches(path, 0.83, 0.84, jamvib::AlphaLaw::Power);
+  ASSERT_TRUE(b.compression.valid);
+  ASSERT_TRUE(b.decompression.valid);
+  EXPECT_NEAR(b.compression.nu, 0.5, 1e-8);
+  EXPECT_NEAR(b.decompression.nu, 0.7, 1e-8);
+  EXPECT_EQ(b.compression.points, 6);
+  EXPECT_EQ(b.decompression.points, 5);
+  std::remove(path);
+  EXPECT_THROW(jamvib::fit_alpha_branches("no-such-table.csv", 0.83, 0.84, jamvib::AlphaLaw::Power), jamvib::InputError);
+}
