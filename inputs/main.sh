@@ -1,86 +1,188 @@
 #!/usr/bin/env bash
-# jamvib's main job: runs the paper's protocol (inputs/protocol.lmp) on the default
-# scene with the host LAMMPS and jamvibplugin.so, and writes results/.
+# jamvib's main job: the seed paper's compression–decompression protocol
+# (inputs/protocol.lmp) in the host LAMMPS with jamvibplugin.so, for the monodisperse and
+# the bidisperse system, then every analysis and the figures, into RESULTS (results/).
 #
-#   inputs/main.sh [--out DIR] [--build DIR] [-- extra lmp -var arguments]
+#   inputs/main.sh [--system bidisperse|monodisperse|both] [--paper] [--n N]
+#                  [--realisations R] [--phi0 X] [--phi-max X] [--rate X] [--force]
+#                  [--out DIR] [--build DIR] [-- extra lmp -var arguments]
 #
+# Default scene: both systems, N = 500, one realisation (a minute or two on 2 cores).
+# --paper: N = 3000, three realisations (seeds 12345, 13345, 14345), both systems.
+# Stages whose inputs and parameters did not change are skipped (--force reruns them).
 # Expects a build made by `cmake --workflow --preset build` (build/ by default).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
 out="$root/results"
 build="$root/build"
+system=both n=500 realisations=1 phi0=0.80 phi_max=0.95 rate=1e-4 force=0
 extra=()
+die() { echo "main.sh: $*" >&2; exit 1; }
 while [ $# -gt 0 ]; do
   case "$1" in
+    --system) system=${2:-}; shift 2 ;;
+    --paper) n=3000; realisations=3; shift ;;
+    --n) n=${2:-}; shift 2 ;;
+    --realisations) realisations=${2:-}; shift 2 ;;
+    --phi0) phi0=${2:-}; shift 2 ;;
+    --phi-max) phi_max=${2:-}; shift 2 ;;
+    --rate) rate=${2:-}; shift 2 ;;
+    --force) force=1; shift ;;
     --out) out=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
-    *) echo "main.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
 
-die() { echo "main.sh: $*" >&2; exit 1; }
+# Everything is checked before any long work starts.
+case "$system" in
+  both) systems=(bidisperse monodisperse) ;;
+  bidisperse|monodisperse) systems=("$system") ;;
+  *) die "unknown system '$system' (expected bidisperse, monodisperse or both)" ;;
+esac
+is_number() { awk -v x="$1" 'BEGIN {exit !(x == x + 0 && x != "")}'; }
+for pair in "n $n" "realisations $realisations" "phi0 $phi0" "phi-max $phi_max" "rate $rate"; do
+  set -- $pair
+  is_number "$2" || die "--$1 must be a number, got '$2'"
+done
+awk -v n="$n" 'BEGIN {exit !(n >= 20 && n == int(n))}' || die "--n must be an integer >= 20, got $n"
+awk -v r="$realisations" 'BEGIN {exit !(r >= 1 && r == int(r))}' || die "--realisations must be an integer >= 1"
+awk -v a="$phi0" -v b="$phi_max" 'BEGIN {exit !(a > 0.3 && b > a && b < 1)}' \
+  || die "need 0.3 < phi0 < phi_max < 1 (phi0 = $phi0, phi_max = $phi_max): the cycle compresses from phi0 to phi_max"
+awk -v r="$rate" 'BEGIN {exit !(r > 0 && r < 0.1)}' || die "--rate must lie in (0, 0.1), got $rate"
 lmp=$(sed -n 's/^LAMMPS_BINARY:FILEPATH=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
 [ -x "$lmp" ] || die "no LAMMPS binary recorded in $build/CMakeCache.txt; build first: cmake --workflow --preset build"
 [ -f "$build/jamvibplugin.so" ] || die "no $build/jamvibplugin.so; build first: cmake --workflow --preset build"
-[ -x "$build/analyzer/jamvib" ] || die "no $build/analyzer/jamvib; build first: cmake --workflow --preset build"
+jamvib="$build/analyzer/jamvib"
+[ -x "$jamvib" ] || die "no $jamvib; build first: cmake --workflow --preset build"
+py=/usr/bin/python3
+[ -x "$py" ] || py=python3
+"$py" -c "import matplotlib" 2>/dev/null || die "$py has no matplotlib (Debian: apt-get install python3-matplotlib)"
 
 mkdir -p "$out"
-stage="$out/.partial"
-rm -rf "$stage"
-mkdir -p "$stage/bidisperse"
-echo "main.sh: [1/4] LAMMPS protocol, bidisperse N=500 (log: $stage/bidisperse/log.lammps)" >&2
-start=$(date +%s)
-(cd "$stage/bidisperse" && LAMMPS_PLUGIN_PATH="$build" "$lmp" -nocite -in "$here/protocol.lmp" \
-   -var out . "${extra[@]}" -log log.lammps -screen none) || die "LAMMPS failed; see $stage/bidisperse/log.lammps"
-md_seconds=$(( $(date +%s) - start ))
-echo "main.sh: [2/4] structure per frame (n_q, Z_q, rattlers, Q6 partials, pressure)" >&2
-start=$(date +%s)
-"$build/analyzer/jamvib" structure "$stage/bidisperse/cycle.*.dump" -o "$stage/bidisperse/structure.csv" --quiet \
-  || die "jamvib structure failed"
-echo "main.sh: [3/4] jamming and unjamming densities; X_q against the phi_max frame" >&2
-densest=$(awk -F, 'NR > 1 && $2 > best {best = $2; step = $1} END {print step}' "$stage/bidisperse/structure.csv")
-"$build/analyzer/jamvib" chi "$stage/bidisperse/cycle.*.dump" --reference "$stage/bidisperse/cycle.$densest.dump" \
-  -o "$stage/bidisperse/chi.csv" || die "jamvib chi failed"
-"$build/analyzer/jamvib" jamming "$stage/bidisperse/structure.csv" -o "$stage/bidisperse/jamming.json" >/dev/null \
-  || die "jamvib jamming failed"
-echo "main.sh: [4/4] vibrations per frame (DOS, zero/negative modes, alpha); modes at omega = 0.05 near phi_J, phi_max, phi_uJ" >&2
-"$build/analyzer/jamvib" modes "$stage/bidisperse/cycle.*.dump" -o "$stage/bidisperse/modes" --quiet \
-  || die "jamvib modes failed"
-# The frames nearest phi_J (compression), phi_max and phi_uJ (decompression).
-states=$(python3 - "$stage/bidisperse/structure.csv" "$stage/bidisperse/jamming.json" <<'PY'
+total_md=0 total_analysis=0
+stages=7
+say() { echo "main.sh: [$1] $2" >&2; }
+
+# run_system NAME DELTA SEED DIR: protocol and analyses of one realisation into DIR.
+run_system() {
+  local name=$1 delta=$2 seed=$3 dir=$4 label
+  label="$name N=$n seed $seed"
+  local params="protocol=$(md5sum < "$here/protocol.lmp" | cut -c1-12) n=$n delta=$delta seed=$seed phi0=$phi0 phi_max=$phi_max rate=$rate extra=${extra[*]:-}"
+  if [ "$force" = 1 ] || [ "$(cat "$dir/.md.stamp" 2>/dev/null)" != "$params" ]; then
+    say "1/$stages" "$label: LAMMPS protocol (log: $dir.partial/log.lammps)"
+    rm -rf "$dir.partial"
+    mkdir -p "$dir.partial"
+    local start=$SECONDS
+    (cd "$dir.partial" && LAMMPS_PLUGIN_PATH="$build" "$lmp" -nocite -in "$here/protocol.lmp" -var out . -var N "$n" \
+       -var delta "$delta" -var seed "$seed" -var phi0 "$phi0" -var phi_max "$phi_max" -var rate "$rate" \
+       "${extra[@]}" -log log.lammps -screen none) || die "LAMMPS failed; see $dir.partial/log.lammps"
+    echo $((SECONDS - start)) > "$dir.partial/.md.seconds"
+    echo "$params" > "$dir.partial/.md.stamp"
+    rm -rf "$dir" && mv "$dir.partial" "$dir"
+  else
+    say "1/$stages" "$label: LAMMPS protocol up to date, skipped"
+  fi
+  total_md=$((total_md + $(cat "$dir/.md.seconds")))
+  local analysis="$params jamvib=$(stat -c %Y "$jamvib") figures=$(md5sum < "$here/figures.py" | cut -c1-12)"
+  if [ "$force" = 0 ] && [ "$(cat "$dir/.analysis.stamp" 2>/dev/null)" = "$analysis" ]; then
+    say "2-6/$stages" "$label: analyses up to date, skipped"
+    return
+  fi
+  rm -f "$dir/.analysis.stamp"
+  local start=$SECONDS dumps="$dir/cycle.*.dump"
+  say "2/$stages" "$label: structure per frame (n_q, Z_q, rattlers, Q6 partials, pressure)"
+  "$jamvib" structure "$dumps" -o "$dir/structure.csv" --quiet || die "jamvib structure failed"
+  say "3/$stages" "$label: jamming and unjamming densities; X_q against the phi_max frame"
+  "$jamvib" jamming "$dir/structure.csv" -o "$dir/jamming.json" >/dev/null || die "jamvib jamming failed"
+  "$py" - "$dir/structure.csv" "$dir/jamming.json" "$dir/states.json" <<'PY' || die "choosing the three states failed"
 import csv, json, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 jam = json.load(open(sys.argv[2]))
 def nearest(branch, phi):
     pool = [r for r in rows if r["branch"] == branch] or rows
     return min(pool, key=lambda r: abs(float(r["phi"]) - phi))["step"]
-densest = max(rows, key=lambda r: float(r["phi"]))["step"]
-steps = [densest]
+chosen = {"phi_max": max(rows, key=lambda r: float(r["phi"]))["step"]}
 for key, branch in (("phi_J", "compression"), ("phi_uJ", "decompression")):
     if jam[key]["phi"] is not None:
-        steps.append(nearest(branch, jam[key]["phi"]))
-print(" ".join("--step " + s for s in steps))
+        chosen[key] = nearest(branch, jam[key]["phi"])
+json.dump(chosen, open(sys.argv[3], "w"))
 PY
-) || die "choosing the jamming/unjamming frames failed"
-# shellcheck disable=SC2086
-"$build/analyzer/jamvib" modes "$stage/bidisperse/cycle.*.dump" $states -o "$stage/bidisperse/modes_w005" --method target \
-  --target-omega 0.05 --nev 4 --quiet || die "jamvib modes --method target failed"
-"$build/analyzer/jamvib" alpha "$stage/bidisperse/modes.csv" --jamming "$stage/bidisperse/jamming.json" \
-  -o "$stage/bidisperse/alpha.json" >/dev/null || die "jamvib alpha failed"
-analysis_seconds=$(( $(date +%s) - start ))
-"$build/analyzer/jamvib" info > "$stage/stack.json"
-frames=$(ls "$stage/bidisperse"/cycle.*.dump | wc -l)
-phi_j=$(python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print('%.4f +- %.4f, phi_uJ %.4f +- %.4f' % (d['phi_J']['phi'], d['phi_J']['uncertainty'], d['phi_uJ']['phi'], d['phi_uJ']['uncertainty']))" "$stage/bidisperse/jamming.json" 2>/dev/null || echo "n/a")
-phi_max=$(awk '/^ *Step /{n=0; for(i=1;i<=NF;i++) if($i=="f_cycle") c=i; next} c && $1 ~ /^[0-9]+$/ {if ($c>m) m=$c} END{printf "%.6f", m}' "$stage/bidisperse/log.lammps")
-nu=$(python3 -c "import json,sys; d=json.load(open(sys.argv[1])); f=lambda b: ('%.2f +- %.2f' % (d[b]['nu'], d[b]['nu_error'])) if d[b]['valid'] else 'n/a'; print('compression %s, decompression %s' % (f('compression'), f('decompression')))" "$stage/bidisperse/alpha.json" 2>/dev/null || echo "n/a")
-cat > "$stage/summary.json" <<JSON
-{"scene": "default", "system": "bidisperse", "N": 500, "frames": $frames,
- "phi_max_reached": $phi_max, "jamming": "$phi_j", "alpha_nu": "$nu",
- "seconds": {"md": $md_seconds, "analysis": $analysis_seconds}}
-JSON
-rm -rf "$out/bidisperse" "$out/stack.json" "$out/summary.json"
-mv "$stage"/* "$out"/ && rmdir "$stage"
-echo "main.sh: done: $out (frames: $frames, phi_max reached: $phi_max, phi_J $phi_j; nu $nu; MD $md_seconds s, analysis $analysis_seconds s)" >&2
+  local densest states=() steps=()
+  densest=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1]))['phi_max'])" "$dir/states.json")
+  mapfile -t states < <("$py" -c "import json,sys; print('\n'.join(json.load(open(sys.argv[1])).values()))" "$dir/states.json")
+  for s in "${states[@]}"; do steps+=(--step "$s"); done
+  "$jamvib" chi "$dumps" --reference "$dir/cycle.$densest.dump" -o "$dir/chi.csv" || die "jamvib chi failed"
+  local state_dumps=()
+  for s in "${states[@]}"; do state_dumps+=("$dir/cycle.$s.dump"); done
+  "$jamvib" chi "${state_dumps[@]}" --reference "$dir/cycle.$densest.dump" -o "$dir/chi_states.csv" \
+    --per-atom "$dir/chi_atoms" || die "jamvib chi --per-atom failed"
+  say "4/$stages" "$label: vibrations per frame (DOS, zero/negative modes, alpha); modes at omega = 0.05 at the three states"
+  "$jamvib" modes "$dumps" -o "$dir/modes" --quiet || die "jamvib modes failed"
+  "$jamvib" modes "$dumps" "${steps[@]}" -o "$dir/modes_w005" --method target --target-omega 0.05 --nev 4 --quiet \
+    || die "jamvib modes --method target failed"
+  local law=power
+  [ "$name" = monodisperse ] && law=offset
+  "$jamvib" alpha "$dir/modes.csv" --jamming "$dir/jamming.json" --law "$law" -o "$dir/alpha.json" >/dev/null \
+    || die "jamvib alpha failed"
+  say "5/$stages" "$label: S(q) at the three states"
+  for s in "${states[@]}"; do
+    "$jamvib" sq "$dumps" --step "$s" -o "$dir/sq.$s.csv" || die "jamvib sq failed"
+  done
+  echo $((SECONDS - start)) > "$dir/.analysis.seconds"
+  echo "$analysis" > "$dir/.analysis.stamp"
+}
+
+for name in "${systems[@]}"; do
+  delta=0.73
+  [ "$name" = monodisperse ] && delta=0
+  for ((r = 0; r < realisations; r++)); do
+    dir="$out/$name"
+    [ "$r" -gt 0 ] && dir="$out/$name/realisation$r"
+    seed=$((12345 + 1000 * r))
+    run_system "$name" "$delta" "$seed" "$dir"
+    total_analysis=$((total_analysis + $(cat "$dir/.analysis.seconds")))
+  done
+done
+
+say "6/$stages" "figures (fig1_structure, fig3_dos, fig4_alpha, fig5_modes, figS_sq)"
+"$py" "$here/figures.py" "$out" || die "figures failed"
+say "7/$stages" "summary"
+"$jamvib" info > "$out/stack.json.partial" && mv "$out/stack.json.partial" "$out/stack.json"
+"$py" - "$out" "$n" "$realisations" "$total_md" "$total_analysis" "${systems[@]}" <<'PY' || die "summary failed"
+import glob, json, math, os, re, statistics, sys
+out, n, realisations, md, analysis = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
+summary = {"N": n, "realisations": realisations, "seconds": {"md": md, "analysis": analysis}, "systems": {}}
+for name in sys.argv[6:]:
+    dirs = [os.path.join(out, name)] + sorted(glob.glob(os.path.join(out, name, "realisation*")))
+    runs = []
+    for d in dirs:
+        jam = json.load(open(os.path.join(d, "jamming.json")))
+        alpha = json.load(open(os.path.join(d, "alpha.json")))
+        phi_max = max(float(line.split(",")[2]) for line in open(os.path.join(d, "structure.csv")).readlines()[1:])
+        runs.append({"folder": os.path.relpath(d, out), "phi_J": jam["phi_J"]["phi"], "phi_J_error": jam["phi_J"]["uncertainty"],
+                     "phi_uJ": jam["phi_uJ"]["phi"], "phi_uJ_error": jam["phi_uJ"]["uncertainty"], "phi_max_frame": phi_max,
+                     "nu_compression": alpha["compression"].get("nu"), "nu_compression_error": alpha["compression"].get("nu_error"),
+                     "nu_decompression": alpha["decompression"].get("nu"),
+                     "nu_decompression_error": alpha["decompression"].get("nu_error")})
+    entry = {"realisations": runs}
+    for key in ("phi_J", "phi_uJ", "nu_compression", "nu_decompression"):
+        values = [r[key] for r in runs if r[key] is not None]
+        if values:
+            entry[key] = {"mean": statistics.mean(values),
+                          "spread": statistics.stdev(values) if len(values) > 1 else runs[0][key + "_error"]}
+    summary["systems"][name] = entry
+with open(os.path.join(out, "summary.json.partial"), "w") as f:
+    json.dump(summary, f, indent=2)
+os.replace(os.path.join(out, "summary.json.partial"), os.path.join(out, "summary.json"))
+for name, entry in summary["systems"].items():
+    def show(key):
+        e = entry.get(key)
+        return f"{e['mean']:.4f} +- {e['spread']:.4f}" if e else "n/a"
+    print(f"main.sh: {name}: phi_J {show('phi_J')}, phi_uJ {show('phi_uJ')}, nu {show('nu_compression')} / "
+          f"{show('nu_decompression')}", file=sys.stderr)
+PY
+echo "main.sh: done: $out (MD $total_md s, analysis $total_analysis s)" >&2

@@ -102,6 +102,13 @@ if(JAMVIB_BUILD_PLUGIN)
   endif()
 endif()
 
+# The main job end to end on a tiny scene (needs the plugin, the analyzer and the host LAMMPS).
+if(JAMVIB_BUILD_PLUGIN AND JAMVIB_BUILD_ANALYZER AND LAMMPS_BINARY)
+  add_test(NAME e2e.main_job COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_main_job.sh ${PROJECT_SOURCE_DIR}
+                                     ${PROJECT_BINARY_DIR})
+  set_tests_properties(e2e.main_job PROPERTIES LABELS e2e PROCESSORS 2)
+endif()
+
 add_test(NAME toolchain.build_lammps_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/toolchain/test_build_lammps_errors.sh
                  ${PROJECT_SOURCE_DIR}/cmake/build-lammps.sh)

@@ -207,7 +207,7 @@ int run_sq(const jamvib::PetscSession& session, const SqCommand& command) {
 
 struct ChiCommand {
   std::vector<std::string> dumps;
-  std::string reference, output;
+  std::string reference, output, per_atom;
   long long reference_step = -1;
   double cutoff = 0.0, radius_factor = 1.2;
   bool contacts = false, current = false;
@@ -245,6 +245,21 @@ int run_chi(const jamvib::PetscSession& session, ChiCommand& command) {
     rows.push_back({});
     if (static_cast<int>(k % session.size()) != session.rank()) continue;
     const jamvib::NonaffineResult r = jamvib::analyse_nonaffine(reference, frame, command.options);
+    if (!command.per_atom.empty()) {
+      std::string table = frame.dimension == 2 ? "id,type,x,y,chi\n" : "id,type,x,y,z,chi\n";
+      char line[256];
+      for (std::size_t i = 0; i < frame.size(); ++i) {
+        const auto& x = frame.positions[i];
+        if (frame.dimension == 2)
+          std::snprintf(line, sizeof line, "%lld,%d,%.17g,%.17g,%.17g\n", static_cast<long long>(frame.ids[i]), frame.types[i],
+                        x[0], x[1], r.chi[i]);
+        else
+          std::snprintf(line, sizeof line, "%lld,%d,%.17g,%.17g,%.17g,%.17g\n", static_cast<long long>(frame.ids[i]),
+                        frame.types[i], x[0], x[1], x[2], r.chi[i]);
+        table += line;
+      }
+      jamvib::write_file_atomically(command.per_atom + "." + std::to_string(frame.timestep) + ".csv", table);
+    }
     rows.back() = {static_cast<double>(r.timestep), frame.packing_fraction(), r.total, r.large, r.small, r.mean,
                    static_cast<double>(r.invalid)};
   }
@@ -535,6 +550,7 @@ int main(int argc, char** argv) {
   chi_app->add_option("--cutoff", chi.cutoff, "neighbourhood: closer than this distance");
   chi_app->add_option("--radius", chi.radius_factor, "neighbourhood: closer than F (r_i + r_j) (default 1.2)");
   chi_app->add_flag("--contacts", chi.contacts, "neighbourhood: the contacts");
+  chi_app->add_option("--per-atom", chi.per_atom, "also write chi per atom: PREFIX.<step>.csv (id, type, x, y, chi)");
   chi_app->add_flag("--current", chi.current, "choose neighbours in the current frame, not the reference");
   chi_app->add_flag("--normalize", chi.options.normalize, "divide chi by the number of neighbours");
   chi_app->add_option("--dim", chi.dimension, "2 or 3 (default: 2 when all z are equal)")->check(CLI::IsMember({0, 2, 3}));

@@ -378,14 +378,16 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       NearRequest request;
       request.settings = options.settings;
       if (method == ModesMethod::Lowest) {
-        if (deflatable == 0) throw UsageError("lowest: the matrix has only the d translation modes");
         request.count = static_cast<int>(std::min<std::int64_t>(options.count, deflatable));
         request.target = -1e-3 * norm;
         request.deflation = dynamical.translations();
       } else {
-        request.count = static_cast<int>(std::min<std::int64_t>(options.count, result.dofs));
+        // The translations are never the modes asked for near a frequency: deflated too.
+        request.count = static_cast<int>(std::min<std::int64_t>(options.count, deflatable));
         request.target = options.target_omega * options.target_omega;
+        request.deflation = dynamical.translations();
       }
+      if (request.count < 1) throw UsageError(std::string(method_name(method)) + ": the matrix has only the d translation modes");
       CheckedNear near = solve_near_checked(matrix, request, threshold, norm);
       result.solution = std::move(near.solution);
       result.counted_below_last = near.counted;

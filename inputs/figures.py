@@ -1,0 +1,271 @@
+"""Figures of the main job, mirroring the seed paper's Figs. 1, 3, 4, 5 and Supplemental
+S(q), from the tables `inputs/main.sh` writes under RESULTS/<system>/.
+
+    python3 inputs/figures.py RESULTS
+
+Writes RESULTS/fig1_structure.png, fig3_dos.png, fig4_alpha.png, fig5_modes.png and
+figS_sq.png (PNG via matplotlib's Agg backend; Debian's python3-matplotlib). A system
+whose tables are missing is left out of every figure, with a note on stderr.
+"""
+import csv
+import glob
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+SYSTEMS = [("monodisperse", "monodisperse (δ = 0)"), ("bidisperse", "bidisperse (δ = 0.73)")]
+BRANCH_STYLE = {"compression": dict(color="tab:red", marker="^", mfc="none"),
+                "decompression": dict(color="tab:blue", marker="o")}
+
+
+def table(path):
+    with open(path) as handle:
+        return list(csv.DictReader(handle))
+
+
+def number(text):
+    return float(text) if text not in ("", None) else math.nan
+
+
+def present(results):
+    systems = []
+    for name, label in SYSTEMS:
+        if os.path.exists(os.path.join(results, name, "structure.csv")):
+            systems.append((name, label))
+        else:
+            print(f"figures: no {name} tables in {results}; left out", file=sys.stderr)
+    return systems
+
+
+def states(results, name):
+    """Steps of the frames nearest phi_J (compression), phi_max and phi_uJ (decompression)."""
+    path = os.path.join(results, name, "states.json")
+    return json.load(open(path)) if os.path.exists(path) else {}
+
+
+def fig1(results, systems):
+    fig, axes = plt.subplots(len(systems), 4, figsize=(17, 4 * len(systems)), squeeze=False)
+    for row, (name, label) in enumerate(systems):
+        rows = table(os.path.join(results, name, "structure.csv"))
+        chi_path = os.path.join(results, name, "chi.csv")
+        chi = {r["step"]: r for r in table(chi_path)} if os.path.exists(chi_path) else {}
+        for branch, style in BRANCH_STYLE.items():
+            part = [r for r in rows if r["branch"] == branch]
+            x = [number(r["phi_hat"]) for r in part]
+            kw = dict(ls="-", ms=3, lw=0.8, color=style["color"])
+            ax = axes[row][0]
+            ax.plot(x, [number(r["rigid_L"]) for r in part], marker="o", label=f"rigid L, {branch}", **kw)
+            ax.plot(x, [number(r["rigid_S"]) for r in part], marker="s", mfc="none", label=f"rigid S, {branch}", **kw)
+            ax = axes[row][1]
+            ax.plot(x, [number(r["Z_L"]) for r in part], marker="o", label=f"⟨Z_L⟩, {branch}", **kw)
+            ax.plot(x, [number(r["Z_S"]) for r in part], marker="s", mfc="none", label=f"⟨Z_S⟩, {branch}", **kw)
+            ax = axes[row][2]
+            ax.plot(x, [number(r["Q6"]) for r in part], marker="o", label=f"Q6, {branch}", **kw)
+            ax.plot(x, [number(r["Q6_LL"]) for r in part], marker="^", mfc="none", label=f"Q6 LL, {branch}", **kw)
+            ax.plot(x, [number(r["Q6_SS"]) for r in part], marker="v", mfc="none", label=f"Q6 SS, {branch}", **kw)
+            if chi:
+                ax = axes[row][3]
+                pick = [r for r in part if r["step"] in chi]
+                ax.plot([number(r["phi_hat"]) for r in pick], [number(chi[r["step"]]["X_L"]) for r in pick], marker="o",
+                        label=f"X_L, {branch}", **kw)
+                ax.plot([number(r["phi_hat"]) for r in pick], [number(chi[r["step"]]["X_S"]) for r in pick], marker="s",
+                        mfc="none", label=f"X_S, {branch}", **kw)
+        titles = ["rigid (non-rattler) fraction n_q", "mean contact number ⟨Z_q⟩", "contact orientational order Q6",
+                  "nonaffine X_q vs φ_max frame"]
+        for col, ax in enumerate(axes[row]):
+            ax.set_xlabel("φ̂ (φ − φ_max on compression, φ_max − φ on decompression)")
+            ax.set_title(f"{label}: {titles[col]}", fontsize=10)
+            ax.axvline(0.0, color="gray", lw=0.5)
+            ax.legend(fontsize=7)
+        axes[row][3].set_yscale("symlog", linthresh=1.0)
+    fig.tight_layout()
+    fig.savefig(os.path.join(results, "fig1_structure.png"), dpi=110)
+    plt.close(fig)
+
+
+def fig3(results, systems):
+    fig, axes = plt.subplots(1, len(systems), figsize=(7 * len(systems), 5.5), squeeze=False)
+    for col, (name, label) in enumerate(systems):
+        ax = axes[0][col]
+        modes_path = os.path.join(results, name, "modes.csv")
+        if not os.path.exists(modes_path):
+            continue
+        rows = [r for r in table(modes_path) if int(r["dofs"]) > 0]
+        chosen = states(results, name)
+        marked = {chosen.get("phi_J"): ("near φ_J (compression)", "tab:red", "^"),
+                  chosen.get("phi_max"): ("φ_max", "black", "D"),
+                  chosen.get("phi_uJ"): ("near φ_uJ (decompression)", "tab:blue", "o")}
+        # A few intermediate frames on each branch, evenly in φ.
+        densest = max(range(len(rows)), key=lambda k: number(rows[k]["phi"])) if rows else 0
+        for part, colour in ((rows[:densest], "salmon"), (rows[densest + 1:], "lightblue")):
+            for r in part[:: max(1, len(part) // 4)][:4]:
+                if r["step"] not in marked:
+                    marked[r["step"]] = (None, colour, ".")
+        debye_drawn = False
+        for step, (text, colour, marker) in marked.items():
+            path = os.path.join(results, name, f"modes.{step}.dos.csv")
+            if not step or not os.path.exists(path):
+                continue
+            bins = [b for b in table(path) if int(b["count"]) > 0 and b["complete"] == "1"]
+            omega = [number(b["omega"]) for b in bins]
+            g = [number(b["g"]) for b in bins]
+            phi = next((number(r["phi"]) for r in rows if r["step"] == step), math.nan)
+            ax.loglog(omega, g, marker=marker, color=colour, ms=5 if text else 3, lw=1.2 if text else 0.6,
+                      label=f"{text}, φ = {phi:.3f}" if text else f"φ = {phi:.3f}")
+            if text == "φ_max" and omega and not debye_drawn:
+                w0 = omega[len(omega) // 3]
+                g0 = g[len(g) // 3]
+                ax.loglog([omega[0], omega[-1]], [g0 * omega[0] / w0, g0 * omega[-1] / w0], "k--", lw=0.8,
+                          label="Debye g ~ ω")
+                debye_drawn = True
+        ax.set_xlabel("ω  [√(k_n/m)]")
+        ax.set_ylabel("g(ω)  (normalised over nonzero modes)")
+        ax.set_title(f"{label}: density of states", fontsize=10)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(results, "fig3_dos.png"), dpi=110)
+    plt.close(fig)
+
+
+def fig4(results, systems):
+    fig, axes = plt.subplots(1, len(systems), figsize=(7 * len(systems), 5), squeeze=False)
+    for col, (name, label) in enumerate(systems):
+        ax = axes[0][col]
+        path = os.path.join(results, name, "alpha.csv")
+        if not os.path.exists(path):
+            continue
+        rows = table(path)
+        fits = json.load(open(os.path.join(results, name, "alpha.json")))
+        for branch, style in BRANCH_STYLE.items():
+            part = [r for r in rows if r["branch"] == branch and number(r["dphi"]) > 0]
+            x = [number(r["dphi"]) for r in part]
+            ax.errorbar(x, [number(r["alpha"]) for r in part], yerr=[number(r["alpha_error"]) for r in part], ls="none",
+                        ms=4, capsize=2, label=branch, **style)
+            fit = fits[branch]
+            if fit["valid"] and x:
+                lo, hi = min(x), max(x)
+                grid = [lo * (hi / lo) ** (k / 60) for k in range(61)]
+                a0, nu, amp = fit["alpha0"], fit["nu"], fit.get("A")
+                model = [a0 + amp * v ** nu if amp is not None else a0 * v ** nu for v in grid]
+                ax.plot(grid, model, color=style["color"], lw=1.2,
+                        label=f"fit {fit['law']}: ν = {nu:.2f} ± {fit['nu_error']:.2f}")
+        ax.set_xscale("log")
+        ax.set_xlabel("Δφ = φ − φ_J (compression), φ − φ_uJ (decompression)")
+        ax.set_ylabel("α of g(ω) ~ ω^α")
+        ax.set_title(f"{label}: low-frequency exponent", fontsize=10)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(results, "fig4_alpha.png"), dpi=110)
+    plt.close(fig)
+
+
+def fig5(results, systems):
+    panels = []
+    for name, label in systems:
+        chosen = states(results, name)
+        for key, text in (("phi_J", "near φ_J"), ("phi_max", "φ_max"), ("phi_uJ", "near φ_uJ")):
+            step = chosen.get(key)
+            path = os.path.join(results, name, f"modes_w005.{step}.modes.csv")
+            if step and os.path.exists(path):
+                panels.append((name, label, text, step, path))
+    if not panels:
+        return
+    columns = 3
+    rows_n = (len(panels) + columns - 1) // columns
+    fig, axes = plt.subplots(rows_n, columns, figsize=(6 * columns, 6 * rows_n), squeeze=False)
+    for k, (name, label, text, step, path) in enumerate(panels):
+        ax = axes[k // columns][k % columns]
+        atoms = table(path)
+        # The computed mode nearest ω = 0.05 among the vibrating ones (ω > 0).
+        omegas = {a["mode"]: number(a["omega"]) for a in atoms}
+        vibrating = [m for m, w in omegas.items() if w > 1e-6]
+        if not vibrating:
+            continue
+        chosen_mode = min(vibrating, key=lambda m: abs(omegas[m] - 0.05))
+        atoms = [a for a in atoms if a["mode"] == chosen_mode]
+        chi_path = os.path.join(results, name, f"chi_atoms.{step}.csv")
+        chi = {r["id"]: number(r["chi"]) for r in table(chi_path)} if os.path.exists(chi_path) else {}
+        dump = os.path.join(results, name, f"cycle.{step}.dump")
+        radius = {}
+        if os.path.exists(dump):
+            with open(dump) as handle:
+                lines = handle.read().split("\n")
+            header = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
+            names = lines[header].split()[2:]
+            for line in lines[header + 1:]:
+                if line.strip():
+                    f = dict(zip(names, line.split()))
+                    radius[f["id"]] = float(f.get("radius", 0.5))
+        for a in atoms:
+            ax.add_patch(plt.Circle((number(a["x"]), number(a["y"])), radius.get(a["id"], 0.5), fill=False, lw=0.3,
+                                    color="lightgray"))
+        xs = [number(a["x"]) for a in atoms]
+        ys = [number(a["y"]) for a in atoms]
+        ex = [number(a["e_x"]) for a in atoms]
+        ey = [number(a["e_y"]) for a in atoms]
+        colours = []
+        for a in atoms:
+            c = chi.get(a["id"], math.nan)
+            colours.append("red" if c > 5 else "blue" if c >= 1 else "black" if c == c else "gray")
+        ax.quiver(xs, ys, ex, ey, color=colours, angles="xy", scale_units="xy",
+                  scale=max(1e-12, max(math.hypot(u, v) for u, v in zip(ex, ey))) / 2.0, width=0.004)
+        omega = number(atoms[0]["omega"])
+        pr = number(atoms[0]["participation"])
+        ax.set_aspect("equal")
+        ax.set_title(f"{label}, {text}: mode ω = {omega:.3f} (PR {pr:.2f})\narrows: eigenvector; χ_i > 5 red, "
+                     "1–5 blue, < 1 black", fontsize=9)
+        ax.set_xlabel("x [r_L]")
+        ax.set_ylabel("y [r_L]")
+        ax.autoscale_view()
+    for k in range(len(panels), rows_n * columns):
+        axes[k // columns][k % columns].axis("off")
+    fig.tight_layout()
+    fig.savefig(os.path.join(results, "fig5_modes.png"), dpi=110)
+    plt.close(fig)
+
+
+def fig_sq(results, systems):
+    fig, axes = plt.subplots(1, len(systems), figsize=(7 * len(systems), 5), squeeze=False)
+    for col, (name, label) in enumerate(systems):
+        ax = axes[0][col]
+        chosen = states(results, name)
+        for key, text, colour in (("phi_J", "near φ_J", "tab:red"), ("phi_max", "φ_max", "black"),
+                                  ("phi_uJ", "near φ_uJ", "tab:blue")):
+            path = os.path.join(results, name, f"sq.{chosen.get(key)}.csv")
+            if not os.path.exists(path):
+                continue
+            rows = table(path)
+            ax.plot([number(r["q"]) for r in rows], [number(r["S"]) for r in rows], color=colour, lw=1.0, label=f"S(q), {text}")
+            if name == "bidisperse":
+                ax.plot([number(r["q"]) for r in rows], [number(r["S_LL"]) for r in rows], color=colour, lw=0.6, ls=":",
+                        label=f"S_LL, {text}")
+        ax.set_xlabel("q  [1/r_L]")
+        ax.set_ylabel("S(q)  (1/N normalisation)")
+        ax.set_title(f"{label}: structure factor", fontsize=10)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(results, "figS_sq.png"), dpi=110)
+    plt.close(fig)
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: figures.py RESULTS")
+    results = sys.argv[1]
+    systems = present(results)
+    if not systems:
+        sys.exit(f"figures: no system tables under {results}")
+    for draw in (fig1, fig3, fig4, fig5, fig_sq):
+        draw(results, systems)
+    print("figures: " + ", ".join(sorted(os.path.basename(p) for p in glob.glob(os.path.join(results, "*.png")))),
+          file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# The main job end to end on a tiny scene (N = 200 bidisperse discs, 10x the paper's strain
+# rate): LAMMPS with the plugin, every analysis and the figures, checked for physics —
+# φ reaches φ_max; the rigid fraction goes from < 0.2 below jamming to > 0.9 above on both
+# branches; φ_J and φ_uJ lie in [0.80, 0.87] away from the branch ends; the DOS at φ_max has
+# d = 2 zero modes; α at φ_max exceeds α near jamming; the PNGs decode. Bad arguments fail
+# with a clear message before any long work.
+set -euo pipefail
+root=$1 build=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+main="$root/inputs/main.sh"
+
+expect_error() {  # PATTERN ARGS...: main.sh fails fast with PATTERN in its message
+  local pattern=$1 out start=$SECONDS
+  shift
+  if out=$(bash "$main" --out "$work/bad" "$@" 2>&1); then fail "main.sh accepted: $*"; fi
+  grep -q -- "$pattern" <<< "$out" || fail "main.sh $* said '$out', expected '$pattern'"
+  [ $((SECONDS - start)) -le 5 ] || fail "main.sh $* took $((SECONDS - start)) s to refuse"
+}
+expect_error "unknown system" --build "$build" --system polydisperse
+expect_error "phi0 < phi_max" --build "$build" --phi0 0.9 --phi-max 0.85
+expect_error "rate" --build "$build" --rate 0
+expect_error "rate" --build "$build" --rate -1e-4
+expect_error "no LAMMPS binary" --build "$work/no-build"
+expect_error "unknown argument" --build "$build" --bogus
+[ ! -e "$work/bad" ] || [ -z "$(ls -A "$work/bad")" ] || fail "a refused run left output"
+
+bash "$main" --build "$build" --out "$work/results" --system bidisperse --n 200 --rate 1e-3 2> "$work/log" \
+  || { cat "$work/log" >&2; fail "main.sh failed"; }
+/usr/bin/python3 - "$work/results" <<'PY'
+import csv, json, sys
+import matplotlib.image
+results = sys.argv[1]
+d = f"{results}/bidisperse"
+rows = list(csv.DictReader(open(f"{d}/structure.csv")))
+phi = [float(r["phi"]) for r in rows]
+assert abs(max(phi) - 0.95) < 1e-6, max(phi)
+jam = json.load(open(f"{d}/jamming.json"))
+phi_j, phi_uj = jam["phi_J"]["phi"], jam["phi_uJ"]["phi"]
+for name, value in (("phi_J", phi_j), ("phi_uJ", phi_uj)):
+    assert value is not None and 0.80 <= value <= 0.87, (name, value)
+for branch, density in (("compression", phi_j), ("decompression", phi_uj)):
+    part = [r for r in rows if r["branch"] == branch]
+    lo, hi = min(float(r["phi"]) for r in part), max(float(r["phi"]) for r in part)
+    assert lo + 0.005 < density < hi - 0.005, (branch, density, lo, hi)
+    rigid = lambda r: (float(r["rigid_L"]) + float(r["rigid_S"])) / 2
+    below = [rigid(r) for r in part if float(r["phi"]) < density - 0.02]
+    above = [rigid(r) for r in part if float(r["phi"]) > density + 0.04]
+    assert below and max(below) < 0.2, (branch, below[:5])
+    assert above and min(above) > 0.9, (branch, above[:5])
+states = json.load(open(f"{d}/states.json"))
+modes = {r["step"]: r for r in csv.DictReader(open(f"{d}/modes.csv"))}
+top = modes[states["phi_max"]]
+assert int(top["zero_modes"]) == 2, top
+# Near jamming: the five compression frames closest above phi_J that have an alpha (just at
+# phi_J the rigid network may be too small for a fit); their mean lies below alpha at phi_max.
+order = [r["step"] for r in rows]
+densest = order.index(states["phi_max"])
+near_rows = sorted((modes[s] for s in order[:densest] if modes[s]["alpha"] and float(modes[s]["phi"]) > phi_j),
+                   key=lambda r: float(r["phi"]))[:5]
+assert len(near_rows) >= 3 and top["alpha"], (len(near_rows), top["alpha"])
+near_alpha = sum(float(r["alpha"]) for r in near_rows) / len(near_rows)
+assert float(top["alpha"]) > near_alpha, (top["alpha"], near_alpha)
+for png in ("fig1_structure", "fig3_dos", "fig4_alpha", "fig5_modes", "figS_sq"):
+    path = f"{results}/{png}.png"
+    image = matplotlib.image.imread(path)
+    assert image.shape[0] > 300 and image.shape[1] > 300, (png, image.shape)
+    assert open(path, "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+    import os
+    assert os.path.getsize(path) > 20000, (png, os.path.getsize(path))
+summary = json.load(open(f"{results}/summary.json"))
+assert summary["systems"]["bidisperse"]["phi_J"]["mean"] == phi_j
+print("main job: phi_J %.4f, phi_uJ %.4f, alpha %.2f near phi_J, %.2f at phi_max" %
+      (phi_j, phi_uj, near_alpha, float(top["alpha"])))
+PY
+# A rerun with nothing changed skips every stage.
+bash "$main" --build "$build" --out "$work/results" --system bidisperse --n 200 --rate 1e-3 2> "$work/log2"
+grep -q "protocol up to date, skipped" "$work/log2" || fail "the rerun repeated the MD"
+grep -q "analyses up to date, skipped" "$work/log2" || fail "the rerun repeated the analyses"
+echo "main job: all checks passed"
