@@ -55,35 +55,38 @@ def fig1(results, systems):
         rows = table(os.path.join(results, name, "structure.csv"))
         chi_path = os.path.join(results, name, "chi.csv")
         chi = {r["step"]: r for r in table(chi_path)} if os.path.exists(chi_path) else {}
+        # Species present: a monodisperse packing has no small discs, so no S curves.
+        species = [("L", "o", None)]
+        if any(number(r["n_S"]) > 0 or number(r["Z_S"]) > 0 for r in rows):
+            species.append(("S", "s", "none"))
         for branch, style in BRANCH_STYLE.items():
             part = [r for r in rows if r["branch"] == branch]
             x = [number(r["phi_hat"]) for r in part]
             kw = dict(ls="-", ms=3, lw=0.8, color=style["color"])
-            ax = axes[row][0]
-            ax.plot(x, [number(r["rigid_L"]) for r in part], marker="o", label=f"rigid L, {branch}", **kw)
-            ax.plot(x, [number(r["rigid_S"]) for r in part], marker="s", mfc="none", label=f"rigid S, {branch}", **kw)
-            ax = axes[row][1]
-            ax.plot(x, [number(r["Z_L"]) for r in part], marker="o", label=f"⟨Z_L⟩, {branch}", **kw)
-            ax.plot(x, [number(r["Z_S"]) for r in part], marker="s", mfc="none", label=f"⟨Z_S⟩, {branch}", **kw)
-            ax = axes[row][2]
-            ax.plot(x, [number(r["Q6"]) for r in part], marker="o", label=f"Q6, {branch}", **kw)
-            ax.plot(x, [number(r["Q6_LL"]) for r in part], marker="^", mfc="none", label=f"Q6 LL, {branch}", **kw)
-            ax.plot(x, [number(r["Q6_SS"]) for r in part], marker="v", mfc="none", label=f"Q6 SS, {branch}", **kw)
+            for q, marker, face in species:
+                axes[row][0].plot(x, [number(r["rigid_" + q]) for r in part], marker=marker, mfc=face,
+                                  label=f"rigid {q}, {branch}", **kw)
+                axes[row][1].plot(x, [number(r["Z_" + q]) for r in part], marker=marker, mfc=face,
+                                  label=f"⟨Z_{q}⟩, {branch}", **kw)
+            axes[row][2].plot(x, [number(r["Q6"]) for r in part], marker="o", label=f"Q6, {branch}", **kw)
+            if len(species) == 2:
+                axes[row][2].plot(x, [number(r["Q6_LL"]) for r in part], marker="^", mfc="none", label=f"Q6 LL, {branch}", **kw)
+                axes[row][2].plot(x, [number(r["Q6_SS"]) for r in part], marker="v", mfc="none", label=f"Q6 SS, {branch}", **kw)
             if chi:
-                ax = axes[row][3]
                 pick = [r for r in part if r["step"] in chi]
-                ax.plot([number(r["phi_hat"]) for r in pick], [number(chi[r["step"]]["X_L"]) for r in pick], marker="o",
-                        label=f"X_L, {branch}", **kw)
-                ax.plot([number(r["phi_hat"]) for r in pick], [number(chi[r["step"]]["X_S"]) for r in pick], marker="s",
-                        mfc="none", label=f"X_S, {branch}", **kw)
+                for q, marker, face in species:
+                    points = [(number(r["phi_hat"]), number(chi[r["step"]]["X_" + q])) for r in pick]
+                    points = [(a, b) for a, b in points if b > 0]
+                    axes[row][3].plot([a for a, _ in points], [b for _, b in points], marker=marker, mfc=face,
+                                      label=f"X_{q}, {branch}", **kw)
         titles = ["rigid (non-rattler) fraction n_q", "mean contact number ⟨Z_q⟩", "contact orientational order Q6",
-                  "nonaffine X_q vs φ_max frame"]
+                  "nonaffine X_q against the φ_max frame"]
         for col, ax in enumerate(axes[row]):
-            ax.set_xlabel("φ̂ (φ − φ_max on compression, φ_max − φ on decompression)")
+            ax.set_xlabel("φ̂  (φ − φ_max < 0: compression; φ_max − φ > 0: decompression)", fontsize=8)
             ax.set_title(f"{label}: {titles[col]}", fontsize=10)
             ax.axvline(0.0, color="gray", lw=0.5)
             ax.legend(fontsize=7)
-        axes[row][3].set_yscale("symlog", linthresh=1.0)
+        axes[row][3].set_yscale("log")
     fig.tight_layout()
     fig.savefig(os.path.join(results, "fig1_structure.png"), dpi=110)
     plt.close(fig)
@@ -186,6 +189,9 @@ def fig5(results, systems):
         omegas = {a["mode"]: number(a["omega"]) for a in atoms}
         vibrating = [m for m, w in omegas.items() if w > 1e-6]
         if not vibrating:
+            ax.axis("off")
+            ax.text(0.5, 0.5, f"{label}, {text}:\nno vibrating mode near ω = 0.05\n(a floppy network: zero modes only)",
+                    ha="center", va="center", transform=ax.transAxes)
             continue
         chosen_mode = min(vibrating, key=lambda m: abs(omegas[m] - 0.05))
         atoms = [a for a in atoms if a["mode"] == chosen_mode]

@@ -122,7 +122,7 @@ PY
     --per-atom "$dir/chi_atoms" || die "jamvib chi --per-atom failed"
   say "4/$stages" "$label: vibrations per frame (DOS, zero/negative modes, alpha); modes at omega = 0.05 at the three states"
   "$jamvib" modes "$dumps" -o "$dir/modes" --quiet || die "jamvib modes failed"
-  "$jamvib" modes "$dumps" "${steps[@]}" -o "$dir/modes_w005" --method target --target-omega 0.05 --nev 4 --quiet \
+  "$jamvib" modes "$dumps" "${steps[@]}" -o "$dir/modes_w005" --method target --target-omega 0.05 --nev 12 --quiet \
     || die "jamvib modes --method target failed"
   local law=power
   [ "$name" = monodisperse ] && law=offset

@@ -174,8 +174,8 @@ double EigenSolution::max_relative_residual() const {
 double dense_memory_bytes(std::int64_t n, bool vectors) {
   const double m = static_cast<double>(n);
   // The matrix (overwritten by the vectors), dsyevd's work array (1 + 6n + 2n² with
-  // vectors, 2n + 1 without) and its integer work.
-  return 8.0 * (m * m + (vectors ? 1.0 + 6.0 * m + 2.0 * m * m : 2.0 * m + 1.0)) + 4.0 * (vectors ? 3.0 + 5.0 * m : 1.0);
+  // vectors, 2n + 1 without), its integer work, and with vectors the copy handed back.
+  return 8.0 * (m * m + (vectors ? 1.0 + 6.0 * m + 3.0 * m * m : 2.0 * m + 1.0)) + 4.0 * (vectors ? 3.0 + 5.0 * m : 1.0);
 }
 
 GatheredMatrix gather_matrix(Mat matrix) {

@@ -334,7 +334,7 @@ void add_modes(CLI::App& app, ModesCommand& command) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--memory-limit", command.memory_limit_gib, "dense: refuse above this many GiB (default half the RAM)")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--auto-dense-dofs", o.auto_dense_dofs, "auto: dense up to this many degrees of freedom (default 5000)")
+  sub->add_option("--auto-dense-dofs", o.auto_dense_dofs, "auto: dense up to this many degrees of freedom (default 2000)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--step", command.steps, "analyse only these timesteps (repeatable)");
   sub->add_option("--export-matrix", command.export_matrix,

@@ -466,9 +466,10 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
           if (!near.complete) result.warnings.push_back("eigenpairs incomplete: " + near.note);
         }
         result.seconds_solve = since(solving);
-        if (result.complete) {
-          const Classified c = classify(result.solution.eigenvalues, threshold);
-          const double covered = c.omega.empty() ? 0.0 : c.omega.back();
+        const Classified c = classify(result.solution.eigenvalues, threshold);
+        const double covered = c.omega.empty() ? 0.0 : c.omega.back();
+        // α from the modes when they cover the window; otherwise from the exact counts.
+        if (result.complete && covered >= alpha_upper) {
           result.alpha = alpha_from_modes(c.omega, 0, alpha_lower, alpha_upper, covered, options.bootstrap);
         } else {
           std::vector<double> edge_omega(dos.edges.begin() + 1, dos.edges.end());

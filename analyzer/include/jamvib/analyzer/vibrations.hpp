@@ -40,7 +40,9 @@ struct ModesOptions {
   int bootstrap = 200;                 // Poisson bootstrap replicates for α's error
   SolverSettings settings;             // tolerance, iterations, options prefix, vectors
   double memory_limit_bytes = 0.0;     // dense: 0 is half the machine's memory
-  std::int64_t auto_dense_dofs = 5000; // auto: dense up to this many degrees of freedom
+  // auto: dense up to this many degrees of freedom. Above ~2000 the exact counts plus the
+  // lowest modes cost less than the O(n³) dense solve (measured: tests/benchmarks/RESULTS.md).
+  std::int64_t auto_dense_dofs = 2000;
   std::string matrix_market;           // write the assembled matrix there ("": no)
 };
 
