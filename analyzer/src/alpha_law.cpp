@@ -5,11 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <map>
-#include <sstream>
 
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/output.hpp"
 
 namespace jamvib {
 
@@ -139,43 +137,21 @@ AlphaLawFit fit_alpha_law(const std::vector<double>& dphi, const std::vector<dou
 }
 
 AlphaBranches fit_alpha_branches(const std::string& modes_csv, double phi_jamming, double phi_unjamming, AlphaLaw law) {
-  std::ifstream in(modes_csv);
-  if (!in) throw InputError(modes_csv, 0, "cannot open the modes table");
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(modes_csv, 1, "empty file: expected a `jamvib modes` table");
-  std::map<std::string, int> column;
-  {
-    std::stringstream header(line);
-    std::string name;
-    for (int k = 0; std::getline(header, name, ','); ++k) column[name] = k;
-  }
-  for (const char* name : {"step", "phi", "alpha", "alpha_error"})
-    if (!column.count(name)) throw InputError(modes_csv, 1, std::string("no '") + name + "' column (is it a `jamvib modes` table?)");
+  const CsvTable table = read_csv(modes_csv, {"step", "phi", "alpha", "alpha_error"}, "a `jamvib modes` table");
   struct Row {
     std::string step;
     double phi, alpha, error;
     bool valid;
   };
   std::vector<Row> rows;
-  for (long number = 2; std::getline(in, line); ++number) {
-    if (line.empty()) continue;
-    std::vector<std::string> fields;
-    std::stringstream cells(line);
-    std::string cell;
-    while (std::getline(cells, cell, ',')) fields.push_back(cell);
-    if (line.back() == ',') fields.emplace_back();
-    if (fields.size() != column.size())
-      throw InputError(modes_csv, number, "expected " + std::to_string(column.size()) + " fields, found " + std::to_string(fields.size()));
+  for (std::size_t k = 0; k < table.rows.size(); ++k) {
     Row row;
-    row.step = fields[column["step"]];
-    try {
-      row.phi = std::stod(fields[column["phi"]]);
-      row.valid = !fields[column["alpha"]].empty();
-      row.alpha = row.valid ? std::stod(fields[column["alpha"]]) : 0.0;
-      row.error = row.valid && !fields[column["alpha_error"]].empty() ? std::stod(fields[column["alpha_error"]]) : 0.0;
-    } catch (const std::exception&) {
-      throw InputError(modes_csv, number, "expected numbers in phi, alpha and alpha_error");
-    }
+    row.step = table.at(k, "step");
+    row.phi = table.number(k, "phi");
+    row.alpha = table.number(k, "alpha");
+    row.valid = std::isfinite(row.alpha);
+    row.error = row.valid ? table.number(k, "alpha_error") : 0.0;
+    if (!std::isfinite(row.error)) row.error = 0.0;
     rows.push_back(row);
   }
   if (rows.empty()) throw InputError(modes_csv, 2, "no frames in the table");

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/output.hpp"
 
 namespace jamvib {
 
@@ -108,41 +109,19 @@ BranchDensity branch_density(const std::vector<double>& phi, const std::vector<d
 
 }  // namespace jamvib
 
-#include <fstream>
-#include <map>
-#include <sstream>
 
 namespace jamvib {
 
 JammingReport jamming_from_table(const std::string& csv_path, const std::string& on) {
   if (on != "rigid" && on != "contact") throw UsageError("--on must be 'rigid' or 'contact', got '" + on + "'");
-  std::ifstream in(csv_path);
-  if (!in) throw InputError(csv_path, 0, "cannot open");
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(csv_path, 1, "empty table: expected a header row");
-  std::map<std::string, int> column;
-  {
-    std::istringstream header(line);
-    std::string name;
-    for (int k = 0; std::getline(header, name, ','); ++k) column[name] = k;
-  }
   const std::string large = on == "rigid" ? "rigid_L" : "n_L", small = on == "rigid" ? "rigid_S" : "n_S";
-  for (const std::string& name : {std::string("phi"), std::string("branch"), large, small})
-    if (!column.count(name)) throw InputError(csv_path, 1, "no '" + name + "' column (is it a `jamvib structure` table?)");
+  const CsvTable table = read_csv(csv_path, {"phi", "branch", large, small}, "a `jamvib structure` table");
   std::vector<double> phi[2], n_large[2], n_small[2];
-  for (long number = 2; std::getline(in, line); ++number) {
-    std::vector<std::string> fields;
-    std::istringstream row(line);
-    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
-    if (fields.size() < column.size()) throw InputError(csv_path, number, "expected " + std::to_string(column.size()) + " fields");
-    const int branch = fields[column["branch"]] == "compression" ? 0 : 1;
-    try {
-      phi[branch].push_back(std::stod(fields[column["phi"]]));
-      n_large[branch].push_back(std::stod(fields[column[large]]));
-      n_small[branch].push_back(std::stod(fields[column[small]]));
-    } catch (const std::logic_error&) {
-      throw InputError(csv_path, number, "expected numbers in phi, " + large + " and " + small);
-    }
+  for (std::size_t row = 0; row < table.rows.size(); ++row) {
+    const int branch = table.at(row, "branch") == "compression" ? 0 : 1;
+    phi[branch].push_back(table.number(row, "phi"));
+    n_large[branch].push_back(table.number(row, large));
+    n_small[branch].push_back(table.number(row, small));
   }
   JammingReport report;
   report.on = on;

@@ -2,8 +2,11 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
+#include <stdexcept>
 
 #include "jamvib/analyzer/errors.hpp"
 
@@ -32,6 +35,53 @@ std::string with_extension(const std::string& path, const std::string& extension
   const auto dot = path.rfind('.');
   const bool has_extension = dot != std::string::npos && (slash == std::string::npos || dot > slash);
   return (has_extension ? path.substr(0, dot) : path) + extension;
+}
+
+}  // namespace jamvib
+
+namespace jamvib {
+
+double CsvTable::number(std::size_t row, const std::string& name) const {
+  const std::string& field = at(row, name);
+  if (field.empty()) return std::nan("");
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(field, &used);
+  } catch (const std::logic_error&) {
+    used = 0;
+  }
+  if (used != field.size()) throw InputError(path, lines[row], "expected a number in column '" + name + "', found '" + field + "'");
+  return value;
+}
+
+CsvTable read_csv(const std::string& path, const std::vector<std::string>& required, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open " + what);
+  CsvTable table;
+  table.path = path;
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(path, 1, "empty file: expected " + what + " with a header row");
+  std::vector<std::string> header;
+  {
+    std::istringstream cells(line);
+    for (std::string name; std::getline(cells, name, ',');) header.push_back(name);
+  }
+  for (std::size_t k = 0; k < header.size(); ++k) table.column[header[k]] = k;
+  for (const std::string& name : required)
+    if (!table.column.count(name)) throw InputError(path, 1, "no '" + name + "' column (is it " + what + "?)");
+  for (long number = 2; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    std::vector<std::string> fields;
+    std::istringstream cells(line);
+    for (std::string field; std::getline(cells, field, ',');) fields.push_back(field);
+    if (line.back() == ',') fields.emplace_back();
+    if (fields.size() != header.size())
+      throw InputError(path, number, "expected " + std::to_string(header.size()) + " fields, found " + std::to_string(fields.size()));
+    table.rows.push_back(std::move(fields));
+    table.lines.push_back(number);
+  }
+  return table;
 }
 
 }  // namespace jamvib

@@ -11,6 +11,7 @@
 
 #include "jamvib/analyzer/alpha_law.hpp"
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/output.hpp"
 
 namespace {
 std::vector<double> grid() {
@@ -96,4 +97,32 @@ TEST(AlphaLaw, BranchesFromAModesTable) {
   EXPECT_EQ(b.decompression.points, 5);
   std::remove(path);
   EXPECT_THROW(jamvib::fit_alpha_branches("no-such-table.csv", 0.83, 0.84, jamvib::AlphaLaw::Power), jamvib::InputError);
+}
+
+// The tables jamvib reads back: a missing column, a short row or a word where a number
+// belongs is an InputError naming the file and line; an empty field is NaN.
+TEST(CsvTable, BadTablesAreClearErrors) {
+  const char* path = "csv_table_test.csv";
+  auto write = [&](const char* text) {
+    std::ofstream out(path);
+    out << text;
+  };
+  write("step,phi,alpha\n1,0.8,\n2,0.9,0.5\n");
+  const jamvib::CsvTable table = jamvib::read_csv(path, {"phi", "alpha"}, "a test table");
+  ASSERT_EQ(table.rows.size(), 2u);
+  EXPECT_TRUE(std::isnan(table.number(0, "alpha")));
+  EXPECT_EQ(table.number(1, "alpha"), 0.5);
+  write("step,phi\n1,0.8\n");
+  EXPECT_THROW(jamvib::read_csv(path, {"phi", "alpha"}, "a test table"), jamvib::InputError);
+  write("step,phi,alpha\n1,0.8\n");
+  try {
+    jamvib::read_csv(path, {"phi"}, "a test table");
+    ADD_FAILURE() << "a short row was accepted";
+  } catch (const jamvib::InputError& error) {
+    EXPECT_EQ(error.line(), 2);
+  }
+  write("step,phi,alpha\n1,0.8x,0.1\n");
+  const jamvib::CsvTable bad = jamvib::read_csv(path, {"phi"}, "a test table");
+  EXPECT_THROW(bad.number(0, "phi"), jamvib::InputError);
+  std::remove(path);
 }

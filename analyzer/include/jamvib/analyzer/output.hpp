@@ -2,7 +2,9 @@
 // Outputs are never half-written: content goes to a temporary file beside the target,
 // which is renamed over it only when complete.
 
+#include <map>
 #include <string>
+#include <vector>
 
 namespace jamvib {
 
@@ -11,5 +13,20 @@ void write_file_atomically(const std::string& path, const std::string& content);
 // The file beside `path` with its extension replaced (table.csv -> table.json): where a
 // command's JSON summary goes unless asked otherwise.
 std::string with_extension(const std::string& path, const std::string& extension);
+
+// A tidy CSV table as jamvib writes it (header row, comma-separated, no quoting), read back:
+// rows of fields, each row as long as the header. `what` names the table in errors
+// ("a `jamvib structure` table"); missing `required` columns and short rows are
+// InputErrors naming the file and line.
+struct CsvTable {
+  std::string path;
+  std::map<std::string, std::size_t> column;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<long> lines;  // file line of each row
+  const std::string& at(std::size_t row, const std::string& name) const { return rows[row][column.at(name)]; }
+  // The field as a number; "" is NaN; anything else is an InputError at that line.
+  double number(std::size_t row, const std::string& name) const;
+};
+CsvTable read_csv(const std::string& path, const std::vector<std::string>& required, const std::string& what);
 
 }  // namespace jamvib
