@@ -165,15 +165,16 @@ for name in sys.argv[6:]:
         phi_max = max(float(line.split(",")[2]) for line in open(os.path.join(d, "structure.csv")).readlines()[1:])
         runs.append({"folder": os.path.relpath(d, out), "phi_J": jam["phi_J"]["phi"], "phi_J_error": jam["phi_J"]["uncertainty"],
                      "phi_uJ": jam["phi_uJ"]["phi"], "phi_uJ_error": jam["phi_uJ"]["uncertainty"], "phi_max_frame": phi_max,
+                     "phi_J_half_rise": jam["phi_J"].get("half_rise_phi"), "phi_uJ_half_rise": jam["phi_uJ"].get("half_rise_phi"),
                      "nu_compression": alpha["compression"].get("nu"), "nu_compression_error": alpha["compression"].get("nu_error"),
                      "nu_decompression": alpha["decompression"].get("nu"),
                      "nu_decompression_error": alpha["decompression"].get("nu_error")})
     entry = {"realisations": runs}
-    for key in ("phi_J", "phi_uJ", "nu_compression", "nu_decompression"):
+    for key in ("phi_J", "phi_uJ", "nu_compression", "nu_decompression", "phi_J_half_rise", "phi_uJ_half_rise"):
         values = [r[key] for r in runs if r[key] is not None]
         if values:
             entry[key] = {"mean": statistics.mean(values),
-                          "spread": statistics.stdev(values) if len(values) > 1 else runs[0][key + "_error"]}
+                          "spread": statistics.stdev(values) if len(values) > 1 else runs[0].get(key + "_error", 0.0)}
     summary["systems"][name] = entry
 with open(os.path.join(out, "summary.json.partial"), "w") as f:
     json.dump(summary, f, indent=2)

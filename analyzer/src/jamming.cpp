@@ -52,7 +52,7 @@ std::vector<double> five_point_derivative(const std::vector<double>& phi, const 
   return slope;
 }
 
-JammingPoint locate_jamming(std::vector<double> phi, std::vector<double> n) {
+JammingPoint locate_jamming(std::vector<double> phi, std::vector<double> n, double bin_width) {
   JammingPoint point;
   if (phi.size() != n.size() || phi.size() < 5) return point;
   std::vector<std::size_t> order(phi.size());
@@ -63,6 +63,22 @@ JammingPoint locate_jamming(std::vector<double> phi, std::vector<double> n) {
     if (!x.empty() && phi[k] == x.back()) continue;  // a repeated φ (rest at the turning point)
     x.push_back(phi[k]);
     y.push_back(n[k]);
+  }
+  if (bin_width > 0.0) {
+    std::vector<double> bx, by;
+    for (std::size_t k = 0; k < x.size();) {
+      const double start = x[k];
+      double sx = 0.0, sy = 0.0;
+      std::size_t count = 0;
+      for (; k < x.size() && x[k] < start + bin_width; ++k, ++count) {
+        sx += x[k];
+        sy += y[k];
+      }
+      bx.push_back(sx / count);
+      by.push_back(sy / count);
+    }
+    x.swap(bx);
+    y.swap(by);
   }
   if (x.size() < 5) return point;
   const std::vector<double> slope = five_point_derivative(x, y);
@@ -88,10 +104,28 @@ JammingPoint locate_jamming(std::vector<double> phi, std::vector<double> n) {
 }
 
 BranchDensity branch_density(const std::vector<double>& phi, const std::vector<double>& n_large,
-                             const std::vector<double>& n_small) {
+                             const std::vector<double>& n_small, double bin_width) {
   BranchDensity density;
-  density.large = locate_jamming(phi, n_large);
-  density.small = locate_jamming(phi, n_small);
+  density.large = locate_jamming(phi, n_large, bin_width);
+  density.small = locate_jamming(phi, n_small, bin_width);
+  density.midpoint = std::nan("");
+  if (n_large.size() == phi.size()) {
+    // Species mean (a species that is absent, all zero, is left out), sorted by φ.
+    const bool small_present = n_small.size() == phi.size() &&
+                               std::any_of(n_small.begin(), n_small.end(), [](double v) { return v != 0.0; });
+    std::vector<std::size_t> order(phi.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return phi[a] < phi[b]; });
+    std::vector<double> mean;
+    for (std::size_t k : order) mean.push_back(small_present ? 0.5 * (n_large[k] + n_small[k]) : n_large[k]);
+    const double top = mean.empty() ? 0.0 : *std::max_element(mean.begin(), mean.end());
+    for (std::size_t k = 1; k < mean.size() && top > 0.0; ++k)
+      if (mean[k] >= 0.5 * top && mean[k - 1] < 0.5 * top) {
+        const double x0 = phi[order[k - 1]], x1 = phi[order[k]];
+        density.midpoint = x0 + (0.5 * top - mean[k - 1]) / (mean[k] - mean[k - 1]) * (x1 - x0);
+        break;
+      }
+  }
   std::vector<const JammingPoint*> found;
   for (const JammingPoint* p : {&density.large, &density.small})
     if (p->found) found.push_back(p);
@@ -112,8 +146,9 @@ BranchDensity branch_density(const std::vector<double>& phi, const std::vector<d
 
 namespace jamvib {
 
-JammingReport jamming_from_table(const std::string& csv_path, const std::string& on) {
+JammingReport jamming_from_table(const std::string& csv_path, const std::string& on, double bin_width) {
   if (on != "rigid" && on != "contact") throw UsageError("--on must be 'rigid' or 'contact', got '" + on + "'");
+  if (!(bin_width >= 0.0)) throw UsageError("--bin-width must be >= 0");
   const std::string large = on == "rigid" ? "rigid_L" : "n_L", small = on == "rigid" ? "rigid_S" : "n_S";
   const CsvTable table = read_csv(csv_path, {"phi", "branch", large, small}, "a `jamvib structure` table");
   std::vector<double> phi[2], n_large[2], n_small[2];
@@ -126,8 +161,9 @@ JammingReport jamming_from_table(const std::string& csv_path, const std::string&
   JammingReport report;
   report.on = on;
   // A species that never changes (monodisperse: no small particles) has no peak.
-  report.jamming = branch_density(phi[0], n_large[0], n_small[0]);
-  report.unjamming = branch_density(phi[1], n_large[1], n_small[1]);
+  report.bin_width = bin_width;
+  report.jamming = branch_density(phi[0], n_large[0], n_small[0], bin_width);
+  report.unjamming = branch_density(phi[1], n_large[1], n_small[1], bin_width);
   return report;
 }
 

@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 namespace {
@@ -524,6 +525,7 @@ nlohmann::json density_json(const jamvib::BranchDensity& density) {
   const bool found = density.large.found || density.small.found;
   return {{"phi", found ? nlohmann::json(density.phi) : nlohmann::json(nullptr)},
           {"uncertainty", density.uncertainty},
+          {"half_rise_phi", std::isfinite(density.midpoint) ? nlohmann::json(density.midpoint) : nlohmann::json(nullptr)},
           {"large", point(density.large)},
           {"small", point(density.small)}};
 }
@@ -578,11 +580,14 @@ int main(int argc, char** argv) {
   alpha_app->add_option("-o,--output", alpha_output, "JSON to write; the per-frame dphi table goes beside it as CSV")
       ->required();
   std::string jamming_table, jamming_on = "rigid", jamming_output;
+  double jamming_bin = 0.002;
   CLI::App* jamming = app.add_subcommand(
       "jamming", "phi_J and phi_uJ from a `jamvib structure` table: peak of dn/dphi by the five-point stencil");
   jamming->add_option("table", jamming_table, "CSV written by `jamvib structure`")->required();
   jamming->add_option("--on", jamming_on, "rigid (non-rattler fractions, default) or contact (n_q)");
   jamming->add_option("-o,--output", jamming_output, "JSON file to write (default: stdout only)");
+  jamming->add_option("--bin-width", jamming_bin, "average frames in phi bins of this width first (default 0.002; 0: none)")
+      ->check(CLI::NonNegativeNumber);
 
   std::vector<std::string> own_args(split.own.rbegin(), split.own.rend() - 1);
   try {
@@ -632,9 +637,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*jamming) {
-      const jamvib::JammingReport report = jamvib::jamming_from_table(jamming_table, jamming_on);
+      const jamvib::JammingReport report = jamvib::jamming_from_table(jamming_table, jamming_on, jamming_bin);
       const nlohmann::json out = {{"table", jamming_table},
                                   {"detected_on", report.on == "rigid" ? "rigid (non-rattler) fraction" : "fraction with a contact"},
+                                  {"bin_width", report.bin_width},
                                   {"phi_J", density_json(report.jamming)},
                                   {"phi_uJ", density_json(report.unjamming)}};
       if (session.rank() == 0) {

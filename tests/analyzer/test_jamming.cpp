@@ -54,3 +54,34 @@ TEST(Jamming, FlatOrShortBranchesFindNothing) {
   EXPECT_FALSE(jamvib::locate_jamming({0.8, 0.81, 0.82, 0.83, 0.84, 0.85}, {0, 0, 0, 0, 0, 0}).found);
   EXPECT_EQ(jamvib::branch_density({0.8, 0.81}, {}, {}).phi, 0.0);
 }
+
+// A cosine branch dumped evenly in time is crowded at its start (steps of 1e-4 in φ); there
+// one frame-to-frame jump of 0.13 in n (an avalanche) outweighs, per unit φ, a genuine
+// transition of width 0.005 at φ = 0.83. Averaged in bins of 0.002 the transition wins.
+TEST(Jamming, BinningKeepsAnEarlyJumpFromPosingAsTheTransition) {
+  std::vector<double> phi, n;
+  for (double x = 0.80; x < 0.806; x += 1e-4) phi.push_back(x);
+  for (double x = 0.806; x <= 0.88; x += 0.002) phi.push_back(x);
+  for (double x : phi) n.push_back((x >= 0.8062 ? 0.13 : 0.0) + 0.87 / (1.0 + std::exp(-(x - 0.83) / 0.005)));
+  const jamvib::JammingPoint raw = jamvib::locate_jamming(phi, n);
+  ASSERT_TRUE(raw.found);
+  EXPECT_LT(raw.phi, 0.81);  // the artefact the binning is for
+  const jamvib::JammingPoint binned = jamvib::locate_jamming(phi, n, 0.002);
+  ASSERT_TRUE(binned.found);
+  EXPECT_NEAR(binned.phi, 0.83, 0.002);
+}
+
+// The half-rise marker is where the species-mean fraction first reaches half its top value.
+TEST(Jamming, HalfRiseMarkerInterpolatesTheCrossing) {
+  std::vector<double> phi, large, small;
+  for (int k = 0; k <= 40; ++k) {
+    const double x = 0.80 + 0.002 * k;
+    phi.push_back(x);
+    large.push_back(std::min(1.0, std::max(0.0, (x - 0.82) / 0.02)));  // 0 → 1 over [0.82, 0.84]
+    small.push_back(std::min(1.0, std::max(0.0, (x - 0.83) / 0.02)));  // 0 → 1 over [0.83, 0.85]
+  }
+  // Mean reaches 0.5 at φ = 0.835 (large 0.75, small 0.25).
+  EXPECT_NEAR(jamvib::branch_density(phi, large, small).midpoint, 0.835, 1e-12);
+  // Without small discs (all zero) only the large fraction counts: 0.83.
+  EXPECT_NEAR(jamvib::branch_density(phi, large, std::vector<double>(phi.size(), 0.0)).midpoint, 0.83, 1e-12);
+}

@@ -4,7 +4,8 @@
 # and appends a row to tests/benchmarks/RESULTS.md.
 #
 #   tests/benchmarks/run.sh [--quick] [--only WORD] [--build DIR]
-#   --only WORD runs the benchmarks whose title contains WORD (e.g. nonaffine).
+#   --only WORD runs the benchmarks whose title contains WORD (e.g. nonaffine, modes,
+#   scaling, tolerance).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -199,4 +200,63 @@ if [[ -z "$only" || "scaling" == *"$only"* ]]; then
       echo "scaling $method on $ranks rank(s): exponent $fit" >&2
     done
   done
+fi
+
+# Error against run time of the eigensolvers on the 3000-disc packing (issue: error vs time):
+# for --tol 1e-4 ... 1e-12, `lowest --nev 100` and a bulk `window` against the dense
+# eigenvalues: max |Δλ| / ‖D‖_∞, the largest relative residual and the solve time; a table
+# in RESULTS.md and a PNG of error against time (tests/benchmarks/error_vs_time.png).
+if [[ -z "$only" || "tolerance" == *"$only"* ]]; then
+  echo "benchmark: error against time, tolerance sweep" >&2
+  [ -f "$work/jammed3000.dump" ] || (cd "$work" && "$lmp" -nocite -screen none -log none \
+     -in "$root/tests/analyzer/jammed_packing.lmp" -var n 3000 -var out jammed3000.dump >/dev/null)
+  jamvib="$build/analyzer/jamvib"
+  "$jamvib" modes "$work/jammed3000.dump" -o "$work/ref" --method dense --quiet
+  sweep="$work/sweep.csv"
+  echo "method,tol,seconds,max_error,max_residual" > "$sweep"
+  for method in lowest window; do
+    for tol in 1e-4 1e-6 1e-8 1e-10 1e-12; do
+      args=(--method "$method" --tol "$tol" --nev 100)
+      [ "$method" = window ] && args+=(--window 0.5 0.8)
+      "$jamvib" modes "$work/jammed3000.dump" -o "$work/tol" --quiet "${args[@]}"
+      /usr/bin/python3 - "$work" "$method" "$tol" >> "$sweep" <<'PY'
+import csv, sys
+import numpy as np
+work, method, tol = sys.argv[1:4]
+row = next(csv.DictReader(open(f"{work}/tol.csv")))
+step = row["step"]
+ref = np.loadtxt(f"{work}/ref.{step}.eigenvalues.csv", delimiter=",", skiprows=1, usecols=1)
+got = np.loadtxt(f"{work}/tol.{step}.eigenvalues.csv", delimiter=",", skiprows=1, usecols=1, ndmin=1)
+norm = abs(ref).max()  # within 1 of ||D||_inf for the scale of the errors
+# Each computed eigenvalue against the nearest exact one.
+error = max(abs(ref[np.abs(ref - g).argmin()] - g) for g in got) / norm
+print(f"{method},{tol},{float(row['seconds_solve']) + float(row['seconds_counts'])},{error:.3e},{row['max_relative_residual']}")
+PY
+    done
+  done
+  /usr/bin/python3 - "$sweep" "$here/error_vs_time.png" <<'PY'
+import csv, sys
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+rows = list(csv.DictReader(open(sys.argv[1])))
+fig, ax = plt.subplots(figsize=(6, 4.5))
+for method, marker in (("lowest", "o"), ("window", "s")):
+    part = [r for r in rows if r["method"] == method]
+    t = [float(r["seconds"]) for r in part]
+    e = [max(float(r["max_error"]), 1e-17) for r in part]
+    ax.loglog(t, e, marker=marker, label=f"{method}")
+    for r, x, y in zip(part, t, e):
+        ax.annotate(r["tol"], (x, y), fontsize=7)
+ax.set_xlabel("solve + inertia check time [s]")
+ax.set_ylabel("max |Δλ| / ‖D‖ against dense")
+ax.set_title("jamvib modes, 3000-disc jammed packing: error vs time (labels: --tol)", fontsize=9)
+ax.legend()
+fig.tight_layout()
+fig.savefig(sys.argv[2], dpi=110)
+PY
+  table=$(awk -F, 'NR > 1 {printf "%s%s tol %s: %.3g s, err %s, res %.1e", (NR > 2 ? "; " : ""), $1, $2, $3, $4, $5}' "$sweep")
+  printf '| %s | error vs time of jamvib modes (max |Δλ|/‖D‖ vs dense, max residual, solve + check time): %s; plot tests/benchmarks/error_vs_time.png | `tests/benchmarks/run.sh%s` | 3000 | - | %s | - | - | - |\n' \
+    "$(date -u +%F)" "$table" "$flag" "$machine" >> "$results"
+  echo "tolerance sweep: $table" >&2
 fi

@@ -23,8 +23,12 @@ struct JammingPoint {
   bool found = false;
 };
 
-// Peak of |dn/dφ| on one branch (points in any order; they are sorted by φ).
-JammingPoint locate_jamming(std::vector<double> phi, std::vector<double> n);
+// Peak of |dn/dφ| on one branch (points in any order; they are sorted by φ). With
+// bin_width > 0 the points are first averaged in φ bins of that width: dumps evenly spaced in
+// time crowd the ends of a cosine branch (steps of 1e-4 in φ), where a jump of a few percent
+// of n between two frames — one avalanche in a large packing — would outweigh the transition
+// itself; binning puts every part of the branch on a comparable step.
+JammingPoint locate_jamming(std::vector<double> phi, std::vector<double> n, double bin_width = 0.0);
 
 // The density of one branch from two species' fractions: the mean of the two peaks, with
 // an uncertainty from the grid spacing (half a step at each peak) and from the species
@@ -33,9 +37,14 @@ struct BranchDensity {
   double phi = 0.0;
   double uncertainty = 0.0;
   JammingPoint large, small;
+  // A second, rate-robust marker: the φ at which the species-mean fraction first reaches
+  // half its largest value on the branch (linear interpolation; NaN if it never does).
+  // Where the peak of dn/dφ sits on an early avalanche (fast compression of a large
+  // packing), the two differ; both are reported.
+  double midpoint = 0.0;
 };
 BranchDensity branch_density(const std::vector<double>& phi, const std::vector<double>& n_large,
-                             const std::vector<double>& n_small);
+                             const std::vector<double>& n_small, double bin_width = 0.0);
 
 }  // namespace jamvib
 
@@ -47,8 +56,9 @@ namespace jamvib {
 // packing is rigid) or "contact" (n_L, n_S, the seed paper's n_q).
 struct JammingReport {
   std::string on;
+  double bin_width = 0.0;
   BranchDensity jamming, unjamming;
 };
-JammingReport jamming_from_table(const std::string& csv_path, const std::string& on);
+JammingReport jamming_from_table(const std::string& csv_path, const std::string& on, double bin_width = 0.002);
 
 }  // namespace jamvib
