@@ -14,6 +14,10 @@ namespace jamvib {
 namespace {
 
 using clock_type = std::chrono::steady_clock;
+
+// "lowest" targets σ = −kLowestShift ‖D‖_∞: below every eigenvalue of a stable packing, so
+// D − σI is positive definite, and close enough to 0 for fast shift-and-invert convergence.
+constexpr double kLowestShift = 1e-3;
 double since(clock_type::time_point start) { return std::chrono::duration<double>(clock_type::now() - start).count(); }
 
 // Slope of least squares y = a + s x; NaN with fewer than 2 distinct x.
@@ -375,18 +379,12 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
     }
     case ModesMethod::Lowest:
     case ModesMethod::Target: {
+      // The translations are deflated for both: never the modes asked for.
       NearRequest request;
       request.settings = options.settings;
-      if (method == ModesMethod::Lowest) {
-        request.count = static_cast<int>(std::min<std::int64_t>(options.count, deflatable));
-        request.target = -1e-3 * norm;
-        request.deflation = dynamical.translations();
-      } else {
-        // The translations are never the modes asked for near a frequency: deflated too.
-        request.count = static_cast<int>(std::min<std::int64_t>(options.count, deflatable));
-        request.target = options.target_omega * options.target_omega;
-        request.deflation = dynamical.translations();
-      }
+      request.count = static_cast<int>(std::min<std::int64_t>(options.count, deflatable));
+      request.target = method == ModesMethod::Lowest ? -kLowestShift * norm : options.target_omega * options.target_omega;
+      request.deflation = dynamical.translations();
       if (request.count < 1) throw UsageError(std::string(method_name(method)) + ": the matrix has only the d translation modes");
       CheckedNear near = solve_near_checked(matrix, request, threshold, norm);
       result.solution = std::move(near.solution);
@@ -454,7 +452,7 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
         const auto solving = clock_type::now();
         NearRequest request;
         request.count = static_cast<int>(std::min<std::int64_t>(options.count, deflatable));
-        request.target = -1e-3 * norm;
+        request.target = -kLowestShift * norm;
         request.settings = options.settings;
         request.deflation = dynamical.translations();
         if (request.count > 0) {
