@@ -75,6 +75,10 @@ if(JAMVIB_BUILD_ANALYZER)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_modes_cli.sh $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.modes_cli PROPERTIES FIXTURES_REQUIRED packings PROCESSORS 2 LABELS "analyzer;mpi")
+    add_test(NAME analyzer.dynmat_vs_lammps
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_dynmat_vs_lammps.sh ${LAMMPS_BINARY} $<TARGET_FILE:jamvib>
+                     ${_packings}/jammed.dump ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/dynmat_lammps.lmp)
+    set_tests_properties(analyzer.dynmat_vs_lammps PROPERTIES FIXTURES_REQUIRED packings LABELS analyzer)
   endif()
 endif()
 
