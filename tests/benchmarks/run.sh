@@ -5,7 +5,7 @@
 #
 #   tests/benchmarks/run.sh [--quick] [--only WORD] [--build DIR]
 #   --only WORD runs the benchmarks whose title contains WORD (e.g. nonaffine, modes,
-#   scaling, tolerance).
+#   scaling, tolerance, dynmat).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -259,4 +259,31 @@ PY
   printf '| %s | error vs time of jamvib modes (max |Δλ|/‖D‖ vs dense, max residual, solve + check time): %s; plot tests/benchmarks/error_vs_time.png | `tests/benchmarks/run.sh%s` | 3000 | - | %s | - | - | - |\n' \
     "$(date -u +%F)" "$table" "$flag" "$machine" >> "$results"
   echo "tolerance sweep: $table" >&2
+fi
+
+# Our analytic dynamical matrix (assembly, seconds_assembly) against stock LAMMPS's
+# dynamical_matrix (PHONON, central finite differences; its total wall time) on a
+# 1000-disc packing at force balance, with their agreement.
+if [[ -z "$only" || "dynmat" == *"$only"* ]]; then
+  echo "benchmark: dynamical matrix vs LAMMPS dynamical_matrix" >&2
+  (cd "$work" && "$lmp" -nocite -screen none -log none -in "$root/tests/analyzer/jammed_packing.lmp" -var n 1000 \
+     -var out jammed1000.dump >/dev/null)
+  step=$(sed -n 2p "$work/jammed1000.dump")
+  ours=() peer=()
+  for ((i = 0; i < repeats; i++)); do
+    "$build/analyzer/jamvib" modes "$work/jammed1000.dump" -o "$work/dm" --method inertia --bins 1 --keep-rattlers --quiet
+    ours+=("$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i} NR == 2 {print $h["seconds_assembly"]}' "$work/dm.csv")")
+    start=$(date +%s.%N)
+    (cd "$work" && "$lmp" -nocite -in "$root/tests/analyzer/dynmat_lammps.lmp" -var in jammed1000.dump -var step "$step" \
+       -var out dynmat.bin -log none -screen none)
+    peer+=("$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN {print b - a}')")
+  done
+  agreement=$(bash "$root/tests/analyzer/test_dynmat_vs_lammps.sh" "$lmp" "$build/analyzer/jamvib" "$work/jammed1000.dump" \
+    "$root/tests/analyzer/dynmat_lammps.lmp" | sed -n 's/.*max |difference| \/ max |D| = \([^ ]*\).*/\1/p')
+  read -r om omin omax < <(stats "${ours[@]}")
+  read -r pm pmin pmax < <(stats "${peer[@]}")
+  ratio=$(awk -v a="$om" -v b="$pm" 'BEGIN {printf "%.4f", a/b}')
+  printf '| %s | jamvib dynamical matrix assembly vs LAMMPS dynamical_matrix (finite differences, whole run); max relative difference %s | `tests/benchmarks/run.sh%s` | 1000 | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
+    "$(date -u +%F)" "$agreement" "$flag" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
+  echo "dynmat: ratio $ratio, agreement $agreement" >&2
 fi
