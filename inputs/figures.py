@@ -43,6 +43,17 @@ def present(results):
     return systems
 
 
+def save(fig, results, name):
+    fig.tight_layout()
+    fig.savefig(os.path.join(results, name), dpi=110)
+    plt.close(fig)
+
+
+def columns(systems, height):
+    """One panel per system, side by side."""
+    return plt.subplots(1, len(systems), figsize=(7 * len(systems), height), squeeze=False)
+
+
 def states(results, name):
     """Steps of the frames nearest phi_J (compression), phi_max and phi_uJ (decompression)."""
     path = os.path.join(results, name, "states.json")
@@ -87,13 +98,11 @@ def fig1(results, systems):
             ax.axvline(0.0, color="gray", lw=0.5)
             ax.legend(fontsize=7)
         axes[row][3].set_yscale("log")
-    fig.tight_layout()
-    fig.savefig(os.path.join(results, "fig1_structure.png"), dpi=110)
-    plt.close(fig)
+    save(fig, results, "fig1_structure.png")
 
 
 def fig3(results, systems):
-    fig, axes = plt.subplots(1, len(systems), figsize=(7 * len(systems), 5.5), squeeze=False)
+    fig, axes = columns(systems, 5.5)
     for col, (name, label) in enumerate(systems):
         ax = axes[0][col]
         modes_path = os.path.join(results, name, "modes.csv")
@@ -131,13 +140,11 @@ def fig3(results, systems):
         ax.set_ylabel("g(ω)  (normalised over nonzero modes)")
         ax.set_title(f"{label}: density of states", fontsize=10)
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(results, "fig3_dos.png"), dpi=110)
-    plt.close(fig)
+    save(fig, results, "fig3_dos.png")
 
 
 def fig4(results, systems):
-    fig, axes = plt.subplots(1, len(systems), figsize=(7 * len(systems), 5), squeeze=False)
+    fig, axes = columns(systems, 5)
     for col, (name, label) in enumerate(systems):
         ax = axes[0][col]
         path = os.path.join(results, name, "alpha.csv")
@@ -163,9 +170,7 @@ def fig4(results, systems):
         ax.set_ylabel("α of g(ω) ~ ω^α")
         ax.set_title(f"{label}: low-frequency exponent", fontsize=10)
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(results, "fig4_alpha.png"), dpi=110)
-    plt.close(fig)
+    save(fig, results, "fig4_alpha.png")
 
 
 def fig5(results, systems):
@@ -231,13 +236,11 @@ def fig5(results, systems):
         ax.autoscale_view()
     for k in range(len(panels), rows_n * columns):
         axes[k // columns][k % columns].axis("off")
-    fig.tight_layout()
-    fig.savefig(os.path.join(results, "fig5_modes.png"), dpi=110)
-    plt.close(fig)
+    save(fig, results, "fig5_modes.png")
 
 
 def fig_sq(results, systems):
-    fig, axes = plt.subplots(1, len(systems), figsize=(7 * len(systems), 5), squeeze=False)
+    fig, axes = columns(systems, 5)
     for col, (name, label) in enumerate(systems):
         ax = axes[0][col]
         chosen = states(results, name)
@@ -255,9 +258,7 @@ def fig_sq(results, systems):
         ax.set_ylabel("S(q)  (1/N normalisation)")
         ax.set_title(f"{label}: structure factor", fontsize=10)
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(os.path.join(results, "figS_sq.png"), dpi=110)
-    plt.close(fig)
+    save(fig, results, "figS_sq.png")
 
 
 def main():
