@@ -12,6 +12,7 @@
 #include <numeric>
 
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/mpi_gather.hpp"
 #include "jamvib/analyzer/output.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
 
@@ -182,9 +183,6 @@ GatheredMatrix gather_matrix(Mat matrix) {
   GatheredMatrix out;
   out.size = square_size(matrix, "gathering a matrix");
   const MPI_Comm comm = communicator(matrix);
-  int rank = 0, ranks = 1;
-  MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &ranks);
   PetscInt first = 0, last = 0;
   jamvib_petsc_check(MatGetOwnershipRange(matrix, &first, &last));
   std::vector<long long> rows, columns;
@@ -201,23 +199,9 @@ GatheredMatrix gather_matrix(Mat matrix) {
     }
     jamvib_petsc_check(MatRestoreRow(matrix, row, &count, &cols, &entries));
   }
-  const int local = static_cast<int>(values.size());
-  std::vector<int> counts(ranks), offsets(ranks, 0);
-  MPI_Gather(&local, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
-  int total = 0;
-  for (int r = 0; r < ranks; ++r) {
-    offsets[r] = total;
-    total += counts[r];
-  }
-  if (rank == 0) {
-    out.rows.resize(total);
-    out.columns.resize(total);
-    out.values.resize(total);
-  }
-  MPI_Gatherv(values.data(), local, MPI_DOUBLE, out.values.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, comm);
-  MPI_Gatherv(rows.data(), local, MPI_LONG_LONG, out.rows.data(), counts.data(), offsets.data(), MPI_LONG_LONG, 0, comm);
-  MPI_Gatherv(columns.data(), local, MPI_LONG_LONG, out.columns.data(), counts.data(), offsets.data(), MPI_LONG_LONG, 0,
-              comm);
+  out.values = gather_on_zero(comm, values);
+  out.rows = gather_on_zero(comm, rows);
+  out.columns = gather_on_zero(comm, columns);
   return out;
 }
 
@@ -368,10 +352,7 @@ EigenSolution solve_lowest(Mat matrix, const LowestRequest& request) {
   near.count = request.count;
   near.target = -request.shift_fraction * infinity_norm(matrix);
   near.deflation = request.deflation;
-  near.settings.tolerance = request.tolerance;
-  near.settings.max_iterations = request.max_iterations;
-  near.settings.options_prefix = request.options_prefix;
-  near.settings.vectors = request.vectors;
+  near.settings = request.settings;
   EigenSolution solution = solve_near(matrix, near);
   solution.method = "lowest";
   return solution;
@@ -386,8 +367,6 @@ EigenSolution solve_window(Mat matrix, double lower, double upper, const SolverS
   EigenSolution solution;
   solution.method = "window";
   solution.tolerance = settings.tolerance;
-  solution.interval[0] = lower;
-  solution.interval[1] = upper;
   solution.matrix_norm = infinity_norm(matrix);
 
   Owned<EPS, EPSDestroy> eps;
@@ -461,7 +440,6 @@ std::int64_t InertiaCounter::below(double shift) {
 
 InertiaCounts count_below(Mat matrix, const std::vector<double>& shifts) {
   InertiaCounts counts;
-  counts.matrix_norm = infinity_norm(matrix);
   if (shifts.empty()) return counts;
   InertiaCounter counter(matrix);
   for (double shift : shifts) counts.below.push_back(counter.below(shift));

@@ -14,6 +14,7 @@
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/frames.hpp"
 #include "jamvib/analyzer/jamming.hpp"
+#include "jamvib/analyzer/mpi_gather.hpp"
 #include "jamvib/analyzer/nonaffine.hpp"
 #include "jamvib/analyzer/output.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
@@ -347,27 +348,6 @@ void add_modes(CLI::App& app, ModesCommand& command) {
   sub->add_flag("--quiet", command.quiet, "no progress on stderr");
 }
 
-// Gathers one string per rank on rank 0, in rank order.
-std::vector<std::string> gather_strings(MPI_Comm comm, const std::string& mine) {
-  int rank = 0, size = 1;
-  MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &size);
-  const int length = static_cast<int>(mine.size());
-  std::vector<int> lengths(size), offsets(size, 0);
-  MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, comm);
-  int total = 0;
-  for (int r = 0; r < size; ++r) {
-    offsets[r] = total;
-    total += lengths[r];
-  }
-  std::string all(rank == 0 ? total : 0, '\0');
-  MPI_Gatherv(mine.data(), length, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR, 0, comm);
-  std::vector<std::string> parts;
-  if (rank == 0)
-    for (int r = 0; r < size; ++r) parts.push_back(all.substr(offsets[r], lengths[r]));
-  return parts;
-}
-
 int run_modes(const jamvib::PetscSession& session, ModesCommand& command) {
   using clock = std::chrono::steady_clock;
   const auto started = clock::now();
@@ -440,8 +420,8 @@ int run_modes(const jamvib::PetscSession& session, ModesCommand& command) {
   }
   if (frames == 0) throw jamvib::UsageError("no frame to analyse (check the dumps and --step)");
   // Rows come back as "index row"; order them by frame index.
-  std::vector<std::string> row_parts = gather_strings(session.comm(), by_frames || session.rank() == 0 ? my_rows : "");
-  std::vector<std::string> json_parts = gather_strings(session.comm(), by_frames || session.rank() == 0 ? my_json : "");
+  std::vector<std::string> row_parts = jamvib::gather_strings_on_zero(session.comm(), by_frames || session.rank() == 0 ? my_rows : "");
+  std::vector<std::string> json_parts = jamvib::gather_strings_on_zero(session.comm(), by_frames || session.rank() == 0 ? my_json : "");
   if (session.rank() != 0) return 0;
   std::vector<std::pair<std::size_t, std::string>> rows;
   std::vector<std::pair<std::size_t, nlohmann::json>> per_frame;

@@ -15,9 +15,6 @@ namespace {
 
 using clock_type = std::chrono::steady_clock;
 
-// "lowest" targets σ = −kLowestShift ‖D‖_∞: below every eigenvalue of a stable packing, so
-// D − σI is positive definite, and close enough to 0 for fast shift-and-invert convergence.
-constexpr double kLowestShift = 1e-3;
 double since(clock_type::time_point start) { return std::chrono::duration<double>(clock_type::now() - start).count(); }
 
 // Slope of least squares y = a + s x; NaN with fewer than 2 distinct x.
@@ -139,38 +136,34 @@ void keep_pairs(EigenSolution& solution, const std::vector<std::size_t>& indices
 struct CheckedNear {
   EigenSolution solution;
   std::int64_t counted = -1;  // eigenvalues in the returned range, by inertia
-  std::int64_t negative = 0, zero = 0;  // eigenvalues below −τ‖D‖ and within ±τ‖D‖
   bool complete = true;
   std::string note;
   double seconds_counts = 0.0;
 };
-CheckedNear solve_near_checked(Mat matrix, NearRequest request, double threshold, double norm) {
+// `counter` holds the factorisation the caller counted `negative` and `zero` with; the
+// range check reuses it.
+CheckedNear solve_near_checked(Mat matrix, NearRequest request, double threshold, double norm, InertiaCounter& counter,
+                               std::int64_t negative, std::int64_t zero) {
   CheckedNear out;
-  double lower = 0.0, upper = 0.0;
-  // Counts first: with no eigenvalue below −τ‖D‖ and σ below that, A − σI is positive
-  // definite, and the faster LLᵀ factorisation serves the solve.
-  InertiaCounter counter(matrix);
-  out.negative = counter.below(-threshold);
-  out.zero = counter.below(threshold) - out.negative;
-  request.positive_definite = request.target < -threshold && out.negative == 0;
+  // With no eigenvalue below −τ‖D‖ and σ below that, A − σI is positive definite and the
+  // faster LLᵀ factorisation serves the solve.
+  request.positive_definite = request.target < -threshold && negative == 0;
   out.solution = solve_near(matrix, request);
-  if (!out.solution.eigenvalues.empty()) {
-    const double margin = std::max(threshold, 10.0 * request.settings.tolerance * norm);
-    lower = out.solution.eigenvalues.front() - margin;
-    upper = out.solution.eigenvalues.back() + margin;
-    out.counted = counter.below(upper) - counter.below(lower);
-  }
-  out.seconds_counts = counter.seconds_symbolic() + counter.seconds_numeric();
   if (out.solution.eigenvalues.empty()) return out;
+  const double margin = std::max(threshold, 10.0 * request.settings.tolerance * norm);
+  const double lower = out.solution.eigenvalues.front() - margin, upper = out.solution.eigenvalues.back() + margin;
+  const double before = counter.seconds_numeric();
+  out.counted = counter.below(upper) - counter.below(lower);
+  out.seconds_counts = counter.seconds_numeric() - before;
   const bool holds_zero = lower < 0.0 && upper > 0.0;
   const std::int64_t deflated = holds_zero ? out.solution.deflated : 0;
   const std::int64_t returned = static_cast<std::int64_t>(out.solution.eigenvalues.size());
   if (out.counted == returned + deflated) return out;
-  if (holds_zero && out.zero > out.solution.deflated) {
+  if (holds_zero && zero > out.solution.deflated) {
     // A floppy network: zero modes beyond the translations fill the range. Slicing
     // through a null space of that size would factorise on an eigenvalue; report instead.
     out.complete = false;
-    out.note = std::to_string(out.zero) + " zero modes (a floppy network) crowd the " + std::to_string(returned) +
+    out.note = std::to_string(zero) + " zero modes (a floppy network) crowd the " + std::to_string(returned) +
                " modes nearest the target; inertia counts " + std::to_string(out.counted) +
                " eigenvalues in their range. Use --method inertia or dense";
     return out;
@@ -361,6 +354,16 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
   const double alpha_upper = options.alpha_upper > 0.0 ? options.alpha_upper : 0.1 * std::sqrt(norm);
   const std::int64_t deflatable = std::max<std::int64_t>(0, result.dofs - d);
 
+  // The checked near solve's pairs and verdict into the result.
+  auto take_near = [&result](CheckedNear near) {
+    result.solution = std::move(near.solution);
+    result.counted_in_range = near.counted;
+    result.complete = near.complete;
+    if (near.complete && !near.note.empty())
+      result.method_reason += (result.method_reason.empty() ? "" : "; ") + near.note;
+    if (!near.complete) result.warnings.push_back("eigenpairs incomplete: " + near.note);
+  };
+
   started = clock_type::now();
   switch (method) {
     case ModesMethod::Dense: {
@@ -383,21 +386,16 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       NearRequest request;
       request.settings = options.settings;
       request.count = static_cast<int>(std::min<std::int64_t>(options.count, deflatable));
-      request.target = method == ModesMethod::Lowest ? -kLowestShift * norm : options.target_omega * options.target_omega;
+      request.target = method == ModesMethod::Lowest ? -kLowestShiftFraction * norm : options.target_omega * options.target_omega;
       request.deflation = dynamical.translations();
       if (request.count < 1) throw UsageError(std::string(method_name(method)) + ": the matrix has only the d translation modes");
-      CheckedNear near = solve_near_checked(matrix, request, threshold, norm);
-      result.solution = std::move(near.solution);
-      result.counted_below_last = near.counted;
-      result.complete = near.complete;
-      if (near.complete && !near.note.empty())
-        result.method_reason += (result.method_reason.empty() ? "" : "; ") + near.note;
-      if (!near.complete) result.warnings.push_back("eigenpairs incomplete: " + near.note);
-      result.seconds_solve = since(started) - near.seconds_counts;
-      result.seconds_counts = near.seconds_counts;
-      result.negative_modes = near.negative;
-      result.zero_modes = near.zero;
-      dos.nonzero_modes = result.dofs - near.negative - near.zero;
+      InertiaCounter counter(matrix);
+      result.negative_modes = counter.below(-threshold);
+      result.zero_modes = counter.below(threshold) - result.negative_modes;
+      dos.nonzero_modes = result.dofs - result.negative_modes - result.zero_modes;
+      take_near(solve_near_checked(matrix, request, threshold, norm, counter, result.negative_modes, result.zero_modes));
+      result.seconds_counts = counter.seconds_symbolic() + counter.seconds_numeric();
+      result.seconds_solve = since(started) - result.seconds_counts;
       if (method == ModesMethod::Lowest) {
         const Classified c = classify(result.solution.eigenvalues, threshold);
         const double covered = c.omega.empty() ? 0.0 : c.omega.back();
@@ -433,49 +431,47 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       break;
     }
     case ModesMethod::Inertia: {
-      std::vector<double> shifts{-threshold, threshold};
-      for (double edge : dos.edges) shifts.push_back(std::max(edge * edge, threshold));
-      const InertiaCounts counts = count_below(matrix, shifts);
-      result.seconds_counts = since(started);
-      result.negative_modes = counts.below[0];
-      result.zero_modes = counts.below[1] - counts.below[0];
-      dos.nonzero_modes = result.dofs - counts.below[1];
+      InertiaCounter counter(matrix);
+      result.negative_modes = counter.below(-threshold);
+      const std::int64_t nonpositive = counter.below(threshold);
+      result.zero_modes = nonpositive - result.negative_modes;
+      dos.nonzero_modes = result.dofs - nonpositive;
       const std::size_t bins = dos.edges.size() - 1;
+      std::vector<std::int64_t> below_edge(bins + 1);
+      for (std::size_t b = 0; b <= bins; ++b)
+        below_edge[b] = counter.below(std::max(dos.edges[b] * dos.edges[b], threshold)) - nonpositive;
       dos.counts.resize(bins);
       dos.complete.assign(bins, 1);
-      std::vector<std::int64_t> below_edge(bins + 1);
-      for (std::size_t b = 0; b <= bins; ++b) below_edge[b] = counts.below[2 + b] - counts.below[1];
       for (std::size_t b = 0; b < bins; ++b) dos.counts[b] = below_edge[b + 1] - below_edge[b];
       dos.below = below_edge[0];
       dos.above = dos.nonzero_modes - below_edge[bins];
+      result.seconds_counts = since(started);
+      bool alpha_from_lowest = false;
       if (add_lowest) {
         const auto solving = clock_type::now();
         NearRequest request;
         request.count = static_cast<int>(std::min<std::int64_t>(options.count, deflatable));
-        request.target = -kLowestShift * norm;
+        request.target = -kLowestShiftFraction * norm;
         request.settings = options.settings;
         request.deflation = dynamical.translations();
+        double range_counts = 0.0;
         if (request.count > 0) {
-          CheckedNear near = solve_near_checked(matrix, request, threshold, norm);
-          result.solution = std::move(near.solution);
-          result.counted_below_last = near.counted;
-          result.complete = near.complete;
-          if (near.complete && !near.note.empty()) result.method_reason += "; " + near.note;
-          if (!near.complete) result.warnings.push_back("eigenpairs incomplete: " + near.note);
+          CheckedNear near =
+              solve_near_checked(matrix, request, threshold, norm, counter, result.negative_modes, result.zero_modes);
+          range_counts = near.seconds_counts;
+          take_near(std::move(near));
         }
-        result.seconds_solve = since(solving);
+        result.seconds_solve = since(solving) - range_counts;
+        result.seconds_counts += range_counts;
         const Classified c = classify(result.solution.eigenvalues, threshold);
         const double covered = c.omega.empty() ? 0.0 : c.omega.back();
         // α from the modes when they cover the window; otherwise from the exact counts.
-        if (result.complete && covered >= alpha_upper) {
+        alpha_from_lowest = result.complete && covered >= alpha_upper;
+        if (alpha_from_lowest)
           result.alpha = alpha_from_modes(c.omega, 0, alpha_lower, alpha_upper, covered, options.bootstrap);
-        } else {
-          std::vector<double> edge_omega(dos.edges.begin() + 1, dos.edges.end());
-          result.alpha = fit_alpha(edge_omega, dos.counts, dos.below, alpha_lower, alpha_upper, options.bootstrap);
-          result.alpha.source = "counts";
-        }
-      } else {
-        std::vector<double> edge_omega(dos.edges.begin() + 1, dos.edges.end());
+      }
+      if (!alpha_from_lowest) {
+        const std::vector<double> edge_omega(dos.edges.begin() + 1, dos.edges.end());
         result.alpha = fit_alpha(edge_omega, dos.counts, dos.below, alpha_lower, alpha_upper, options.bootstrap);
         result.alpha.source = "counts";
       }

@@ -152,7 +152,7 @@ std::string modes_json(const ModesResult& r) {
         {"converged", s.converged},
         {"deflated", s.deflated},
         {"target", finite(s.target)},
-        {"counted_below_largest", r.counted_below_last},
+        {"counted_in_returned_range", r.counted_in_range},
         {"complete", r.complete}}},
       {"seconds", {{"assembly", r.seconds_assembly}, {"counts", r.seconds_counts}, {"solve", r.seconds_solve}}},
       {"warnings", r.warnings},

@@ -66,7 +66,7 @@ TEST_F(SlepcChain, LowestEigenvaluesMatchClosedForm) {
     Mat matrix = chain_laplacian(n, stiffness);
     jamvib::LowestRequest request;
     request.count = count;
-    request.tolerance = 1e-12;
+    request.settings.tolerance = 1e-12;
     const jamvib::EigenSolution solution = jamvib::solve_lowest(matrix, request);
     MatDestroy(&matrix);
     ASSERT_GE(solution.converged, count);
@@ -138,7 +138,7 @@ TEST_F(SlepcChain, DynamicalMatrixMatchesDenseAssembly) {
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(dense);
   jamvib::LowestRequest request;
   request.count = 12;
-  request.tolerance = 1e-12;
+  request.settings.tolerance = 1e-12;
   const jamvib::EigenSolution solution = jamvib::solve_lowest(dynamical.matrix(), request);
   ASSERT_EQ(solution.eigenvalues.size(), 12u);
   const double scale = eigen.eigenvalues().maxCoeff();

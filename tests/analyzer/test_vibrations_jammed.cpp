@@ -59,11 +59,18 @@ TEST(JammedPacking, EveryMethodAgreesWithDense) {
   for (int i = 0; i < 60; ++i) EXPECT_NEAR(lowest.solution.eigenvalues[i], all[i + 2], 1e-10 * norm) << i;
   EXPECT_LT(lowest.solution.max_relative_residual(), 1e-10);
   EXPECT_EQ(lowest.zero_modes, 2);
-  // α from the same modes over a window both cover is the same number.
-  ASSERT_TRUE(dense.alpha.valid);
-  if (lowest.alpha.upper >= dense.alpha.upper) {
-    EXPECT_NEAR(lowest.alpha.alpha, dense.alpha.alpha, 1e-8);
-  }
+  // α from the same modes over a window both cover (up to halfway between the 40th and
+  // 41st nonzero modes) is the same number.
+  jamvib::ModesOptions window_fit = options_for(jamvib::ModesMethod::Dense);
+  window_fit.alpha_upper = std::sqrt(0.5 * (all[41] + all[42]));
+  const jamvib::ModesResult dense_fit = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, window_fit);
+  window_fit.method = jamvib::ModesMethod::Lowest;
+  window_fit.count = 60;
+  const jamvib::ModesResult lowest_fit = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, window_fit);
+  ASSERT_TRUE(dense_fit.alpha.valid);
+  ASSERT_TRUE(lowest_fit.alpha.valid);
+  EXPECT_EQ(lowest_fit.alpha.points, dense_fit.alpha.points);
+  EXPECT_NEAR(lowest_fit.alpha.alpha, dense_fit.alpha.alpha, 1e-8);
 
   // A window in the bulk of the spectrum: the same eigenvalues as dense.
   jamvib::ModesOptions window_options = options_for(jamvib::ModesMethod::Window);

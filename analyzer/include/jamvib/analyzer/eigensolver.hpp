@@ -47,7 +47,6 @@ struct EigenSolution {
   double error_bound = 0.0;
   double matrix_norm = 0.0;                // ‖A‖_∞
   double target = 0.0;                     // the shift σ used (near, lowest)
-  double interval[2] = {0.0, 0.0};         // window only
   int iterations = 0;
   int converged = 0;
   int deflated = 0;                        // null vectors projected out (their eigenvalue is 0)
@@ -78,14 +77,16 @@ struct NearRequest {
 };
 EigenSolution solve_near(Mat matrix, const NearRequest& request);
 
+// "lowest" targets σ = −kLowestShiftFraction ‖A‖_∞: below every eigenvalue of a stable
+// packing, so A − σI is positive definite, and close enough to 0 for fast convergence.
+inline constexpr double kLowestShiftFraction = 1e-3;
+
+// `near` at σ = −shift_fraction ‖A‖_∞.
 struct LowestRequest {
   int count = 10;               // number of eigenpairs wanted
-  double tolerance = 1e-10;
-  int max_iterations = 0;
-  double shift_fraction = 1e-3; // σ = -shift_fraction · ‖A‖_∞
-  std::string options_prefix;
+  double shift_fraction = kLowestShiftFraction;
   std::vector<Vec> deflation;   // e.g. the d rigid translations of a periodic packing
-  bool vectors = false;
+  SolverSettings settings;
 };
 EigenSolution solve_lowest(Mat matrix, const LowestRequest& request);
 
@@ -105,7 +106,6 @@ void write_matrix_market(Mat matrix, const std::string& path);
 
 struct InertiaCounts {
   std::vector<std::int64_t> below;  // number of eigenvalues < shift, per shift
-  double matrix_norm = 0.0;
   double seconds_symbolic = 0.0;
   double seconds_numeric = 0.0;     // all numeric factorisations together
   int factorisations = 0;

@@ -101,7 +101,7 @@ struct ModesResult {
   // returned, by inertia. Krylov-Schur may return only part of a degenerate level; then the
   // range is solved again by spectrum slicing (method_reason says so), and `complete` is
   // false, with a warning, only if even that falls short.
-  std::int64_t counted_below_last = -1;
+  std::int64_t counted_in_range = -1;
   bool complete = true;
   std::vector<std::string> warnings;
   std::vector<int> rows_particle;      // frame index of the particle of each block row
