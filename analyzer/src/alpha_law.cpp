@@ -86,12 +86,22 @@ AlphaLawFit fit_alpha_law(const std::vector<double>& dphi, const std::vector<dou
   const double step = std::pow(1000.0, 1.0 / grid);
   double a = best_nu / step, b = best_nu * step;
   const double golden = (std::sqrt(5.0) - 1.0) / 2.0;
+  double c1 = b - golden * (b - a), c2 = a + golden * (b - a);
+  double f1 = profile(d, law, c1).chi2, f2 = profile(d, law, c2).chi2;
   for (int it = 0; it < 200 && (b - a) > 1e-14 * b; ++it) {
-    const double c1 = b - golden * (b - a), c2 = a + golden * (b - a);
-    if (profile(d, law, c1).chi2 < profile(d, law, c2).chi2)
+    if (f1 < f2) {  // the minimum lies in [a, c2]: c1 becomes the new c2
       b = c2;
-    else
+      c2 = c1;
+      f2 = f1;
+      c1 = b - golden * (b - a);
+      f1 = profile(d, law, c1).chi2;
+    } else {
       a = c1;
+      c1 = c2;
+      f1 = f2;
+      c2 = a + golden * (b - a);
+      f2 = profile(d, law, c2).chi2;
+    }
   }
   fit.nu = 0.5 * (a + b);
   const Profile at = profile(d, law, fit.nu);

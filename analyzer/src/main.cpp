@@ -169,9 +169,7 @@ jamvib::core::StructureFactor frame_structure_factor(const jamvib::Frame& frame,
   for (int d = 0; d < Dim; ++d) length[d] = frame.box.length[d];
   for (std::size_t i = 0; i < frame.size(); ++i) {
     for (int d = 0; d < Dim; ++d) x[i][d] = frame.positions[i][d] - frame.box.lo[d];
-    const int type = frame.types[i];
-    auto has = [type](const std::vector<int>& types) { return std::find(types.begin(), types.end(), type) != types.end(); };
-    species[i] = has(command.large_types) ? jamvib::core::kLarge : has(command.small_types) ? jamvib::core::kSmall : -1;
+    species[i] = jamvib::core::species_of(frame.types[i], command.large_types, command.small_types);
   }
   return jamvib::core::structure_factor<Dim>(x, species, length, command.q_max, command.bin_width);
 }

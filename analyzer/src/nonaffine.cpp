@@ -65,10 +65,10 @@ NonaffineResult analyse(const Frame& reference, const Frame& frame, const Nonaff
     const double chi = options.normalize ? fit.chi / fit.neighbors : fit.chi;
     result.chi[i] = chi;
     result.total += chi;
-    const int type = frame.types[i];
-    if (std::find(options.large_types.begin(), options.large_types.end(), type) != options.large_types.end())
+    const int species = core::species_of(frame.types[i], options.large_types, options.small_types);
+    if (species == core::kLarge)
       result.large += chi;
-    else if (std::find(options.small_types.begin(), options.small_types.end(), type) != options.small_types.end())
+    else if (species == core::kSmall)
       result.small += chi;
     ++valid;
   }

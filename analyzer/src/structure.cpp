@@ -14,14 +14,8 @@ StructureResult analyse(const Frame& frame, const StructureOptions& options, Str
   const int n = static_cast<int>(frame.size());
   const core::Box<Dim> box = frame.box_of_dimension<Dim>();
   const std::vector<core::Vector<Dim>> positions = frame.positions_of_dimension<Dim>();
-  std::vector<int> species(n, -1);
-  for (int i = 0; i < n; ++i) {
-    const int type = frame.types[i];
-    if (std::find(options.large_types.begin(), options.large_types.end(), type) != options.large_types.end())
-      species[i] = core::kLarge;
-    else if (std::find(options.small_types.begin(), options.small_types.end(), type) != options.small_types.end())
-      species[i] = core::kSmall;
-  }
+  std::vector<int> species(n);
+  for (int i = 0; i < n; ++i) species[i] = core::species_of(frame.types[i], options.large_types, options.small_types);
 
   core::ContactGraph<Dim> graph;
   try {
@@ -29,9 +23,8 @@ StructureResult analyse(const Frame& frame, const StructureOptions& options, Str
   } catch (const std::invalid_argument& error) {
     throw InputError(frame.source, 0, std::string("timestep ") + std::to_string(frame.timestep) + ": " + error.what());
   }
-  std::vector<char> rattler(n, 0);
-  core::RattlerPeeler peel;
-  peel(graph, rattler, options.minimum_contacts > 0 ? options.minimum_contacts : Dim + 1);
+  const std::vector<char> rattler =
+      core::rattler_mask(graph, options.minimum_contacts > 0 ? options.minimum_contacts : Dim + 1);
 
   core::ContactOrderKernel<Dim> kernel(options.degree);
   core::ContactTotals totals;

@@ -117,16 +117,16 @@ AlphaFit alpha_from_modes(const std::vector<double>& omega, std::int64_t base, d
 
 // Keeps the pairs at `indices` (ascending eigenvalue order preserved by the caller).
 void keep_pairs(EigenSolution& solution, const std::vector<std::size_t>& indices) {
-  EigenSolution kept = solution;
-  kept.eigenvalues.clear();
-  kept.relative_residuals.clear();
-  kept.vectors.clear();
+  std::vector<double> values, residuals;
+  std::vector<std::vector<double>> vectors;
   for (std::size_t i : indices) {
-    kept.eigenvalues.push_back(solution.eigenvalues[i]);
-    if (i < solution.relative_residuals.size()) kept.relative_residuals.push_back(solution.relative_residuals[i]);
-    if (i < solution.vectors.size()) kept.vectors.push_back(std::move(solution.vectors[i]));
+    values.push_back(solution.eigenvalues[i]);
+    if (i < solution.relative_residuals.size()) residuals.push_back(solution.relative_residuals[i]);
+    if (i < solution.vectors.size()) vectors.push_back(std::move(solution.vectors[i]));
   }
-  solution = std::move(kept);
+  solution.eigenvalues = std::move(values);
+  solution.relative_residuals = std::move(residuals);
+  solution.vectors = std::move(vectors);
 }
 
 // The K eigenpairs nearest σ, checked by inertia: every eigenvalue between the smallest
@@ -438,8 +438,9 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       dos.nonzero_modes = result.dofs - nonpositive;
       const std::size_t bins = dos.edges.size() - 1;
       std::vector<std::int64_t> below_edge(bins + 1);
+      // An edge at or below the zero threshold (linear bins from 0) has no nonzero mode under it.
       for (std::size_t b = 0; b <= bins; ++b)
-        below_edge[b] = counter.below(std::max(dos.edges[b] * dos.edges[b], threshold)) - nonpositive;
+        below_edge[b] = dos.edges[b] * dos.edges[b] <= threshold ? 0 : counter.below(dos.edges[b] * dos.edges[b]) - nonpositive;
       dos.counts.resize(bins);
       dos.complete.assign(bins, 1);
       for (std::size_t b = 0; b < bins; ++b) dos.counts[b] = below_edge[b + 1] - below_edge[b];

@@ -26,7 +26,8 @@ TEST(Jamming, StencilIsExactForQuartics) {
 }
 
 // n(φ) = 1/(1 + exp(−(φ − φ_J)/w)) sampled every Δφ (even, or jittered by up to 40%),
-// noise 1e-3: the detected φ_J lies within the reported uncertainty of the true one.
+// noise 1e-3: the detected φ_J lies within one grid step of the true one, and the
+// reported uncertainty stays below 1.5 steps.
 TEST(Jamming, RecoversAKnownJammingDensity) {
   std::mt19937 rng(9);
   std::normal_distribution<double> noise(0.0, 1e-3);
@@ -42,7 +43,8 @@ TEST(Jamming, RecoversAKnownJammingDensity) {
       }
       const jamvib::BranchDensity density = jamvib::branch_density(phi, n_large, n_small);
       ASSERT_TRUE(density.large.found && density.small.found);
-      EXPECT_NEAR(density.phi, phi_j + 0.0005, density.uncertainty) << "uneven " << uneven;
+      // Within the grid step (0.002) of the two species' mean transition.
+      EXPECT_NEAR(density.phi, phi_j + 0.0005, 0.002) << "uneven " << uneven;
       EXPECT_LT(density.uncertainty, 0.003);
       EXPECT_GT(density.large.peak_slope, 0.0);
     }

@@ -19,6 +19,13 @@ namespace jamvib::core {
 inline constexpr int kLarge = 0;
 inline constexpr int kSmall = 1;
 
+// Species of an atom type from the lists of large and small types: kLarge, kSmall, or -1.
+inline int species_of(int type, const std::vector<int>& large_types, const std::vector<int>& small_types) {
+  if (std::find(large_types.begin(), large_types.end(), type) != large_types.end()) return kLarge;
+  if (std::find(small_types.begin(), small_types.end(), type) != small_types.end()) return kSmall;
+  return -1;
+}
+
 // Contacts of owned particle i with non-rattlers.
 template <int Dim>
 int live_contacts(const ContactGraph<Dim>& graph, const std::vector<char>& rattler, int i) {
