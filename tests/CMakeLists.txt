@@ -75,6 +75,10 @@ if(JAMVIB_BUILD_ANALYZER)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_modes_cli.sh $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.modes_cli PROPERTIES FIXTURES_REQUIRED packings PROCESSORS 2 LABELS "analyzer;mpi")
+    add_test(NAME analyzer.stability_cli
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_stability_cli.sh $<TARGET_FILE:jamvib>
+                     ${_packings}/jammed.dump)
+    set_tests_properties(analyzer.stability_cli PROPERTIES FIXTURES_REQUIRED packings LABELS analyzer)
     add_test(NAME analyzer.dynmat_vs_lammps
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_dynmat_vs_lammps.sh ${LAMMPS_BINARY} $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/dynmat_lammps.lmp)
@@ -88,6 +92,7 @@ if(JAMVIB_BUILD_PLUGIN)
   else()
     add_executable(test_plugin_mpi plugin/test_plugin_load.cpp plugin/test_fix_deform_cosine.cpp
                                    plugin/test_compute_contactorder_atom.cpp plugin/test_compute_nonaffine_atom.cpp
+                                   plugin/test_stability.cpp
                                    plugin/lammps_fixture.cpp)
     target_link_libraries(test_plugin_mpi PRIVATE jamvib::core jamvib_lammps jamvib_mpi_gtest_main)
     target_compile_definitions(test_plugin_mpi PRIVATE

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -55,7 +56,7 @@ struct StructureCommand {
 
 void add_structure(CLI::App& app, StructureCommand& command) {
   CLI::App* sub = app.add_subcommand(
-      "structure", "per frame: n_q, <Z_q>, rattlers, Q6 and partials, Z - Z_iso, pressure (seed Fig. 1) as CSV");
+      "structure", "per frame: n_q, <Z_q>, rattlers, Q6 and partials, Z - Z_iso, pressure, elastic energy (seed Fig. 1) as CSV");
   sub->add_option("dumps", command.dumps, "LAMMPS text dumps (plain or .gz, globs allowed), in timestep order")
       ->required();
   sub->add_option("-o,--output", command.output, "CSV table to write (one row per frame)")->required();
@@ -92,7 +93,7 @@ int run_structure(const jamvib::PetscSession& session, StructureCommand& command
   }
   if (!command.quiet && session.rank() == 0) std::cerr << "\rstructure: " << rows.size() << " frames\n";
   // Each rank filled its own rows; the others are zero, so a sum gathers them.
-  const int width = 5 + static_cast<int>(jamvib::core::ContactSummary::kSize) + 2;
+  const int width = 5 + static_cast<int>(jamvib::core::ContactSummary::kSize) + 3;
   std::vector<double> packed(rows.size() * width, 0.0), gathered(packed.size(), 0.0);
   for (std::size_t k = 0; k < rows.size(); ++k) {
     if (static_cast<int>(k % session.size()) != session.rank()) continue;
@@ -105,8 +106,9 @@ int run_structure(const jamvib::PetscSession& session, StructureCommand& command
     row[4] = r.time;
     const auto summary = r.summary.as_array();
     std::copy(summary.begin(), summary.end(), row + 5);
-    row[width - 2] = r.isostatic_excess;
-    row[width - 1] = r.pressure;
+    row[width - 3] = r.isostatic_excess;
+    row[width - 2] = r.pressure;
+    row[width - 1] = r.energy;
   }
   MPI_Allreduce(packed.data(), gathered.data(), static_cast<int>(packed.size()), MPI_DOUBLE, MPI_SUM, session.comm());
   for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -121,8 +123,9 @@ int run_structure(const jamvib::PetscSession& session, StructureCommand& command
     double* fields[] = {&s.q, &s.q_ll, &s.q_ss, &s.q_ls, &s.q_sl, &s.z_mean, &s.z_large, &s.z_small, &s.n_large,
                         &s.n_small, &s.rigid_large, &s.rigid_small, &s.z_rigid, &s.contacts};
     for (std::size_t f = 0; f < jamvib::core::ContactSummary::kSize; ++f) *fields[f] = row[5 + f];
-    r.isostatic_excess = row[width - 2];
-    r.pressure = row[width - 1];
+    r.isostatic_excess = row[width - 3];
+    r.pressure = row[width - 2];
+    r.energy = row[width - 1];
   }
   if (session.rank() != 0) return 0;
   if (!stream.precision_warning().empty()) std::cerr << "jamvib: warning: " << stream.precision_warning() << '\n';
@@ -155,8 +158,8 @@ struct SqCommand {
   std::vector<std::string> dumps;
   std::string output;
   long long step = -1;
-  double q_max = 20.0;
-  double bin_width = 0.05;
+  double q_max = 0.0;      // 1/length; 0: 20 / r_L (r_L the largest radius of the frame)
+  double bin_width = 0.0;  // 1/length; 0: 0.05 / r_L
   int dimension = 0;
   std::vector<int> large_types{1}, small_types{2};
 };
@@ -171,7 +174,12 @@ jamvib::core::StructureFactor frame_structure_factor(const jamvib::Frame& frame,
     for (int d = 0; d < Dim; ++d) x[i][d] = frame.positions[i][d] - frame.box.lo[d];
     species[i] = jamvib::core::species_of(frame.types[i], command.large_types, command.small_types);
   }
-  return jamvib::core::structure_factor<Dim>(x, species, length, command.q_max, command.bin_width);
+  try {
+    return jamvib::core::structure_factor<Dim>(x, species, length, command.q_max, command.bin_width);
+  } catch (const std::invalid_argument& error) {
+    throw jamvib::UsageError(frame.source + ", timestep " + std::to_string(frame.timestep) + ": " + error.what() +
+                             " (--qmax)");
+  }
 }
 
 int run_sq(const jamvib::PetscSession& session, const SqCommand& command) {
@@ -186,7 +194,13 @@ int run_sq(const jamvib::PetscSession& session, const SqCommand& command) {
     }
   if (!found) throw jamvib::UsageError("no frame with timestep " + std::to_string(command.step) + " in the dumps");
   if (session.rank() != 0) return 0;
-  const auto s = frame.dimension == 2 ? frame_structure_factor<2>(frame, command) : frame_structure_factor<3>(frame, command);
+  // Defaults in units of the large radius, so that S(q) of a rescaled packing is the same
+  // function of q r_L.
+  SqCommand resolved = command;
+  const double r_large = frame.radii.empty() ? 1.0 : *std::max_element(frame.radii.begin(), frame.radii.end());
+  if (resolved.q_max == 0.0) resolved.q_max = 20.0 / r_large;
+  if (resolved.bin_width == 0.0) resolved.bin_width = 0.05 / r_large;
+  const auto s = frame.dimension == 2 ? frame_structure_factor<2>(frame, resolved) : frame_structure_factor<3>(frame, resolved);
   std::string csv = "q_lo,q_hi,q,wavevectors,S_LL,S_SS,S_mix,S\n";
   char line[512];
   for (std::size_t b = 0; b < s.s_total.size(); ++b) {
@@ -198,7 +212,7 @@ int run_sq(const jamvib::PetscSession& session, const SqCommand& command) {
   jamvib::write_file_atomically(command.output, csv);
   const nlohmann::json summary = {
       {"command", "sq"}, {"input", frame.source}, {"timestep", frame.timestep}, {"particles", frame.size()},
-      {"phi", frame.packing_fraction()}, {"q_max", command.q_max}, {"bin_width", command.bin_width},
+      {"phi", frame.packing_fraction()}, {"q_max", resolved.q_max}, {"bin_width", resolved.bin_width},
       {"normalisation", "1/N; S = S_LL + S_SS + 2 S_mix"},
       {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()}};
   jamvib::write_file_atomically(jamvib::with_extension(command.output, ".json"), summary.dump(2) + "\n");
@@ -541,8 +555,8 @@ int main(int argc, char** argv) {
   sq_app->add_option("dumps", sq.dumps, "LAMMPS text dumps (plain or .gz, globs allowed)")->required();
   sq_app->add_option("-o,--output", sq.output, "CSV table to write (one row per |q| bin)")->required();
   sq_app->add_option("--step", sq.step, "timestep of the frame (default: the first)");
-  sq_app->add_option("--qmax", sq.q_max, "largest |q| (1/length)")->check(CLI::PositiveNumber);
-  sq_app->add_option("--dq", sq.bin_width, "width of the |q| bins")->check(CLI::PositiveNumber);
+  sq_app->add_option("--qmax", sq.q_max, "largest |q| (1/length; default 20/r_L, r_L the largest radius)")->check(CLI::PositiveNumber);
+  sq_app->add_option("--dq", sq.bin_width, "width of the |q| bins (1/length; default 0.05/r_L)")->check(CLI::PositiveNumber);
   sq_app->add_option("--dim", sq.dimension, "2 or 3 (default: 2 when all z are equal)")->check(CLI::IsMember({0, 2, 3}));
   sq_app->add_option("--large-types", sq.large_types, "atom types of the large species (default 1)");
   sq_app->add_option("--small-types", sq.small_types, "atom types of the small species (default 2)");

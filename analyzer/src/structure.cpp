@@ -28,13 +28,16 @@ StructureResult analyse(const Frame& frame, const StructureOptions& options, Str
 
   core::ContactOrderKernel<Dim> kernel(options.degree);
   core::ContactTotals totals;
-  double virial = 0.0;
+  double virial = 0.0, energy = 0.0;
   if (per_atom) *per_atom = StructurePerAtom{};
   for (int i = 0; i < n; ++i) {
     const core::ParticleOrder order = kernel.particle(graph, species, i);
     totals.add_particle(species[i], order, rattler[i] != 0, core::live_contacts(graph, rattler, i));
     for (auto c = graph.begin(i); c != graph.end(i); ++c)
-      if (c->overlap > 0.0) virial += options.stiffness * c->overlap * c->distance;  // each pair twice
+      if (c->overlap > 0.0) {  // each pair twice
+        virial += options.stiffness * c->overlap * c->distance;
+        energy += 0.25 * options.stiffness * c->overlap * c->overlap;
+      }
     if (per_atom) {
       per_atom->order.push_back(order.all);
       per_atom->contacts.push_back(order.contacts);
@@ -52,6 +55,7 @@ StructureResult analyse(const Frame& frame, const StructureOptions& options, Str
   result.summary = core::summarize(totals);
   result.isostatic_excess = result.summary.z_rigid - 2.0 * Dim;
   result.pressure = 0.5 * virial / (Dim * box.measure());
+  result.energy = n > 0 ? energy / n : 0.0;
   return result;
 }
 
@@ -84,7 +88,7 @@ std::string time_text(double time) {  // empty when the dump did not say
 std::string structure_csv(const std::vector<StructureResult>& rows) {
   std::string csv =
       "step,time,phi,phi_hat,branch,n_L,n_S,Z,Z_L,Z_S,rigid_L,rigid_S,Z_rigid,Z_minus_Ziso,Q6,Q6_LL,Q6_SS,Q6_LS,Q6_SL,"
-      "contacts,pressure\n";
+      "contacts,pressure,energy\n";
   std::size_t densest = 0;
   for (std::size_t k = 0; k < rows.size(); ++k)
     if (rows[k].phi > rows[densest].phi) densest = k;
@@ -96,11 +100,11 @@ std::string structure_csv(const std::vector<StructureResult>& rows) {
     const core::ContactSummary& s = r.summary;
     std::snprintf(line, sizeof line,
                   "%lld,%s,%.17g,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                  "%.17g,%.17g,%.17g\n",
+                  "%.17g,%.17g,%.17g,%.17g\n",
                   static_cast<long long>(r.timestep), time_text(r.time).c_str(), r.phi, compression ? r.phi - phi_max : phi_max - r.phi,
                   compression ? "compression" : "decompression", s.n_large, s.n_small, s.z_mean, s.z_large, s.z_small,
                   s.rigid_large, s.rigid_small, s.z_rigid, r.isostatic_excess, s.q, s.q_ll, s.q_ss, s.q_ls, s.q_sl,
-                  s.contacts, r.pressure);
+                  s.contacts, r.pressure, r.energy);
     csv += line;
   }
   return csv;

@@ -45,13 +45,19 @@ class LammpsFrame : public ::testing::Test {
           "dump d all custom 100 " << scratch("default.dump") << " id type x y radius\n"
           "run 200\n"
           "print \"$(c_co[1]:%.17g) $(c_co[6]:%.17g) $(c_co[7]:%.17g) $(c_co[9]:%.17g) $(c_co[13]:%.17g)\" file "
-       << scratch("global.txt") << "\n";
+       << scratch("global.txt") << "\n"
+          // Stock pair harmonic/cut with k = k_n/2 and cutoffs r_i + r_j has energy ½ k_n δ² and
+          // force k_n δ per contact: its pe and virial pressure are the references for ours.
+          "pair_style harmonic/cut\npair_coeff 1 1 0.5 2.0\npair_coeff 1 2 0.5 1.73\npair_coeff 2 2 0.5 1.46\n"
+          "compute virial all pressure NULL virial\nthermo_style custom step pe c_virial\nrun 0\n"
+          "print \"$(pe:%.17g) $(c_virial:%.17g)\" file "
+       << scratch("stock.txt") << "\n";
     in.close();
     ASSERT_EQ(run(std::string(JAMVIB_LAMMPS_BINARY) + " -nocite -log none -screen none -in " + input), 0);
     std::remove(input.c_str());
   }
   static void TearDownTestSuite() {
-    for (const char* stem : {"plain.dump", "scaled.dump", "unwrapped.dump.gz", "default.dump", "global.txt"})
+    for (const char* stem : {"plain.dump", "scaled.dump", "unwrapped.dump.gz", "default.dump", "global.txt", "stock.txt"})
       std::remove(scratch(stem).c_str());
   }
 };
@@ -173,6 +179,14 @@ TEST_F(LammpsFrame, StructureEqualsThePluginCompute) {
   EXPECT_NEAR(result.summary.n_large, n_large, 1e-12);
   EXPECT_NEAR(result.summary.z_rigid, z_rigid, 1e-12);
   EXPECT_NEAR(result.isostatic_excess, z_rigid - 4.0, 1e-12);
+  // Energy per particle and virial pressure against stock harmonic/cut on the same frame
+  // (the dump keeps 17 digits, so only round-off separates them).
+  std::ifstream stock(scratch("stock.txt"));
+  double energy, pressure;
+  ASSERT_TRUE(stock >> energy >> pressure);
+  ASSERT_GT(energy, 0.0);
+  EXPECT_NEAR(result.energy, energy, 1e-12 * energy);
+  EXPECT_NEAR(result.pressure, pressure, 1e-12 * pressure);
 }
 
 namespace {

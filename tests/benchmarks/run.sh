@@ -287,3 +287,112 @@ if [[ -z "$only" || "dynmat" == *"$only"* ]]; then
     "$(date -u +%F)" "$agreement" "$flag" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
   echo "dynmat: ratio $ratio, agreement $agreement" >&2
 fi
+
+# MD timestep against error and run time (the default scene, N = 500 bidisperse): dt from
+# t_c/10 to t_c/200 (t_c = 1.635, the shortest, small–small contact time of the protocol's
+# gran/hooke), each with the same seeds. Per dt: φ_J and φ_uJ (jamvib jamming), KE/PE at
+# φ_max (thermo KE, elastic energy from jamvib structure) against the finest dt, and the
+# energy balance: the relative energy drift of the φ_max frame run at that dt without
+# dissipation or deformation (energy_drift.lmp); the MD loop time.
+if [[ -z "$only" || "timestep" == *"$only"* ]]; then
+  echo "benchmark: MD timestep sweep" >&2
+  t_c=1.635
+  if [ "$repeats" -ge 5 ]; then rate=1e-4; seeds=(12345 13345 14345 15345); else rate=1e-3; seeds=(12345 13345); fi
+  jamvib="$build/analyzer/jamvib"
+  sweep="$work/timestep.csv"
+  echo "divisor,dt,seed,seconds,phi_J,phi_uJ,ke_over_pe,energy_drift" > "$sweep"
+  for divisor in 10 20 50 100 200; do
+    dt=$(awk -v t="$t_c" -v k="$divisor" 'BEGIN {printf "%.6g", t / k}')
+    for seed in "${seeds[@]}"; do
+      run_dir="$work/md_${divisor}_$seed"
+      mkdir -p "$run_dir"
+      "$lmp" -nocite -screen none -log "$run_dir/log.lammps" -in "$root/inputs/protocol.lmp" -var dt "$dt" \
+        -var seed "$seed" -var rate "$rate" -var out "$run_dir" >/dev/null \
+        || { echo "run.sh: protocol failed at dt $dt: $(grep -m1 ERROR "$run_dir/log.lammps")" >&2; exit 1; }
+      seconds=$(awk '/^Loop time of/ {t += $4} END {print t}' "$run_dir/log.lammps")
+      "$jamvib" structure "$run_dir"/cycle.*.dump -o "$run_dir/structure.csv" --quiet
+      "$jamvib" jamming "$run_dir/structure.csv" -o "$run_dir/jamming.json" >/dev/null
+      densest=$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i} NR > 1 && $h["phi"] > best {best = $h["phi"]; s = $h["step"]} END {print s}' "$run_dir/structure.csv")
+      "$lmp" -nocite -screen none -log "$run_dir/drift.log" -in "$here/energy_drift.lmp" -var in "$run_dir/cycle.$densest.dump" \
+        -var step "$densest" -var dt "$dt" >/dev/null \
+        || { echo "run.sh: energy_drift.lmp failed at dt $dt: $(grep -m1 ERROR "$run_dir/drift.log")" >&2; exit 1; }
+      /usr/bin/python3 - "$run_dir" "$densest" "$divisor" "$dt" "$seed" "$seconds" >> "$sweep" <<'PY'
+import csv, json, sys
+import numpy as np
+run, densest, divisor, dt, seed, seconds = sys.argv[1:7]
+jam = json.load(open(f"{run}/jamming.json"))
+energy = {r["step"]: float(r["energy"]) for r in csv.DictReader(open(f"{run}/structure.csv"))}[densest]
+# Thermo blocks (one per run) of a LAMMPS log, as lists of rows by column name.
+def thermo(path):
+    blocks, header = [], None
+    for line in open(path):
+        words = line.split()
+        if words and words[0] == "Step":
+            header = words
+            blocks.append([])
+        elif header and words and words[0] == "Loop":
+            header = None
+        elif header and len(words) == len(header):
+            blocks[-1].append(dict(zip(header, map(float, words))))
+    return blocks
+# The cycle's KE line nearest the densest frame.
+cycle = [r for block in thermo(f"{run}/log.lammps") for r in block if "f_cycle" in r]
+ke = min(cycle, key=lambda r: abs(r["Step"] - int(densest)))["KinEng"]
+# The NVE run is the last block (the first, run 0, has no velocities yet).
+e = np.array([r["TotEng"] for r in thermo(f"{run}/drift.log")[-1]])
+balance = np.abs(e - e[0]).max() / abs(e[0])
+print(f"{divisor},{dt},{seed},{seconds},{jam['phi_J']['phi']},{jam['phi_uJ']['phi']},{ke / energy:.6g},{balance:.6g}")
+PY
+      rm -f "$run_dir"/cycle.*.dump
+      echo "  dt = t_c/$divisor, seed $seed: $(tail -1 "$sweep")" >&2
+    done
+  done
+  summary=$(/usr/bin/python3 - "$sweep" "$here/timestep_vs_error.png" <<'PY'
+# Chaos makes trajectories of different dt diverge whatever the integration error, so each
+# dt is a sample over the seeds: error = |mean(dt) − mean(finest)| ± the combined standard
+# error of the two means (the noise floor below which dt does not matter).
+import csv, sys
+from collections import defaultdict
+import numpy as np
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+rows = list(csv.DictReader(open(sys.argv[1])))
+by = defaultdict(list)
+for r in rows: by[int(r["divisor"])].append(r)
+def column(rs, k): return np.array([float(r[k]) for r in rs])
+def sem(x): return x.std(ddof=1) / np.sqrt(len(x)) if len(x) > 1 else float("nan")
+finest = max(by)
+stats = []
+for divisor in sorted(by):
+    s = dict(divisor=divisor, seconds=column(by[divisor], "seconds").mean(),
+             drift=column(by[divisor], "energy_drift").mean())
+    for key in ("phi_J", "phi_uJ", "ke_over_pe"):
+        x, ref = column(by[divisor], key), column(by[finest], key)
+        s[key] = x.mean()
+        s[key + "_error"] = x.mean() - ref.mean()
+        s[key + "_noise"] = np.hypot(sem(x), sem(ref)) if divisor != finest else sem(x)
+    stats.append(s)
+fig, ax = plt.subplots(1, 2, figsize=(10, 4.2))
+t = np.array([s["seconds"] for s in stats])
+for key, label in (("phi_J", "φ_J"), ("phi_uJ", "φ_uJ")):
+    ax[0].errorbar(t[:-1], [s[key + "_error"] for s in stats[:-1]], yerr=[s[key + "_noise"] for s in stats[:-1]],
+                   marker="o", capsize=3, label=label + " ± seed noise")
+ax[0].set_xscale("log"); ax[0].axhline(0.0, color="gray", lw=0.8)
+for s in stats[:-1]: ax[0].annotate(f"t_c/{s['divisor']}", (s["seconds"], s["phi_J_error"]), fontsize=7)
+ax[0].set_xlabel("MD loop time [s]"); ax[0].set_ylabel(f"mean over seeds − mean at dt = t_c/{finest}")
+ax[0].legend(fontsize=8)
+ax[1].loglog(t, [s["drift"] for s in stats], "s-", color="C3")
+for s in stats: ax[1].annotate(f"t_c/{s['divisor']}", (s["seconds"], s["drift"]), fontsize=7)
+ax[1].set_xlabel("MD loop time [s]"); ax[1].set_ylabel("max |E(t) − E(0)| / E(0), no dissipation")
+fig.suptitle(f"protocol timestep: error vs run time (N = 500 bidisperse, {len(by[finest])} seeds)", fontsize=10)
+fig.tight_layout(); fig.savefig(sys.argv[2], dpi=110)
+print("; ".join(f"t_c/{s['divisor']}: {s['seconds']:.3g} s, dphi_J {s['phi_J_error']:+.1e} ± {s['phi_J_noise']:.0e}, "
+                f"dphi_uJ {s['phi_uJ_error']:+.1e} ± {s['phi_uJ_noise']:.0e}, KE/PE {s['ke_over_pe']:.2g} ± "
+                f"{s['ke_over_pe_noise']:.0e}, drift {s['drift']:.1e}" for s in stats))
+PY
+)
+  printf '| %s | MD timestep sweep (protocol, rate %s, %s seed(s); errors against dt = t_c/200; energy drift without dissipation at phi_max): %s; plot tests/benchmarks/timestep_vs_error.png | `tests/benchmarks/run.sh%s --only timestep` | 500 | - | %s | - | - | - |\n' \
+    "$(date -u +%F)" "$rate" "${#seeds[@]}" "$summary" "$flag" "$machine" >> "$results"
+  echo "timestep sweep: $summary" >&2
+fi

@@ -95,3 +95,16 @@ TEST(StructureFactor, MatchesDirectTrigonometricSum3d) {
     EXPECT_NEAR(s.s_mix[b], mix[b] / count[b], 1e-10);
   }
 }
+
+// A q range whose grid could not be stored (here 1e6 box lengths per 1/q) is a clear
+// refusal naming q_max, not an allocation failure.
+TEST(StructureFactor, RefusesAGridTooLargeToStore) {
+  const std::vector<Eigen::Vector2d> x = {Eigen::Vector2d(1.0, 1.0), Eigen::Vector2d(2.0, 3.0)};
+  const std::vector<int> species = {kLarge, kSmall};
+  try {
+    structure_factor<2>(x, species, Eigen::Vector2d(5e7, 5e7), 20.0, 0.05);
+    FAIL() << "no refusal";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("lower q_max"), std::string::npos) << error.what();
+  }
+}

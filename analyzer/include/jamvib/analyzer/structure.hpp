@@ -1,7 +1,7 @@
 #pragma once
 // The seed paper's Fig. 1 quantities of one frame, from the same core kernels as the
 // plugin's compute contactorder/atom: contacts, rattlers, n_q, ⟨Z_q⟩, Q_L with species
-// partials, the isostatic excess and the pressure of the linear contact law f = k_n δ.
+// partials, the isostatic excess, and the pressure and elastic energy of the linear contact law f = k_n δ.
 
 #include <vector>
 
@@ -28,6 +28,7 @@ struct StructureResult {
   core::ContactSummary summary;
   double isostatic_excess = 0.0;     // ⟨Z⟩ of the rigid network − 2d (frictionless isostaticity)
   double pressure = 0.0;             // (1/(d V)) Σ_contacts k_n δ r
+  double energy = 0.0;               // elastic energy per particle (1/N) Σ_contacts ½ k_n δ²
 };
 
 // Per-atom values in frame order, as the plugin compute's per-atom array.

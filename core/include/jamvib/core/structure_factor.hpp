@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <stdexcept>
 #include <vector>
 
@@ -36,6 +37,23 @@ StructureFactor structure_factor(const std::vector<Eigen::Matrix<double, Dim, 1>
   const std::size_t n = positions.size();
   if (n == 0) throw std::invalid_argument("structure factor: no particles");
   if (!(q_max > 0.0) || !(bin_width > 0.0)) throw std::invalid_argument("structure factor: q_max and bin width must be positive");
+  // The grid of q = 2π m / L up to q_max grows as (q_max L)^d; refuse sizes that could not
+  // be stored or summed in reasonable time rather than fail in the allocator.
+  constexpr double kMostWavevectors = 1e10, kMostPowers = 5e8;
+  double lattice_points = 1.0, table = 0.0;
+  for (int d = 0; d < Dim; ++d) {
+    const double reach = std::floor(q_max * box_length[d] / (2.0 * pi));
+    lattice_points *= 2.0 * reach + 1.0;
+    table += static_cast<double>(n) * (reach + 1.0);
+  }
+  if (lattice_points > kMostWavevectors || table > kMostPowers) {
+    char message[320];
+    std::snprintf(message, sizeof message,
+                  "structure factor: q_max = %g over a box of length %g needs %.3g wavevectors and %.3g phase factors "
+                  "(at most %.0e and %.0e); lower q_max",
+                  q_max, box_length.maxCoeff(), lattice_points, table, kMostWavevectors, kMostPowers);
+    throw std::invalid_argument(message);
+  }
   std::array<int, Dim> n_max{};
   for (int d = 0; d < Dim; ++d) n_max[d] = static_cast<int>(std::floor(q_max * box_length[d] / (2.0 * pi)));
   const int bins = static_cast<int>(std::ceil(q_max / bin_width));
