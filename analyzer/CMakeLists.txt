@@ -12,6 +12,7 @@ add_library(jamvib_analyzer
   src/dynamical_matrix.cpp
   src/frames.cpp
   src/jamming.cpp
+  src/kpm.cpp
   src/nonaffine.cpp
   src/output.cpp
   src/structure.cpp

@@ -124,7 +124,7 @@ def fig3(results, systems):
             path = os.path.join(results, name, f"modes.{step}.dos.csv")
             if not step or not os.path.exists(path):
                 continue
-            bins = [b for b in table(path) if int(b["count"]) > 0 and b["complete"] == "1"]
+            bins = [b for b in table(path) if float(b["count"]) > 0 and b["complete"] == "1"]
             omega = [number(b["omega"]) for b in bins]
             g = [number(b["g"]) for b in bins]
             phi = next((number(r["phi"]) for r in rows if r["step"] == step), math.nan)

@@ -317,13 +317,16 @@ void add_modes(CLI::App& app, ModesCommand& command) {
   sub->add_option("-o,--output", command.output,
                   "output prefix: PREFIX.csv (one row per frame), PREFIX.json, PREFIX.<step>.{dos,eigenvalues,modes}.csv")
       ->required();
-  sub->add_option("--method", command.method, "auto, dense, lowest, window, inertia or target (default auto)")
-      ->check(CLI::IsMember({"auto", "dense", "lowest", "window", "inertia", "target"}));
+  sub->add_option("--method", command.method, "auto, dense, lowest, window, inertia, target or kpm (default auto)")
+      ->check(CLI::IsMember({"auto", "dense", "lowest", "window", "inertia", "target", "kpm"}));
   sub->add_option("--nev", o.count, "lowest/target: number of modes K; auto: lowest modes beside the counts (0: none)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--target-omega", o.target_omega, "target: frequency the modes are nearest to (default 0.05)");
   sub->add_option("--window", command.window, "window: omega_a omega_b")->expected(2);
   sub->add_option("--bins", o.bins, "DOS bins (default 40)")->check(CLI::PositiveNumber);
+  sub->add_option("--kpm-moments", o.kpm_moments, "kpm: Chebyshev moments, even (default 1024)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--kpm-probes", o.kpm_probes, "kpm: random probe vectors (default 8)")->check(CLI::PositiveNumber);
   sub->add_flag("--linear", command.linear, "linear DOS bins (default logarithmic)");
   sub->add_option("--omega-min", o.omega_min, "lowest DOS edge (default 1e-3 omega_max, 0 with --linear)");
   sub->add_option("--omega-max", o.omega_max, "highest DOS edge (default sqrt(||D||_inf): above every mode)");

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/kpm.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
 
 namespace jamvib {
@@ -208,8 +209,9 @@ ModesMethod parse_modes_method(const std::string& name) {
   if (name == "lowest") return ModesMethod::Lowest;
   if (name == "window") return ModesMethod::Window;
   if (name == "inertia") return ModesMethod::Inertia;
+  if (name == "kpm") return ModesMethod::Kpm;
   if (name == "target") return ModesMethod::Target;
-  throw UsageError("unknown method '" + name + "' (expected auto, dense, lowest, window, inertia or target)");
+  throw UsageError("unknown method '" + name + "' (expected auto, dense, lowest, window, inertia, target or kpm)");
 }
 
 const char* method_name(ModesMethod method) {
@@ -219,6 +221,7 @@ const char* method_name(ModesMethod method) {
     case ModesMethod::Lowest: return "lowest";
     case ModesMethod::Window: return "window";
     case ModesMethod::Inertia: return "inertia";
+    case ModesMethod::Kpm: return "kpm";
     case ModesMethod::Target: return "target";
   }
   return "?";
@@ -226,7 +229,8 @@ const char* method_name(ModesMethod method) {
 
 double DosHistogram::density(std::size_t bin) const {
   const double width = edges[bin + 1] - edges[bin];
-  return nonzero_modes > 0 && width > 0.0 ? static_cast<double>(counts[bin]) / (static_cast<double>(nonzero_modes) * width) : 0.0;
+  const double count = expected.empty() ? static_cast<double>(counts[bin]) : expected[bin];
+  return nonzero_modes > 0 && width > 0.0 ? count / (static_cast<double>(nonzero_modes) * width) : 0.0;
 }
 
 AlphaFit fit_alpha(const std::vector<double>& omega, const std::vector<std::int64_t>& increments, std::int64_t base,
@@ -478,10 +482,47 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       }
       break;
     }
+    case ModesMethod::Kpm: {
+      KpmRequest request;
+      request.moments = options.kpm_moments;
+      request.probes = options.kpm_probes;
+      request.deflation = dynamical.translations();
+      const KpmMoments moments = kpm_moments(matrix, request);
+      result.seconds_solve = since(started);
+      result.kpm_moments = request.moments;
+      result.kpm_probes = request.probes;
+      result.kpm_products = moments.products;
+      result.kpm_lower = moments.lower;
+      result.kpm_upper = moments.upper;
+      result.kpm_omega_resolution = std::sqrt(moments.resolution());
+      result.zero_modes = -1;
+      result.negative_modes = -1;
+      // The translations are projected out; every other mode counts as nonzero.
+      dos.nonzero_modes = result.dofs - static_cast<std::int64_t>(request.deflation.size());
+      const std::size_t bins = dos.edges.size() - 1;
+      dos.counts.resize(bins);
+      dos.expected.resize(bins);
+      dos.expected_error.resize(bins);
+      dos.complete.assign(bins, 1);
+      auto lambda = [](double omega) { return omega * omega; };
+      for (std::size_t b = 0; b < bins; ++b) {
+        dos.expected[b] = kpm_count(moments, lambda(dos.edges[b]), lambda(dos.edges[b + 1]));
+        dos.expected_error[b] = kpm_count_error(moments, lambda(dos.edges[b]), lambda(dos.edges[b + 1]));
+        dos.counts[b] = std::llround(dos.expected[b]);
+      }
+      dos.below = std::llround(kpm_count(moments, moments.lower, lambda(dos.edges.front())));
+      dos.above = std::llround(kpm_count(moments, lambda(dos.edges.back()), moments.upper));
+      result.method_reason = "kernel polynomial method, " + std::to_string(request.moments) + " moments, " +
+                             std::to_string(request.probes) + " probes: an estimate, resolving omega above " +
+                             std::to_string(result.kpm_omega_resolution);
+      result.alpha.note = "not fitted: the KPM density is smoothed below omega " +
+                          std::to_string(result.kpm_omega_resolution) + ", where alpha lives";
+      break;
+    }
     case ModesMethod::Auto: break;  // resolved above
   }
 
-  if (options.matrix.remove_rattlers && result.zero_modes != d)
+  if (options.matrix.remove_rattlers && result.zero_modes >= 0 && result.zero_modes != d)
     result.warnings.push_back(std::to_string(result.zero_modes) + " zero modes after rattler removal, expected " +
                               std::to_string(d) + " (the rigid translations): the contact network is floppy");
   if (result.negative_modes > 0)

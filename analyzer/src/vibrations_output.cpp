@@ -63,13 +63,16 @@ std::string eigenvalues_csv(const ModesResult& r) {
 }
 
 std::string dos_csv(const ModesResult& r) {
-  std::string csv = "omega_lo,omega_hi,omega,count,g,complete\n";
+  // count is exact, or for kpm the estimate with its sampling error count_error.
+  std::string csv = "omega_lo,omega_hi,omega,count,g,complete,count_error\n";
   const DosHistogram& dos = r.dos;
   for (std::size_t b = 0; b + 1 < dos.edges.size(); ++b) {
     const double lo = dos.edges[b], hi = dos.edges[b + 1];
     const double centre = lo > 0.0 && hi / lo > 1.0 + 1e-12 && dos.edges.front() > 0.0 ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
-    csv += number(lo) + "," + number(hi) + "," + number(centre) + "," + std::to_string(dos.counts[b]) + "," +
-           number(dos.density(b)) + "," + (dos.complete[b] ? "1" : "0") + "\n";
+    const bool estimated = !dos.expected.empty();
+    csv += number(lo) + "," + number(hi) + "," + number(centre) + "," +
+           (estimated ? number(dos.expected[b]) : std::to_string(dos.counts[b])) + "," + number(dos.density(b)) + "," +
+           (dos.complete[b] ? "1" : "0") + "," + (estimated ? number(dos.expected_error[b]) : "0") + "\n";
   }
   return csv;
 }
@@ -164,6 +167,16 @@ std::string modes_json(const ModesResult& r) {
                   {"below", r.dos.below},
                   {"above", r.dos.above},
                   {"normalisation", "g = count / (nonzero_modes * bin width)"}};
+  if (r.kpm_moments > 0)
+    out["kpm"] = {{"moments", r.kpm_moments},
+                  {"probes", r.kpm_probes},
+                  {"matrix_vector_products", r.kpm_products},
+                  {"spectral_bounds", {r.kpm_lower, r.kpm_upper}},
+                  {"bounds_from", "Gershgorin discs"},
+                  {"kernel", "Jackson"},
+                  {"omega_resolution", r.kpm_omega_resolution},
+                  {"deflated", "rigid translations"},
+                  {"zero_and_negative_modes", "not counted (-1)"}};
   return out.dump(2);
 }
 

@@ -97,5 +97,6 @@ expect_error "GiB" modes "$work/a.dump" -o "$work/bad3" --method dense --memory-
 expect_error "unknown-option" modes "$work/a.dump" -o "$work/bad4" --unknown-option
 expect_error "no such dump file" modes "$work/missing.dump" -o "$work/bad5"
 expect_error "method" modes "$work/a.dump" -o "$work/bad6" --method qr
+expect_error "kpm-moments must be even" modes "$work/a.dump" -o "$work/bad7" --method kpm --kpm-moments 101
 ls "$work" | grep -q '^bad' && fail "a failed run left output: $(ls "$work" | grep '^bad')"
 echo "modes CLI: all checks passed"

@@ -8,7 +8,9 @@
 #include <cmath>
 #include <vector>
 
+#include "jamvib/analyzer/dynamical_matrix.hpp"
 #include "jamvib/analyzer/frames.hpp"
+#include "jamvib/analyzer/kpm.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
 #include "jamvib/analyzer/vibrations.hpp"
 #include "petsc_environment.h"
@@ -135,4 +137,76 @@ TEST(FloppyPacking, ZeroModesCountedExactly) {
   EXPECT_EQ(inertia.dos.counts, dense.dos.counts);
   const jamvib::ModesResult removed = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options_for(jamvib::ModesMethod::Auto));
   EXPECT_LT(removed.dofs, dense.dofs);
+}
+
+// The kernel polynomial method against the dense spectrum. (1) Its stochastic moments are
+// unbiased trace estimates: with R Rademacher probes, μ̂_n − μ_n has standard deviation
+// at most √(2 ‖P T_n P‖_F² / R) ≤ √(2 (dofs − d) / R) (Hutchinson), so every moment
+// lies within 5 of those. (2) With exact moments, the Jackson kernel (positive, of width
+// σ ≈ π/M in x) smears each eigenvalue by a few σ only: the cumulative count at λ lies
+// between the exact counts at λ ∓ 6σ, up to the kernel's Gaussian tail. (3) End to end,
+// the DOS bins above the resolution follow the dense ones within those bounds.
+TEST(JammedPacking, KernelPolynomialMethodIsUnbiasedAndResolvesWhatItClaims) {
+  const jamvib::Frame frame = read_frame(JAMVIB_JAMMED_DUMP);
+  const jamvib::ModesResult dense = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options_for(jamvib::ModesMethod::Dense));
+  const std::vector<double>& all = dense.solution.eigenvalues;
+  ASSERT_EQ(dense.zero_modes, 2);
+  const std::vector<double> nonzero(all.begin() + 2, all.end());
+  const jamvib::DynamicalMatrix dynamical(PETSC_COMM_WORLD, frame, jamvib::DynamicalMatrixOptions{});
+  jamvib::KpmRequest request;
+  request.moments = 256;
+  request.probes = 16;
+  request.deflation = dynamical.translations();
+  const jamvib::KpmMoments moments = jamvib::kpm_moments(dynamical.matrix(), request);
+  ASSERT_EQ(moments.products, request.probes * request.moments / 2);
+  // Gershgorin really bounds the spectrum.
+  EXPECT_LT(moments.lower, all.front());
+  EXPECT_GT(moments.upper, all.back());
+  const double centre = 0.5 * (moments.upper + moments.lower), half = 0.5 * (moments.upper - moments.lower);
+  jamvib::KpmMoments exact = moments;
+  const double bound = 5.0 * std::sqrt(2.0 * static_cast<double>(nonzero.size()) / request.probes);
+  for (int n = 0; n < request.moments; ++n) {
+    double mu = 0.0;
+    for (double lambda : nonzero) mu += std::cos(n * std::acos((lambda - centre) / half));
+    exact.mu[n] = mu;
+    EXPECT_NEAR(moments.mu[n], mu, bound) << "moment " << n;
+  }
+  // Every nonzero mode is counted once over the whole range.
+  EXPECT_NEAR(jamvib::kpm_count(exact, moments.lower, moments.upper), static_cast<double>(nonzero.size()),
+              1e-9 * nonzero.size());
+  auto exact_below = [&](double lambda) {
+    return static_cast<double>(std::lower_bound(nonzero.begin(), nonzero.end(), lambda) - nonzero.begin());
+  };
+  const double width = 6.0 * M_PI / request.moments * half;  // 6σ in λ
+  for (int k = 1; k < 40; ++k) {
+    const double lambda = moments.lower + (moments.upper - moments.lower) * k / 40.0;
+    const double smoothed = jamvib::kpm_count(exact, moments.lower, lambda);
+    EXPECT_GE(smoothed, exact_below(lambda - width) - 0.05) << "lambda " << lambda;
+    EXPECT_LE(smoothed, exact_below(lambda + width) + 0.05) << "lambda " << lambda;
+  }
+
+  // End to end: `kpm` bins within the smoothing bounds widened by 5 sampling errors.
+  jamvib::ModesOptions options = options_for(jamvib::ModesMethod::Kpm);
+  options.kpm_moments = 256;
+  options.kpm_probes = 16;
+  const jamvib::ModesResult kpm = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options);
+  EXPECT_EQ(kpm.method, "kpm");
+  EXPECT_EQ(kpm.zero_modes, -1);
+  EXPECT_FALSE(kpm.alpha.valid);
+  EXPECT_EQ(kpm.dos.nonzero_modes, static_cast<std::int64_t>(nonzero.size()));
+  EXPECT_NEAR(kpm.kpm_omega_resolution, std::sqrt(moments.resolution()), 1e-12);
+  ASSERT_EQ(kpm.dos.expected.size(), dense.dos.counts.size());
+  double checked = 0;
+  for (std::size_t b = 0; b < kpm.dos.expected.size(); ++b) {
+    const double lo = kpm.dos.edges[b] * kpm.dos.edges[b], hi = kpm.dos.edges[b + 1] * kpm.dos.edges[b + 1];
+    // The bin's count is a trace of f(Ã) with 0 ≤ f ≤ 1 (a positive kernel smoothing an
+    // indicator), so its Hutchinson variance is at most 2 Σ_k f(x_k)² / R ≤ 2 (widest count) / R.
+    const double widest = exact_below(hi + width) - exact_below(lo - width);
+    const double sampling = 5.0 * std::sqrt(2.0 * (widest + 1.0) / options.kpm_probes);
+    EXPECT_GE(kpm.dos.expected[b], exact_below(hi - width) - exact_below(lo + width) - sampling) << "bin " << b;
+    EXPECT_LE(kpm.dos.expected[b], widest + sampling) << "bin " << b;
+    EXPECT_GE(kpm.dos.expected_error[b], 0.0);
+    checked += dense.dos.counts[b];
+  }
+  EXPECT_GT(checked, 0.9 * nonzero.size());
 }

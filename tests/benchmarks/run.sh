@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # jamvib benchmarks: each one runs jamvib and its peer alternately (A B A B ...) in the
-# same conditions, reports the median and min–max of the loop times and their ratio,
-# and appends a row to tests/benchmarks/RESULTS.md.
+# same conditions and reports the median and min–max of the times and their ratio, or
+# an error against run time, as one row of tests/benchmarks/RESULTS.md.
 #
 #   tests/benchmarks/run.sh [--quick] [--only WORD] [--build DIR]
-#   --only WORD runs the benchmarks whose title contains WORD (e.g. nonaffine, modes,
-#   scaling, tolerance, dynmat).
+#   Without --only, every benchmark runs and RESULTS.md is written afresh (about an hour;
+#   --quick: 3 rounds, shorter runs, no 10^6 scaling point, about 20 minutes). --only WORD
+#   runs one benchmark and appends its row: deform/cosine, hexorder, contact/atom,
+#   nonaffine, sq, structure, modes, scaling, tolerance, dynmat, timestep, dos.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -39,14 +41,19 @@ stats() {  # values... -> "median min max"
   printf '%s\n' "$@" | sort -g | awk '{v[NR]=$1} END {m = NR%2 ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2; print m, v[1], v[NR]}'
 }
 
-machine="$(nproc) cores, $(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1)"
+blas=$("$build/analyzer/jamvib" info 2>/dev/null | /usr/bin/python3 -c 'import json, sys; import os; p = json.load(sys.stdin)["blas_lapack"]; print(os.path.basename(os.path.dirname(p)) + "/" + os.path.basename(p))' 2>/dev/null || echo unknown)
+machine="$(nproc) cores, $(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1), BLAS $blas"
+# A whole run writes RESULTS.md afresh (into a scratch copy, moved into place only when
+# every benchmark has finished); --only appends its rows to the existing file.
 results="$here/RESULTS.md"
-[ -f "$results" ] || printf '# jamvib benchmark results\n\nEach row: jamvib vs its peer, run alternately (A B A B …) in one session; median and min–max of the loop times; ratio = median(jamvib)/median(peer). Where a baseline is named, both times have the median baseline (the MD alone) subtracted, so the ratio compares the analyses themselves. Absolute times are indicative only (shared machine).\n\n| date | benchmark | command | N | steps | machine | jamvib median [min–max] s | peer median [min–max] s | ratio |\n|---|---|---|---|---|---|---|---|---|\n' > "$results"
+[ -z "$only" ] && results="$work/RESULTS.md"
+[ -f "$results" ] || printf '# jamvib benchmark results\n\nWritten by `tests/benchmarks/run.sh` (all rows; `--quick` for a few-minute variant with 3 rounds, `--only WORD` appends the rows of one benchmark). Each row says what was timed and how. Peer rows: jamvib and its peer run alternately (A B A B …) in one session; median and min–max of the rounds; ratio = median(jamvib)/median(peer), below 1 when jamvib is faster. Where a baseline is named, both times have the median baseline (the MD alone) subtracted, so the ratio compares the analyses themselves. Absolute times are indicative only (shared machine, 2 cores).\n\n| date | benchmark | command | N | steps | machine | jamvib median [min–max] s | peer median [min–max] s | ratio |\n|---|---|---|---|---|---|---|---|---|\n' > "$results"
 flag=$( [ "$steps" != 10000 ] && echo ' --quick' || true)
 
-# compare TITLE INPUT OURS PEER [BASELINE]: alternate OURS and PEER (and BASELINE) runs.
+# compare WORD TITLE INPUT OURS PEER [BASELINE]: alternate OURS and PEER (and BASELINE)
+# runs; WORD is the --only word that selects this benchmark alone.
 compare() {
-  local title=$1 input=$2 a=$3 b=$4 base=${5:-}
+  local word=$1 title=$2 input=$3 a=$4 b=$5 base=${6:-}
   [[ -z "$only" || "$title" == *"$only"* ]] || return 0
   echo "benchmark: $title ($repeats rounds, $steps steps)" >&2
   local ours=() peer=() baseline=()
@@ -66,21 +73,21 @@ compare() {
   read -r pm pmin pmax < <(stats "${peer[@]}")
   local ratio
   ratio=$(awk -v a="$om" -v b="$pm" 'BEGIN {printf "%.3f", a/b}')
-  printf '| %s | %s | `tests/benchmarks/run.sh%s` | 3000 | %s | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
-    "$(date -u +%F)" "$title" "$flag" "$steps" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
+  printf '| %s | %s; LAMMPS loop times | `tests/benchmarks/run.sh%s --only %s` | 3000 | %s | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
+    "$(date -u +%F)" "$title" "$flag" "$word" "$steps" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
   echo "$title: ratio $ratio (medians $om s vs $pm s)" >&2
 }
 
-compare "fix deform/cosine vs fix deform variable" "$here/deform_cosine.lmp" cosine stock
-compare "compute contactorder/atom vs hexorder/atom (nnn 6), every step" "$here/contactorder.lmp" contactorder hexorder none
-compare "compute contactorder/atom vs contact/atom, every step" "$here/contactorder.lmp" contactorder contact none
-compare "compute nonaffine/atom vs fix nonaffine/displacement d2min, every step" "$here/nonaffine.lmp" nonaffine stock none
+compare deform/cosine "fix deform/cosine vs fix deform variable" "$here/deform_cosine.lmp" cosine stock
+compare hexorder "compute contactorder/atom vs hexorder/atom (nnn 6), every step" "$here/contactorder.lmp" contactorder hexorder none
+compare contact/atom "compute contactorder/atom vs contact/atom, every step" "$here/contactorder.lmp" contactorder contact none
+compare nonaffine "compute nonaffine/atom vs fix nonaffine/displacement d2min, every step" "$here/nonaffine.lmp" nonaffine stock none
 
 # S(q) of a 3000-disc frame up to q_max = 20/r_L: recurrences vs the direct cos/sin sum.
-if [[ -z "$only" || "sq" == *"$only"* || "structure factor" == *"$only"* ]]; then
+if [[ -z "$only" || "sq" == *"$only"* ]]; then
   echo "benchmark: S(q) recurrences vs direct sum" >&2
   read -r n om omin omax pm pmin pmax ratio worst < <("$build/tests/bench_structure_factor" 3000 "$repeats")
-  printf '| %s | S(q) to q_max = 20/r_L: jamvib recurrences vs direct cos/sin sum (max |ΔS| %s) | `tests/benchmarks/run.sh%s` | %s | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
+  printf '| %s | S(q) to q_max = 20/r_L: jamvib recurrences vs direct cos/sin sum (max |ΔS| %s); in-process timers of bench_structure_factor, alternated | `tests/benchmarks/run.sh%s --only sq` | %s | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
     "$(date -u +%F)" "$worst" "$flag" "$n" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
   echo "S(q): ratio $ratio (medians $om s vs $pm s, max |dS| $worst)" >&2
 fi
@@ -103,7 +110,7 @@ if [[ -z "$only" || "structure" == *"$only"* ]]; then
     done
     read -r m mn mx < <(stats "${times[@]}")
     rate=$(awk -v f="$copies" -v t="$m" 'BEGIN {printf "%.3g", f / t}')
-    printf '| %s | jamvib structure (read + contacts + rattlers + Q6 partials), %s frame(s): %s frames/s | `tests/benchmarks/run.sh%s` | %s | - | %s | %.4g [%.4g–%.4g] | - | - |\n' \
+    printf '| %s | jamvib structure (read + contacts + rattlers + Q6 partials), %s frame(s): %s frames/s; wall time of the process | `tests/benchmarks/run.sh%s --only structure` | %s | - | %s | %.4g [%.4g–%.4g] | - | - |\n' \
       "$(date -u +%F)" "$copies" "$rate" "$flag" "$n" "$machine" "$m" "$mn" "$mx" >> "$results"
     echo "structure N=$n: $rate frames/s (median $m s for $copies frames)" >&2
     rm -f "$work"/frames$n*.dump
@@ -143,7 +150,7 @@ if [[ -z "$only" || "modes" == *"$only"* ]]; then
     read -r pm pmin pmax < <(stats "${theirs[@]}")
     local ratio
     ratio=$(awk -v a="$om" -v b="$pm" 'BEGIN {printf "%.3f", a/b}')
-    printf '| %s | %s | `tests/benchmarks/run.sh%s` | 3000 | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
+    printf '| %s | %s; each side'"'"'s in-process solve time, the peer on the matrix jamvib exported | `tests/benchmarks/run.sh%s --only modes` | 3000 | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
       "$(date -u +%F)" "$title" "$flag" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
     echo "$title: ratio $ratio (medians $om s vs $pm s)" >&2
   }
@@ -168,38 +175,63 @@ print('%.1e' % (np.abs(a - b[:len(a)]).max() / np.abs(b).max()))"
   read -r im imin imax < <(stats "${times[@]}")
   same=$(cmp -s <(cut -d, -f1-5 "$work/dense.dos.csv") <(cut -d, -f1-5 "$work/ours.$step.dos.csv") && echo identical || echo DIFFERENT)
   ratio=$(awk -v a="$im" -v b="$dense_solve" 'BEGIN {printf "%.3f", a/b}')
-  printf '| %s | jamvib modes --method inertia (40 bins, exact counts) vs --method dense; bin counts %s | `tests/benchmarks/run.sh%s` | 3000 | - | %s | %.4g [%.4g–%.4g] | %.4g (last dense run) | %s |\n' \
+  printf '| %s | jamvib modes --method inertia (40 bins, exact counts) vs --method dense; bin counts %s; solve + counts timers of each | `tests/benchmarks/run.sh%s --only modes` | 3000 | - | %s | %.4g [%.4g–%.4g] | %.4g (last dense run) | %s |\n' \
     "$(date -u +%F)" "$same" "$flag" "$machine" "$im" "$imin" "$imax" "$dense_solve" "$ratio" >> "$results"
   echo "inertia vs dense: ratio $ratio, bins $same" >&2
 fi
 
-# Scaling of inertia (4 bins) and lowest (K = 100) with N on a jittered crystal (rigid:
-# 2 zero modes), 1 and 2 ranks; the exponent of time against N by least squares.
+# Scaling of the analyzer's stages with N on a jittered crystal (rigid: only the d
+# translations are zero modes), on 1 and 2 ranks: 2d at N = 10^3 … 10^5 (--quick) or
+# … 10^6, and one 3d point (fcc, N = 32000). Methods: inertia (4 bins: exact counts),
+# lowest (K = 100; up to 10^5 sites: at 10^6 one solve takes ~15 minutes) and kpm
+# (512 moments, 4 probes). Per run: assembly and solve (+ counts) from the analyzer's own
+# timers, the whole process's wall time and peak resident memory per rank (GNU time, one
+# per rank); the exponent of solve time against dofs by least squares in log–log.
 if [[ -z "$only" || "scaling" == *"$only"* ]]; then
   sizes=(1000 10000 100000)
   [ "$repeats" -ge 5 ] && sizes+=(1000000)
   mpiexec=$(sed -n 's/^MPIEXEC_EXECUTABLE:FILEPATH=//p' "$build/CMakeCache.txt")
-  for method in inertia lowest; do
+  crystal() {  # N DIM -> path of the crystal dump (made once)
+    local file="$work/crystal$1d$2.dump"
+    [ -f "$file" ] || (cd "$work" && "$lmp" -nocite -screen none -log none -in "$here/crystal.lmp" -var N "$1" \
+      -var dim "$2" -var out "crystal$1d$2" >/dev/null)
+    echo "$file"
+  }
+  scale_run() {  # METHOD RANKS DUMP -> "dofs assembly solve wall peak_MiB_per_rank"
+    rm -f "$work/rss"
+    "$mpiexec" -n "$2" --oversubscribe --allow-run-as-root /usr/bin/time -f "%e %M" -a -o "$work/rss" \
+      "$build/analyzer/jamvib" modes "$3" -o "$work/scale" --method "$1" --bins 4 --nev 100 \
+      --kpm-moments 512 --kpm-probes 4 --quiet
+    awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i}
+             NR == 2 {printf "%s %s %s ", $h["dofs"], $h["seconds_assembly"], $h["seconds_solve"] + $h["seconds_counts"]}' "$work/scale.csv"
+    awk '{if ($1 > w) w = $1; if ($2 > m) m = $2} END {printf "%s %.0f\n", w, m / 1024}' "$work/rss"
+  }
+  for method in inertia lowest kpm; do
     for ranks in 1 2; do
       points=()
       for n in "${sizes[@]}"; do
         [ "$method" = lowest ] && [ "$n" -gt 100000 ] && continue
-        (cd "$work" && "$lmp" -nocite -screen none -log none -in "$here/crystal.lmp" -var N "$n" -var out crystal >/dev/null)
-        "$mpiexec" -n "$ranks" --oversubscribe --allow-run-as-root "$build/analyzer/jamvib" modes "$work/crystal.dump" \
-          -o "$work/scale" --method "$method" --bins 4 --nev 100 --quiet
-        t=$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i} NR == 2 {print $h["seconds_solve"] + $h["seconds_counts"]}' "$work/scale.csv")
-        dofs=$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i} NR == 2 {print $h["dofs"]}' "$work/scale.csv")
-        points+=("$dofs $t")
-        echo "  $method, $ranks rank(s): $dofs dofs in $t s" >&2
+        points+=("$(scale_run "$method" "$ranks" "$(crystal "$n" 2)")")
+        echo "  $method, $ranks rank(s): ${points[-1]} (dofs assembly solve wall MiB)" >&2
       done
-      fit=$(printf '%s\n' "${points[@]}" | awk '{x = log($1); y = log($2); sx += x; sy += y; sxx += x*x; sxy += x*y; n++}
+      fit=$(printf '%s\n' "${points[@]}" | awk '{x = log($1); y = log($3); sx += x; sy += y; sxx += x*x; sxy += x*y; n++}
         END {printf "%.2f", (n*sxy - sx*sy) / (n*sxx - sx*sx)}')
-      list=$(printf '%s\n' "${points[@]}" | awk '{printf "%s%d dofs: %.3g s", (NR > 1 ? "; " : ""), $1, $2}')
-      printf '| %s | scaling of jamvib modes --method %s on %s rank(s): time ~ dofs^%s (%s) | `tests/benchmarks/run.sh%s` | - | - | %s | - | - | - |\n' \
-        "$(date -u +%F)" "$method" "$ranks" "$fit" "$list" "$flag" "$machine" >> "$results"
+      list=$(printf '%s\n' "${points[@]}" | awk '{printf "%s%d dofs: solve %.3g s, assembly %.3g s, wall %.3g s, %d MiB/rank", (NR > 1 ? "; " : ""), $1, $3, $2, $4, $5}')
+      printf '| %s | scaling of jamvib modes --method %s, 2d crystal, %s rank(s): solve time ~ dofs^%s (%s); times from the analyzer'"'"'s timers, wall and peak RSS from GNU time | `tests/benchmarks/run.sh%s --only scaling` | %s–%s | - | %s | - | - | - |\n' \
+        "$(date -u +%F)" "$method" "$ranks" "$fit" "$list" "$flag" "${sizes[0]}" "${sizes[-1]}" "$machine" >> "$results"
       echo "scaling $method on $ranks rank(s): exponent $fit" >&2
     done
   done
+  list=""
+  for method in inertia lowest kpm; do
+    for ranks in 1 2; do
+      read -r dofs assembly solve wall mib < <(scale_run "$method" "$ranks" "$(crystal 32000 3)")
+      list+="${list:+; }$method on $ranks rank(s): solve $solve s, assembly $assembly s, wall $wall s, $mib MiB/rank"
+      echo "  3d, $method, $ranks rank(s): $dofs dofs, solve $solve s" >&2
+    done
+  done
+  printf '| %s | scaling, one 3d point (fcc crystal, %s dofs): %s | `tests/benchmarks/run.sh%s --only scaling` | 32000 | - | %s | - | - | - |\n' \
+    "$(date -u +%F)" "$dofs" "$list" "$flag" "$machine" >> "$results"
 fi
 
 # Error against run time of the eigensolvers on the 3000-disc packing (issue: error vs time):
@@ -234,7 +266,8 @@ print(f"{method},{tol},{float(row['seconds_solve']) + float(row['seconds_counts'
 PY
     done
   done
-  /usr/bin/python3 - "$sweep" "$here/error_vs_time.png" <<'PY'
+  dense_seconds=$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i} NR == 2 {print $h["seconds_solve"]}' "$work/ref.csv")
+  /usr/bin/python3 - "$sweep" "$here/error_vs_time.png" "$dense_seconds" <<'PY'
 import csv, sys
 import matplotlib
 matplotlib.use("Agg")
@@ -248,6 +281,13 @@ for method, marker in (("lowest", "o"), ("window", "s")):
     ax.loglog(t, e, marker=marker, label=f"{method}")
     for r, x, y in zip(part, t, e):
         ax.annotate(r["tol"], (x, y), fontsize=7)
+# The Pareto front: runs no other run beats in both time and error.
+front = sorted((float(r["seconds"]), max(float(r["max_error"]), 1e-17), r) for r in rows)
+front = [p for k, p in enumerate(front) if all(p[1] < q[1] for q in front[:k])]
+ax.loglog([p[0] for p in front], [p[1] for p in front], "k:", lw=1, label="Pareto front")
+with open(sys.argv[1] + ".front", "w") as out:
+    out.write(", ".join(f"{p[2]['method']} tol {p[2]['tol']}" for p in front))
+ax.axvline(float(sys.argv[3]), color="gray", ls="-.", lw=1, label="dense (the reference)")
 ax.set_xlabel("solve + inertia check time [s]")
 ax.set_ylabel("max |Δλ| / ‖D‖ against dense")
 ax.set_title("jamvib modes, 3000-disc jammed packing: error vs time (labels: --tol)", fontsize=9)
@@ -256,8 +296,8 @@ fig.tight_layout()
 fig.savefig(sys.argv[2], dpi=110)
 PY
   table=$(awk -F, 'NR > 1 {printf "%s%s tol %s: %.3g s, err %s, res %.1e", (NR > 2 ? "; " : ""), $1, $2, $3, $4, $5}' "$sweep")
-  printf '| %s | error vs time of jamvib modes (max |Δλ|/‖D‖ vs dense, max residual, solve + check time): %s; plot tests/benchmarks/error_vs_time.png | `tests/benchmarks/run.sh%s` | 3000 | - | %s | - | - | - |\n' \
-    "$(date -u +%F)" "$table" "$flag" "$machine" >> "$results"
+  printf '| %s | error vs time of jamvib modes on the 3000-disc jammed packing (lowest --nev 100 and window 0.5–0.8 per --tol: max |Δλ|/‖D‖ against the dense eigenvalues, max relative residual, solve + inertia check time from the analyzer'"'"'s timers; dense itself %.3g s): %s; Pareto front: %s; plot tests/benchmarks/error_vs_time.png | `tests/benchmarks/run.sh%s --only tolerance` | 3000 | - | %s | - | - | - |\n' \
+    "$(date -u +%F)" "$dense_seconds" "$table" "$(cat "$sweep.front")" "$flag" "$machine" >> "$results"
   echo "tolerance sweep: $table" >&2
 fi
 
@@ -283,7 +323,7 @@ if [[ -z "$only" || "dynmat" == *"$only"* ]]; then
   read -r om omin omax < <(stats "${ours[@]}")
   read -r pm pmin pmax < <(stats "${peer[@]}")
   ratio=$(awk -v a="$om" -v b="$pm" 'BEGIN {printf "%.4f", a/b}')
-  printf '| %s | jamvib dynamical matrix assembly vs LAMMPS dynamical_matrix (finite differences, whole run); max relative difference %s | `tests/benchmarks/run.sh%s` | 1000 | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
+  printf '| %s | jamvib dynamical matrix assembly vs LAMMPS dynamical_matrix (finite differences): jamvib'"'"'s assembly timer vs the LAMMPS process'"'"'s wall time; max relative difference of the matrices %s | `tests/benchmarks/run.sh%s --only dynmat` | 1000 | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
     "$(date -u +%F)" "$agreement" "$flag" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
   echo "dynmat: ratio $ratio, agreement $agreement" >&2
 fi
@@ -396,3 +436,81 @@ PY
     "$(date -u +%F)" "$rate" "${#seeds[@]}" "$summary" "$flag" "$machine" >> "$results"
   echo "timestep sweep: $summary" >&2
 fi
+
+# DOS error against run time on the 3000-disc packing: the L1 distance
+# Σ_b |n_b − n_b^exact| / Σ_b n_b^exact of the 40-bin histogram from the exact (dense)
+# one, for inertia (exact counts) and the kernel polynomial method over moments and
+# probes; also over the bins above KPM's resolution ω_res only (its known low-ω bias).
+if [[ -z "$only" || "dos" == *"$only"* ]]; then
+  echo "benchmark: DOS error against time (inertia, kpm)" >&2
+  [ -f "$work/jammed3000.dump" ] || (cd "$work" && "$lmp" -nocite -screen none -log none \
+     -in "$root/tests/analyzer/jammed_packing.lmp" -var n 3000 -var out jammed3000.dump >/dev/null)
+  jamvib="$build/analyzer/jamvib"
+  "$jamvib" modes "$work/jammed3000.dump" -o "$work/dosref" --method dense --quiet
+  dos_sweep="$work/dos.csv"
+  echo "method,moments,probes,seconds,l1,l1_resolved,omega_resolution" > "$dos_sweep"
+  dos_row() {  # LABEL MOMENTS PROBES jamvib-arguments...
+    local label=$1 moments=$2 probes=$3
+    shift 3
+    local times=() r
+    for ((r = 0; r < (repeats < 3 ? repeats : 3); r++)); do
+      "$jamvib" modes "$work/jammed3000.dump" -o "$work/dostry" --quiet "$@"
+      times+=("$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i} NR == 2 {print $h["seconds_solve"] + $h["seconds_counts"]}' "$work/dostry.csv")")
+    done
+    read -r median _ _ < <(stats "${times[@]}")
+    /usr/bin/python3 - "$work" "$label" "$moments" "$probes" "$median" >> "$dos_sweep" <<'PY'
+import csv, glob, json, sys
+work, label, moments, probes, seconds = sys.argv[1:6]
+step = next(csv.DictReader(open(f"{work}/dostry.csv")))["step"]
+exact = list(csv.DictReader(open(f"{work}/dosref.{step}.dos.csv")))
+ours = list(csv.DictReader(open(f"{work}/dostry.{step}.dos.csv")))
+summary = json.load(open(f"{work}/dostry.json"))["frames"][0]
+resolution = summary.get("kpm", {}).get("omega_resolution", 0.0)
+total = sum(float(b["count"]) for b in exact)
+l1 = sum(abs(float(a["count"]) - float(b["count"])) for a, b in zip(ours, exact)) / total
+resolved = [(a, b) for a, b in zip(ours, exact) if float(b["omega_lo"]) >= resolution]
+l1_resolved = sum(abs(float(a["count"]) - float(b["count"])) for a, b in resolved) / max(1.0, sum(float(b["count"]) for _, b in resolved))
+print(f"{label},{moments},{probes},{seconds},{l1:.3e},{l1_resolved:.3e},{resolution:.3g}")
+PY
+    echo "  $(tail -1 "$dos_sweep")" >&2
+  }
+  dos_row inertia - - --method inertia
+  for probes in 1 4 16; do
+    for moments in 128 512 2048 8192; do
+      dos_row kpm "$moments" "$probes" --method kpm --kpm-moments "$moments" --kpm-probes "$probes"
+    done
+  done
+  dense_seconds=$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i} NR == 2 {print $h["seconds_solve"]}' "$work/dosref.csv")
+  /usr/bin/python3 - "$dos_sweep" "$here/dos_error_vs_time.png" "$dense_seconds" <<'PY'
+import csv, sys
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+rows = list(csv.DictReader(open(sys.argv[1])))
+fig, ax = plt.subplots(figsize=(6.4, 4.6))
+for k, (probes, marker) in enumerate((("1", "o"), ("4", "s"), ("16", "^"))):
+    part = [r for r in rows if r["method"] == "kpm" and r["probes"] == probes]
+    t = [float(r["seconds"]) for r in part]
+    ax.loglog(t, [float(r["l1"]) for r in part], marker=marker, color=f"C{k}", label=f"kpm, {probes} probe(s): all bins")
+    ax.loglog(t, [float(r["l1_resolved"]) for r in part], marker=marker, color=f"C{k}", ls=":", mfc="none",
+              label=f"kpm, {probes} probe(s): bins above ω_res")
+    for r, x in zip(part, t):
+        ax.annotate(f"M={r['moments']}", (x, float(r["l1"])), fontsize=6)
+inertia = next(r for r in rows if r["method"] == "inertia")
+ax.axvline(float(inertia["seconds"]), color="k", ls="--", lw=1, label="inertia (exact counts)")
+ax.axvline(float(sys.argv[3]), color="gray", ls="-.", lw=1, label="dense (exact)")
+ax.set_xlabel("solve time [s]")
+ax.set_ylabel("L1 distance of the 40-bin DOS from the exact one")
+ax.set_title("jamvib modes, 3000-disc jammed packing: DOS error vs time", fontsize=9)
+ax.legend(fontsize=6)
+fig.tight_layout()
+fig.savefig(sys.argv[2], dpi=110)
+PY
+  table=$(awk -F, 'NR > 1 {printf "%s%s%s: %.3g s, L1 %s (above omega_res %s: %s)", (NR > 2 ? "; " : ""), $1, ($2 == "-" ? "" : " M " $2 " R " $3), $4, $5, $7, $6}' "$dos_sweep")
+  printf '| %s | DOS error vs time (L1 of 40 log bins against dense, dense solve %.3g s): %s; plot tests/benchmarks/dos_error_vs_time.png | `tests/benchmarks/run.sh%s --only dos` | 3000 | - | %s | - | - | - |\n' \
+    "$(date -u +%F)" "$dense_seconds" "$table" "$flag" "$machine" >> "$results"
+  echo "DOS error vs time: $table" >&2
+fi
+
+[ -z "$only" ] && mv "$results" "$here/RESULTS.md"
+echo "run.sh: rows in $here/RESULTS.md" >&2

@@ -19,7 +19,7 @@
 
 namespace jamvib {
 
-enum class ModesMethod { Auto, Dense, Lowest, Window, Inertia, Target };
+enum class ModesMethod { Auto, Dense, Lowest, Window, Inertia, Target, Kpm };
 ModesMethod parse_modes_method(const std::string& name);
 const char* method_name(ModesMethod method);
 
@@ -38,6 +38,8 @@ struct ModesOptions {
   double alpha_lower = 0.0;            // α fit window in ω; 0 and 0: from the lowest
   double alpha_upper = 0.0;            //   nonzero mode to 0.1 √‖D‖_∞
   int bootstrap = 200;                 // Poisson bootstrap replicates for α's error
+  int kpm_moments = 1024;              // kpm: Chebyshev moments M (see kpm.hpp)
+  int kpm_probes = 8;                  // kpm: random probe vectors
   SolverSettings settings;             // tolerance, iterations, options prefix, vectors
   double memory_limit_bytes = 0.0;     // dense: 0 is half the machine's memory
   // auto: dense up to this many degrees of freedom. Above ~2000 the exact counts plus the
@@ -47,10 +49,13 @@ struct ModesOptions {
 };
 
 // Counts of nonzero modes per bin; exact when they come from eigenvalue counts or a full
-// spectrum. complete[b] is false for a bin that a partial spectrum does not cover.
+// spectrum. complete[b] is false for a bin that a partial spectrum does not cover. The
+// kernel polynomial method estimates them: `expected` holds its real-valued counts and
+// `expected_error` their sampling errors (counts are then those rounded).
 struct DosHistogram {
   std::vector<double> edges;           // bins + 1 frequencies
   std::vector<std::int64_t> counts;
+  std::vector<double> expected, expected_error;
   std::vector<char> complete;
   std::int64_t below = 0;              // nonzero modes under the first edge
   std::int64_t above = 0;              // and above the last (-1: unknown)
@@ -104,6 +109,11 @@ struct ModesResult {
   std::int64_t counted_in_range = -1;
   bool complete = true;
   std::vector<std::string> warnings;
+  // kpm: what the estimate rests on (kpm.hpp); zero and negative modes are then not
+  // counted (-1): a smoothed density cannot separate them.
+  int kpm_moments = 0, kpm_probes = 0, kpm_products = 0;
+  double kpm_lower = 0.0, kpm_upper = 0.0;
+  double kpm_omega_resolution = 0.0;   // √(π (b − a) / 2M): no ω below it is resolved
   std::vector<int> rows_particle;      // frame index of the particle of each block row
   double seconds_assembly = 0.0, seconds_counts = 0.0, seconds_solve = 0.0;
   std::string message;                 // e.g. "no vibrational modes"
