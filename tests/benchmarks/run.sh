@@ -41,7 +41,7 @@ stats() {  # values... -> "median min max"
   printf '%s\n' "$@" | sort -g | awk '{v[NR]=$1} END {m = NR%2 ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2; print m, v[1], v[NR]}'
 }
 
-blas=$("$build/analyzer/jamvib" info 2>/dev/null | /usr/bin/python3 -c 'import json, sys; import os; p = json.load(sys.stdin)["blas_lapack"]; print(os.path.basename(os.path.dirname(p)) + "/" + os.path.basename(p))' 2>/dev/null || echo unknown)
+blas=$("$build/analyzer/jamvib" info 2>/dev/null | /usr/bin/python3 -c 'import json, sys; import os; p = json.load(sys.stdin)["blas_lapack"]; print(os.path.basename(os.path.dirname(p)) + "/" + os.path.basename(p).split(" ")[0])' 2>/dev/null || echo unknown)
 machine="$(nproc) cores, $(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1), BLAS $blas"
 # A whole run writes RESULTS.md afresh (into a scratch copy, moved into place only when
 # every benchmark has finished); --only appends its rows to the existing file.
@@ -182,7 +182,7 @@ fi
 
 # Scaling of the analyzer's stages with N on a jittered crystal (rigid: only the d
 # translations are zero modes), on 1 and 2 ranks: 2d at N = 10^3 … 10^5 (--quick) or
-# … 10^6, and one 3d point (fcc, N = 32000). Methods: inertia (4 bins: exact counts),
+# … 10^6, and one 3d point (fcc, N = 10976; at 32000 inertia and lowest take ~2 minutes each). Methods: inertia (4 bins: exact counts),
 # lowest (K = 100; up to 10^5 sites: at 10^6 one solve takes ~15 minutes) and kpm
 # (512 moments, 4 probes). Per run: assembly and solve (+ counts) from the analyzer's own
 # timers, the whole process's wall time and peak resident memory per rank (GNU time, one
@@ -225,12 +225,12 @@ if [[ -z "$only" || "scaling" == *"$only"* ]]; then
   list=""
   for method in inertia lowest kpm; do
     for ranks in 1 2; do
-      read -r dofs assembly solve wall mib < <(scale_run "$method" "$ranks" "$(crystal 32000 3)")
+      read -r dofs assembly solve wall mib < <(scale_run "$method" "$ranks" "$(crystal 11000 3)")
       list+="${list:+; }$method on $ranks rank(s): solve $solve s, assembly $assembly s, wall $wall s, $mib MiB/rank"
       echo "  3d, $method, $ranks rank(s): $dofs dofs, solve $solve s" >&2
     done
   done
-  printf '| %s | scaling, one 3d point (fcc crystal, %s dofs): %s | `tests/benchmarks/run.sh%s --only scaling` | 32000 | - | %s | - | - | - |\n' \
+  printf '| %s | scaling, one 3d point (fcc crystal, %s dofs): %s | `tests/benchmarks/run.sh%s --only scaling` | 10976 | - | %s | - | - | - |\n' \
     "$(date -u +%F)" "$dofs" "$list" "$flag" "$machine" >> "$results"
 fi
 
