@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
@@ -12,16 +13,18 @@ namespace jamvib {
 
 namespace {
 
-// A sign from (seed, probe, global index) by splitmix64: the same probe vector on any
-// number of ranks.
-double rademacher(unsigned seed, int probe, PetscInt index) {
-  std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32) ^ (static_cast<std::uint64_t>(probe) << 48) ^
-                    static_cast<std::uint64_t>(index);
+std::uint64_t splitmix64(std::uint64_t z) {
   z += 0x9e3779b97f4a7c15ull;
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  z ^= z >> 31;
-  return (z & 1u) ? 1.0 : -1.0;
+  return z ^ (z >> 31);
+}
+
+// A sign from (seed, probe, global index): the same probe vector on any number of ranks;
+// (seed, probe) is hashed first, so no two probes share a vector.
+double rademacher(unsigned seed, int probe, PetscInt index) {
+  const std::uint64_t stream = splitmix64((static_cast<std::uint64_t>(seed) << 32) | static_cast<std::uint32_t>(probe));
+  return (splitmix64(stream + static_cast<std::uint64_t>(index)) & 1u) ? 1.0 : -1.0;
 }
 
 // Gershgorin bounds of the spectrum over every rank's rows.
@@ -47,10 +50,13 @@ void gershgorin(Mat matrix, double& lower, double& upper) {
   MPI_Allreduce(&high, &upper, 1, MPI_DOUBLE, MPI_MAX, comm);
 }
 
-// Jackson kernel g_n for M moments (Weiße et al. Eq. (71)).
-double jackson(int n, int moments) {
+// Jackson kernel g_n, n = 0 … M−1, for M moments (Weiße et al. Eq. (71)).
+std::vector<double> jackson(int moments) {
   const double q = M_PI / (moments + 1);
-  return ((moments - n + 1) * std::cos(q * n) + std::sin(q * n) / std::tan(q)) / (moments + 1);
+  std::vector<double> g(moments);
+  for (int n = 0; n < moments; ++n)
+    g[n] = ((moments - n + 1) * std::cos(q * n) + std::sin(q * n) / std::tan(q)) / (moments + 1);
+  return g;
 }
 
 }  // namespace
@@ -59,9 +65,15 @@ double KpmMoments::resolution() const {
   return mu.empty() ? 0.0 : M_PI * (upper - lower) / (2.0 * static_cast<double>(mu.size()));
 }
 
+void check_kpm_request(int moments, int probes) {
+  if (moments < 2 || moments % 2 != 0 || moments > (1 << 20))
+    throw UsageError("--kpm-moments must be even, from 2 to 1048576 (got " + std::to_string(moments) + ")");
+  if (probes < 1 || probes > (1 << 16))
+    throw UsageError("--kpm-probes must be from 1 to 65536 (got " + std::to_string(probes) + ")");
+}
+
 KpmMoments kpm_moments(Mat matrix, const KpmRequest& request) {
-  if (request.moments < 2 || request.moments % 2 != 0) throw UsageError("--kpm-moments must be even and at least 2");
-  if (request.probes < 1) throw UsageError("--kpm-probes must be at least 1");
+  check_kpm_request(request.moments, request.probes);
   const auto started = std::chrono::steady_clock::now();
   KpmMoments result;
   PetscInt size = 0;
@@ -133,34 +145,68 @@ KpmMoments kpm_moments(Mat matrix, const KpmRequest& request) {
 }
 
 namespace {
-double count_with(const std::vector<double>& mu, double lower, double upper, double lambda_lo, double lambda_hi) {
-  if (mu.empty() || !(lambda_hi > lambda_lo)) return 0.0;
-  const double centre = 0.5 * (upper + lower), half = 0.5 * (upper - lower);
-  auto angle = [&](double lambda) { return std::acos(std::clamp((lambda - centre) / half, -1.0, 1.0)); };
-  const double theta_lo = angle(lambda_lo), theta_hi = angle(lambda_hi);  // θ_lo ≥ θ_hi
-  const int count = static_cast<int>(mu.size());
-  double sum = jackson(0, count) * mu[0] * (theta_lo - theta_hi);
-  for (int n = 1; n < count; ++n)
-    sum += 2.0 * jackson(n, count) * mu[n] * (std::sin(n * theta_lo) - std::sin(n * theta_hi)) / n;
-  return sum / M_PI;
+
+// Cumulative counts from the lower bound up to each λ, for every moment set given: with
+// x = cos θ, N(λ) = [g_0 μ_0 (π − θ) − 2 Σ_n g_n μ_n sin(nθ) / n] / π.
+std::vector<std::vector<double>> cumulative(const KpmMoments& moments, const std::vector<const std::vector<double>*>& sets,
+                                            const std::vector<double>& lambdas) {
+  std::vector<std::vector<double>> out(sets.size(), std::vector<double>(lambdas.size(), 0.0));
+  if (moments.mu.empty()) return out;
+  const int count = static_cast<int>(moments.mu.size());
+  const std::vector<double> g = jackson(count);
+  const double centre = 0.5 * (moments.upper + moments.lower), half = 0.5 * (moments.upper - moments.lower);
+  std::vector<double> weight(count);
+  for (std::size_t e = 0; e < lambdas.size(); ++e) {
+    const double theta = std::acos(std::clamp((lambdas[e] - centre) / half, -1.0, 1.0));
+    weight[0] = g[0] * (M_PI - theta);
+    for (int n = 1; n < count; ++n) weight[n] = -2.0 * g[n] * std::sin(n * theta) / n;
+    for (std::size_t s = 0; s < sets.size(); ++s) {
+      double sum = 0.0;
+      for (int n = 0; n < count; ++n) sum += weight[n] * (*sets[s])[n];
+      out[s][e] = sum / M_PI;
+    }
+  }
+  return out;
 }
+
 }  // namespace
 
 double kpm_count(const KpmMoments& moments, double lambda_lo, double lambda_hi) {
-  return count_with(moments.mu, moments.lower, moments.upper, lambda_lo, lambda_hi);
+  if (!(lambda_hi > lambda_lo)) return 0.0;
+  const std::vector<double> at = cumulative(moments, {&moments.mu}, {lambda_lo, lambda_hi})[0];
+  return at[1] - at[0];
 }
 
-double kpm_count_error(const KpmMoments& moments, double lambda_lo, double lambda_hi) {
+KpmHistogram kpm_histogram(const KpmMoments& moments, const std::vector<double>& lambda_edges) {
+  std::vector<const std::vector<double>*> sets{&moments.mu};
+  for (const auto& mu : moments.per_probe) sets.push_back(&mu);
+  std::vector<double> at = lambda_edges;
+  at.push_back(moments.upper);
+  const std::vector<std::vector<double>> counts = cumulative(moments, sets, at);
+  KpmHistogram histogram;
+  const std::size_t bins = lambda_edges.empty() ? 0 : lambda_edges.size() - 1;
+  const std::vector<double>& mean = counts[0];
+  if (lambda_edges.empty()) return histogram;
+  histogram.below = mean[0];
+  histogram.above = mean[bins + 1] - mean[bins];
   const std::size_t probes = moments.per_probe.size();
-  if (probes < 2) return 0.0;
-  double sum = 0.0, square = 0.0;
-  for (const auto& mu : moments.per_probe) {
-    const double c = count_with(mu, moments.lower, moments.upper, lambda_lo, lambda_hi);
-    sum += c;
-    square += c * c;
+  for (std::size_t b = 0; b < bins; ++b) {
+    histogram.counts.push_back(mean[b + 1] - mean[b]);
+    if (probes < 2) {
+      histogram.errors.push_back(std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
+    double sum = 0.0, square = 0.0;
+    for (std::size_t p = 1; p <= probes; ++p) {
+      const double c = counts[p][b + 1] - counts[p][b];
+      sum += c;
+      square += c * c;
+    }
+    const double average = sum / probes;
+    const double variance = std::max(0.0, (square - probes * average * average) / (probes - 1));
+    histogram.errors.push_back(std::sqrt(variance / probes));
   }
-  const double mean = sum / probes, variance = std::max(0.0, (square - probes * mean * mean) / (probes - 1));
-  return std::sqrt(variance / probes);
+  return histogram;
 }
 
 }  // namespace jamvib

@@ -392,6 +392,7 @@ int run_modes(const jamvib::PetscSession& session, ModesCommand& command) {
     throw jamvib::UsageError("--target-omega must be >= 0: omega = sqrt(lambda) is never negative");
   if ((o.method == jamvib::ModesMethod::Lowest || o.method == jamvib::ModesMethod::Target) && o.count < 1)
     throw jamvib::UsageError("--method " + command.method + " needs --nev >= 1");
+  jamvib::check_modes_options(o);
 
   const bool by_frames = command.distribute == "frames" && session.size() > 1;
   const MPI_Comm solve_comm = by_frames ? PETSC_COMM_SELF : session.comm();

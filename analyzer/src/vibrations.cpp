@@ -280,7 +280,7 @@ double participation_ratio(const std::vector<double>& vector, int dimension) {
   return fourth > 0.0 ? second * second / (static_cast<double>(n) * fourth) : 0.0;
 }
 
-ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions& options) {
+void check_modes_options(const ModesOptions& options) {
   if (options.bins < 1) throw UsageError("--bins must be at least 1");
   if (!(options.zero_tolerance > 0.0 && options.zero_tolerance < 1e-2))
     throw UsageError("--zero-tol must lie in (0, 1e-2) (a fraction of ||D||)");
@@ -292,6 +292,16 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
   if (!(options.omega_min >= 0.0) || !(options.omega_max >= 0.0) ||
       (options.omega_max > 0.0 && !(options.omega_max > options.omega_min)))
     throw UsageError("the DOS range needs 0 <= --omega-min < --omega-max");
+  if (options.method == ModesMethod::Kpm) {
+    check_kpm_request(options.kpm_moments, options.kpm_probes);
+    if (!options.matrix.remove_rattlers)
+      throw UsageError("--method kpm cannot count the rattlers' zero modes (a smoothed density does not separate "
+                       "them from the lowest bins): drop --keep-rattlers, or use inertia or dense");
+  }
+}
+
+ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions& options) {
+  check_modes_options(options);
 
   ModesResult result;
   result.timestep = frame.timestep;
@@ -488,7 +498,6 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       request.probes = options.kpm_probes;
       request.deflation = dynamical.translations();
       const KpmMoments moments = kpm_moments(matrix, request);
-      result.seconds_solve = since(started);
       result.kpm_moments = request.moments;
       result.kpm_probes = request.probes;
       result.kpm_products = moments.products;
@@ -499,19 +508,17 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       result.negative_modes = -1;
       // The translations are projected out; every other mode counts as nonzero.
       dos.nonzero_modes = result.dofs - static_cast<std::int64_t>(request.deflation.size());
-      const std::size_t bins = dos.edges.size() - 1;
-      dos.counts.resize(bins);
-      dos.expected.resize(bins);
-      dos.expected_error.resize(bins);
-      dos.complete.assign(bins, 1);
-      auto lambda = [](double omega) { return omega * omega; };
-      for (std::size_t b = 0; b < bins; ++b) {
-        dos.expected[b] = kpm_count(moments, lambda(dos.edges[b]), lambda(dos.edges[b + 1]));
-        dos.expected_error[b] = kpm_count_error(moments, lambda(dos.edges[b]), lambda(dos.edges[b + 1]));
-        dos.counts[b] = std::llround(dos.expected[b]);
-      }
-      dos.below = std::llround(kpm_count(moments, moments.lower, lambda(dos.edges.front())));
-      dos.above = std::llround(kpm_count(moments, lambda(dos.edges.back()), moments.upper));
+      std::vector<double> lambda_edges;
+      for (double omega : dos.edges) lambda_edges.push_back(omega * omega);
+      KpmHistogram histogram = kpm_histogram(moments, lambda_edges);
+      result.seconds_solve = since(started);
+      dos.expected = std::move(histogram.counts);
+      dos.expected_error = std::move(histogram.errors);
+      dos.counts.clear();
+      for (double count : dos.expected) dos.counts.push_back(std::llround(count));
+      dos.complete.assign(dos.counts.size(), 1);
+      dos.below = std::llround(histogram.below);
+      dos.above = std::llround(histogram.above);
       result.method_reason = "kernel polynomial method, " + std::to_string(request.moments) + " moments, " +
                              std::to_string(request.probes) + " probes: an estimate, resolving omega above " +
                              std::to_string(result.kpm_omega_resolution);

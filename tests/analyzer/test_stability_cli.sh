@@ -3,7 +3,8 @@
 # modes) on one disc, two touching discs, a contact-free gas, a jammed packing written
 # with LAMMPS's default 6 digits, and the same packing scaled to lengths 1e-6 and 1e6.
 # Each run either succeeds with finite outputs, or fails with one "jamvib:" line and no
-# output; low-precision dumps are warned about; scaled packings give the same contact
+# output (the jammed packing at every scale must succeed); low-precision dumps are warned
+# about; scaled packings give the same contact
 # network, Q6, pressure, elastic energy / length² and spectrum as the unscaled one.
 set -euo pipefail
 jamvib=$1 jammed=$2
@@ -46,8 +47,10 @@ run() {
   if [[ $status -ne 0 ]]; then
     [[ $(grep -c . "$out.stderr") -eq 1 && $(head -1 "$out.stderr") == jamvib:* ]] \
       || fail "$name $sub: exit $status without one clear 'jamvib:' line: $(cat "$out.stderr")"
-    ls "$out"* | grep -qv '\.stderr$' && fail "$name $sub failed but left output: $(ls "$out"*)"
+    leftover=$(ls "$out"* | grep -v '\.stderr$' || true)
+    [ -z "$leftover" ] || fail "$name $sub failed but left output: $leftover"
     echo "$name $sub: refused: $(cat "$out.stderr")"
+    echo "$name $label" >> "$work/refused"
     return 0
   fi
   for f in "$out"*; do
@@ -56,6 +59,7 @@ run() {
   done
   echo "$name $sub: ok"
 }
+touch "$work/refused"
 for name in one two gas coarse unit tiny huge; do
   run "$name" structure structure
   run "$name" sq sq
@@ -63,7 +67,11 @@ for name in one two gas coarse unit tiny huge; do
   run "$name" dense modes --method dense --quiet
   run "$name" lowest modes --method lowest --nev 20 --quiet
   run "$name" inertia modes --method inertia --quiet
+  run "$name" kpm modes --method kpm --kpm-moments 64 --kpm-probes 2 --quiet
 done
+# A jammed packing at any length scale is analysed, never refused.
+refused=$(grep -E '^(unit|tiny|huge) ' "$work/refused" || true)
+[ -z "$refused" ] || fail "refused on a valid jammed packing: $refused"
 # q up to 20 per length unit on a box of 5e7: a grid of 1e16 wavevectors, refused.
 run huge sq_absolute sq --qmax 20
 grep -q "lower q_max" "$work/out/huge.sq_absolute.stderr" || fail "a q grid too large to store was not refused"
@@ -94,6 +102,21 @@ for name, s in (("tiny", 1e-6), ("huge", 1e6)):
     ours = np.loadtxt(f"{out}/{name}.dense.0.eigenvalues.csv", delimiter=",", skiprows=1, usecols=1)
     ref = np.loadtxt(f"{out}/unit.dense.0.eigenvalues.csv", delimiter=",", skiprows=1, usecols=1)
     assert ours.shape == ref.shape and np.abs(ours - ref).max() <= 1e-9 * np.abs(ref).max(), name
+    ours = np.loadtxt(f"{out}/{name}.lowest.0.eigenvalues.csv", delimiter=",", skiprows=1, usecols=1)
+    ref = np.loadtxt(f"{out}/unit.lowest.0.eigenvalues.csv", delimiter=",", skiprows=1, usecols=1)
+    assert ours.shape == ref.shape and np.abs(ours - ref).max() <= 1e-9 * np.abs(ref).max(), name
+    # DOS bins (edges relative to sqrt(||D||), itself scale-free): exact counts equal, and
+    # KPM's estimate (the same probes on the same matrix) equal to round-off.
+    for method, rtol in (("inertia", 0.0), ("kpm", 1e-9)):
+        ours, ref = (np.loadtxt(f"{out}/{n}.{method}.0.dos.csv", delimiter=",", skiprows=1) for n in (name, "unit"))
+        assert ours.shape == ref.shape and np.abs(ours[:, 3] - ref[:, 3]).max() <= rtol * ref[:, 3].max(), (name, method)
+    for method in ("dense", "lowest", "inertia", "kpm"):
+        frame = row(name, f"{method}.csv")
+        for key in ("dofs", "nonzero_modes", "max_relative_residual", "seconds_solve"):
+            assert frame[key] != "" and np.isfinite(float(frame[key])), (name, method, key, frame[key])
+    # χ against the frame itself is exactly zero.
+    chi = row(name, "chi")
+    assert float(chi["X"]) == 0 and float(chi["invalid"]) == 0, (name, chi)
     # S as a function of q r_L (the defaults follow r_L).
     sq, sq_ref = (np.loadtxt(f"{out}/{n}.sq", delimiter=",", skiprows=1) for n in (name, "unit"))
     assert sq.shape == sq_ref.shape, name

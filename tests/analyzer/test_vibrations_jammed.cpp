@@ -142,20 +142,24 @@ TEST(FloppyPacking, ZeroModesCountedExactly) {
 // The kernel polynomial method against the dense spectrum. (1) Its stochastic moments are
 // unbiased trace estimates: with R Rademacher probes, μ̂_n − μ_n has standard deviation
 // at most √(2 ‖P T_n P‖_F² / R) ≤ √(2 (dofs − d) / R) (Hutchinson), so every moment
-// lies within 5 of those. (2) With exact moments, the Jackson kernel (positive, of width
-// σ ≈ π/M in x) smears each eigenvalue by a few σ only: the cumulative count at λ lies
-// between the exact counts at λ ∓ 6σ, up to the kernel's Gaussian tail. (3) End to end,
-// the DOS bins above the resolution follow the dense ones within those bounds.
+// lies within 5 of those. (2) With exact moments, the Jackson kernel smears each
+// eigenvalue over a width w = 6π/M (in x; it is narrower near the ends): an eigenvalue
+// farther than w below λ adds between 1 − t and 1 to the cumulative count at λ, one
+// farther above adds between 0 and t, where t is the kernel's largest mass beyond w,
+// measured here on single-eigenvalue moments. So the count at λ lies between the exact
+// counts at λ ∓ w, widened by N t. (3) End to end, each DOS bin differs from the dense
+// one by at most the eigenvalues within w of its edges, N t and 5 sampling errors.
 TEST(JammedPacking, KernelPolynomialMethodIsUnbiasedAndResolvesWhatItClaims) {
   const jamvib::Frame frame = read_frame(JAMVIB_JAMMED_DUMP);
   const jamvib::ModesResult dense = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options_for(jamvib::ModesMethod::Dense));
   const std::vector<double>& all = dense.solution.eigenvalues;
   ASSERT_EQ(dense.zero_modes, 2);
   const std::vector<double> nonzero(all.begin() + 2, all.end());
+  const double modes = static_cast<double>(nonzero.size());
   const jamvib::DynamicalMatrix dynamical(PETSC_COMM_WORLD, frame, jamvib::DynamicalMatrixOptions{});
   jamvib::KpmRequest request;
-  request.moments = 256;
-  request.probes = 16;
+  request.moments = 2048;
+  request.probes = 32;
   request.deflation = dynamical.translations();
   const jamvib::KpmMoments moments = jamvib::kpm_moments(dynamical.matrix(), request);
   ASSERT_EQ(moments.products, request.probes * request.moments / 2);
@@ -163,50 +167,74 @@ TEST(JammedPacking, KernelPolynomialMethodIsUnbiasedAndResolvesWhatItClaims) {
   EXPECT_LT(moments.lower, all.front());
   EXPECT_GT(moments.upper, all.back());
   const double centre = 0.5 * (moments.upper + moments.lower), half = 0.5 * (moments.upper - moments.lower);
-  jamvib::KpmMoments exact = moments;
-  const double bound = 5.0 * std::sqrt(2.0 * static_cast<double>(nonzero.size()) / request.probes);
-  for (int n = 0; n < request.moments; ++n) {
-    double mu = 0.0;
-    for (double lambda : nonzero) mu += std::cos(n * std::acos((lambda - centre) / half));
-    exact.mu[n] = mu;
-    EXPECT_NEAR(moments.mu[n], mu, bound) << "moment " << n;
+  auto chebyshev = [&](const std::vector<double>& lambdas) {
+    jamvib::KpmMoments exact = moments;
+    exact.per_probe.clear();
+    for (int n = 0; n < request.moments; ++n) {
+      exact.mu[n] = 0.0;
+      for (double lambda : lambdas) exact.mu[n] += std::cos(n * std::acos((lambda - centre) / half));
+    }
+    return exact;
+  };
+  const jamvib::KpmMoments exact = chebyshev(nonzero);
+  const double bound = 5.0 * std::sqrt(2.0 * modes / request.probes);
+  for (int n = 0; n < request.moments; ++n) EXPECT_NEAR(moments.mu[n], exact.mu[n], bound) << "moment " << n;
+
+  const double width = 6.0 * M_PI / request.moments * half;  // w in λ
+  // The kernel's mass beyond w, over eigenvalue positions across the spectrum.
+  double tail = 0.0;
+  for (int k = 1; k < 50; ++k) {
+    const double lambda = moments.lower + (moments.upper - moments.lower) * k / 50.0;
+    const jamvib::KpmMoments single = chebyshev({lambda});
+    tail = std::max({tail, std::abs(jamvib::kpm_count(single, moments.lower, lambda - width)),
+                     std::abs(jamvib::kpm_count(single, lambda + width, moments.upper))});
   }
-  // Every nonzero mode is counted once over the whole range.
-  EXPECT_NEAR(jamvib::kpm_count(exact, moments.lower, moments.upper), static_cast<double>(nonzero.size()),
-              1e-9 * nonzero.size());
+  EXPECT_LT(tail, 1e-3);  // the kernel is concentrated: else w is not its width
+  const double slack = modes * tail + 1e-9 * modes;
   auto exact_below = [&](double lambda) {
     return static_cast<double>(std::lower_bound(nonzero.begin(), nonzero.end(), lambda) - nonzero.begin());
   };
-  const double width = 6.0 * M_PI / request.moments * half;  // 6σ in λ
   for (int k = 1; k < 40; ++k) {
     const double lambda = moments.lower + (moments.upper - moments.lower) * k / 40.0;
     const double smoothed = jamvib::kpm_count(exact, moments.lower, lambda);
-    EXPECT_GE(smoothed, exact_below(lambda - width) - 0.05) << "lambda " << lambda;
-    EXPECT_LE(smoothed, exact_below(lambda + width) + 0.05) << "lambda " << lambda;
+    EXPECT_GE(smoothed, exact_below(lambda - width) - slack) << "lambda " << lambda;
+    EXPECT_LE(smoothed, exact_below(lambda + width) + slack) << "lambda " << lambda;
   }
 
-  // End to end: `kpm` bins within the smoothing bounds widened by 5 sampling errors.
+  // End to end on 10 linear bins: every bin within the bound.
   jamvib::ModesOptions options = options_for(jamvib::ModesMethod::Kpm);
-  options.kpm_moments = 256;
-  options.kpm_probes = 16;
+  options.kpm_moments = request.moments;
+  options.kpm_probes = request.probes;
+  options.log_bins = false;
+  options.bins = 10;
+  jamvib::ModesOptions dense_bins = options;
+  dense_bins.method = jamvib::ModesMethod::Dense;
+  const jamvib::ModesResult exact_bins = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, dense_bins);
   const jamvib::ModesResult kpm = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options);
   EXPECT_EQ(kpm.method, "kpm");
   EXPECT_EQ(kpm.zero_modes, -1);
   EXPECT_FALSE(kpm.alpha.valid);
   EXPECT_EQ(kpm.dos.nonzero_modes, static_cast<std::int64_t>(nonzero.size()));
   EXPECT_NEAR(kpm.kpm_omega_resolution, std::sqrt(moments.resolution()), 1e-12);
-  ASSERT_EQ(kpm.dos.expected.size(), dense.dos.counts.size());
-  double checked = 0;
+  ASSERT_EQ(kpm.dos.expected.size(), exact_bins.dos.counts.size());
+  double total = kpm.dos.below + kpm.dos.above;
+  int tight = 0;
   for (std::size_t b = 0; b < kpm.dos.expected.size(); ++b) {
     const double lo = kpm.dos.edges[b] * kpm.dos.edges[b], hi = kpm.dos.edges[b + 1] * kpm.dos.edges[b + 1];
-    // The bin's count is a trace of f(Ã) with 0 ≤ f ≤ 1 (a positive kernel smoothing an
-    // indicator), so its Hutchinson variance is at most 2 Σ_k f(x_k)² / R ≤ 2 (widest count) / R.
-    const double widest = exact_below(hi + width) - exact_below(lo - width);
-    const double sampling = 5.0 * std::sqrt(2.0 * (widest + 1.0) / options.kpm_probes);
-    EXPECT_GE(kpm.dos.expected[b], exact_below(hi - width) - exact_below(lo + width) - sampling) << "bin " << b;
-    EXPECT_LE(kpm.dos.expected[b], widest + sampling) << "bin " << b;
-    EXPECT_GE(kpm.dos.expected_error[b], 0.0);
-    checked += dense.dos.counts[b];
+    const double spill = exact_below(lo + width) - exact_below(lo - width) + exact_below(hi + width) - exact_below(hi - width);
+    // A bin's count is the trace of f(Ã) with 0 ≤ f ≤ 1 (a positive kernel smoothing an
+    // indicator), so its Hutchinson variance is at most 2 Σ_k f(λ_k)² / R ≤ 2 (count + spill) / R.
+    const double sampling = 5.0 * std::sqrt(2.0 * (exact_bins.dos.counts[b] + spill + 1.0) / options.kpm_probes);
+    const double allowed = spill + 2.0 * slack + sampling;
+    EXPECT_NEAR(kpm.dos.expected[b], static_cast<double>(exact_bins.dos.counts[b]), allowed) << "bin " << b;
+    EXPECT_GT(kpm.dos.expected_error[b], 0.0) << "bin " << b;
+    EXPECT_LT(kpm.dos.expected_error[b], sampling) << "bin " << b;
+    if (allowed < exact_bins.dos.counts[b]) ++tight;
+    total += kpm.dos.expected[b];
   }
-  EXPECT_GT(checked, 0.9 * nonzero.size());
+  // The bound lies below the count itself in most occupied bins: a histogram off by its
+  // own size (wrong edges, scaling or normalisation) fails.
+  EXPECT_GE(tight, 5);
+  // Bins and tails add up to every nonzero mode (μ_0 estimates the projector's trace).
+  EXPECT_NEAR(total, modes, 2.0 + 5.0 * std::sqrt(2.0 * modes / request.probes));
 }

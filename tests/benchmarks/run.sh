@@ -9,6 +9,7 @@
 #   runs one benchmark and appends its row: deform/cosine, hexorder, contact/atom,
 #   nonaffine, sq, structure, modes, scaling, tolerance, dynmat, timestep, dos.
 set -euo pipefail
+shopt -s inherit_errexit
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build="$root/build"
@@ -37,6 +38,31 @@ loop_time() {  # input style -> seconds of the input's last run loop
   fi
   awk '/^Loop time of/ {t=$4} END {print t}' "$work/log"
 }
+die() { echo "run.sh: $*" >&2; kill -TERM $$; exit 1; }
+column() {  # CSV FIELD -> value of FIELD in the first data row
+  awk -F, -v f="$2" 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == f) c = i} NR == 2 {print (c ? $c : "")}' "$1"
+}
+# run_modes OUT jamvib-modes-arguments...: jamvib modes into OUT.* (stale OUT.* removed
+# first, so a failure cannot leave the previous run's numbers to be read).
+run_modes() {
+  local out=$1
+  shift
+  rm -f "$out".*
+  "$build/analyzer/jamvib" modes -o "$out" --quiet "$@" || die "jamvib modes $* failed"
+}
+seconds() {  # OUT -> solve + counts seconds of the run written to OUT.csv
+  awk -v a="$(column "$1.csv" seconds_solve)" -v b="$(column "$1.csv" seconds_counts)" 'BEGIN {print a + b}'
+}
+packing() {  # N -> a jammed packing of N discs at force balance (FIRE), made once
+  local file="$work/jammed$1.dump"
+  [ -f "$file" ] || (cd "$work" && "$lmp" -nocite -screen none -log none -in "$root/tests/analyzer/jammed_packing.lmp" \
+    -var n "$1" -var out "jammed$1.dump" >/dev/null) || die "making the $1-disc packing failed"
+  echo "$file"
+}
+dense_reference() {  # -> prefix of the dense solve of the 3000-disc packing, made once
+  [ -f "$work/dense3000.csv" ] || run_modes "$work/dense3000" "$(packing 3000)" --method dense
+  echo "$work/dense3000"
+}
 stats() {  # values... -> "median min max"
   printf '%s\n' "$@" | sort -g | awk '{v[NR]=$1} END {m = NR%2 ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2; print m, v[1], v[NR]}'
 }
@@ -54,7 +80,7 @@ flag=$( [ "$steps" != 10000 ] && echo ' --quick' || true)
 # runs; WORD is the --only word that selects this benchmark alone.
 compare() {
   local word=$1 title=$2 input=$3 a=$4 b=$5 base=${6:-}
-  [[ -z "$only" || "$title" == *"$only"* ]] || return 0
+  [[ -z "$only" || "$word" == *"$only"* ]] || return 0
   echo "benchmark: $title ($repeats rounds, $steps steps)" >&2
   local ours=() peer=() baseline=()
   for ((i = 0; i < repeats; i++)); do
@@ -87,7 +113,7 @@ compare nonaffine "compute nonaffine/atom vs fix nonaffine/displacement d2min, e
 if [[ -z "$only" || "sq" == *"$only"* ]]; then
   echo "benchmark: S(q) recurrences vs direct sum" >&2
   read -r n om omin omax pm pmin pmax ratio worst < <("$build/tests/bench_structure_factor" 3000 "$repeats")
-  printf '| %s | S(q) to q_max = 20/r_L: jamvib recurrences vs direct cos/sin sum (max |ΔS| %s); in-process timers of bench_structure_factor, alternated | `tests/benchmarks/run.sh%s --only sq` | %s | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
+  printf '| %s | S(q) to q_max = 20/r_L: jamvib recurrences vs direct cos/sin sum (max abs ΔS %s); in-process timers of bench_structure_factor, alternated | `tests/benchmarks/run.sh%s --only sq` | %s | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
     "$(date -u +%F)" "$worst" "$flag" "$n" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
   echo "S(q): ratio $ratio (medians $om s vs $pm s, max |dS| $worst)" >&2
 fi
@@ -118,60 +144,53 @@ if [[ -z "$only" || "structure" == *"$only"* ]]; then
 fi
 
 # jamvib modes on a 3000-disc jammed bidisperse packing (FIRE, force balance), peers on the
-# exported matrix; times are each side's own in-process solve timer, alternated.
+# exported matrix; times are each side's own in-process solve timer, alternated; the
+# agreement of the eigenvalues, relative to the largest, in the row.
 if [[ -z "$only" || "modes" == *"$only"* ]]; then
   echo "benchmark: jamvib modes vs numpy/scipy (making the 3000-disc packing, ~40 s)" >&2
-  (cd "$work" && "$lmp" -nocite -screen none -log none -in "$root/tests/analyzer/jammed_packing.lmp" -var n 3000 \
-     -var out jammed3000.dump >/dev/null)
-  jamvib="$build/analyzer/jamvib"
+  jammed=$(packing 3000)
   peer="/usr/bin/python3 $here/peer_eigen.py"
-  "$jamvib" modes "$work/jammed3000.dump" -o "$work/export" --method inertia --export-matrix "$work/m" --quiet
+  run_modes "$work/export" "$jammed" --method inertia --export-matrix "$work/m"
   mtx=$(ls "$work"/m.*.mtx)
-  column() {  # CSV FIELD -> value of FIELD in the first data row
-    awk -F, -v f="$2" 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == f) c = i} NR == 2 {print $c}' "$1"
-  }
-  ours_time() {  # jamvib modes arguments... -> solve + counts seconds of the run
-    "$jamvib" modes "$work/jammed3000.dump" -o "$work/ours" --quiet "$@"
-    awk -v a="$(column "$work/ours.csv" seconds_solve)" -v b="$(column "$work/ours.csv" seconds_counts)" 'BEGIN {print a + b}'
-  }
-  row() {  # TITLE ours... -- peer...
-    local title=$1
-    shift
+  step=$(column "$work/export.csv" step)
+  row() {  # TITLE SKIP ours... -- peer...: SKIP = the peer's zero modes jamvib deflates
+    local title=$1 skip=$2
+    shift 2
     local ours=() theirs=() args=() peer_args=() side=ours
     for a in "$@"; do
       if [ "$a" = "--" ]; then side=peer; continue; fi
       if [ $side = ours ]; then args+=("$a"); else peer_args+=("$a"); fi
     done
     for ((i = 0; i < repeats; i++)); do
-      ours+=("$(ours_time "${args[@]}")")
+      run_modes "$work/ours" "$jammed" "${args[@]}"
+      ours+=("$(seconds "$work/ours")")
       theirs+=("$($peer "$mtx" "${peer_args[@]}")")
     done
+    local agreement
+    agreement=$(/usr/bin/python3 -c "
+import numpy as np
+a = np.loadtxt('$work/ours.$step.eigenvalues.csv', delimiter=',', skiprows=1, usecols=1)
+b = np.loadtxt('$mtx.${peer_args[0]}.txt')[$skip:]
+print('%.1e' % (np.abs(a - b[:len(a)]).max() / np.abs(b).max()))")
     read -r om omin omax < <(stats "${ours[@]}")
     read -r pm pmin pmax < <(stats "${theirs[@]}")
     local ratio
     ratio=$(awk -v a="$om" -v b="$pm" 'BEGIN {printf "%.3f", a/b}')
-    printf '| %s | %s; each side'"'"'s in-process solve time, the peer on the matrix jamvib exported | `tests/benchmarks/run.sh%s --only modes` | 3000 | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
-      "$(date -u +%F)" "$title" "$flag" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
-    echo "$title: ratio $ratio (medians $om s vs $pm s)" >&2
+    printf '| %s | %s; eigenvalues agree to %s of the largest; each side'"'"'s in-process solve time, the peer on the matrix jamvib exported | `tests/benchmarks/run.sh%s --only modes` | 3000 | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
+      "$(date -u +%F)" "$title" "$agreement" "$flag" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
+    echo "$title: ratio $ratio (medians $om s vs $pm s), agreement $agreement" >&2
   }
-  # Agreement of the eigenvalues with the peers', relative to the largest.
-  agreement() {  # OURS_EIGENVALUES_CSV PEER_TXT SKIP -> max relative difference
-    /usr/bin/python3 -c "
-import numpy as np, sys
-a = np.loadtxt('$1', delimiter=',', skiprows=1, usecols=1); b = np.loadtxt('$2')[$3:]
-print('%.1e' % (np.abs(a - b[:len(a)]).max() / np.abs(b).max()))"
-  }
-  row "jamvib modes --method dense (LAPACK dsyevd, values) vs numpy.linalg.eigvalsh" --method dense -- eigvalsh
-  step=$(awk -F, 'NR == 2 {print $1}' "$work/ours.csv")
+  row "jamvib modes --method dense (LAPACK dsyevd, values) vs numpy.linalg.eigvalsh" 0 --method dense -- eigvalsh
   cp "$work/ours.$step.dos.csv" "$work/dense.dos.csv"
   dense_solve=$(column "$work/ours.csv" seconds_solve)
-  echo "  dense vs numpy eigenvalues: max relative difference $(agreement "$work/ours.$step.eigenvalues.csv" "$mtx.eigvalsh.txt" 0)" >&2
   row "jamvib modes --method lowest --nev 100 (shift-invert, deflated translations, inertia check) vs scipy eigsh shift-invert k = 100" \
-    --method lowest --nev 100 -- eigsh 100
-  echo "  lowest vs scipy eigenvalues: max relative difference $(agreement "$work/ours.$step.eigenvalues.csv" "$mtx.eigsh.txt" 2)" >&2
+    2 --method lowest --nev 100 -- eigsh 100
   # inertia DOS (40 log bins) against the dense solve of the same session: identical counts.
   times=()
-  for ((i = 0; i < repeats; i++)); do times+=("$(ours_time --method inertia --bins 40)"); done
+  for ((i = 0; i < repeats; i++)); do
+    run_modes "$work/ours" "$jammed" --method inertia --bins 40
+    times+=("$(seconds "$work/ours")")
+  done
   read -r im imin imax < <(stats "${times[@]}")
   same=$(cmp -s <(cut -d, -f1-5 "$work/dense.dos.csv") <(cut -d, -f1-5 "$work/ours.$step.dos.csv") && echo identical || echo DIFFERENT)
   ratio=$(awk -v a="$im" -v b="$dense_solve" 'BEGIN {printf "%.3f", a/b}')
@@ -182,9 +201,9 @@ fi
 
 # Scaling of the analyzer's stages with N on a jittered crystal (rigid: only the d
 # translations are zero modes), on 1 and 2 ranks: 2d at N = 10^3 … 10^5 (--quick) or
-# … 10^6, and one 3d point (fcc, N = 10976; at 32000 inertia and lowest take ~2 minutes each). Methods: inertia (4 bins: exact counts),
-# lowest (K = 100; up to 10^5 sites: at 10^6 one solve takes ~15 minutes) and kpm
-# (512 moments, 4 probes). Per run: assembly and solve (+ counts) from the analyzer's own
+# … 10^6, and one 3d point (fcc, N = 10976; at 32000 inertia and lowest take ~2 minutes
+# each). Methods: inertia (4 bins: exact counts), lowest (K = 100; up to 10^5 sites: at
+# 10^6 one solve takes ~15 minutes) and kpm (512 moments, 4 probes). Per run: assembly and solve (+ counts) from the analyzer's own
 # timers, the whole process's wall time and peak resident memory per rank (GNU time, one
 # per rank); the exponent of solve time against dofs by least squares in log–log.
 if [[ -z "$only" || "scaling" == *"$only"* ]]; then
@@ -194,23 +213,23 @@ if [[ -z "$only" || "scaling" == *"$only"* ]]; then
   crystal() {  # N DIM -> path of the crystal dump (made once)
     local file="$work/crystal$1d$2.dump"
     [ -f "$file" ] || (cd "$work" && "$lmp" -nocite -screen none -log none -in "$here/crystal.lmp" -var N "$1" \
-      -var dim "$2" -var out "crystal$1d$2" >/dev/null)
+      -var dim "$2" -var out "crystal$1d$2" >/dev/null) || die "making the $1-site crystal failed"
     echo "$file"
   }
   scale_run() {  # METHOD RANKS DUMP -> "dofs assembly solve wall peak_MiB_per_rank"
-    rm -f "$work/rss"
+    rm -f "$work/rss" "$work"/scale.*
     "$mpiexec" -n "$2" --oversubscribe --allow-run-as-root /usr/bin/time -f "%e %M" -a -o "$work/rss" \
       "$build/analyzer/jamvib" modes "$3" -o "$work/scale" --method "$1" --bins 4 --nev 100 \
-      --kpm-moments 512 --kpm-probes 4 --quiet
-    awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i}
-             NR == 2 {printf "%s %s %s ", $h["dofs"], $h["seconds_assembly"], $h["seconds_solve"] + $h["seconds_counts"]}' "$work/scale.csv"
+      --kpm-moments 512 --kpm-probes 4 --quiet || die "jamvib modes --method $1 on $2 rank(s) failed on $3"
+    printf '%s %s %s ' "$(column "$work/scale.csv" dofs)" "$(column "$work/scale.csv" seconds_assembly)" "$(seconds "$work/scale")"
     awk '{if ($1 > w) w = $1; if ($2 > m) m = $2} END {printf "%s %.0f\n", w, m / 1024}' "$work/rss"
   }
   for method in inertia lowest kpm; do
     for ranks in 1 2; do
-      points=()
+      points=() largest=0
       for n in "${sizes[@]}"; do
         [ "$method" = lowest ] && [ "$n" -gt 100000 ] && continue
+        largest=$n
         points+=("$(scale_run "$method" "$ranks" "$(crystal "$n" 2)")")
         echo "  $method, $ranks rank(s): ${points[-1]} (dofs assembly solve wall MiB)" >&2
       done
@@ -218,7 +237,7 @@ if [[ -z "$only" || "scaling" == *"$only"* ]]; then
         END {printf "%.2f", (n*sxy - sx*sy) / (n*sxx - sx*sx)}')
       list=$(printf '%s\n' "${points[@]}" | awk '{printf "%s%d dofs: solve %.3g s, assembly %.3g s, wall %.3g s, %d MiB/rank", (NR > 1 ? "; " : ""), $1, $3, $2, $4, $5}')
       printf '| %s | scaling of jamvib modes --method %s, 2d crystal, %s rank(s): solve time ~ dofs^%s (%s); times from the analyzer'"'"'s timers, wall and peak RSS from GNU time | `tests/benchmarks/run.sh%s --only scaling` | %s–%s | - | %s | - | - | - |\n' \
-        "$(date -u +%F)" "$method" "$ranks" "$fit" "$list" "$flag" "${sizes[0]}" "${sizes[-1]}" "$machine" >> "$results"
+        "$(date -u +%F)" "$method" "$ranks" "$fit" "$list" "$flag" "${sizes[0]}" "$largest" "$machine" >> "$results"
       echo "scaling $method on $ranks rank(s): exponent $fit" >&2
     done
   done
@@ -240,24 +259,22 @@ fi
 # in RESULTS.md and a PNG of error against time (tests/benchmarks/error_vs_time.png).
 if [[ -z "$only" || "tolerance" == *"$only"* ]]; then
   echo "benchmark: error against time, tolerance sweep" >&2
-  [ -f "$work/jammed3000.dump" ] || (cd "$work" && "$lmp" -nocite -screen none -log none \
-     -in "$root/tests/analyzer/jammed_packing.lmp" -var n 3000 -var out jammed3000.dump >/dev/null)
-  jamvib="$build/analyzer/jamvib"
-  "$jamvib" modes "$work/jammed3000.dump" -o "$work/ref" --method dense --quiet
+  jammed=$(packing 3000)
+  ref=$(dense_reference)
   sweep="$work/sweep.csv"
   echo "method,tol,seconds,max_error,max_residual" > "$sweep"
   for method in lowest window; do
     for tol in 1e-4 1e-6 1e-8 1e-10 1e-12; do
       args=(--method "$method" --tol "$tol" --nev 100)
       [ "$method" = window ] && args+=(--window 0.5 0.8)
-      "$jamvib" modes "$work/jammed3000.dump" -o "$work/tol" --quiet "${args[@]}"
-      /usr/bin/python3 - "$work" "$method" "$tol" >> "$sweep" <<'PY'
+      run_modes "$work/tol" "$jammed" "${args[@]}"
+      /usr/bin/python3 - "$work" "$method" "$tol" "$ref" >> "$sweep" <<'PY'
 import csv, sys
 import numpy as np
-work, method, tol = sys.argv[1:4]
+work, method, tol, reference = sys.argv[1:5]
 row = next(csv.DictReader(open(f"{work}/tol.csv")))
 step = row["step"]
-ref = np.loadtxt(f"{work}/ref.{step}.eigenvalues.csv", delimiter=",", skiprows=1, usecols=1)
+ref = np.loadtxt(f"{reference}.{step}.eigenvalues.csv", delimiter=",", skiprows=1, usecols=1)
 got = np.loadtxt(f"{work}/tol.{step}.eigenvalues.csv", delimiter=",", skiprows=1, usecols=1, ndmin=1)
 norm = abs(ref).max()  # within 1 of ||D||_inf for the scale of the errors
 # Each computed eigenvalue against the nearest exact one.
@@ -266,7 +283,7 @@ print(f"{method},{tol},{float(row['seconds_solve']) + float(row['seconds_counts'
 PY
     done
   done
-  dense_seconds=$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i} NR == 2 {print $h["seconds_solve"]}' "$work/ref.csv")
+  dense_seconds=$(column "$ref.csv" seconds_solve)
   /usr/bin/python3 - "$sweep" "$here/error_vs_time.png" "$dense_seconds" <<'PY'
 import csv, sys
 import matplotlib
@@ -296,7 +313,7 @@ fig.tight_layout()
 fig.savefig(sys.argv[2], dpi=110)
 PY
   table=$(awk -F, 'NR > 1 {printf "%s%s tol %s: %.3g s, err %s, res %.1e", (NR > 2 ? "; " : ""), $1, $2, $3, $4, $5}' "$sweep")
-  printf '| %s | error vs time of jamvib modes on the 3000-disc jammed packing (lowest --nev 100 and window 0.5–0.8 per --tol: max |Δλ|/‖D‖ against the dense eigenvalues, max relative residual, solve + inertia check time from the analyzer'"'"'s timers; dense itself %.3g s): %s; Pareto front: %s; plot tests/benchmarks/error_vs_time.png | `tests/benchmarks/run.sh%s --only tolerance` | 3000 | - | %s | - | - | - |\n' \
+  printf '| %s | error vs time of jamvib modes on the 3000-disc jammed packing (lowest --nev 100 and window 0.5–0.8 per --tol: max abs(Δλ)/‖D‖ against the dense eigenvalues, max relative residual, solve + inertia check time from the analyzer'"'"'s timers; dense itself %.3g s): %s; Pareto front: %s; plot tests/benchmarks/error_vs_time.png | `tests/benchmarks/run.sh%s --only tolerance` | 3000 | - | %s | - | - | - |\n' \
     "$(date -u +%F)" "$dense_seconds" "$table" "$(cat "$sweep.front")" "$flag" "$machine" >> "$results"
   echo "tolerance sweep: $table" >&2
 fi
@@ -306,16 +323,15 @@ fi
 # 1000-disc packing at force balance, with their agreement.
 if [[ -z "$only" || "dynmat" == *"$only"* ]]; then
   echo "benchmark: dynamical matrix vs LAMMPS dynamical_matrix" >&2
-  (cd "$work" && "$lmp" -nocite -screen none -log none -in "$root/tests/analyzer/jammed_packing.lmp" -var n 1000 \
-     -var out jammed1000.dump >/dev/null)
+  packing 1000 > /dev/null
   step=$(sed -n 2p "$work/jammed1000.dump")
   ours=() peer=()
   for ((i = 0; i < repeats; i++)); do
-    "$build/analyzer/jamvib" modes "$work/jammed1000.dump" -o "$work/dm" --method inertia --bins 1 --keep-rattlers --quiet
-    ours+=("$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i} NR == 2 {print $h["seconds_assembly"]}' "$work/dm.csv")")
+    run_modes "$work/dm" "$work/jammed1000.dump" --method inertia --bins 1 --keep-rattlers
+    ours+=("$(column "$work/dm.csv" seconds_assembly)")
     start=$(date +%s.%N)
     (cd "$work" && "$lmp" -nocite -in "$root/tests/analyzer/dynmat_lammps.lmp" -var in jammed1000.dump -var step "$step" \
-       -var out dynmat.bin -log none -screen none)
+       -var out dynmat.bin -log none -screen none) || die "LAMMPS dynamical_matrix failed"
     peer+=("$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN {print b - a}')")
   done
   agreement=$(bash "$root/tests/analyzer/test_dynmat_vs_lammps.sh" "$lmp" "$build/analyzer/jamvib" "$work/jammed1000.dump" \
@@ -443,10 +459,8 @@ fi
 # probes; also over the bins above KPM's resolution ω_res only (its known low-ω bias).
 if [[ -z "$only" || "dos" == *"$only"* ]]; then
   echo "benchmark: DOS error against time (inertia, kpm)" >&2
-  [ -f "$work/jammed3000.dump" ] || (cd "$work" && "$lmp" -nocite -screen none -log none \
-     -in "$root/tests/analyzer/jammed_packing.lmp" -var n 3000 -var out jammed3000.dump >/dev/null)
-  jamvib="$build/analyzer/jamvib"
-  "$jamvib" modes "$work/jammed3000.dump" -o "$work/dosref" --method dense --quiet
+  jammed=$(packing 3000)
+  ref=$(dense_reference)
   dos_sweep="$work/dos.csv"
   echo "method,moments,probes,seconds,l1,l1_resolved,omega_resolution" > "$dos_sweep"
   dos_row() {  # LABEL MOMENTS PROBES jamvib-arguments...
@@ -454,15 +468,15 @@ if [[ -z "$only" || "dos" == *"$only"* ]]; then
     shift 3
     local times=() r
     for ((r = 0; r < (repeats < 3 ? repeats : 3); r++)); do
-      "$jamvib" modes "$work/jammed3000.dump" -o "$work/dostry" --quiet "$@"
-      times+=("$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i} NR == 2 {print $h["seconds_solve"] + $h["seconds_counts"]}' "$work/dostry.csv")")
+      run_modes "$work/dostry" "$jammed" "$@"
+      times+=("$(seconds "$work/dostry")")
     done
     read -r median _ _ < <(stats "${times[@]}")
-    /usr/bin/python3 - "$work" "$label" "$moments" "$probes" "$median" >> "$dos_sweep" <<'PY'
-import csv, glob, json, sys
-work, label, moments, probes, seconds = sys.argv[1:6]
+    /usr/bin/python3 - "$work" "$label" "$moments" "$probes" "$median" "$ref" >> "$dos_sweep" <<'PY'
+import csv, json, sys
+work, label, moments, probes, seconds, reference = sys.argv[1:7]
 step = next(csv.DictReader(open(f"{work}/dostry.csv")))["step"]
-exact = list(csv.DictReader(open(f"{work}/dosref.{step}.dos.csv")))
+exact = list(csv.DictReader(open(f"{reference}.{step}.dos.csv")))
 ours = list(csv.DictReader(open(f"{work}/dostry.{step}.dos.csv")))
 summary = json.load(open(f"{work}/dostry.json"))["frames"][0]
 resolution = summary.get("kpm", {}).get("omega_resolution", 0.0)
@@ -480,7 +494,7 @@ PY
       dos_row kpm "$moments" "$probes" --method kpm --kpm-moments "$moments" --kpm-probes "$probes"
     done
   done
-  dense_seconds=$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i} NR == 2 {print $h["seconds_solve"]}' "$work/dosref.csv")
+  dense_seconds=$(column "$ref.csv" seconds_solve)
   /usr/bin/python3 - "$dos_sweep" "$here/dos_error_vs_time.png" "$dense_seconds" <<'PY'
 import csv, sys
 import matplotlib

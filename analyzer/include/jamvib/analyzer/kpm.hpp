@@ -27,13 +27,17 @@ struct KpmRequest {
   std::vector<Vec> deflation;  // orthonormal null vectors to project out (optional)
 };
 
+// Throws UsageError unless 2 ≤ moments ≤ 2^20 is even and 1 ≤ probes ≤ 2^16 (beyond
+// those the stored per-probe moments, not the physics, would decide the outcome).
+void check_kpm_request(int moments, int probes);
+
 struct KpmMoments {
   std::vector<double> mu;      // μ_n, n = 0 … M−1 (μ_0 = trace of the projector)
   std::vector<std::vector<double>> per_probe;  // each probe's own estimate of μ
   double lower = 0.0, upper = 0.0;  // spectral bounds [a, b] (Gershgorin), λ = c + h x
   std::int64_t dimension = 0;
   int probes = 0;
-  int products = 0;            // sparse matrix–vector products done
+  std::int64_t products = 0;   // sparse matrix–vector products done
   double seconds = 0.0;
   // Smallest λ-width the Jackson kernel resolves, π (b − a) / (2M).
   double resolution() const;
@@ -45,7 +49,15 @@ KpmMoments kpm_moments(Mat matrix, const KpmRequest& request);
 // Expected number of eigenvalues in [lambda_lo, lambda_hi] from the Jackson-damped
 // expansion, integrated exactly (x = cos θ: ∫ T_n / (π√(1 − x²)) dx = sin nθ / (nπ)).
 double kpm_count(const KpmMoments& moments, double lambda_lo, double lambda_hi);
-// Its sampling error: the spread of the single-probe counts over √probes (0 for one probe).
-double kpm_count_error(const KpmMoments& moments, double lambda_lo, double lambda_hi);
+
+// A histogram over ascending λ edges from the cumulative counts at the edges: bin counts,
+// their sampling errors (standard error over the probes; NaN for a single probe, which
+// gives no estimate of its own spread) and the counts below the first and above the last
+// edge. Bins and tails add up to μ_0.
+struct KpmHistogram {
+  std::vector<double> counts, errors;
+  double below = 0.0, above = 0.0;
+};
+KpmHistogram kpm_histogram(const KpmMoments& moments, const std::vector<double>& lambda_edges);
 
 }  // namespace jamvib

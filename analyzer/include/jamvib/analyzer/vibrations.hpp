@@ -111,7 +111,8 @@ struct ModesResult {
   std::vector<std::string> warnings;
   // kpm: what the estimate rests on (kpm.hpp); zero and negative modes are then not
   // counted (-1): a smoothed density cannot separate them.
-  int kpm_moments = 0, kpm_probes = 0, kpm_products = 0;
+  int kpm_moments = 0, kpm_probes = 0;
+  std::int64_t kpm_products = 0;
   double kpm_lower = 0.0, kpm_upper = 0.0;
   double kpm_omega_resolution = 0.0;   // √(π (b − a) / 2M): no ω below it is resolved
   std::vector<int> rows_particle;      // frame index of the particle of each block row
@@ -119,6 +120,10 @@ struct ModesResult {
   std::string message;                 // e.g. "no vibrational modes"
 };
 
+// Throws UsageError for options no frame could satisfy (bins, tolerances, windows, DOS
+// range, kpm's moments and probes); analyse_modes calls it first, and a driver should
+// call it before reading any frame, so that every rank refuses together.
+void check_modes_options(const ModesOptions& options);
 ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions& options);
 
 // Writers (tidy CSV, JSON text) of a result; `jamvib modes` puts them in files.
