@@ -4,8 +4,9 @@
 # an error against run time, as one row of tests/benchmarks/RESULTS.md.
 #
 #   tests/benchmarks/run.sh [--quick] [--only WORD] [--build DIR]
-#   Without --only, every benchmark runs and RESULTS.md is written afresh (about an hour;
-#   --quick: 3 rounds, shorter runs, no 10^6 scaling point, about 20 minutes). --only WORD
+#   Without --only, every benchmark runs and RESULTS.md is written afresh (about 30 minutes
+#   on 2 cores; --quick: 3 rounds, shorter MD runs, faster timestep sweep, no 10^6 scaling
+#   point). --only WORD
 #   runs one benchmark and appends its row: deform/cosine, hexorder, contact/atom,
 #   nonaffine, sq, structure, modes, scaling, tolerance, dynmat, timestep, dos.
 set -euo pipefail
@@ -245,7 +246,8 @@ if [[ -z "$only" || "scaling" == *"$only"* ]]; then
   for method in inertia lowest kpm; do
     for ranks in 1 2; do
       read -r dofs assembly solve wall mib < <(scale_run "$method" "$ranks" "$(crystal 11000 3)")
-      list+="${list:+; }$method on $ranks rank(s): solve $solve s, assembly $assembly s, wall $wall s, $mib MiB/rank"
+      list+="${list:+; }$(printf '%s on %s rank(s): solve %.3g s, assembly %.3g s, wall %.3g s, %s MiB/rank' \
+        "$method" "$ranks" "$solve" "$assembly" "$wall" "$mib")"
       echo "  3d, $method, $ranks rank(s): $dofs dofs, solve $solve s" >&2
     done
   done
@@ -429,26 +431,31 @@ for divisor in sorted(by):
         s[key + "_error"] = x.mean() - ref.mean()
         s[key + "_noise"] = np.hypot(sem(x), sem(ref)) if divisor != finest else sem(x)
     stats.append(s)
-fig, ax = plt.subplots(1, 2, figsize=(10, 4.2))
+fig, ax = plt.subplots(1, 3, figsize=(14, 4.2))
 t = np.array([s["seconds"] for s in stats])
+# Means over the seeds with their standard errors: a dt whose mean lies within the noise
+# of the others changes nothing the seeds could resolve.
 for key, label in (("phi_J", "φ_J"), ("phi_uJ", "φ_uJ")):
-    ax[0].errorbar(t[:-1], [s[key + "_error"] for s in stats[:-1]], yerr=[s[key + "_noise"] for s in stats[:-1]],
-                   marker="o", capsize=3, label=label + " ± seed noise")
-ax[0].set_xscale("log"); ax[0].axhline(0.0, color="gray", lw=0.8)
-for s in stats[:-1]: ax[0].annotate(f"t_c/{s['divisor']}", (s["seconds"], s["phi_J_error"]), fontsize=7)
-ax[0].set_xlabel("MD loop time [s]"); ax[0].set_ylabel(f"mean over seeds − mean at dt = t_c/{finest}")
+    noise = [sem(column(by[s["divisor"]], key)) for s in stats]
+    ax[0].errorbar(t, [s[key] for s in stats], yerr=noise, marker="o", capsize=3, label=label + " ± s.e.m. over seeds")
+for s in stats: ax[0].annotate(f"t_c/{s['divisor']}", (s["seconds"], s["phi_J"]), fontsize=7)
+ax[0].set_xscale("log"); ax[0].set_xlabel("MD loop time [s]"); ax[0].set_ylabel("packing fraction")
 ax[0].legend(fontsize=8)
-ax[1].loglog(t, [s["drift"] for s in stats], "s-", color="C3")
-for s in stats: ax[1].annotate(f"t_c/{s['divisor']}", (s["seconds"], s["drift"]), fontsize=7)
-ax[1].set_xlabel("MD loop time [s]"); ax[1].set_ylabel("max |E(t) − E(0)| / E(0), no dissipation")
+ax[1].errorbar(t, [s["ke_over_pe"] for s in stats], yerr=[sem(column(by[s["divisor"]], "ke_over_pe")) for s in stats],
+               marker="o", capsize=3, color="C2")
+ax[1].set_xscale("log"); ax[1].set_yscale("log")
+ax[1].set_xlabel("MD loop time [s]"); ax[1].set_ylabel("KE / PE at φ_max")
+ax[2].loglog(t, [s["drift"] for s in stats], "s-", color="C3")
+for s in stats: ax[2].annotate(f"t_c/{s['divisor']}", (s["seconds"], s["drift"]), fontsize=7)
+ax[2].set_xlabel("MD loop time [s]"); ax[2].set_ylabel("max |E(t) − E(0)| / E(0), no dissipation")
 fig.suptitle(f"protocol timestep: error vs run time (N = 500 bidisperse, {len(by[finest])} seeds)", fontsize=10)
 fig.tight_layout(); fig.savefig(sys.argv[2], dpi=110)
-print("; ".join(f"t_c/{s['divisor']}: {s['seconds']:.3g} s, dphi_J {s['phi_J_error']:+.1e} ± {s['phi_J_noise']:.0e}, "
-                f"dphi_uJ {s['phi_uJ_error']:+.1e} ± {s['phi_uJ_noise']:.0e}, KE/PE {s['ke_over_pe']:.2g} ± "
+print("; ".join(f"t_c/{s['divisor']}: {s['seconds']:.3g} s, phi_J {s['phi_J']:.4f} (d {s['phi_J_error']:+.1e} ± {s['phi_J_noise']:.0e}), "
+                f"phi_uJ {s['phi_uJ']:.4f} (d {s['phi_uJ_error']:+.1e} ± {s['phi_uJ_noise']:.0e}), KE/PE {s['ke_over_pe']:.2g} ± "
                 f"{s['ke_over_pe_noise']:.0e}, drift {s['drift']:.1e}" for s in stats))
 PY
 )
-  printf '| %s | MD timestep sweep (protocol, rate %s, %s seed(s); errors against dt = t_c/200; energy drift without dissipation at phi_max): %s; plot tests/benchmarks/timestep_vs_error.png | `tests/benchmarks/run.sh%s --only timestep` | 500 | - | %s | - | - | - |\n' \
+  printf '| %s | MD timestep sweep (protocol, rate %s, %s seed(s); per dt the means over the seeds and, as d, their differences from dt = t_c/200 ± the combined standard error; KE/PE at phi_max; energy drift without dissipation at phi_max; LAMMPS loop times): %s; plot tests/benchmarks/timestep_vs_error.png | `tests/benchmarks/run.sh%s --only timestep` | 500 | - | %s | - | - | - |\n' \
     "$(date -u +%F)" "$rate" "${#seeds[@]}" "$summary" "$flag" "$machine" >> "$results"
   echo "timestep sweep: $summary" >&2
 fi
