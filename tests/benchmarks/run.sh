@@ -6,9 +6,8 @@
 #   tests/benchmarks/run.sh [--quick] [--only WORD] [--build DIR]
 #   Without --only, every benchmark runs and RESULTS.md is written afresh (about 30 minutes
 #   on 2 cores; --quick: 3 rounds, shorter MD runs, faster timestep sweep, no 10^6 scaling
-#   point). --only WORD
-#   runs one benchmark and appends its row: deform/cosine, hexorder, contact/atom,
-#   nonaffine, sq, structure, modes, scaling, tolerance, dynmat, timestep, dos.
+#   point). --only WORD runs one benchmark and appends its row: deform/cosine, hexorder,
+#   contact/atom, nonaffine, sq, structure, modes, scaling, tolerance, dynmat, timestep, dos.
 set -euo pipefail
 shopt -s inherit_errexit
 here=$(cd "$(dirname "$0")" && pwd)
