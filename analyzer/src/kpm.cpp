@@ -1,7 +1,6 @@
 #include "jamvib/analyzer/kpm.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -74,11 +73,7 @@ void check_kpm_request(int moments, int probes) {
 
 KpmMoments kpm_moments(Mat matrix, const KpmRequest& request) {
   check_kpm_request(request.moments, request.probes);
-  const auto started = std::chrono::steady_clock::now();
   KpmMoments result;
-  PetscInt size = 0;
-  jamvib_petsc_check(MatGetSize(matrix, &size, nullptr));
-  result.dimension = size;
   gershgorin(matrix, result.lower, result.upper);
   // A margin keeps round-off of the bounds from putting an eigenvalue outside [−1, 1],
   // where T_n grows exponentially.
@@ -86,7 +81,6 @@ KpmMoments kpm_moments(Mat matrix, const KpmRequest& request) {
   result.lower -= margin;
   result.upper += margin;
   const double centre = 0.5 * (result.upper + result.lower), half = 0.5 * (result.upper - result.lower);
-  result.probes = request.probes;
   result.mu.assign(request.moments, 0.0);
 
   Vec previous = nullptr, current = nullptr, next = nullptr;
@@ -140,7 +134,6 @@ KpmMoments kpm_moments(Mat matrix, const KpmRequest& request) {
   jamvib_petsc_check(VecDestroy(&previous));
   jamvib_petsc_check(VecDestroy(&current));
   jamvib_petsc_check(VecDestroy(&next));
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
 }
 
@@ -184,9 +177,9 @@ KpmHistogram kpm_histogram(const KpmMoments& moments, const std::vector<double>&
   at.push_back(moments.upper);
   const std::vector<std::vector<double>> counts = cumulative(moments, sets, at);
   KpmHistogram histogram;
-  const std::size_t bins = lambda_edges.empty() ? 0 : lambda_edges.size() - 1;
-  const std::vector<double>& mean = counts[0];
   if (lambda_edges.empty()) return histogram;
+  const std::size_t bins = lambda_edges.size() - 1;
+  const std::vector<double>& mean = counts[0];
   histogram.below = mean[0];
   histogram.above = mean[bins + 1] - mean[bins];
   const std::size_t probes = moments.per_probe.size();

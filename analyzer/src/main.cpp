@@ -388,8 +388,6 @@ int run_modes(const jamvib::PetscSession& session, ModesCommand& command) {
     if (!(o.alpha_lower >= 0.0 && o.alpha_upper > o.alpha_lower))
       throw jamvib::UsageError("--alpha-window needs 0 <= omega_a < omega_b");
   }
-  if (o.method == jamvib::ModesMethod::Target && !(o.target_omega >= 0.0))
-    throw jamvib::UsageError("--target-omega must be >= 0: omega = sqrt(lambda) is never negative");
   if ((o.method == jamvib::ModesMethod::Lowest || o.method == jamvib::ModesMethod::Target) && o.count < 1)
     throw jamvib::UsageError("--method " + command.method + " needs --nev >= 1");
   jamvib::check_modes_options(o);

@@ -30,15 +30,14 @@ export LAMMPS_PLUGIN_PATH="$build"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
+die() { echo "run.sh: $*" >&2; kill -TERM $$; exit 1; }
 loop_time() {  # input style -> seconds of the input's last run loop
   if ! "$lmp" -nocite -screen none -log "$work/log" -in "$1" -var style "$2" -var steps "$steps" >/dev/null 2>&1 \
      || ! grep -q "^Total wall time" "$work/log"; then
-    echo "run.sh: LAMMPS failed on $1 with style $2: $(grep -m1 ERROR "$work/log")" >&2
-    kill -TERM $$
+    die "LAMMPS failed on $1 with style $2: $(grep -m1 ERROR "$work/log")"
   fi
   awk '/^Loop time of/ {t=$4} END {print t}' "$work/log"
 }
-die() { echo "run.sh: $*" >&2; kill -TERM $$; exit 1; }
 column() {  # CSV FIELD -> value of FIELD in the first data row
   awk -F, -v f="$2" 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == f) c = i} NR == 2 {print (c ? $c : "")}' "$1"
 }
@@ -269,10 +268,10 @@ if [[ -z "$only" || "tolerance" == *"$only"* ]]; then
       args=(--method "$method" --tol "$tol" --nev 100)
       [ "$method" = window ] && args+=(--window 0.5 0.8)
       run_modes "$work/tol" "$jammed" "${args[@]}"
-      /usr/bin/python3 - "$work" "$method" "$tol" "$ref" >> "$sweep" <<'PY'
+      /usr/bin/python3 - "$work" "$method" "$tol" "$ref" "$(seconds "$work/tol")" >> "$sweep" <<'PY'
 import csv, sys
 import numpy as np
-work, method, tol, reference = sys.argv[1:5]
+work, method, tol, reference, seconds = sys.argv[1:6]
 row = next(csv.DictReader(open(f"{work}/tol.csv")))
 step = row["step"]
 ref = np.loadtxt(f"{reference}.{step}.eigenvalues.csv", delimiter=",", skiprows=1, usecols=1)
@@ -280,7 +279,7 @@ got = np.loadtxt(f"{work}/tol.{step}.eigenvalues.csv", delimiter=",", skiprows=1
 norm = abs(ref).max()  # within 1 of ||D||_inf for the scale of the errors
 # Each computed eigenvalue against the nearest exact one.
 error = max(abs(ref[np.abs(ref - g).argmin()] - g) for g in got) / norm
-print(f"{method},{tol},{float(row['seconds_solve']) + float(row['seconds_counts'])},{error:.3e},{row['max_relative_residual']}")
+print(f"{method},{tol},{seconds},{error:.3e},{row['max_relative_residual']}")
 PY
     done
   done
@@ -365,14 +364,14 @@ if [[ -z "$only" || "timestep" == *"$only"* ]]; then
       mkdir -p "$run_dir"
       "$lmp" -nocite -screen none -log "$run_dir/log.lammps" -in "$root/inputs/protocol.lmp" -var dt "$dt" \
         -var seed "$seed" -var rate "$rate" -var out "$run_dir" >/dev/null \
-        || { echo "run.sh: protocol failed at dt $dt: $(grep -m1 ERROR "$run_dir/log.lammps")" >&2; exit 1; }
+        || die "protocol failed at dt $dt: $(grep -m1 ERROR "$run_dir/log.lammps")"
       seconds=$(awk '/^Loop time of/ {t += $4} END {print t}' "$run_dir/log.lammps")
       "$jamvib" structure "$run_dir"/cycle.*.dump -o "$run_dir/structure.csv" --quiet
       "$jamvib" jamming "$run_dir/structure.csv" -o "$run_dir/jamming.json" >/dev/null
       densest=$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) h[$i] = i} NR > 1 && $h["phi"] > best {best = $h["phi"]; s = $h["step"]} END {print s}' "$run_dir/structure.csv")
       "$lmp" -nocite -screen none -log "$run_dir/drift.log" -in "$here/energy_drift.lmp" -var in "$run_dir/cycle.$densest.dump" \
         -var step "$densest" -var dt "$dt" >/dev/null \
-        || { echo "run.sh: energy_drift.lmp failed at dt $dt: $(grep -m1 ERROR "$run_dir/drift.log")" >&2; exit 1; }
+        || die "energy_drift.lmp failed at dt $dt: $(grep -m1 ERROR "$run_dir/drift.log")"
       /usr/bin/python3 - "$run_dir" "$densest" "$divisor" "$dt" "$seed" "$seconds" >> "$sweep" <<'PY'
 import csv, json, sys
 import numpy as np

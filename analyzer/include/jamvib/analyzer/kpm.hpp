@@ -35,10 +35,7 @@ struct KpmMoments {
   std::vector<double> mu;      // μ_n, n = 0 … M−1 (μ_0 = trace of the projector)
   std::vector<std::vector<double>> per_probe;  // each probe's own estimate of μ
   double lower = 0.0, upper = 0.0;  // spectral bounds [a, b] (Gershgorin), λ = c + h x
-  std::int64_t dimension = 0;
-  int probes = 0;
   std::int64_t products = 0;   // sparse matrix–vector products done
-  double seconds = 0.0;
   // Smallest λ-width the Jackson kernel resolves, π (b − a) / (2M).
   double resolution() const;
 };
