@@ -8,6 +8,7 @@ find_package(LAPACK REQUIRED)  # Debian's liblapack.so.3 alternative, OpenBLAS b
 add_library(jamvib_analyzer
   src/petsc_session.cpp
   src/alpha_law.cpp
+  src/alpha_estimator.cpp
   src/eigensolver.cpp
   src/dynamical_matrix.cpp
   src/frames.cpp

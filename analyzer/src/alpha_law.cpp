@@ -146,8 +146,10 @@ AlphaLawFit fit_alpha_law(const std::vector<double>& dphi, const std::vector<dou
   return fit;
 }
 
-AlphaBranches fit_alpha_branches(const std::string& modes_csv, double phi_jamming, double phi_unjamming, AlphaLaw law) {
-  const CsvTable table = read_csv(modes_csv, {"step", "phi", "alpha", "alpha_error"}, "a `jamvib modes` table");
+AlphaBranches fit_alpha_branches(const std::string& modes_csv, double phi_jamming, double phi_unjamming, AlphaLaw law,
+                                 const std::string& column) {
+  const std::string error_column = column + "_error";
+  const CsvTable table = read_csv(modes_csv, {"step", "phi", column, error_column}, "a `jamvib modes` table");
   struct Row {
     std::string step;
     double phi, alpha, error;
@@ -158,9 +160,9 @@ AlphaBranches fit_alpha_branches(const std::string& modes_csv, double phi_jammin
     Row row;
     row.step = table.at(k, "step");
     row.phi = table.number(k, "phi");
-    row.alpha = table.number(k, "alpha");
+    row.alpha = table.number(k, column);
     row.valid = std::isfinite(row.alpha);
-    row.error = row.valid ? table.number(k, "alpha_error") : 0.0;
+    row.error = row.valid ? table.number(k, error_column) : 0.0;
     if (!std::isfinite(row.error)) row.error = 0.0;
     rows.push_back(row);
   }
@@ -184,6 +186,35 @@ AlphaBranches fit_alpha_branches(const std::string& modes_csv, double phi_jammin
   }
   out.compression = fit_alpha_law(x[0], y[0], s[0], law);
   out.decompression = fit_alpha_law(x[1], y[1], s[1], law);
+  return out;
+}
+
+}  // namespace jamvib
+
+namespace jamvib {
+
+std::vector<AlphaSensitivity> alpha_sensitivity(const std::string& modes_csv, const std::vector<JammingChoice>& densities,
+                                                AlphaLaw law) {
+  static const std::pair<const char*, const char*> windows[] = {
+      {"alpha", "window"}, {"alpha_down", "window shifted down x1/2"}, {"alpha_up", "window shifted up x2"}};
+  // Tables of older versions have no shifted windows: their rows vary the density only.
+  const CsvTable header = read_csv(modes_csv, {"alpha"}, "a `jamvib modes` table");
+  std::vector<AlphaSensitivity> out;
+  for (const JammingChoice& density : densities) {
+    for (const auto& window : windows) {
+      if (!header.column.count(window.first)) continue;
+      AlphaSensitivity row;
+      row.column = window.first;
+      row.window = window.second;
+      row.densities = density.name;
+      row.phi_jamming = density.phi_jamming;
+      row.phi_unjamming = density.phi_unjamming;
+      const AlphaBranches fits = fit_alpha_branches(modes_csv, density.phi_jamming, density.phi_unjamming, law, row.column);
+      row.compression = fits.compression;
+      row.decompression = fits.decompression;
+      out.push_back(row);
+    }
+  }
   return out;
 }
 

@@ -135,9 +135,56 @@ BranchDensity branch_density(const std::vector<double>& phi, const std::vector<d
     sum += p->phi;
     grid = std::max(grid, 0.5 * p->grid_spacing);
   }
+  density.found = true;
   density.phi = sum / found.size();
   const double species = found.size() == 2 ? 0.5 * std::fabs(found[0]->phi - found[1]->phi) : 0.0;
   density.uncertainty = std::hypot(grid, species);
+  return density;
+}
+
+BranchDensity pressure_onset(const std::vector<double>& phi, const std::vector<double>& pressure, double span) {
+  BranchDensity density;
+  density.midpoint = std::nan("");
+  std::vector<std::size_t> order(phi.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return phi[a] < phi[b]; });
+  double top = 0.0;
+  for (double p : pressure)
+    if (std::isfinite(p)) top = std::max(top, p);
+  if (!(top > 0.0)) return density;
+  const double floor = 1e-5 * top;
+  // The first jammed frame in φ order, and the densest unjammed one below it.
+  std::size_t first = order.size();
+  for (std::size_t k = 0; k < order.size(); ++k)
+    if (pressure[order[k]] > floor) {
+      first = k;
+      break;
+    }
+  if (first == order.size()) return density;
+  const double start = phi[order[first]];
+  std::vector<double> x, y;
+  for (std::size_t k = first; k < order.size() && phi[order[k]] <= start + span; ++k)
+    if (pressure[order[k]] > floor) {
+      x.push_back(phi[order[k]]);
+      y.push_back(pressure[order[k]]);
+    }
+  if (x.size() < 3) return density;
+  const double n = static_cast<double>(x.size());
+  double mx = 0.0, my = 0.0;
+  for (std::size_t k = 0; k < x.size(); ++k) mx += x[k] / n, my += y[k] / n;
+  double sxx = 0.0, sxy = 0.0;
+  for (std::size_t k = 0; k < x.size(); ++k) sxx += (x[k] - mx) * (x[k] - mx), sxy += (x[k] - mx) * (y[k] - my);
+  const double slope = sxy / sxx;
+  if (!(slope > 0.0)) return density;
+  double residual = 0.0;
+  for (std::size_t k = 0; k < x.size(); ++k) residual += std::pow(y[k] - my - slope * (x[k] - mx), 2);
+  const double sigma2 = residual / (n - 2.0);
+  density.phi = mx - my / slope;
+  // Delta method for φ_J = x̄ − ȳ/b: var = σ²/b² (1/n + (φ_J − x̄)²/Sxx).
+  const double fit_error = std::sqrt(sigma2 / (slope * slope) * (1.0 / n + std::pow(density.phi - mx, 2) / sxx));
+  const double step = first > 0 ? 0.5 * (start - phi[order[first - 1]]) : 0.0;
+  density.uncertainty = std::max(fit_error, step);
+  density.found = true;
   return density;
 }
 
@@ -147,8 +194,23 @@ BranchDensity branch_density(const std::vector<double>& phi, const std::vector<d
 namespace jamvib {
 
 JammingReport jamming_from_table(const std::string& csv_path, const std::string& on, double bin_width) {
-  if (on != "rigid" && on != "contact") throw UsageError("--on must be 'rigid' or 'contact', got '" + on + "'");
+  if (on != "rigid" && on != "contact" && on != "pressure")
+    throw UsageError("--on must be 'rigid', 'contact' or 'pressure', got '" + on + "'");
   if (!(bin_width >= 0.0)) throw UsageError("--bin-width must be >= 0");
+  if (on == "pressure") {
+    const CsvTable table = read_csv(csv_path, {"phi", "branch", "pressure"}, "a `jamvib structure` table");
+    std::vector<double> phi[2], pressure[2];
+    for (std::size_t row = 0; row < table.rows.size(); ++row) {
+      const int branch = table.at(row, "branch") == "compression" ? 0 : 1;
+      phi[branch].push_back(table.number(row, "phi"));
+      pressure[branch].push_back(table.number(row, "pressure"));
+    }
+    JammingReport report;
+    report.on = on;
+    report.jamming = pressure_onset(phi[0], pressure[0]);
+    report.unjamming = pressure_onset(phi[1], pressure[1]);
+    return report;
+  }
   const std::string large = on == "rigid" ? "rigid_L" : "n_L", small = on == "rigid" ? "rigid_S" : "n_S";
   const CsvTable table = read_csv(csv_path, {"phi", "branch", large, small}, "a `jamvib structure` table");
   std::vector<double> phi[2], n_large[2], n_small[2];

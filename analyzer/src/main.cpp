@@ -298,6 +298,7 @@ struct ModesCommand {
   std::string output;
   std::string method = "auto";
   std::string masses = "unit";
+  std::string alpha_estimator = "bins";
   std::vector<long long> steps;
   std::vector<double> window, alpha_window;
   double memory_limit_gib = 0.0;
@@ -305,6 +306,7 @@ struct ModesCommand {
   std::string distribute = "matrix";
   std::string export_matrix;
   int dimension = 0;
+  CLI::Option* nev_given = nullptr;
   jamvib::ModesOptions options;
 };
 
@@ -319,11 +321,20 @@ void add_modes(CLI::App& app, ModesCommand& command) {
       ->required();
   sub->add_option("--method", command.method, "auto, dense, lowest, window, inertia, target or kpm (default auto)")
       ->check(CLI::IsMember({"auto", "dense", "lowest", "window", "inertia", "target", "kpm"}));
-  sub->add_option("--nev", o.count, "lowest/target: number of modes K; auto: lowest modes beside the counts (0: none)")
-      ->check(CLI::NonNegativeNumber);
+  CLI::Option* nev = sub->add_option("--nev", o.count,
+                                     "lowest/target: number of modes K (default 100); auto: also the K lowest modes "
+                                     "beside the counts (default none)")
+                          ->check(CLI::NonNegativeNumber);
+  command.nev_given = nev;
   sub->add_option("--target-omega", o.target_omega, "target: frequency the modes are nearest to (default 0.05)");
   sub->add_option("--window", command.window, "window: omega_a omega_b")->expected(2);
-  sub->add_option("--bins", o.bins, "DOS bins (default 40)")->check(CLI::PositiveNumber);
+  sub->add_option("--bins", o.bins,
+                  "DOS bins spread evenly over [--omega-min, --omega-max] (default: log bins on the alpha grid, "
+                  "--bins-per-decade per decade; 40 with --linear)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--bins-per-decade", o.bins_per_decade,
+                  "log bins per decade of the grid omega_0 10^(k/B) that alpha and the default DOS use (default 10)")
+      ->check(CLI::Range(1, 1000));
   sub->add_option("--kpm-moments", o.kpm_moments, "kpm: Chebyshev moments, even (default 1024)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--kpm-probes", o.kpm_probes, "kpm: random probe vectors (default 8)")->check(CLI::PositiveNumber);
@@ -332,8 +343,13 @@ void add_modes(CLI::App& app, ModesCommand& command) {
   sub->add_option("--omega-max", o.omega_max, "highest DOS edge (default sqrt(||D||_inf): above every mode)");
   sub->add_option("--zero-tol", o.zero_tolerance, "|lambda| <= tol ||D||_inf is a zero mode (default 1e-10)");
   sub->add_option("--alpha-window", command.alpha_window,
-                  "omega range of the alpha fit (default: lowest mode to 0.1 sqrt(||D||_inf))")->expected(2);
-  sub->add_option("--bootstrap", o.bootstrap, "bootstrap replicates for alpha's error (default 200)")
+                  "alpha's window in units of omega_0 = sqrt(k_n/m_L), snapped to the grid (default 0.02 1)")
+      ->expected(2);
+  sub->add_option("--alpha-estimator", command.alpha_estimator,
+                  "bins (Poisson likelihood on the grid's bin counts, default) or cumulative (log N against log omega "
+                  "at every mode)")
+      ->check(CLI::IsMember({"bins", "cumulative"}));
+  sub->add_option("--bootstrap", o.bootstrap, "cumulative: bootstrap replicates for alpha's error (default 200)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--tol", o.settings.tolerance, "eigensolver relative tolerance (default 1e-10)")
       ->check(CLI::PositiveNumber);
@@ -385,9 +401,9 @@ int run_modes(const jamvib::PetscSession& session, ModesCommand& command) {
   if (!command.alpha_window.empty()) {
     o.alpha_lower = command.alpha_window[0];
     o.alpha_upper = command.alpha_window[1];
-    if (!(o.alpha_lower >= 0.0 && o.alpha_upper > o.alpha_lower))
-      throw jamvib::UsageError("--alpha-window needs 0 <= omega_a < omega_b");
   }
+  o.alpha_estimator = jamvib::parse_alpha_estimator(command.alpha_estimator);
+  if (o.method == jamvib::ModesMethod::Auto && command.nev_given && command.nev_given->count() > 0) o.auto_lowest = o.count;
   if ((o.method == jamvib::ModesMethod::Lowest || o.method == jamvib::ModesMethod::Target) && o.count < 1)
     throw jamvib::UsageError("--method " + command.method + " needs --nev >= 1");
   jamvib::check_modes_options(o);
@@ -475,7 +491,9 @@ int run_modes(const jamvib::PetscSession& session, ModesCommand& command) {
         {"omega_min", o.omega_min},
         {"omega_max", o.omega_max},
         {"zero_tolerance", o.zero_tolerance},
-        {"alpha_window", command.alpha_window},
+        {"bins_per_decade", o.bins_per_decade},
+        {"alpha_estimator", command.alpha_estimator},
+        {"alpha_window_in_omega_0", {o.alpha_lower, o.alpha_upper}},
         {"tolerance", o.settings.tolerance},
         {"kn", o.matrix.stiffness},
         {"stressed", o.matrix.stressed},
@@ -516,7 +534,7 @@ nlohmann::json density_json(const jamvib::BranchDensity& density) {
     return p.found ? nlohmann::json{{"phi", p.phi}, {"peak_slope", p.peak_slope}, {"grid_spacing", p.grid_spacing}}
                    : nlohmann::json(nullptr);
   };
-  const bool found = density.large.found || density.small.found;
+  const bool found = density.found;
   return {{"phi", found ? nlohmann::json(density.phi) : nlohmann::json(nullptr)},
           {"uncertainty", density.uncertainty},
           {"half_rise_phi", std::isfinite(density.midpoint) ? nlohmann::json(density.midpoint) : nlohmann::json(nullptr)},
@@ -564,11 +582,14 @@ int main(int argc, char** argv) {
   sq_app->add_option("--small-types", sq.small_types, "atom types of the small species (default 2)");
   ModesCommand modes;
   add_modes(app, modes);
-  std::string alpha_table, alpha_jamming, alpha_law = "power", alpha_output;
+  std::string alpha_table, alpha_jamming, alpha_quenched, alpha_law = "power", alpha_output;
   CLI::App* alpha_app = app.add_subcommand(
       "alpha", "fits of alpha(dphi) per branch (seed Fig. 4): alpha0 dphi^nu (power) or alpha0 + A dphi^nu (offset)");
   alpha_app->add_option("table", alpha_table, "CSV written by `jamvib modes` (frames in cycle order)")->required();
   alpha_app->add_option("--jamming", alpha_jamming, "JSON written by `jamvib jamming` (phi_J, phi_uJ)")->required();
+  alpha_app->add_option("--quenched-jamming", alpha_quenched,
+                        "JSON of `jamvib jamming --on pressure` on quenched frames: a third choice of (phi_J, phi_uJ) "
+                        "for the sensitivity of nu");
   alpha_app->add_option("--law", alpha_law, "power (bidisperse, default) or offset (monodisperse)")
       ->check(CLI::IsMember({"power", "offset"}));
   alpha_app->add_option("-o,--output", alpha_output, "JSON to write; the per-frame dphi table goes beside it as CSV")
@@ -578,7 +599,9 @@ int main(int argc, char** argv) {
   CLI::App* jamming = app.add_subcommand(
       "jamming", "phi_J and phi_uJ from a `jamvib structure` table: peak of dn/dphi by the five-point stencil");
   jamming->add_option("table", jamming_table, "CSV written by `jamvib structure`")->required();
-  jamming->add_option("--on", jamming_on, "rigid (non-rattler fractions, default) or contact (n_q)");
+  jamming->add_option("--on", jamming_on,
+                      "rigid (non-rattler fractions, default), contact (n_q) or pressure (quenched frames: the "
+                      "pressure extrapolated to zero)");
   jamming->add_option("-o,--output", jamming_output, "JSON file to write (default: stdout only)");
   jamming->add_option("--bin-width", jamming_bin, "average frames in phi bins of this width first (default 0.002; 0: none)")
       ->check(CLI::NonNegativeNumber);
@@ -604,26 +627,56 @@ int main(int argc, char** argv) {
     if (*chi_app) return run_chi(session, chi);
     if (app.got_subcommand("modes")) return run_modes(session, modes);
     if (*alpha_app) {
-      std::ifstream in(alpha_jamming);
-      if (!in) throw jamvib::InputError(alpha_jamming, 0, "cannot open the jamming summary");
-      nlohmann::json jam;
-      try {
-        jam = nlohmann::json::parse(in);
-      } catch (const nlohmann::json::exception& error) {
-        throw jamvib::InputError(alpha_jamming, 0, std::string("not JSON: ") + error.what());
-      }
-      auto density = [&](const char* key) {
-        if (!jam.contains(key) || !jam[key].contains("phi") || !jam[key]["phi"].is_number())
-          throw jamvib::InputError(alpha_jamming, 0, std::string("no ") + key + ".phi (was the density found?)");
-        return jam[key]["phi"].get<double>();
+      auto read_json = [](const std::string& path) {
+        std::ifstream in(path);
+        if (!in) throw jamvib::InputError(path, 0, "cannot open the jamming summary");
+        try {
+          return nlohmann::json::parse(in);
+        } catch (const nlohmann::json::exception& error) {
+          throw jamvib::InputError(path, 0, std::string("not JSON: ") + error.what());
+        }
       };
-      const double phi_j = density("phi_J"), phi_uj = density("phi_uJ");
-      const jamvib::AlphaBranches fits = jamvib::fit_alpha_branches(
-          alpha_table, phi_j, phi_uj, alpha_law == "offset" ? jamvib::AlphaLaw::Offset : jamvib::AlphaLaw::Power);
+      // The density of one branch under `field` ("phi" or "half_rise_phi"); NaN when absent.
+      auto density = [](const nlohmann::json& jam, const char* key, const char* field) {
+        return jam.contains(key) && jam[key].contains(field) && jam[key][field].is_number() ? jam[key][field].get<double>()
+                                                                                            : std::nan("");
+      };
+      const nlohmann::json jam = read_json(alpha_jamming);
+      const double phi_j = density(jam, "phi_J", "phi"), phi_uj = density(jam, "phi_uJ", "phi");
+      if (!std::isfinite(phi_j) || !std::isfinite(phi_uj))
+        throw jamvib::InputError(alpha_jamming, 0, "no phi_J.phi or phi_uJ.phi (was the density found?)");
+      std::vector<jamvib::JammingChoice> choices{{"peak of dn/dphi", phi_j, phi_uj}};
+      const double half_j = density(jam, "phi_J", "half_rise_phi"), half_uj = density(jam, "phi_uJ", "half_rise_phi");
+      if (std::isfinite(half_j) && std::isfinite(half_uj)) choices.push_back({"half-rise", half_j, half_uj});
+      if (!alpha_quenched.empty()) {
+        const nlohmann::json quenched = read_json(alpha_quenched);
+        const double q_j = density(quenched, "phi_J", "phi"), q_uj = density(quenched, "phi_uJ", "phi");
+        if (!std::isfinite(q_j) || !std::isfinite(q_uj))
+          throw jamvib::InputError(alpha_quenched, 0, "no phi_J.phi or phi_uJ.phi");
+        choices.push_back({"quenched pressure -> 0", q_j, q_uj});
+      }
+      const jamvib::AlphaLaw law = alpha_law == "offset" ? jamvib::AlphaLaw::Offset : jamvib::AlphaLaw::Power;
+      const jamvib::AlphaBranches fits = jamvib::fit_alpha_branches(alpha_table, phi_j, phi_uj, law);
+      const std::vector<jamvib::AlphaSensitivity> sensitivity = jamvib::alpha_sensitivity(alpha_table, choices, law);
+      nlohmann::json rows = nlohmann::json::array(), range = nlohmann::json::object();
+      for (const char* branch : {"compression", "decompression"}) {
+        double low = HUGE_VAL, high = -HUGE_VAL;
+        for (const auto& row : sensitivity) {
+          const jamvib::AlphaLawFit& fit = std::string(branch) == "compression" ? row.compression : row.decompression;
+          if (fit.valid) low = std::min(low, fit.nu), high = std::max(high, fit.nu);
+        }
+        range[branch] = low <= high ? nlohmann::json({low, high}) : nlohmann::json(nullptr);
+      }
+      for (const auto& row : sensitivity)
+        rows.push_back({{"alpha_column", row.column}, {"window", row.window}, {"densities", row.densities},
+                        {"phi_J", row.phi_jamming}, {"phi_uJ", row.phi_unjamming},
+                        {"compression", law_json(row.compression)}, {"decompression", law_json(row.decompression)}});
       if (session.rank() == 0) {
         const nlohmann::json out = {{"table", alpha_table}, {"phi_J", phi_j}, {"phi_uJ", phi_uj},
                                     {"compression", law_json(fits.compression)},
-                                    {"decompression", law_json(fits.decompression)}};
+                                    {"decompression", law_json(fits.decompression)},
+                                    {"nu_range", range},
+                                    {"sensitivity", rows}};
         jamvib::write_file_atomically(jamvib::with_extension(alpha_output, ".csv"), fits.csv);
         jamvib::write_file_atomically(alpha_output, out.dump(2) + "\n");
         std::cout << out.dump(2) << '\n';

@@ -4,7 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
-#include <random>
+#include <map>
+#include <memory>
 
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/kpm.hpp"
@@ -17,45 +18,6 @@ namespace {
 using clock_type = std::chrono::steady_clock;
 
 double since(clock_type::time_point start) { return std::chrono::duration<double>(clock_type::now() - start).count(); }
-
-// Slope of least squares y = a + s x; NaN with fewer than 2 distinct x.
-double least_squares_slope(const std::vector<double>& x, const std::vector<double>& y) {
-  const std::size_t n = x.size();
-  if (n < 2) return std::nan("");
-  double mx = 0.0, my = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    mx += x[k];
-    my += y[k];
-  }
-  mx /= static_cast<double>(n);
-  my /= static_cast<double>(n);
-  double sxx = 0.0, sxy = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    sxx += (x[k] - mx) * (x[k] - mx);
-    sxy += (x[k] - mx) * (y[k] - my);
-  }
-  return sxx > 0.0 ? sxy / sxx : std::nan("");
-}
-
-// α = slope − 1 of log N against log ω over the window; NaN when under 3 usable points.
-double alpha_of(const std::vector<double>& omega, const std::vector<std::int64_t>& increments, std::int64_t base,
-                double lower, double upper, int* points) {
-  std::vector<double> x, y;
-  std::int64_t cumulative = base;
-  for (std::size_t k = 0; k < omega.size(); ++k) {
-    cumulative += increments[k];
-    if (omega[k] < lower || omega[k] > upper || cumulative <= 0 || !(omega[k] > 0.0)) continue;
-    if (!x.empty() && std::log(omega[k]) == x.back()) {  // equal frequencies: keep the upper corner
-      y.back() = std::log(static_cast<double>(cumulative));
-      continue;
-    }
-    x.push_back(std::log(omega[k]));
-    y.push_back(std::log(static_cast<double>(cumulative)));
-  }
-  if (points) *points = static_cast<int>(x.size());
-  if (x.size() < 3) return std::nan("");
-  return least_squares_slope(x, y) - 1.0;
-}
 
 // Nonzero frequencies (ascending) of a list of eigenvalues, with the zero and negative counts.
 struct Classified {
@@ -102,19 +64,102 @@ void histogram_of_modes(const std::vector<double>& omega, double covered_lower, 
   dos.above = omega.end() - std::upper_bound(omega.begin(), omega.end(), dos.edges.back());
 }
 
-AlphaFit alpha_from_modes(const std::vector<double>& omega, std::int64_t base, double lower, double upper,
-                          double covered_upper, int bootstrap) {
-  std::string note;
-  if (covered_upper < upper) {
-    note = "window truncated at the largest computed frequency " + std::to_string(covered_upper);
-    upper = covered_upper;
+// N(ω), the number of nonzero modes below ω, from whichever source a method has: the
+// computed modes where they are complete (all of them below ω_K for `lowest`, every mode
+// in [a, b] for `window`, the whole spectrum for `dense`), an inertia count elsewhere.
+// Counts are remembered, so an α edge that is also a DOS edge costs nothing twice.
+class ModeCounts {
+ public:
+  ModeCounts(Mat matrix, double threshold) : matrix_(matrix), threshold_(threshold) {}
+  // Nonzero frequencies (ascending) complete over [lower, upper], with `base` below lower.
+  void set_modes(const std::vector<double>* omega, double lower, double upper, std::int64_t base) {
+    modes_ = omega;
+    lower_ = lower;
+    upper_ = upper;
+    base_ = base;
   }
-  AlphaFit fit = fit_alpha(omega, std::vector<std::int64_t>(omega.size(), 1), base, lower, upper, bootstrap);
-  fit.source = "modes";
-  if (!note.empty()) fit.note = fit.note.empty() ? note : fit.note + "; " + note;
+  // The caller's factorisation, with the eigenvalue count at or below the zero threshold.
+  void set_counter(InertiaCounter* counter, std::int64_t nonpositive) {
+    counter_ = counter;
+    nonpositive_ = nonpositive;
+  }
+  void remember(double omega, std::int64_t below) { known_[omega] = below; }
+
+  std::int64_t below(double omega) {
+    if (omega * omega <= threshold_) return 0;
+    if (modes_ && omega >= lower_ && omega <= upper_) {
+      from_modes_ = true;
+      return base_ + (std::lower_bound(modes_->begin(), modes_->end(), omega) - modes_->begin());
+    }
+    const auto found = known_.find(omega);
+    if (found != known_.end()) return found->second;
+    if (!counter_) {
+      owned_ = std::make_unique<InertiaCounter>(matrix_);
+      counter_ = owned_.get();
+      nonpositive_ = counter_->below(threshold_);
+    }
+    const double before = counter_->seconds_symbolic() + counter_->seconds_numeric();
+    const std::int64_t count = counter_->below(omega * omega) - nonpositive_;
+    seconds_ += counter_->seconds_symbolic() + counter_->seconds_numeric() - before;
+    from_inertia_ = true;
+    return known_[omega] = count;
+  }
+  // Whether every point in [lower, upper] is covered by the modes.
+  bool modes_cover(double lower, double upper) const { return modes_ && lower >= lower_ && upper <= upper_; }
+  const std::vector<double>* modes() const { return modes_; }
+  std::string source() const {
+    return from_modes_ && from_inertia_ ? "modes+inertia" : from_inertia_ ? "inertia" : "modes";
+  }
+  void reset_sources() { from_modes_ = from_inertia_ = false; }
+  double seconds() const { return seconds_; }
+
+ private:
+  Mat matrix_;
+  double threshold_;
+  const std::vector<double>* modes_ = nullptr;
+  double lower_ = 0.0, upper_ = -1.0;
+  std::int64_t base_ = 0;
+  InertiaCounter* counter_ = nullptr;
+  std::unique_ptr<InertiaCounter> owned_;
+  std::int64_t nonpositive_ = 0;
+  std::map<double, std::int64_t> known_;
+  bool from_modes_ = false, from_inertia_ = false;
+  double seconds_ = 0.0;
+};
+
+// α over the grid window [k_lower, k_upper] by the chosen estimator.
+AlphaFit estimate_alpha(ModeCounts& counts, const AlphaGrid& grid, AlphaWindow window, AlphaEstimator estimator,
+                        int bootstrap) {
+  counts.reset_sources();
+  const double lower = grid.edge(window.k_lower), upper = grid.edge(window.k_upper);
+  AlphaFit fit;
+  if (estimator == AlphaEstimator::Cumulative && counts.modes_cover(lower, upper)) {
+    const std::vector<double>& omega = *counts.modes();
+    fit = fit_alpha_cumulative(omega, std::vector<std::int64_t>(omega.size(), 1), 0, lower, upper, bootstrap);
+    fit.source = "modes";
+  } else {
+    std::vector<double> edges;
+    std::vector<std::int64_t> below;
+    for (int k = window.k_lower; k <= window.k_upper; ++k) {
+      edges.push_back(grid.edge(k));
+      below.push_back(counts.below(edges.back()));
+    }
+    if (estimator == AlphaEstimator::Bins) {
+      std::vector<double> in_bin;
+      for (std::size_t b = 0; b + 1 < below.size(); ++b) in_bin.push_back(static_cast<double>(below[b + 1] - below[b]));
+      fit = fit_alpha_bins(edges, in_bin);
+    } else {
+      // The cumulative fit on the grid's edges when the modes do not cover the window.
+      std::vector<std::int64_t> increments;
+      for (std::size_t b = 0; b + 1 < below.size(); ++b) increments.push_back(below[b + 1] - below[b]);
+      fit = fit_alpha_cumulative(std::vector<double>(edges.begin() + 1, edges.end()), increments, below.front(), lower,
+                                 upper, bootstrap);
+    }
+    fit.source = counts.source();
+  }
+  fit.omega_0 = grid.omega_0;
   return fit;
 }
-
 
 // Keeps the pairs at `indices` (ascending eigenvalue order preserved by the caller).
 void keep_pairs(EigenSolution& solution, const std::vector<std::size_t>& indices) {
@@ -233,41 +278,6 @@ double DosHistogram::density(std::size_t bin) const {
   return nonzero_modes > 0 && width > 0.0 ? count / (static_cast<double>(nonzero_modes) * width) : 0.0;
 }
 
-AlphaFit fit_alpha(const std::vector<double>& omega, const std::vector<std::int64_t>& increments, std::int64_t base,
-                   double lower, double upper, int bootstrap, unsigned seed) {
-  AlphaFit fit;
-  fit.lower = lower;
-  fit.upper = upper;
-  fit.alpha = alpha_of(omega, increments, base, lower, upper, &fit.points);
-  if (!std::isfinite(fit.alpha)) {
-    fit.note = "fewer than 3 frequencies with modes below them in [" + std::to_string(lower) + ", " +
-               std::to_string(upper) + "]";
-    fit.alpha = 0.0;
-    return fit;
-  }
-  fit.valid = true;
-  // Poisson bootstrap: every count (a mode, a bin, the modes below the window) redrawn as
-  // Poisson of itself, which for single modes is the usual resampling with replacement.
-  std::mt19937_64 rng(seed);
-  std::vector<double> replicas;
-  std::vector<std::int64_t> drawn(increments.size());
-  for (int r = 0; r < bootstrap; ++r) {
-    for (std::size_t k = 0; k < increments.size(); ++k)
-      drawn[k] = increments[k] > 0 ? std::poisson_distribution<std::int64_t>(static_cast<double>(increments[k]))(rng) : 0;
-    const std::int64_t drawn_base = base > 0 ? std::poisson_distribution<std::int64_t>(static_cast<double>(base))(rng) : 0;
-    const double a = alpha_of(omega, drawn, drawn_base, lower, upper, nullptr);
-    if (std::isfinite(a)) replicas.push_back(a);
-  }
-  if (replicas.size() >= 2) {
-    double mean = 0.0, square = 0.0;
-    for (double a : replicas) mean += a;
-    mean /= static_cast<double>(replicas.size());
-    for (double a : replicas) square += (a - mean) * (a - mean);
-    fit.error = std::sqrt(square / static_cast<double>(replicas.size() - 1));
-  }
-  return fit;
-}
-
 double participation_ratio(const std::vector<double>& vector, int dimension) {
   const std::size_t n = vector.size() / static_cast<std::size_t>(dimension);
   double second = 0.0, fourth = 0.0;
@@ -281,7 +291,13 @@ double participation_ratio(const std::vector<double>& vector, int dimension) {
 }
 
 void check_modes_options(const ModesOptions& options) {
-  if (options.bins < 1) throw UsageError("--bins must be at least 1");
+  if (options.bins < 0) throw UsageError("--bins must be at least 1");
+  if (options.bins_per_decade < 1 || options.bins_per_decade > 1000)
+    throw UsageError("--bins-per-decade must lie in [1, 1000]");
+  if (!(options.alpha_lower > 0.0 && options.alpha_upper > options.alpha_lower && std::isfinite(options.alpha_upper)))
+    throw UsageError("--alpha-window needs 0 < omega_a < omega_b (in units of omega_0 = sqrt(k_n/m_L))");
+  if (options.bootstrap < 0)
+    throw UsageError("--bootstrap must be >= 0");
   if (!(options.zero_tolerance > 0.0 && options.zero_tolerance < 1e-2))
     throw UsageError("--zero-tol must lie in (0, 1e-2) (a fraction of ||D||)");
   if (options.method == ModesMethod::Target && !(options.target_omega >= 0.0 && std::isfinite(options.target_omega)))
@@ -337,6 +353,7 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
   result.zero_threshold = threshold;
 
   ModesMethod method = options.method;
+  const bool add_lowest = options.method == ModesMethod::Auto && options.auto_lowest > 0;
   if (method == ModesMethod::Auto) {
     const bool fits = options.memory_limit_bytes <= 0.0 ||
                       dense_memory_bytes(result.dofs, options.settings.vectors) <= options.memory_limit_bytes;
@@ -347,14 +364,25 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
     } else {
       method = ModesMethod::Inertia;
       result.method_reason = std::to_string(result.dofs) + " degrees of freedom > " +
-                             std::to_string(options.auto_dense_dofs) +
-                             ": exact DOS counts by inertia, and the lowest " + std::to_string(options.count) +
-                             " modes by shift-and-invert";
+                             std::to_string(options.auto_dense_dofs) + ": exact DOS counts by inertia" +
+                             (add_lowest ? ", and the lowest " + std::to_string(options.auto_lowest) +
+                                               " modes by shift-and-invert"
+                                         : std::string());
     }
   }
-  const bool add_lowest = options.method == ModesMethod::Auto && method == ModesMethod::Inertia && options.count > 0;
   result.method = method_name(method);
-  if (add_lowest) result.method += "+lowest";
+  if (add_lowest && method == ModesMethod::Inertia) result.method += "+lowest";
+
+  // The α grid, in units of ω_0 = √(k_n/m_L): the same bins for every frame and method.
+  const double largest_mass = *std::max_element(dynamical.masses().begin(), dynamical.masses().end());
+  const AlphaGrid grid{std::sqrt(options.matrix.stiffness / largest_mass), options.bins_per_decade};
+  result.omega_0 = grid.omega_0;
+  const int octave = static_cast<int>(std::lround(options.bins_per_decade * std::log10(2.0)));
+  const AlphaWindow window{grid.nearest(options.alpha_lower), grid.nearest(options.alpha_upper)};
+  if (window.k_upper <= window.k_lower)
+    throw UsageError("the alpha window [" + std::to_string(options.alpha_lower) + ", " +
+                     std::to_string(options.alpha_upper) + "] omega_0 holds no bin of the grid (" +
+                     std::to_string(options.bins_per_decade) + " per decade)");
 
   DosHistogram& dos = result.dos;
   const double omega_max = options.omega_max > 0.0 ? options.omega_max : std::sqrt(norm);
@@ -363,10 +391,16 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
   if (!(omega_max > omega_min))
     throw UsageError("--omega-min " + std::to_string(omega_min) + " is above the DOS's upper edge " +
                      std::to_string(omega_max) + " (sqrt(||D||_inf) unless --omega-max is given)");
-  if (method != ModesMethod::Target) dos.edges = bin_edges(options.bins, options.log_bins, omega_min, omega_max);
-  const double alpha_lower = options.alpha_lower;
-  const double alpha_upper = options.alpha_upper > 0.0 ? options.alpha_upper : 0.1 * std::sqrt(norm);
+  if (method != ModesMethod::Target) {
+    if (options.log_bins && options.bins == 0) {
+      for (int k = grid.index_below(omega_min); k <= grid.index_above(omega_max); ++k) dos.edges.push_back(grid.edge(k));
+    } else {
+      dos.edges = bin_edges(options.bins > 0 ? options.bins : 40, options.log_bins, omega_min, omega_max);
+    }
+  }
   const std::int64_t deflatable = std::max<std::int64_t>(0, result.dofs - d);
+  ModeCounts mode_counts(matrix, threshold);
+  Classified modes;  // the computed nonzero frequencies, for the counts
 
   // The checked near solve's pairs and verdict into the result.
   auto take_near = [&result](CheckedNear near) {
@@ -377,6 +411,29 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       result.method_reason += (result.method_reason.empty() ? "" : "; ") + near.note;
     if (!near.complete) result.warnings.push_back("eigenpairs incomplete: " + near.note);
   };
+  // The K modes nearest σ below the spectrum, their histogram and their counts.
+  auto lowest_modes = [&](InertiaCounter& counter, int count) {
+    NearRequest request;
+    request.settings = options.settings;
+    request.count = static_cast<int>(std::min<std::int64_t>(count, deflatable));
+    request.target = -kLowestShiftFraction * norm;
+    request.deflation = dynamical.translations();
+    if (request.count < 1) throw UsageError("lowest: the matrix has only the d translation modes");
+    CheckedNear near = solve_near_checked(matrix, request, threshold, norm, counter, result.negative_modes, result.zero_modes);
+    take_near(std::move(near));
+    modes = classify(result.solution.eigenvalues, threshold);
+    // Every nonzero mode below the largest returned is known, if the solve was complete.
+    if (result.complete && !modes.omega.empty()) mode_counts.set_modes(&modes.omega, 0.0, modes.omega.back(), 0);
+  };
+
+  // α over the window and the two shifted windows, from the counts the method has.
+  auto fit_alphas = [&]() {
+    result.alpha = estimate_alpha(mode_counts, grid, window, options.alpha_estimator, options.bootstrap);
+    result.alpha_shifted_down = estimate_alpha(mode_counts, grid, {window.k_lower - octave, window.k_upper - octave},
+                                               options.alpha_estimator, options.bootstrap);
+    result.alpha_shifted_up = estimate_alpha(mode_counts, grid, {window.k_lower + octave, window.k_upper + octave},
+                                             options.alpha_estimator, options.bootstrap);
+  };
 
   started = clock_type::now();
   switch (method) {
@@ -386,62 +443,61 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       request.memory_limit_bytes = options.memory_limit_bytes;
       result.solution = solve_dense(matrix, request);
       result.seconds_solve = since(started);
-      const Classified c = classify(result.solution.eigenvalues, threshold);
-      result.zero_modes = c.zero;
-      result.negative_modes = c.negative;
-      dos.nonzero_modes = static_cast<std::int64_t>(c.omega.size());
-      histogram_of_modes(c.omega, 0.0, HUGE_VAL, dos);
-      result.alpha = alpha_from_modes(c.omega, 0, alpha_lower, alpha_upper, HUGE_VAL, options.bootstrap);
+      modes = classify(result.solution.eigenvalues, threshold);
+      result.zero_modes = modes.zero;
+      result.negative_modes = modes.negative;
+      dos.nonzero_modes = static_cast<std::int64_t>(modes.omega.size());
+      histogram_of_modes(modes.omega, 0.0, HUGE_VAL, dos);
+      mode_counts.set_modes(&modes.omega, 0.0, HUGE_VAL, 0);
+      fit_alphas();
       break;
     }
     case ModesMethod::Lowest:
     case ModesMethod::Target: {
-      // The translations are deflated for both: never the modes asked for.
-      NearRequest request;
-      request.settings = options.settings;
-      request.count = static_cast<int>(std::min<std::int64_t>(options.count, deflatable));
-      request.target = method == ModesMethod::Lowest ? -kLowestShiftFraction * norm : options.target_omega * options.target_omega;
-      request.deflation = dynamical.translations();
-      if (request.count < 1) throw UsageError(std::string(method_name(method)) + ": the matrix has only the d translation modes");
       InertiaCounter counter(matrix);
       result.negative_modes = counter.below(-threshold);
       result.zero_modes = counter.below(threshold) - result.negative_modes;
       dos.nonzero_modes = result.dofs - result.negative_modes - result.zero_modes;
-      take_near(solve_near_checked(matrix, request, threshold, norm, counter, result.negative_modes, result.zero_modes));
+      if (method == ModesMethod::Lowest) {
+        lowest_modes(counter, options.count);
+        const double covered = modes.omega.empty() ? 0.0 : modes.omega.back();
+        histogram_of_modes(modes.omega, 0.0, covered, dos);
+        dos.above = -1;
+        // α's edges beyond the modes are counted with the same factorisation.
+        mode_counts.set_counter(&counter, result.negative_modes + result.zero_modes);
+        fit_alphas();
+      } else {
+        NearRequest request;
+        request.settings = options.settings;
+        request.count = static_cast<int>(std::min<std::int64_t>(options.count, deflatable));
+        request.target = options.target_omega * options.target_omega;
+        request.deflation = dynamical.translations();
+        if (request.count < 1) throw UsageError("target: the matrix has only the d translation modes");
+        take_near(solve_near_checked(matrix, request, threshold, norm, counter, result.negative_modes, result.zero_modes));
+        result.alpha.note = "not fitted: --method target computes modes near a frequency, not the counts alpha needs";
+      }
       result.seconds_counts = counter.seconds_symbolic() + counter.seconds_numeric();
       result.seconds_solve = since(started) - result.seconds_counts;
-      if (method == ModesMethod::Lowest) {
-        const Classified c = classify(result.solution.eigenvalues, threshold);
-        const double covered = c.omega.empty() ? 0.0 : c.omega.back();
-        histogram_of_modes(c.omega, 0.0, covered, dos);
-        dos.above = -1;
-        result.alpha = alpha_from_modes(c.omega, 0, alpha_lower, alpha_upper, covered, options.bootstrap);
-        if (!result.complete) {
-          result.alpha.valid = false;
-          result.alpha.note = "no fit: the lowest modes are incomplete";
-        }
-      }
       break;
     }
     case ModesMethod::Window: {
       const double lower = options.window_lower > 0.0 ? options.window_lower * options.window_lower : -threshold;
       result.solution = solve_window(matrix, lower, options.window_upper * options.window_upper, options.settings);
       result.seconds_solve = since(started);
-      std::vector<double> shifts{-threshold, threshold};
-      if (options.window_lower > 0.0) shifts.push_back(lower);
-      const auto counting = clock_type::now();
-      const InertiaCounts counts = count_below(matrix, shifts);
-      result.seconds_counts = since(counting);
-      result.negative_modes = counts.below[0];
-      result.zero_modes = counts.below[1] - counts.below[0];
-      dos.nonzero_modes = result.dofs - counts.below[1];
-      const Classified c = classify(result.solution.eigenvalues, threshold);
-      const std::int64_t base = options.window_lower > 0.0 ? counts.below[2] - counts.below[1] : 0;
-      histogram_of_modes(c.omega, options.window_lower, options.window_upper, dos);
+      InertiaCounter counter(matrix);
+      result.negative_modes = counter.below(-threshold);
+      const std::int64_t nonpositive = counter.below(threshold);
+      result.zero_modes = nonpositive - result.negative_modes;
+      dos.nonzero_modes = result.dofs - nonpositive;
+      modes = classify(result.solution.eigenvalues, threshold);
+      const std::int64_t base = options.window_lower > 0.0 ? counter.below(lower) - nonpositive : 0;
+      histogram_of_modes(modes.omega, options.window_lower, options.window_upper, dos);
       dos.below = -1;
       dos.above = -1;
-      result.alpha = alpha_from_modes(c.omega, base, std::max(alpha_lower, options.window_lower), alpha_upper,
-                                      options.window_upper, options.bootstrap);
+      mode_counts.set_modes(&modes.omega, options.window_lower, options.window_upper, base);
+      mode_counts.set_counter(&counter, nonpositive);
+      fit_alphas();
+      result.seconds_counts = counter.seconds_symbolic() + counter.seconds_numeric();
       break;
     }
     case ModesMethod::Inertia: {
@@ -450,46 +506,19 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       const std::int64_t nonpositive = counter.below(threshold);
       result.zero_modes = nonpositive - result.negative_modes;
       dos.nonzero_modes = result.dofs - nonpositive;
+      mode_counts.set_counter(&counter, nonpositive);
       const std::size_t bins = dos.edges.size() - 1;
       std::vector<std::int64_t> below_edge(bins + 1);
-      // An edge at or below the zero threshold (linear bins from 0) has no nonzero mode under it.
-      for (std::size_t b = 0; b <= bins; ++b)
-        below_edge[b] = dos.edges[b] * dos.edges[b] <= threshold ? 0 : counter.below(dos.edges[b] * dos.edges[b]) - nonpositive;
+      for (std::size_t b = 0; b <= bins; ++b) below_edge[b] = mode_counts.below(dos.edges[b]);
       dos.counts.resize(bins);
       dos.complete.assign(bins, 1);
       for (std::size_t b = 0; b < bins; ++b) dos.counts[b] = below_edge[b + 1] - below_edge[b];
       dos.below = below_edge[0];
       dos.above = dos.nonzero_modes - below_edge[bins];
-      result.seconds_counts = since(started);
-      bool alpha_from_lowest = false;
-      if (add_lowest) {
-        const auto solving = clock_type::now();
-        NearRequest request;
-        request.count = static_cast<int>(std::min<std::int64_t>(options.count, deflatable));
-        request.target = -kLowestShiftFraction * norm;
-        request.settings = options.settings;
-        request.deflation = dynamical.translations();
-        double range_counts = 0.0;
-        if (request.count > 0) {
-          CheckedNear near =
-              solve_near_checked(matrix, request, threshold, norm, counter, result.negative_modes, result.zero_modes);
-          range_counts = near.seconds_counts;
-          take_near(std::move(near));
-        }
-        result.seconds_solve = since(solving) - range_counts;
-        result.seconds_counts += range_counts;
-        const Classified c = classify(result.solution.eigenvalues, threshold);
-        const double covered = c.omega.empty() ? 0.0 : c.omega.back();
-        // α from the modes when they cover the window; otherwise from the exact counts.
-        alpha_from_lowest = result.complete && covered >= alpha_upper;
-        if (alpha_from_lowest)
-          result.alpha = alpha_from_modes(c.omega, 0, alpha_lower, alpha_upper, covered, options.bootstrap);
-      }
-      if (!alpha_from_lowest) {
-        const std::vector<double> edge_omega(dos.edges.begin() + 1, dos.edges.end());
-        result.alpha = fit_alpha(edge_omega, dos.counts, dos.below, alpha_lower, alpha_upper, options.bootstrap);
-        result.alpha.source = "counts";
-      }
+      fit_alphas();
+      if (add_lowest) lowest_modes(counter, options.auto_lowest);
+      result.seconds_counts = counter.seconds_symbolic() + counter.seconds_numeric();
+      result.seconds_solve = since(started) - result.seconds_counts;
       break;
     }
     case ModesMethod::Kpm: {

@@ -25,11 +25,42 @@ double lowest_nonzero_omega(const ModesResult& result, double threshold) {
   return std::nan("");
 }
 
+nlohmann::json alpha_json(const AlphaFit& fit) {
+  using nlohmann::json;
+  json out = {{"valid", fit.valid},
+              {"estimator", fit.estimator},
+              {"alpha", fit.valid ? json(fit.alpha) : json(nullptr)},
+              {"error", fit.valid ? json(fit.error) : json(nullptr)},
+              {"omega_lower", fit.lower},
+              {"omega_upper", fit.upper},
+              {"window_in_omega_0", fit.omega_0 > 0.0 ? json({fit.lower / fit.omega_0, fit.upper / fit.omega_0}) : json(nullptr)},
+              {"modes_in_window", fit.modes},
+              {"from", fit.source},
+              {"note", fit.note}};
+  if (fit.estimator == "bins") {
+    out["fit"] = "g ~ omega^alpha: Poisson maximum likelihood on the bin counts in the window, amplitude profiled";
+    out["bins"] = fit.bins;
+    out["edges"] = fit.edges;
+    out["counts"] = fit.counts;
+    if (fit.valid) {
+      out["poisson_error"] = fit.poisson_error;
+      out["deviance"] = fit.deviance;
+      out["dof"] = fit.dof;
+      out["error_definition"] = "Fisher error times max(1, sqrt(deviance / dof))";
+    }
+  } else {
+    out["fit"] = "N(omega) ~ omega^(alpha+1), least squares in log-log at every mode (or grid edge); error: Poisson bootstrap";
+    out["points"] = fit.bins;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string modes_table_header() {
   return "step,phi,particles,rattlers,dofs,contacts,method,zero_modes,negative_modes,nonzero_modes,omega_lowest,"
-         "alpha,alpha_error,alpha_lower,alpha_upper,alpha_points,max_relative_residual,orthogonality_loss,complete,"
+         "alpha,alpha_error,alpha_lower,alpha_upper,alpha_bins,alpha_modes,alpha_down,alpha_down_error,alpha_up,alpha_up_error,"
+         "max_relative_residual,orthogonality_loss,complete,"
          "seconds_assembly,seconds_counts,seconds_solve\n";
 }
 
@@ -40,9 +71,11 @@ std::string modes_table_row(const ModesResult& r) {
                     std::to_string(r.dos.nonzero_modes) + "," + number(lowest_nonzero_omega(r, r.zero_threshold)) + ",";
   if (r.alpha.valid)
     row += number(r.alpha.alpha) + "," + number(r.alpha.error) + "," + number(r.alpha.lower) + "," +
-           number(r.alpha.upper) + "," + std::to_string(r.alpha.points);
+           number(r.alpha.upper) + "," + std::to_string(r.alpha.bins) + "," + std::to_string(r.alpha.modes);
   else
-    row += ",,,,0";
+    row += ",,,,0,0";
+  for (const AlphaFit* shifted : {&r.alpha_shifted_down, &r.alpha_shifted_up})
+    row += shifted->valid ? "," + number(shifted->alpha) + "," + number(shifted->error) : std::string(",,");
   row += "," + number(r.solution.max_relative_residual()) + "," + number(r.solution.orthogonality_loss) + "," +
          (r.complete ? "1" : "0") + "," + number(r.seconds_assembly) + "," + number(r.seconds_counts) + "," +
          number(r.seconds_solve) + "\n";
@@ -133,16 +166,10 @@ std::string modes_json(const ModesResult& r) {
       {"zero_modes", r.zero_modes},
       {"negative_modes", r.negative_modes},
       {"nonzero_modes", r.dos.nonzero_modes},
-      {"alpha",
-       {{"valid", r.alpha.valid},
-        {"alpha", r.alpha.valid ? json(r.alpha.alpha) : json(nullptr)},
-        {"error", r.alpha.valid ? json(r.alpha.error) : json(nullptr)},
-        {"omega_lower", r.alpha.lower},
-        {"omega_upper", r.alpha.upper},
-        {"points", r.alpha.points},
-        {"from", r.alpha.source},
-        {"fit", "N(omega) ~ omega^(alpha+1), least squares in log-log; error: Poisson bootstrap"},
-        {"note", r.alpha.note}}},
+      {"omega_0", r.omega_0},
+      {"alpha", alpha_json(r.alpha)},
+      {"alpha_window_shifted_down", alpha_json(r.alpha_shifted_down)},
+      {"alpha_window_shifted_up", alpha_json(r.alpha_shifted_up)},
       {"accuracy",
        {{"solver", s.method},
         {"eigenvalues", s.eigenvalues.size()},

@@ -315,18 +315,19 @@ TEST(Vibrations, RefusesImpossibleRequests) {
   EXPECT_THROW(jamvib::analyse_modes(PETSC_COMM_WORLD, frame, stiffness), jamvib::UsageError);
 }
 
-// On an exact power law N(ω) = C ω^{α+1} the fit returns α to rounding, from single modes
-// (ω_k = (k / C)^{1/(α+1)}) and from bin counts; points outside the window are ignored.
-TEST(Vibrations, AlphaFitRecoversExactPowerLaws) {
+// On an exact power law N(ω) = C ω^{α+1} the cumulative fit returns α to rounding, from
+// single modes (ω_k = (k / C)^{1/(α+1)}) and from bin counts; points outside the window
+// are ignored.
+TEST(Vibrations, CumulativeAlphaFitRecoversExactPowerLaws) {
   for (double alpha : {0.0, 0.8, 1.0, 2.5}) {
     const double c = 1e4;
     std::vector<double> omega;
     for (int k = 1; k <= 400; ++k) omega.push_back(std::pow(k / c, 1.0 / (alpha + 1.0)));
-    const jamvib::AlphaFit modes = jamvib::fit_alpha(omega, std::vector<std::int64_t>(omega.size(), 1), 0, 0.0,
-                                                     omega[299], 50);
+    const jamvib::AlphaFit modes = jamvib::fit_alpha_cumulative(omega, std::vector<std::int64_t>(omega.size(), 1), 0,
+                                                                0.0, omega[299], 50);
     ASSERT_TRUE(modes.valid);
     EXPECT_NEAR(modes.alpha, alpha, 1e-10);
-    EXPECT_EQ(modes.points, 300);
+    EXPECT_EQ(modes.bins, 300);
     EXPECT_GT(modes.error, 0.0);
     // Bin counts of N(ω) = C ω^{α+1} at edges where it is an integer, 7 modes below.
     std::vector<double> edges;
@@ -337,13 +338,81 @@ TEST(Vibrations, AlphaFitRecoversExactPowerLaws) {
       counts.push_back(n - previous);
       previous = n;
     }
-    const jamvib::AlphaFit bins = jamvib::fit_alpha(edges, counts, 7, 0.0, 1e300, 50);
+    const jamvib::AlphaFit bins = jamvib::fit_alpha_cumulative(edges, counts, 7, 0.0, 1e300, 50);
     ASSERT_TRUE(bins.valid);
     EXPECT_NEAR(bins.alpha, alpha, 1e-10);
   }
-  const jamvib::AlphaFit none = jamvib::fit_alpha({0.1, 0.2}, {1, 1}, 0, 0.0, 1.0, 10);
+  const jamvib::AlphaFit none = jamvib::fit_alpha_cumulative({0.1, 0.2}, {1, 1}, 0, 0.0, 1.0, 10);
   EXPECT_FALSE(none.valid);
   EXPECT_FALSE(none.note.empty());
+}
+
+// The bins estimator. (1) Counts equal to the integrals of A ω^a over the bins (real
+// valued) are the likelihood's fixed point: a comes back to rounding, the deviance is 0,
+// on the grid's log bins and on uneven bins, for a from −0.5 to 3. (2) Spectra drawn
+// from g ∝ ω^a on [10⁻³, 3] (20 000 modes at the quantiles (k + ½)/n of the law, so the
+// only error is the rounding of counts to integers): a = 0, 0.5, 1 within three
+// Fisher errors, which are themselves below 0.05. (3) Empty bins are data, not
+// failures; fewer than three occupied bins is no fit.
+TEST(Vibrations, BinsAlphaRecoversPowerLaws) {
+  const jamvib::AlphaGrid grid{1.0, 10};
+  for (double a : {-0.5, 0.0, 0.5, 1.0, 3.0}) {
+    auto integral = [a](double lo, double hi) { return (std::pow(hi, a + 1.0) - std::pow(lo, a + 1.0)) / (a + 1.0); };
+    for (bool uneven : {false, true}) {
+      std::vector<double> edges, counts;
+      for (int k = -17; k <= 0; ++k) edges.push_back(uneven ? grid.edge(k) * (1.0 + 0.1 * (k % 3 == 0)) : grid.edge(k));
+      for (std::size_t b = 0; b + 1 < edges.size(); ++b) counts.push_back(1e4 * integral(edges[b], edges[b + 1]));
+      const jamvib::AlphaFit fit = jamvib::fit_alpha_bins(edges, counts);
+      ASSERT_TRUE(fit.valid) << fit.note;
+      EXPECT_NEAR(fit.alpha, a, 1e-10) << a << (uneven ? " uneven" : "");
+      EXPECT_NEAR(fit.deviance, 0.0, 1e-9 * fit.modes);
+      EXPECT_GT(fit.poisson_error, 0.0);
+    }
+  }
+  for (double a : {0.0, 0.5, 1.0}) {
+    const int n = 20000;
+    const double lo = 1e-3, hi = 3.0;
+    std::vector<double> omega;
+    for (int k = 0; k < n; ++k) {
+      const double u = (k + 0.5) / n;  // inverse of the cumulative law on [lo, hi]
+      omega.push_back(std::pow(std::pow(lo, a + 1.0) + u * (std::pow(hi, a + 1.0) - std::pow(lo, a + 1.0)), 1.0 / (a + 1.0)));
+    }
+    std::vector<double> edges, counts;
+    for (int k = -17; k <= 0; ++k) edges.push_back(grid.edge(k));
+    for (std::size_t b = 0; b + 1 < edges.size(); ++b)
+      counts.push_back(static_cast<double>(std::lower_bound(omega.begin(), omega.end(), edges[b + 1]) -
+                                           std::lower_bound(omega.begin(), omega.end(), edges[b])));
+    const jamvib::AlphaFit fit = jamvib::fit_alpha_bins(edges, counts);
+    ASSERT_TRUE(fit.valid) << fit.note;
+    EXPECT_LT(fit.error, 0.05) << a;
+    EXPECT_NEAR(fit.alpha, a, 3.0 * fit.error) << a;
+  }
+  const jamvib::AlphaFit sparse = jamvib::fit_alpha_bins({1, 2, 3, 4, 5, 6}, {0, 3, 0, 1, 4});
+  EXPECT_TRUE(sparse.valid) << sparse.note;
+  const jamvib::AlphaFit two = jamvib::fit_alpha_bins({1, 2, 3, 4}, {5, 0, 4});
+  EXPECT_FALSE(two.valid);
+  EXPECT_FALSE(two.note.empty());
+}
+
+// A perfect crystal, whose degenerate shells a per-mode fit reads as steps: every method
+// puts the same counts in the same bins, so α agrees to rounding.
+TEST(Vibrations, CrystalAlphaDoesNotDependOnTheMethod) {
+  const jamvib::Frame frame = jamvib::testing::triangular_crystal(16, 1.96, 1.0);
+  jamvib::ModesOptions options;
+  options.method = jamvib::ModesMethod::Dense;
+  options.settings.tolerance = 1e-12;
+  const jamvib::ModesResult dense = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options);
+  ASSERT_TRUE(dense.alpha.valid) << dense.alpha.note;
+  for (jamvib::ModesMethod method : {jamvib::ModesMethod::Inertia, jamvib::ModesMethod::Lowest, jamvib::ModesMethod::Auto}) {
+    jamvib::ModesOptions other = options;
+    other.method = method;
+    other.count = 40;
+    other.auto_dense_dofs = 10;
+    const jamvib::ModesResult result = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, other);
+    ASSERT_TRUE(result.alpha.valid) << jamvib::method_name(method) << ": " << result.alpha.note;
+    EXPECT_EQ(result.alpha.counts, dense.alpha.counts) << jamvib::method_name(method);
+    EXPECT_NEAR(result.alpha.alpha, dense.alpha.alpha, 1e-10) << jamvib::method_name(method);
+  }
 }
 
 // Participation ratio: 1 for a mode spread evenly over all particles, 1/N on one particle.

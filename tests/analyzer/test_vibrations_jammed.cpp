@@ -61,17 +61,20 @@ TEST(JammedPacking, EveryMethodAgreesWithDense) {
   for (int i = 0; i < 60; ++i) EXPECT_NEAR(lowest.solution.eigenvalues[i], all[i + 2], 1e-10 * norm) << i;
   EXPECT_LT(lowest.solution.max_relative_residual(), 1e-10);
   EXPECT_EQ(lowest.zero_modes, 2);
-  // α from the same modes over a window both cover (up to halfway between the 40th and
-  // 41st nonzero modes) is the same number.
+  // The cumulative estimator from the same modes over a window both cover (below the 40th
+  // nonzero mode) is the same number.
   jamvib::ModesOptions window_fit = options_for(jamvib::ModesMethod::Dense);
-  window_fit.alpha_upper = std::sqrt(0.5 * (all[41] + all[42]));
+  window_fit.alpha_estimator = jamvib::AlphaEstimator::Cumulative;
+  window_fit.alpha_lower = 1e-3;
+  window_fit.alpha_upper = std::sqrt(all[41]) / 1.3;  // in ω_0 = 1 (unit k and masses)
   const jamvib::ModesResult dense_fit = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, window_fit);
   window_fit.method = jamvib::ModesMethod::Lowest;
   window_fit.count = 60;
   const jamvib::ModesResult lowest_fit = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, window_fit);
-  ASSERT_TRUE(dense_fit.alpha.valid);
-  ASSERT_TRUE(lowest_fit.alpha.valid);
-  EXPECT_EQ(lowest_fit.alpha.points, dense_fit.alpha.points);
+  ASSERT_TRUE(dense_fit.alpha.valid) << dense_fit.alpha.note;
+  ASSERT_TRUE(lowest_fit.alpha.valid) << lowest_fit.alpha.note;
+  EXPECT_EQ(lowest_fit.alpha.source, "modes");
+  EXPECT_EQ(lowest_fit.alpha.bins, dense_fit.alpha.bins);
   EXPECT_NEAR(lowest_fit.alpha.alpha, dense_fit.alpha.alpha, 1e-8);
 
   // A window in the bulk of the spectrum: the same eigenvalues as dense.
@@ -106,15 +109,119 @@ TEST(JammedPacking, EveryMethodAgreesWithDense) {
     }
   }
 
-  // auto on a "large" system: exact counts plus the lowest modes.
+  // auto on a "large" system: exact counts, and the lowest modes only when asked for.
   jamvib::ModesOptions automatic = options_for(jamvib::ModesMethod::Auto);
   automatic.auto_dense_dofs = 100;
-  automatic.count = 30;
+  const jamvib::ModesResult counts_only = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, automatic);
+  EXPECT_EQ(counts_only.method, "inertia");
+  EXPECT_TRUE(counts_only.solution.eigenvalues.empty());
+  automatic.auto_lowest = 30;
   const jamvib::ModesResult chosen = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, automatic);
   EXPECT_EQ(chosen.method, "inertia+lowest");
   EXPECT_EQ(chosen.dos.counts, dense.dos.counts);
   EXPECT_EQ(chosen.solution.eigenvalues.size(), 30u);
   EXPECT_TRUE(chosen.complete);
+}
+
+// α is a property of the spectrum, not of the solver: dense (every mode), lowest (60
+// modes, the rest of the window counted by inertia), window (the modes of a band inside
+// the α window, inertia outside it), inertia (counts only) and auto give the same α —
+// the same integers in the same bins, so the same maximum-likelihood fit to rounding —
+// for the window and for both shifted windows.
+TEST(JammedPacking, AlphaDoesNotDependOnTheMethod) {
+  const jamvib::Frame frame = read_frame(JAMVIB_JAMMED_DUMP);
+  const jamvib::ModesResult dense = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options_for(jamvib::ModesMethod::Dense));
+  ASSERT_TRUE(dense.alpha.valid) << dense.alpha.note;
+  ASSERT_TRUE(dense.alpha_shifted_down.valid && dense.alpha_shifted_up.valid);
+  EXPECT_EQ(dense.alpha.source, "modes");
+  EXPECT_GT(dense.alpha.modes, 50);
+  EXPECT_GT(dense.alpha.error, 0.0);
+  EXPECT_LT(dense.alpha.error, 0.5);
+  std::vector<jamvib::ModesOptions> others;
+  jamvib::ModesOptions lowest = options_for(jamvib::ModesMethod::Lowest);
+  lowest.count = 60;
+  others.push_back(lowest);
+  jamvib::ModesOptions window = options_for(jamvib::ModesMethod::Window);
+  window.window_lower = 0.1;
+  window.window_upper = 0.4;
+  others.push_back(window);
+  others.push_back(options_for(jamvib::ModesMethod::Inertia));
+  jamvib::ModesOptions automatic = options_for(jamvib::ModesMethod::Auto);
+  automatic.auto_dense_dofs = 100;
+  others.push_back(automatic);
+  for (const jamvib::ModesOptions& options : others) {
+    const jamvib::ModesResult other = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options);
+    const std::string name = jamvib::method_name(options.method);
+    ASSERT_TRUE(other.alpha.valid) << name << ": " << other.alpha.note;
+    EXPECT_EQ(other.alpha.counts, dense.alpha.counts) << name;
+    EXPECT_NEAR(other.alpha.alpha, dense.alpha.alpha, 1e-10) << name;
+    EXPECT_NEAR(other.alpha.error, dense.alpha.error, 1e-10) << name;
+    EXPECT_NEAR(other.alpha_shifted_down.alpha, dense.alpha_shifted_down.alpha, 1e-10) << name;
+    EXPECT_NEAR(other.alpha_shifted_up.alpha, dense.alpha_shifted_up.alpha, 1e-10) << name;
+  }
+}
+
+// The same packing at lengths 1e-6 and 1e6 with k_n = 1e-6 and 1e9 (ω scales with
+// √(k_n/m_L), lengths drop out): the same α from the same counts.
+TEST(JammedPacking, AlphaIsScaleInvariant) {
+  const jamvib::Frame frame = read_frame(JAMVIB_JAMMED_DUMP);
+  const jamvib::ModesResult reference =
+      jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options_for(jamvib::ModesMethod::Inertia));
+  ASSERT_TRUE(reference.alpha.valid);
+  for (double length : {1e-6, 1e6}) {
+    for (double stiffness : {1e-6, 1e9}) {
+      jamvib::Frame scaled = frame;
+      for (auto& x : scaled.positions)
+        for (double& c : x) c *= length;
+      for (double& r : scaled.radii) r *= length;
+      for (int d = 0; d < 3; ++d) {
+        scaled.box.lo[d] *= length;
+        scaled.box.length[d] *= length;
+      }
+      jamvib::ModesOptions options = options_for(jamvib::ModesMethod::Inertia);
+      options.matrix.stiffness = stiffness;
+      const jamvib::ModesResult result = jamvib::analyse_modes(PETSC_COMM_WORLD, scaled, options);
+      ASSERT_TRUE(result.alpha.valid) << length << " " << stiffness;
+      EXPECT_EQ(result.alpha.counts, reference.alpha.counts) << length << " " << stiffness;
+      EXPECT_NEAR(result.alpha.alpha, reference.alpha.alpha, 1e-10) << length << " " << stiffness;
+      EXPECT_NEAR(result.alpha.error, reference.alpha.error, 1e-10) << length << " " << stiffness;
+      EXPECT_NEAR(result.alpha.lower, reference.alpha.lower * std::sqrt(stiffness), 1e-12 * result.alpha.lower);
+    }
+  }
+}
+
+// One isolated soft mode below the window (ω = 5e-4 ω_0, the kind a nearly floppy frame
+// has) leaves α and its error exactly where they were: the window starts at a fixed
+// frequency, not at the lowest mode, and the amplitude is profiled out. The per-mode
+// cumulative fit from the lowest mode (the old default) is thrown by that one mode.
+TEST(JammedPacking, OneSoftModeBelowTheWindowDoesNotMoveAlpha) {
+  const jamvib::Frame frame = read_frame(JAMVIB_JAMMED_DUMP);
+  const jamvib::ModesResult dense = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options_for(jamvib::ModesMethod::Dense));
+  std::vector<double> omega;
+  for (double lambda : dense.solution.eigenvalues)
+    if (lambda > dense.zero_threshold) omega.push_back(std::sqrt(lambda));
+  std::vector<double> with_soft = omega;
+  with_soft.insert(with_soft.begin(), 5e-4 * dense.omega_0);
+  const jamvib::AlphaGrid grid{dense.omega_0, 10};
+  auto bins_of = [&](const std::vector<double>& modes) {
+    std::vector<double> edges, counts;
+    for (int k = grid.nearest(0.02); k <= grid.nearest(1.0); ++k) edges.push_back(grid.edge(k));
+    for (std::size_t b = 0; b + 1 < edges.size(); ++b)
+      counts.push_back(static_cast<double>(std::lower_bound(modes.begin(), modes.end(), edges[b + 1]) -
+                                           std::lower_bound(modes.begin(), modes.end(), edges[b])));
+    return jamvib::fit_alpha_bins(edges, counts);
+  };
+  const jamvib::AlphaFit plain = bins_of(omega), soft = bins_of(with_soft);
+  ASSERT_TRUE(plain.valid && soft.valid);
+  EXPECT_NEAR(plain.alpha, dense.alpha.alpha, 1e-12);  // the fit analyse_modes made
+  EXPECT_EQ(soft.alpha, plain.alpha);
+  EXPECT_EQ(soft.error, plain.error);
+  const double top = grid.edge(grid.nearest(1.0));
+  const jamvib::AlphaFit from_lowest =
+      jamvib::fit_alpha_cumulative(omega, std::vector<std::int64_t>(omega.size(), 1), 0, 0.0, top, 0);
+  const jamvib::AlphaFit thrown =
+      jamvib::fit_alpha_cumulative(with_soft, std::vector<std::int64_t>(with_soft.size(), 1), 0, 0.0, top, 0);
+  EXPECT_GT(std::abs(thrown.alpha - from_lowest.alpha), 3.0 * plain.error);
 }
 
 // Below jamming (φ = 0.80, short of force balance), rattlers kept, unstressed: a huge null

@@ -36,7 +36,24 @@ struct AlphaBranches {
 };
 // From a `jamvib modes` table (frames in cycle order; the densest frame splits the branches)
 // and the densities of `jamvib jamming`: Δφ = φ − φ_J on compression, φ − φ_uJ on
-// decompression.
-AlphaBranches fit_alpha_branches(const std::string& modes_csv, double phi_jamming, double phi_unjamming, AlphaLaw law);
+// decompression. `column` names the α column (and column + "_error" its error).
+AlphaBranches fit_alpha_branches(const std::string& modes_csv, double phi_jamming, double phi_unjamming, AlphaLaw law,
+                                 const std::string& column = "alpha");
+
+// ν is only as good as the choices under it: the window of α and the density Δφ is
+// measured from. The sensitivity is the same fit for every pair of the three windows of
+// `jamvib modes` (alpha, alpha_down, alpha_up; those the table has) and the given choices
+// of (φ_J, φ_uJ), the central fit (alpha, the first choice) included.
+struct JammingChoice {
+  std::string name;        // e.g. "peak of dn/dphi", "half-rise", "quenched pressure -> 0"
+  double phi_jamming = 0.0, phi_unjamming = 0.0;
+};
+struct AlphaSensitivity {
+  std::string column, window, densities;
+  double phi_jamming = 0.0, phi_unjamming = 0.0;
+  AlphaLawFit compression, decompression;
+};
+std::vector<AlphaSensitivity> alpha_sensitivity(const std::string& modes_csv, const std::vector<JammingChoice>& densities,
+                                                AlphaLaw law);
 
 }  // namespace jamvib

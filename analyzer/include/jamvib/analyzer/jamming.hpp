@@ -34,6 +34,7 @@ JammingPoint locate_jamming(std::vector<double> phi, std::vector<double> n, doub
 // an uncertainty from the grid spacing (half a step at each peak) and from the species
 // (half their distance), added in quadrature. A species absent (empty) is left out.
 struct BranchDensity {
+  bool found = false;
   double phi = 0.0;
   double uncertainty = 0.0;
   JammingPoint large, small;
@@ -46,6 +47,15 @@ struct BranchDensity {
 BranchDensity branch_density(const std::vector<double>& phi, const std::vector<double>& n_large,
                              const std::vector<double>& n_small, double bin_width = 0.0);
 
+// The density of one branch of force-balanced (quenched) frames from their pressure: for
+// linear contacts p ∝ φ − φ_J just above jamming (O'Hern et al. 2003), so a straight line
+// through the jammed frames (p > 10⁻⁵ of the branch's largest: below that a quenched
+// frame has relaxed its overlaps, p = 0 to the minimiser's tolerance) within
+// `span` in φ of the least dense jammed frame is extrapolated to p = 0. The uncertainty
+// is the fit's standard error of that intercept, and at least half the φ step between the
+// last unjammed and the first jammed frame.
+BranchDensity pressure_onset(const std::vector<double>& phi, const std::vector<double>& pressure, double span = 0.02);
+
 }  // namespace jamvib
 
 namespace jamvib {
@@ -53,7 +63,8 @@ namespace jamvib {
 // φ_J (compression branch) and φ_uJ (decompression branch) from a `jamvib structure`
 // table. `on` = "rigid" (non-rattler fractions rigid_L, rigid_S: the default, since the
 // fraction with any contact jumps at the start of a dynamic compression, long before the
-// packing is rigid) or "contact" (n_L, n_S, the seed paper's n_q).
+// packing is rigid), "contact" (n_L, n_S, the seed paper's n_q) or "pressure" (quenched
+// frames only: pressure_onset).
 struct JammingReport {
   std::string on;
   double bin_width = 0.0;

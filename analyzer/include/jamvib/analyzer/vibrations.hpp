@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "jamvib/analyzer/alpha_estimator.hpp"
 #include "jamvib/analyzer/dynamical_matrix.hpp"
 #include "jamvib/analyzer/eigensolver.hpp"
 #include "jamvib/analyzer/frames.hpp"
@@ -30,14 +31,22 @@ struct ModesOptions {
   double target_omega = 0.05;          // target: ω_t
   double window_lower = 0.0;           // window: ω range
   double window_upper = 0.0;
-  int bins = 40;                       // DOS
+  // DOS bins. 0 with log bins: the α grid ω_0 10^{k/B} (B = bins_per_decade) from
+  // omega_min to omega_max, the same bins for every frame; N: N bins spread evenly
+  // (in log, or linearly with log_bins false; 40 when 0) over [omega_min, omega_max].
+  int bins = 0;
+  int bins_per_decade = 10;            // B: the α grid, and the default DOS bins
   bool log_bins = true;
   double omega_min = 0.0;              // 0: 1e-3 ω_max for log bins, 0 for linear
   double omega_max = 0.0;              // 0: √‖D‖_∞ (Gershgorin: no mode above)
   double zero_tolerance = 1e-10;
-  double alpha_lower = 0.0;            // α fit window in ω; 0 and 0: from the lowest
-  double alpha_upper = 0.0;            //   nonzero mode to 0.1 √‖D‖_∞
-  int bootstrap = 200;                 // Poisson bootstrap replicates for α's error
+  // α (alpha_estimator.hpp): the estimator and its window in units of ω_0 = √(k_n/m_L),
+  // m_L the largest mass in the matrix. The window's ends are snapped to the grid.
+  AlphaEstimator alpha_estimator = AlphaEstimator::Bins;
+  double alpha_lower = 0.02;
+  double alpha_upper = 1.0;
+  int bootstrap = 200;                 // cumulative: Poisson bootstrap replicates for α's error
+  int auto_lowest = 0;                 // auto: also the lowest modes (K) beside the counts
   int kpm_moments = 1024;              // kpm: Chebyshev moments M (see kpm.hpp)
   int kpm_probes = 8;                  // kpm: random probe vectors
   SolverSettings settings;             // tolerance, iterations, options prefix, vectors
@@ -63,25 +72,6 @@ struct DosHistogram {
   double density(std::size_t bin) const;  // g_b = counts_b / (nonzero_modes Δω_b)
 };
 
-// α from the cumulative count N(ω) ~ ω^{α+1} over [lower, upper]: least squares on
-// log N against log ω at every mode (or bin edge) in the window — no binning choice.
-// The error is the standard deviation over Poisson-bootstrap replicates of the counts.
-struct AlphaFit {
-  bool valid = false;
-  double alpha = 0.0;
-  double error = 0.0;
-  double lower = 0.0;
-  double upper = 0.0;
-  int points = 0;
-  std::string source;                  // "modes" or "counts"
-  std::string note;                    // why it is invalid or truncated
-};
-
-// The fit itself, on points (ω_k ascending, increment_k) with `base` modes below the
-// first point: N_k = base + Σ_{j ≤ k} increment_j.
-AlphaFit fit_alpha(const std::vector<double>& omega, const std::vector<std::int64_t>& increments, std::int64_t base,
-                   double lower, double upper, int bootstrap, unsigned seed = 20250204u);
-
 // Participation ratio (Σ_i |e_i|²)² / (N Σ_i |e_i|⁴) of a mode over its N particles.
 double participation_ratio(const std::vector<double>& vector, int dimension);
 
@@ -101,7 +91,11 @@ struct ModesResult {
   std::int64_t negative_modes = 0;
   EigenSolution solution;              // empty for inertia
   DosHistogram dos;
-  AlphaFit alpha;
+  double omega_0 = 0.0;                // √(k_n/m_L): the unit of the α grid
+  AlphaFit alpha;                      // over the window
+  // The same estimator over the window shifted down and up by a factor 2 (to the grid):
+  // how much α owes to where the window sits.
+  AlphaFit alpha_shifted_down, alpha_shifted_up;
   // lowest, target, auto: the number of eigenvalues between the smallest and the largest
   // returned, by inertia. Krylov-Schur may return only part of a degenerate level; then the
   // range is solved again by spectrum slicing (method_reason says so), and `complete` is
