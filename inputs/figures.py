@@ -61,7 +61,7 @@ def states(results, name):
 
 
 def fig1(results, systems):
-    fig, axes = plt.subplots(len(systems), 4, figsize=(17, 4 * len(systems)), squeeze=False)
+    fig, axes = plt.subplots(len(systems), 5, figsize=(21, 4 * len(systems)), squeeze=False)
     for row, (name, label) in enumerate(systems):
         rows = table(os.path.join(results, name, "structure.csv"))
         chi_path = os.path.join(results, name, "chi.csv")
@@ -83,6 +83,9 @@ def fig1(results, systems):
             if len(species) == 2:
                 axes[row][2].plot(x, [number(r["Q6_LL"]) for r in part], marker="^", mfc="none", label=f"Q6 LL, {branch}", **kw)
                 axes[row][2].plot(x, [number(r["Q6_SS"]) for r in part], marker="v", mfc="none", label=f"Q6 SS, {branch}", **kw)
+            ratio = [(number(r["phi_hat"]), number(r.get("ke_pe", ""))) for r in part]
+            ratio = [(a, b) for a, b in ratio if b > 0]
+            axes[row][4].plot([a for a, _ in ratio], [b for _, b in ratio], marker="o", label=f"KE/PE, {branch}", **kw)
             if chi:
                 pick = [r for r in part if r["step"] in chi]
                 for q, marker, face in species:
@@ -91,13 +94,15 @@ def fig1(results, systems):
                     axes[row][3].plot([a for a, _ in points], [b for _, b in points], marker=marker, mfc=face,
                                       label=f"X_{q}, {branch}", **kw)
         titles = ["rigid (non-rattler) fraction n_q", "mean contact number ⟨Z_q⟩", "contact orientational order Q6",
-                  "nonaffine X_q against the φ_max frame"]
+                  "nonaffine X_q against the φ_max frame", "kinetic / elastic energy (seed: ~1e-4 near φ_J, φ_uJ)"]
         for col, ax in enumerate(axes[row]):
             ax.set_xlabel("φ̂  (φ − φ_max < 0: compression; φ_max − φ > 0: decompression)", fontsize=8)
             ax.set_title(f"{label}: {titles[col]}", fontsize=10)
             ax.axvline(0.0, color="gray", lw=0.5)
             ax.legend(fontsize=7)
         axes[row][3].set_yscale("log")
+        axes[row][4].set_yscale("log")
+        axes[row][4].axhline(1e-4, color="gray", lw=0.5, ls="--")
     save(fig, results, "fig1_structure.png")
 
 
@@ -120,15 +125,19 @@ def fig3(results, systems):
                 if r["step"] not in marked:
                     marked[r["step"]] = (None, colour, ".")
         debye_drawn = False
-        for step, (text, colour, marker) in marked.items():
-            path = os.path.join(results, name, f"modes.{step}.dos.csv")
+        # The quenched frames (main.sh --quench) of the three states, dashed beside the dynamic ones.
+        curves = [(step, text, colour, marker, "modes", "-") for step, (text, colour, marker) in marked.items()]
+        curves += [(step, f"{text}, quenched", colour, None, os.path.join("quenched", "modes"), "--")
+                   for step, (text, colour, marker) in marked.items() if text]
+        for step, text, colour, marker, prefix, line in curves:
+            path = os.path.join(results, name, f"{prefix}.{step}.dos.csv")
             if not step or not os.path.exists(path):
                 continue
             bins = [b for b in table(path) if float(b["count"]) > 0 and b["complete"] == "1"]
             omega = [number(b["omega"]) for b in bins]
             g = [number(b["g"]) for b in bins]
             phi = next((number(r["phi"]) for r in rows if r["step"] == step), math.nan)
-            ax.loglog(omega, g, marker=marker, color=colour, ms=5 if text else 3, lw=1.2 if text else 0.6,
+            ax.loglog(omega, g, marker=marker, color=colour, ls=line, ms=5 if text else 3, lw=1.2 if text else 0.6,
                       label=f"{text}, φ = {phi:.3f}" if text else f"φ = {phi:.3f}")
             if text == "φ_max" and omega and not debye_drawn:
                 w0 = omega[len(omega) // 3]
@@ -150,24 +159,30 @@ def fig4(results, systems):
         path = os.path.join(results, name, "alpha.csv")
         if not os.path.exists(path):
             continue
-        rows = table(path)
-        fits = json.load(open(os.path.join(results, name, "alpha.json")))
-        for branch, style in BRANCH_STYLE.items():
-            part = [r for r in rows if r["branch"] == branch and number(r["dphi"]) > 0]
-            x = [number(r["dphi"]) for r in part]
-            ax.errorbar(x, [number(r["alpha"]) for r in part], yerr=[number(r["alpha_error"]) for r in part], ls="none",
-                        ms=4, capsize=2, label=branch, **style)
-            fit = fits[branch]
-            if fit["valid"] and x:
-                lo, hi = min(x), max(x)
-                grid = [lo * (hi / lo) ** (k / 60) for k in range(61)]
-                a0, nu, amp = fit["alpha0"], fit["nu"], fit.get("A")
-                model = [a0 + amp * v ** nu if amp is not None else a0 * v ** nu for v in grid]
-                ax.plot(grid, model, color=style["color"], lw=1.2,
-                        label=f"fit {fit['law']}: ν = {nu:.2f} ± {fit['nu_error']:.2f}")
+        sets = [("", path, os.path.join(results, name, "alpha.json"), "-", None)]
+        quenched = os.path.join(results, name, "quenched", "alpha.csv")
+        if os.path.exists(quenched):
+            sets.append((", quenched", quenched, os.path.join(results, name, "quenched", "alpha.json"), "--", "none"))
+        for suffix, csv_path, json_path, line, face in sets:
+            rows = table(csv_path)
+            fits = json.load(open(json_path))
+            for branch, style in BRANCH_STYLE.items():
+                part = [r for r in rows if r["branch"] == branch and number(r["dphi"]) > 0]
+                x = [number(r["dphi"]) for r in part]
+                marker_style = dict(style, **({"mfc": face} if face else {}))
+                ax.errorbar(x, [number(r["alpha"]) for r in part], yerr=[number(r["alpha_error"]) for r in part],
+                            ls="none", ms=4, capsize=2, label=branch + suffix, **marker_style)
+                fit = fits[branch]
+                if fit["valid"] and x:
+                    lo, hi = min(x), max(x)
+                    grid = [lo * (hi / lo) ** (k / 60) for k in range(61)]
+                    a0, nu, amp = fit["alpha0"], fit["nu"], fit.get("A")
+                    model = [a0 + amp * v ** nu if amp is not None else a0 * v ** nu for v in grid]
+                    ax.plot(grid, model, color=style["color"], lw=1.2, ls=line,
+                            label=f"fit{suffix}: ν = {nu:.2f} ± {fit['nu_error']:.2f}")
         ax.set_xscale("log")
         ax.set_xlabel("Δφ = φ − φ_J (compression), φ − φ_uJ (decompression)")
-        ax.set_ylabel("α of g(ω) ~ ω^α")
+        ax.set_ylabel("α of g(ω) ~ ω^α  (window 0.02–1 √(k_n/m_L))")
         ax.set_title(f"{label}: low-frequency exponent", fontsize=10)
         ax.legend(fontsize=7)
     save(fig, results, "fig4_alpha.png")

@@ -131,6 +131,7 @@ bool FrameStream::next(Frame& frame) {
   frame.positions = std::move(raw.positions);
   frame.radii = std::move(raw.radii);
   frame.masses = std::move(raw.masses);
+  frame.velocities = std::move(raw.velocities);
   frame.least_digits = raw.least_digits;
   for (int d = 0; d < 3; ++d) {
     frame.box.lo[d] = raw.lo[d];

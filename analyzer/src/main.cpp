@@ -93,7 +93,7 @@ int run_structure(const jamvib::PetscSession& session, StructureCommand& command
   }
   if (!command.quiet && session.rank() == 0) std::cerr << "\rstructure: " << rows.size() << " frames\n";
   // Each rank filled its own rows; the others are zero, so a sum gathers them.
-  const int width = 5 + static_cast<int>(jamvib::core::ContactSummary::kSize) + 3;
+  const int width = 5 + static_cast<int>(jamvib::core::ContactSummary::kSize) + 4;
   std::vector<double> packed(rows.size() * width, 0.0), gathered(packed.size(), 0.0);
   for (std::size_t k = 0; k < rows.size(); ++k) {
     if (static_cast<int>(k % session.size()) != session.rank()) continue;
@@ -106,9 +106,10 @@ int run_structure(const jamvib::PetscSession& session, StructureCommand& command
     row[4] = r.time;
     const auto summary = r.summary.as_array();
     std::copy(summary.begin(), summary.end(), row + 5);
-    row[width - 3] = r.isostatic_excess;
-    row[width - 2] = r.pressure;
-    row[width - 1] = r.energy;
+    row[width - 4] = r.isostatic_excess;
+    row[width - 3] = r.pressure;
+    row[width - 2] = r.energy;
+    row[width - 1] = r.kinetic_energy;
   }
   MPI_Allreduce(packed.data(), gathered.data(), static_cast<int>(packed.size()), MPI_DOUBLE, MPI_SUM, session.comm());
   for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -123,9 +124,10 @@ int run_structure(const jamvib::PetscSession& session, StructureCommand& command
     double* fields[] = {&s.q, &s.q_ll, &s.q_ss, &s.q_ls, &s.q_sl, &s.z_mean, &s.z_large, &s.z_small, &s.n_large,
                         &s.n_small, &s.rigid_large, &s.rigid_small, &s.z_rigid, &s.contacts};
     for (std::size_t f = 0; f < jamvib::core::ContactSummary::kSize; ++f) *fields[f] = row[5 + f];
-    r.isostatic_excess = row[width - 3];
-    r.pressure = row[width - 2];
-    r.energy = row[width - 1];
+    r.isostatic_excess = row[width - 4];
+    r.pressure = row[width - 3];
+    r.energy = row[width - 2];
+    r.kinetic_energy = row[width - 1];
   }
   if (session.rank() != 0) return 0;
   if (!stream.precision_warning().empty()) std::cerr << "jamvib: warning: " << stream.precision_warning() << '\n';

@@ -56,6 +56,13 @@ StructureResult analyse(const Frame& frame, const StructureOptions& options, Str
   result.isostatic_excess = result.summary.z_rigid - 2.0 * Dim;
   result.pressure = 0.5 * virial / (Dim * box.measure());
   result.energy = n > 0 ? energy / n : 0.0;
+  result.kinetic_energy = std::nan("");
+  if (!frame.velocities.empty() && frame.masses.size() == frame.size()) {
+    double kinetic = 0.0;
+    for (std::size_t i = 0; i < frame.size(); ++i)
+      for (int d = 0; d < Dim; ++d) kinetic += 0.5 * frame.masses[i] * frame.velocities[i][d] * frame.velocities[i][d];
+    result.kinetic_energy = n > 0 ? kinetic / n : 0.0;
+  }
   return result;
 }
 
@@ -77,18 +84,22 @@ StructureResult analyse_structure(const Frame& frame, const StructureOptions& op
 namespace jamvib {
 
 namespace {
-std::string time_text(double time) {  // empty when the dump did not say
-  if (std::isnan(time)) return "";
+std::string optional_number(double value) {  // empty when undefined (NaN)
+  if (std::isnan(value)) return "";
   char text[32];
-  std::snprintf(text, sizeof text, "%.17g", time);
+  std::snprintf(text, sizeof text, "%.17g", value);
   return text;
+}
+// Empty when undefined: no velocities, or no elastic energy to compare with.
+std::string ratio_text(double kinetic, double elastic) {
+  return std::isfinite(kinetic) && elastic > 0.0 ? optional_number(kinetic / elastic) : std::string();
 }
 }  // namespace
 
 std::string structure_csv(const std::vector<StructureResult>& rows) {
   std::string csv =
       "step,time,phi,phi_hat,branch,n_L,n_S,Z,Z_L,Z_S,rigid_L,rigid_S,Z_rigid,Z_minus_Ziso,Q6,Q6_LL,Q6_SS,Q6_LS,Q6_SL,"
-      "contacts,pressure,energy\n";
+      "contacts,pressure,energy,kinetic_energy,ke_pe\n";
   std::size_t densest = 0;
   for (std::size_t k = 0; k < rows.size(); ++k)
     if (rows[k].phi > rows[densest].phi) densest = k;
@@ -100,11 +111,12 @@ std::string structure_csv(const std::vector<StructureResult>& rows) {
     const core::ContactSummary& s = r.summary;
     std::snprintf(line, sizeof line,
                   "%lld,%s,%.17g,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                  "%.17g,%.17g,%.17g,%.17g\n",
-                  static_cast<long long>(r.timestep), time_text(r.time).c_str(), r.phi, compression ? r.phi - phi_max : phi_max - r.phi,
+                  "%.17g,%.17g,%.17g,%.17g,%s,%s\n",
+                  static_cast<long long>(r.timestep), optional_number(r.time).c_str(), r.phi, compression ? r.phi - phi_max : phi_max - r.phi,
                   compression ? "compression" : "decompression", s.n_large, s.n_small, s.z_mean, s.z_large, s.z_small,
                   s.rigid_large, s.rigid_small, s.z_rigid, r.isostatic_excess, s.q, s.q_ll, s.q_ss, s.q_ls, s.q_sl,
-                  s.contacts, r.pressure, r.energy);
+                  s.contacts, r.pressure, r.energy, optional_number(r.kinetic_energy).c_str(),
+                  ratio_text(r.kinetic_energy, r.energy).c_str());
     csv += line;
   }
   return csv;

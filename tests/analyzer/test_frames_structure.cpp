@@ -43,7 +43,10 @@ class LammpsFrame : public ::testing::Test {
           "dump b all custom 100 " << scratch("scaled.dump") << " radius xs ys type id\ndump_modify b format float %.17g\n"
           "dump c all custom 100 " << scratch("unwrapped.dump.gz") << " id xu yu diameter type\ndump_modify c format float %.17g\n"
           "dump d all custom 100 " << scratch("default.dump") << " id type x y radius\n"
+          "dump e all custom 100 " << scratch("velocities.dump") << " id type x y radius vx vy mass\n"
+          "dump_modify e format float %.17g\n"
           "run 200\n"
+          "print \"$(ke:%.17g)\" file " << scratch("ke.txt") << "\n"
           "print \"$(c_co[1]:%.17g) $(c_co[6]:%.17g) $(c_co[7]:%.17g) $(c_co[9]:%.17g) $(c_co[13]:%.17g)\" file "
        << scratch("global.txt") << "\n"
           // Stock pair harmonic/cut with k = k_n/2 and cutoffs r_i + r_j has energy ½ k_n δ² and
@@ -57,7 +60,8 @@ class LammpsFrame : public ::testing::Test {
     std::remove(input.c_str());
   }
   static void TearDownTestSuite() {
-    for (const char* stem : {"plain.dump", "scaled.dump", "unwrapped.dump.gz", "default.dump", "global.txt", "stock.txt"})
+    for (const char* stem : {"plain.dump", "scaled.dump", "unwrapped.dump.gz", "default.dump", "velocities.dump", "ke.txt",
+                             "global.txt", "stock.txt"})
       std::remove(scratch(stem).c_str());
   }
 };
@@ -187,6 +191,21 @@ TEST_F(LammpsFrame, StructureEqualsThePluginCompute) {
   ASSERT_GT(energy, 0.0);
   EXPECT_NEAR(result.energy, energy, 1e-12 * energy);
   EXPECT_NEAR(result.pressure, pressure, 1e-12 * pressure);
+}
+
+// Kinetic energy per particle from the dump's velocities and masses equals LAMMPS's
+// thermo ke (translational, normalised per atom in lj units) on the same frame; without
+// velocities it is undefined (NaN), not zero.
+TEST_F(LammpsFrame, KineticEnergyEqualsLammps) {
+  const auto frames = read_all(scratch("velocities.dump"));
+  const jamvib::StructureResult result = jamvib::analyse_structure(frames.back(), jamvib::StructureOptions{});
+  std::ifstream reference(scratch("ke.txt"));
+  double ke = 0.0;
+  ASSERT_TRUE(reference >> ke);
+  ASSERT_GT(ke, 0.0);
+  EXPECT_NEAR(result.kinetic_energy, ke, 1e-12 * ke);
+  const auto plain = read_all(scratch("default.dump"));
+  EXPECT_TRUE(std::isnan(jamvib::analyse_structure(plain.back(), jamvib::StructureOptions{}).kinetic_energy));
 }
 
 namespace {

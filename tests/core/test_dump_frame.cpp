@@ -56,6 +56,28 @@ TEST(DumpFrame, ReadsTheTimeItem) {
   EXPECT_TRUE(std::isnan(frame.time));  // this frame did not say
 }
 
+// Velocities and masses are read by name; a subnormal velocity (what viscous damping
+// leaves of a rattler, written by LAMMPS as 4.9406564584124654e-324) is a number, an
+// overflowing one is not.
+TEST(DumpFrame, ReadsVelocitiesIncludingSubnormals) {
+  std::istringstream in(std::string(kHead) + "2\n" + kBox +
+                        "ITEM: ATOMS id type x y radius vx vy mass\n1 1 1 1 1 9.8813129168249309e-324 -2.5 0.5\n"
+                        "2 2 3 3 0.73 0.25 4.9406564584124654e-324 0.5329\n");
+  DumpFrameReader reader(in);
+  DumpFrame frame;
+  ASSERT_TRUE(reader.next(frame));
+  ASSERT_EQ(frame.velocities.size(), 2u);
+  EXPECT_GT(frame.velocities[0][0], 0.0);
+  EXPECT_LT(frame.velocities[0][0], 1e-320);
+  EXPECT_DOUBLE_EQ(frame.velocities[0][1], -2.5);
+  EXPECT_DOUBLE_EQ(frame.velocities[1][0], 0.25);
+  EXPECT_EQ(frame.velocities[1][2], 0.0);
+  EXPECT_DOUBLE_EQ(frame.masses[1], 0.5329);
+  const std::string atoms = "ITEM: ATOMS id type x y radius vx vy\n";
+  EXPECT_EQ(error_line(std::string(kHead) + "1\n" + kBox + atoms + "1 1 1 1 1 1e999 0\n"), 10);
+  EXPECT_EQ(error_line(std::string(kHead) + "1\n" + kBox + atoms + "1 1 1 1 1 nan 0\n"), 10);
+}
+
 TEST(DumpFrame, MalformedTextIsAnErrorAtItsLine) {
   const std::string atoms = "ITEM: ATOMS id type x y radius\n";
   EXPECT_EQ(error_line(std::string(kHead) + "4000000000000000000\n" + kBox + atoms + "1 1 1 1 1\n"), 10);  // truncated after the last line

@@ -25,6 +25,7 @@ struct Frame {
   std::vector<std::array<double, 3>> positions;
   std::vector<double> radii;
   std::vector<double> masses;  // empty unless the dump has a mass column
+  std::vector<std::array<double, 3>> velocities;  // empty unless the dump has vx, vy
   int least_digits = 99;
 
   std::size_t size() const { return ids.size(); }

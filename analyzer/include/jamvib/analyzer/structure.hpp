@@ -29,6 +29,10 @@ struct StructureResult {
   double isostatic_excess = 0.0;     // ⟨Z⟩ of the rigid network − 2d (frictionless isostaticity)
   double pressure = 0.0;             // (1/(d V)) Σ_contacts k_n δ r
   double energy = 0.0;               // elastic energy per particle (1/N) Σ_contacts ½ k_n δ²
+  // Kinetic energy per particle (1/N) Σ ½ m v², from the dump's velocities and masses
+  // (NaN without them): KE/PE says how far a dynamic frame is from mechanical equilibrium
+  // (the seed keeps it ~1e-4 near the transitions).
+  double kinetic_energy = 0.0;
 };
 
 // Per-atom values in frame order, as the plugin compute's per-atom array.

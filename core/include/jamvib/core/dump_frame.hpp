@@ -1,11 +1,14 @@
 #pragma once
 // One frame of a LAMMPS text dump (`dump custom` / `dump atom`), parsed from a stream the
 // caller opened: timestep, box, and per-atom id and position, the columns found by name
-// in the ITEM: ATOMS header (x y z, scaled xs ys zs, or unwrapped xu yu zu). Errors name
+// in the ITEM: ATOMS header (x y z, scaled xs ys zs, or unwrapped xu yu zu), and type,
+// radius (or diameter), mass and velocity (vx vy [vz]) where present. Errors name
 // the line and what was expected there.
 
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <istream>
 #include <sstream>
@@ -39,6 +42,7 @@ struct DumpFrame {
   std::vector<int> types;              // empty without a type column
   std::vector<double> radii;           // from radius, or diameter / 2; empty without either
   std::vector<double> masses;          // empty without a mass column
+  std::vector<std::array<double, 3>> velocities;  // empty without vx and vy columns
   int least_digits = 99;               // fewest significant digits seen in a coordinate
 };
 
@@ -97,12 +101,16 @@ class DumpFrameReader {
     const int radius = find(columns, {"radius"});
     const int diameter = radius < 0 ? find(columns, {"diameter"}) : -1;
     const int mass = find(columns, {"mass"});
+    int velocity[3];
+    for (int d = 0; d < 3; ++d) velocity[d] = find(columns, {std::string("v") + "xyz"[d]});
+    const bool has_velocity = velocity[0] >= 0 && velocity[1] >= 0;
     // Sized as rows arrive: the count in the header is not trusted with an allocation.
     frame.ids.clear();
     frame.positions.clear();
     frame.types.clear();
     frame.radii.clear();
     frame.masses.clear();
+    frame.velocities.clear();
     frame.least_digits = 99;
     std::vector<std::string> fields(columns.size());
     for (std::int64_t k = 0; k < count; ++k) {
@@ -130,10 +138,19 @@ class DumpFrameReader {
         }
         if (mass >= 0) {
           frame.masses.push_back(whole<double>(fields[mass]));
-          if (!(frame.masses.back() > 0.0)) throw DumpFormatError(line_, "mass must be positive");
+          if (!(frame.masses.back() > 0.0) || !std::isfinite(frame.masses.back()))
+            throw DumpFormatError(line_, "mass must be positive and finite");
+        }
+        if (has_velocity) {
+          std::array<double, 3> v{0.0, 0.0, 0.0};
+          for (int d = 0; d < 3; ++d)
+            if (velocity[d] >= 0) v[d] = whole<double>(fields[velocity[d]]);
+          if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
+            throw DumpFormatError(line_, "non-finite velocity");
+          frame.velocities.push_back(v);
         }
       } catch (const std::logic_error&) {
-        throw DumpFormatError(line_, "expected numbers in the id, type, coordinate, radius and mass columns");
+        throw DumpFormatError(line_, "expected numbers in the id, type, coordinate, radius, mass and velocity columns");
       }
     }
     return true;
@@ -166,7 +183,14 @@ class DumpFrameReader {
     std::size_t used = 0;
     T value{};
     if constexpr (std::is_same_v<T, double>) {
-      value = std::stod(text, &used);
+      // strtod, not stod: a subnormal such as 4.9e-324 (a velocity LAMMPS damped to
+      // nothing) is a number; stod throws on its underflow. Overflow (±inf) is refused.
+      errno = 0;
+      char* end = nullptr;
+      value = std::strtod(text.c_str(), &end);
+      used = static_cast<std::size_t>(end - text.c_str());
+      if (used == 0) throw std::invalid_argument(text);
+      if (errno == ERANGE && std::abs(value) > 1.0) throw std::out_of_range(text);
     } else {
       value = std::stoll(text, &used);
     }
