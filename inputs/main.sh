@@ -231,7 +231,9 @@ for name in sys.argv[6:]:
             extra["quenched"] = {"phi_J": qjam["phi_J"]["phi"], "phi_uJ": qjam["phi_uJ"]["phi"],
                                  "nu_compression": qalpha["compression"].get("nu"),
                                  "nu_decompression": qalpha["decompression"].get("nu"),
-                                 "negative_modes_max": max(int(r["negative_modes"]) for r in qmodes)}
+                                 "rigid_frames_with_negative_modes": sum(
+                                     1 for r in qmodes if int(r["dofs"]) > 0 and int(r["zero_modes"]) == 2
+                                     and int(r["negative_modes"]) > 0)}
         runs.append({"folder": os.path.relpath(d, out), **extra, "phi_J": jam["phi_J"]["phi"], "phi_J_error": jam["phi_J"]["uncertainty"],
                      "phi_uJ": jam["phi_uJ"]["phi"], "phi_uJ_error": jam["phi_uJ"]["uncertainty"], "phi_max_frame": phi_max,
                      "phi_J_half_rise": jam["phi_J"].get("half_rise_phi"), "phi_uJ_half_rise": jam["phi_uJ"].get("half_rise_phi"),

@@ -688,7 +688,10 @@ int main(int argc, char** argv) {
     if (*jamming) {
       const jamvib::JammingReport report = jamvib::jamming_from_table(jamming_table, jamming_on, jamming_bin);
       const nlohmann::json out = {{"table", jamming_table},
-                                  {"detected_on", report.on == "rigid" ? "rigid (non-rattler) fraction" : "fraction with a contact"},
+                                  {"on", report.on},
+                                  {"detected_on", report.on == "rigid"     ? "rigid (non-rattler) fraction"
+                                                  : report.on == "contact" ? "fraction with a contact"
+                                                                           : "pressure of quenched frames, extrapolated to 0"},
                                   {"bin_width", report.bin_width},
                                   {"phi_J", density_json(report.jamming)},
                                   {"phi_uJ", density_json(report.unjamming)}};

@@ -99,6 +99,38 @@ TEST(AlphaLaw, BranchesFromAModesTable) {
   EXPECT_THROW(jamvib::fit_alpha_branches("no-such-table.csv", 0.83, 0.84, jamvib::AlphaLaw::Power), jamvib::InputError);
 }
 
+// The sensitivity of ν: for every window column the table has and every choice of
+// densities, the same fit. A table whose shifted windows follow exact laws with ν = 0.5,
+// 0.6 and 0.4 (compression) gives those three back for the true densities, and a choice
+// of φ_J off by 0.005 moves ν away from them.
+TEST(AlphaLaw, SensitivityCoversWindowsAndDensities) {
+  const char* path = "alpha_sensitivity_modes.csv";
+  {
+    std::ofstream out(path);
+    out.precision(17);
+    out << "step,phi,alpha,alpha_error,alpha_down,alpha_down_error,alpha_up,alpha_up_error\n";
+    const double phis[] = {0.84, 0.86, 0.88, 0.90, 0.92, 0.95, 0.93, 0.91, 0.89, 0.87, 0.85};
+    for (int k = 0; k < 11; ++k) {
+      const double dphi = phis[k] - (k <= 5 ? 0.83 : 0.84);
+      out << k << "," << phis[k];
+      for (double nu : {0.5, 0.6, 0.4}) out << "," << 1.5 * std::pow(dphi, nu) << ",0.01";
+      out << "\n";
+    }
+  }
+  const std::vector<jamvib::JammingChoice> choices{{"true", 0.83, 0.84}, {"shifted", 0.825, 0.835}};
+  const auto rows = jamvib::alpha_sensitivity(path, choices, jamvib::AlphaLaw::Power);
+  ASSERT_EQ(rows.size(), 6u);
+  const double expected[] = {0.5, 0.6, 0.4};
+  for (int w = 0; w < 3; ++w) {
+    ASSERT_TRUE(rows[w].compression.valid && rows[w].decompression.valid);
+    EXPECT_EQ(rows[w].densities, "true");
+    EXPECT_NEAR(rows[w].compression.nu, expected[w], 1e-8) << rows[w].column;
+    EXPECT_NEAR(rows[w].decompression.nu, expected[w], 1e-8) << rows[w].column;
+    EXPECT_GT(std::abs(rows[3 + w].compression.nu - expected[w]), 0.02) << rows[3 + w].column;
+  }
+  std::remove(path);
+}
+
 // The tables jamvib reads back: a missing column, a short row or a word where a number
 // belongs is an InputError naming the file and line; an empty field is NaN.
 TEST(CsvTable, BadTablesAreClearErrors) {

@@ -87,3 +87,27 @@ TEST(Jamming, HalfRiseMarkerInterpolatesTheCrossing) {
   // Without small discs (all zero) only the large fraction counts: 0.83.
   EXPECT_NEAR(jamvib::branch_density(phi, large, std::vector<double>(phi.size(), 0.0)).midpoint, 0.83, 1e-12);
 }
+
+// Quenched frames: p = 0 below φ_J and p = c (φ − φ_J) above (linear contacts); the onset
+// extrapolated from the jammed frames is φ_J to rounding, also with the frames in any
+// order and a curvature c₂ (φ − φ_J)² that the 0.02 span keeps small (within 2 c₂/c ×
+// span² of φ_J); no jammed frame, or fewer than 3, is no density.
+TEST(Jamming, PressureOnsetExtrapolatesTheQuenchedPressure) {
+  std::vector<double> phi, linear, curved;
+  for (int k = 0; k < 60; ++k) {
+    const double x = 0.80 + 0.0025 * ((k * 37) % 60);  // shuffled grid
+    phi.push_back(x);
+    const double dphi = std::max(0.0, x - 0.8412);
+    linear.push_back(0.7 * dphi);
+    curved.push_back(0.7 * dphi + 2.0 * dphi * dphi);
+  }
+  const jamvib::BranchDensity exact = jamvib::pressure_onset(phi, linear);
+  ASSERT_TRUE(exact.found);
+  EXPECT_NEAR(exact.phi, 0.8412, 1e-12);
+  EXPECT_NEAR(exact.uncertainty, 0.5 * 0.0025, 1e-12);  // half the step below the first jammed frame
+  const jamvib::BranchDensity bent = jamvib::pressure_onset(phi, curved);
+  ASSERT_TRUE(bent.found);
+  EXPECT_NEAR(bent.phi, 0.8412, 2.0 * 2.0 / 0.7 * 0.02 * 0.02);
+  EXPECT_FALSE(jamvib::pressure_onset(phi, std::vector<double>(phi.size(), 0.0)).found);
+  EXPECT_FALSE(jamvib::pressure_onset({0.8, 0.9, 0.95}, {0.0, 0.01, 0.02}).found);
+}

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# The main job end to end on a tiny scene (N = 200 bidisperse discs, 10x the paper's strain
-# rate): LAMMPS with the plugin, every analysis and the figures, checked for physics —
-# φ reaches φ_max; the rigid fraction goes from < 0.2 below jamming to > 0.9 above on both
-# branches; φ_J and φ_uJ lie in [0.80, 0.87] away from the branch ends; the DOS at φ_max has
-# d = 2 zero modes; α at φ_max exceeds α near jamming; the PNGs decode. Bad arguments fail
-# with a clear message before any long work.
+# The main job end to end on a tiny scene (N = 200 bidisperse discs at the paper's strain
+# rate, with the quench): LAMMPS with the plugin, every analysis and the figures, checked for
+# physics — φ reaches φ_max; the rigid fraction goes from < 0.2 below jamming to > 0.9 above
+# on both branches; φ_J and φ_uJ lie in [0.80, 0.87] away from the branch ends; KE/PE near
+# both transitions lies within a factor 10 of the seed's 1e-4; the three states of Figs. 3
+# and 5 are jammed (2 zero modes, an α, modes at ω = 0.05); the DOS at φ_max has d = 2 zero
+# modes; α at φ_max exceeds α near jamming; the quenched frames are at force balance
+# (residual force below 1e-9 k_n r_L, no negative mode where the network is rigid) and their pressure onset lies within
+# 0.02 of φ_J; the PNGs decode. Bad arguments fail with a clear message before any long work.
 set -euo pipefail
 root=$1 build=$2
 work=$(mktemp -d)
@@ -23,11 +26,12 @@ expect_error "unknown system" --build "$build" --system polydisperse
 expect_error "phi0 < phi_max" --build "$build" --phi0 0.9 --phi-max 0.85
 expect_error "rate" --build "$build" --rate 0
 expect_error "rate" --build "$build" --rate -1e-4
+expect_error "gamma" --build "$build" --gamma 100
 expect_error "no LAMMPS binary" --build "$work/no-build"
 expect_error "unknown argument" --build "$build" --bogus
 [ ! -e "$work/bad" ] || [ -z "$(ls -A "$work/bad")" ] || fail "a refused run left output"
 
-bash "$main" --build "$build" --out "$work/results" --system bidisperse --n 200 --rate 1e-3 2> "$work/log" \
+bash "$main" --build "$build" --out "$work/results" --system bidisperse --n 200 --quench 2> "$work/log" \
   || { cat "$work/log" >&2; fail "main.sh failed"; }
 /usr/bin/python3 - "$work/results" <<'PY'
 import csv, json, sys
@@ -46,14 +50,43 @@ for branch, density in (("compression", phi_j), ("decompression", phi_uj)):
     lo, hi = min(float(r["phi"]) for r in part), max(float(r["phi"]) for r in part)
     assert lo + 0.005 < density < hi - 0.005, (branch, density, lo, hi)
     rigid = lambda r: (float(r["rigid_L"]) + float(r["rigid_S"])) / 2
-    below = [rigid(r) for r in part if float(r["phi"]) < density - 0.02]
+    below = [rigid(r) for r in part if float(r["phi"]) < density - 0.008]
     above = [rigid(r) for r in part if float(r["phi"]) > density + 0.04]
     assert below and max(below) < 0.2, (branch, below[:5])
     assert above and min(above) > 0.9, (branch, above[:5])
+    # Quasi-static: the seed's KE/PE ~ 1e-4 near the transition (median over the frames
+    # 0.002-0.01 above it), within a factor 10.
+    ratios = sorted(float(r["ke_pe"]) for r in part if r["ke_pe"] and 0.002 <= float(r["phi"]) - density <= 0.01)
+    assert ratios, (branch, "no frame near the transition has a KE/PE")
+    median = ratios[len(ratios) // 2]
+    assert 1e-5 <= median <= 1e-3, (branch, median)
 states = json.load(open(f"{d}/states.json"))
 modes = {r["step"]: r for r in csv.DictReader(open(f"{d}/modes.csv"))}
 top = modes[states["phi_max"]]
 assert int(top["zero_modes"]) == 2, top
+# Every state is a jammed frame with modes near omega = 0.05 for Fig. 5.
+import glob
+for key in ("phi_J", "phi_max", "phi_uJ"):
+    row = modes[states[key]]
+    assert int(row["dofs"]) > 0 and int(row["zero_modes"]) == 2 and row["alpha"], (key, row)
+    vectors = list(csv.DictReader(open(f"{d}/modes_w005.{states[key]}.modes.csv")))
+    assert any(float(v["omega"]) > 1e-6 for v in vectors), (key, "no vibrating mode near 0.05")
+    assert key in states["reasons"], states
+# The quenched frames: force balance, a stable matrix, a pressure onset near phi_J.
+quench = list(csv.DictReader(open(f"{d}/quenched/quench.csv")))
+assert len(quench) == len(rows), (len(quench), len(rows))
+assert max(float(q["fmax"]) for q in quench) < 1e-9, max(float(q["fmax"]) for q in quench)
+qmodes = list(csv.DictReader(open(f"{d}/quenched/modes.csv")))
+# A rigid quenched network (only the translations are zero modes) is at an energy minimum;
+# a floppy one at the onset may stop on a saddle of its floppy directions.
+rigid_q = [r for r in qmodes if int(r["dofs"]) > 0 and int(r["zero_modes"]) == 2]
+assert len(rigid_q) > len(qmodes) / 2, (len(rigid_q), len(qmodes))
+assert all(int(r["negative_modes"]) == 0 for r in rigid_q), "a rigid quenched frame has negative modes"
+qjam = json.load(open(f"{d}/quenched/jamming.json"))
+assert qjam["on"] == "pressure" and abs(qjam["phi_J"]["phi"] - phi_j) < 0.02, (qjam["phi_J"], phi_j)
+alpha = json.load(open(f"{d}/alpha.json"))
+assert len(alpha["sensitivity"]) == 9, len(alpha["sensitivity"])  # 3 windows x (peak, half-rise, quenched)
+assert alpha["nu_range"]["compression"][0] <= alpha["compression"]["nu"] <= alpha["nu_range"]["compression"][1]
 # Near jamming: the five compression frames closest above phi_J that have an alpha (just at
 # phi_J the rigid network may be too small for a fit); their mean lies below alpha at phi_max.
 order = [r["step"] for r in rows]
@@ -76,7 +109,7 @@ print("main job: phi_J %.4f, phi_uJ %.4f, alpha %.2f near phi_J, %.2f at phi_max
       (phi_j, phi_uj, near_alpha, float(top["alpha"])))
 PY
 # A rerun with nothing changed skips every stage.
-bash "$main" --build "$build" --out "$work/results" --system bidisperse --n 200 --rate 1e-3 2> "$work/log2"
+bash "$main" --build "$build" --out "$work/results" --system bidisperse --n 200 --quench 2> "$work/log2"
 grep -q "protocol up to date, skipped" "$work/log2" || fail "the rerun repeated the MD"
 grep -q "analyses up to date, skipped" "$work/log2" || fail "the rerun repeated the analyses"
 echo "main job: all checks passed"
