@@ -11,11 +11,17 @@ namespace jamvib {
 AlphaEstimator parse_alpha_estimator(const std::string& name) {
   if (name == "bins") return AlphaEstimator::Bins;
   if (name == "cumulative") return AlphaEstimator::Cumulative;
-  throw UsageError("unknown alpha estimator '" + name + "' (expected bins or cumulative)");
+  if (name == "none") return AlphaEstimator::None;
+  throw UsageError("unknown alpha estimator '" + name + "' (expected bins, cumulative or none)");
 }
 
 const char* alpha_estimator_name(AlphaEstimator estimator) {
-  return estimator == AlphaEstimator::Bins ? "bins" : "cumulative";
+  switch (estimator) {
+    case AlphaEstimator::Bins: return "bins";
+    case AlphaEstimator::Cumulative: return "cumulative";
+    case AlphaEstimator::None: return "none";
+  }
+  return "?";
 }
 
 // Half a bin off the decades: ω² = ω_0² 10^{(2k+1)/B} is irrational for B = 10, so no

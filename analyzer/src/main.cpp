@@ -348,9 +348,9 @@ void add_modes(CLI::App& app, ModesCommand& command) {
                   "alpha's window in units of omega_0 = sqrt(k_n/m_L), snapped to the grid (default 0.02 1)")
       ->expected(2);
   sub->add_option("--alpha-estimator", command.alpha_estimator,
-                  "bins (Poisson likelihood on the grid's bin counts, default) or cumulative (log N against log omega "
-                  "at every mode)")
-      ->check(CLI::IsMember({"bins", "cumulative"}));
+                  "bins (Poisson likelihood on the grid's bin counts, default), cumulative (log N against log omega "
+                  "at every mode) or none (the DOS only: no counts for alpha)")
+      ->check(CLI::IsMember({"bins", "cumulative", "none"}));
   sub->add_option("--bootstrap", o.bootstrap, "cumulative: bootstrap replicates for alpha's error (default 200)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--tol", o.settings.tolerance, "eigensolver relative tolerance (default 1e-10)")

@@ -428,6 +428,10 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
 
   // α over the window and the two shifted windows, from the counts the method has.
   auto fit_alphas = [&]() {
+    if (options.alpha_estimator == AlphaEstimator::None) {
+      result.alpha.note = "not asked for (--alpha-estimator none)";
+      return;
+    }
     result.alpha = estimate_alpha(mode_counts, grid, window, options.alpha_estimator, options.bootstrap);
     result.alpha_shifted_down = estimate_alpha(mode_counts, grid, {window.k_lower - octave, window.k_upper - octave},
                                                options.alpha_estimator, options.bootstrap);

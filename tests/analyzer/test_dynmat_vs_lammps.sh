@@ -11,7 +11,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 step=$(sed -n 2p "$dump")
 (cd "$work" && "$lmp" -in "$input" -var in "$dump" -var step "$step" -var out "$work/lammps.bin" -log none -screen none)
-"$jamvib" modes "$dump" -o "$work/ours" --method inertia --bins 1 --keep-rattlers --export-matrix "$work/ours" --quiet
+"$jamvib" modes "$dump" -o "$work/ours" --method inertia --bins 1 --keep-rattlers --alpha-estimator none --export-matrix "$work/ours" --quiet
 /usr/bin/python3 - "$dump" "$work/lammps.bin" "$work/ours.$step.mtx" <<'PY'
 import sys
 import numpy as np

@@ -184,16 +184,16 @@ print('%.1e' % (np.abs(a - b[:len(a)]).max() / np.abs(b).max()))")
   dense_solve=$(column "$work/ours.csv" seconds_solve)
   row "jamvib modes --method lowest --nev 100 (shift-invert, deflated translations, inertia check) vs scipy eigsh shift-invert k = 100" \
     2 --method lowest --nev 100 -- eigsh 100
-  # inertia DOS (40 log bins) against the dense solve of the same session: identical counts.
+  # inertia DOS (the default log bins, 10 per decade) against the dense solve of the same session: identical counts.
   times=()
   for ((i = 0; i < repeats; i++)); do
-    run_modes "$work/ours" "$jammed" --method inertia --bins 40
+    run_modes "$work/ours" "$jammed" --method inertia --alpha-estimator none
     times+=("$(seconds "$work/ours")")
   done
   read -r im imin imax < <(stats "${times[@]}")
   same=$(cmp -s <(cut -d, -f1-5 "$work/dense.dos.csv") <(cut -d, -f1-5 "$work/ours.$step.dos.csv") && echo identical || echo DIFFERENT)
   ratio=$(awk -v a="$im" -v b="$dense_solve" 'BEGIN {printf "%.3f", a/b}')
-  printf '| %s | jamvib modes --method inertia (40 bins, exact counts) vs --method dense; bin counts %s; solve + counts timers of each | `tests/benchmarks/run.sh%s --only modes` | 3000 | - | %s | %.4g [%.4g–%.4g] | %.4g (last dense run) | %s |\n' \
+  printf '| %s | jamvib modes --method inertia (default bins, exact counts, no alpha) vs --method dense; bin counts %s; solve + counts timers of each | `tests/benchmarks/run.sh%s --only modes` | 3000 | - | %s | %.4g [%.4g–%.4g] | %.4g (last dense run) | %s |\n' \
     "$(date -u +%F)" "$same" "$flag" "$machine" "$im" "$imin" "$imax" "$dense_solve" "$ratio" >> "$results"
   echo "inertia vs dense: ratio $ratio, bins $same" >&2
 fi
@@ -218,7 +218,7 @@ if [[ -z "$only" || "scaling" == *"$only"* ]]; then
   scale_run() {  # METHOD RANKS DUMP -> "dofs assembly solve wall peak_MiB_per_rank"
     rm -f "$work/rss" "$work"/scale.*
     "$mpiexec" -n "$2" --oversubscribe --allow-run-as-root /usr/bin/time -f "%e %M" -a -o "$work/rss" \
-      "$build/analyzer/jamvib" modes "$3" -o "$work/scale" --method "$1" --bins 4 --nev 100 \
+      "$build/analyzer/jamvib" modes "$3" -o "$work/scale" --method "$1" --bins 4 --nev 100 --alpha-estimator none \
       --kpm-moments 512 --kpm-probes 4 --quiet || die "jamvib modes --method $1 on $2 rank(s) failed on $3"
     printf '%s %s %s ' "$(column "$work/scale.csv" dofs)" "$(column "$work/scale.csv" seconds_assembly)" "$(seconds "$work/scale")"
     awk '{if ($1 > w) w = $1; if ($2 > m) m = $2} END {printf "%s %.0f\n", w, m / 1024}' "$work/rss"
@@ -327,7 +327,7 @@ if [[ -z "$only" || "dynmat" == *"$only"* ]]; then
   step=$(sed -n 2p "$work/jammed1000.dump")
   ours=() peer=()
   for ((i = 0; i < repeats; i++)); do
-    run_modes "$work/dm" "$work/jammed1000.dump" --method inertia --bins 1 --keep-rattlers
+    run_modes "$work/dm" "$work/jammed1000.dump" --method inertia --bins 1 --keep-rattlers --alpha-estimator none
     ours+=("$(column "$work/dm.csv" seconds_assembly)")
     start=$(date +%s.%N)
     (cd "$work" && "$lmp" -nocite -in "$root/tests/analyzer/dynmat_lammps.lmp" -var in jammed1000.dump -var step "$step" \
@@ -493,7 +493,7 @@ print(f"{label},{moments},{probes},{seconds},{l1:.3e},{l1_resolved:.3e},{resolut
 PY
     echo "  $(tail -1 "$dos_sweep")" >&2
   }
-  dos_row inertia - - --method inertia
+  dos_row inertia - - --method inertia --alpha-estimator none
   for probes in 1 4 16; do
     for moments in 128 512 2048 8192; do
       dos_row kpm "$moments" "$probes" --method kpm --kpm-moments "$moments" --kpm-probes "$probes"
@@ -526,7 +526,7 @@ fig.tight_layout()
 fig.savefig(sys.argv[2], dpi=110)
 PY
   table=$(awk -F, 'NR > 1 {printf "%s%s%s: %.3g s, L1 %s (above omega_res %s: %s)", (NR > 2 ? "; " : ""), $1, ($2 == "-" ? "" : " M " $2 " R " $3), $4, $5, $7, $6}' "$dos_sweep")
-  printf '| %s | DOS error vs time (L1 of 40 log bins against dense, dense solve %.3g s): %s; plot tests/benchmarks/dos_error_vs_time.png | `tests/benchmarks/run.sh%s --only dos` | 3000 | - | %s | - | - | - |\n' \
+  printf '| %s | DOS error vs time (L1 of the default log bins against dense, dense solve %.3g s): %s; plot tests/benchmarks/dos_error_vs_time.png | `tests/benchmarks/run.sh%s --only dos` | 3000 | - | %s | - | - | - |\n' \
     "$(date -u +%F)" "$dense_seconds" "$table" "$flag" "$machine" >> "$results"
   echo "DOS error vs time: $table" >&2
 fi

@@ -30,7 +30,8 @@
 
 namespace jamvib {
 
-enum class AlphaEstimator { Bins, Cumulative };
+// None: no α (and no counts for it) — a scene that needs only the DOS.
+enum class AlphaEstimator { Bins, Cumulative, None };
 AlphaEstimator parse_alpha_estimator(const std::string& name);
 const char* alpha_estimator_name(AlphaEstimator estimator);
 
