@@ -182,7 +182,7 @@ def fig4(results, systems):
                             label=f"fit{suffix}: ν = {nu:.2f} ± {fit['nu_error']:.2f}")
         ax.set_xscale("log")
         ax.set_xlabel("Δφ = φ − φ_J (compression), φ − φ_uJ (decompression)")
-        ax.set_ylabel("α of g(ω) ~ ω^α  (window 0.02–1 √(k_n/m_L))")
+        ax.set_ylabel("α of g(ω) ~ ω^α  (window 0.022–1.12 √(k_n/m_L))")
         ax.set_title(f"{label}: low-frequency exponent", fontsize=10)
         ax.legend(fontsize=7)
     save(fig, results, "fig4_alpha.png")

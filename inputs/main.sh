@@ -71,6 +71,7 @@ py=/usr/bin/python3
 "$py" -c "import matplotlib" 2>/dev/null || die "$py has no matplotlib (Debian: apt-get install python3-matplotlib)"
 
 mkdir -p "$out"
+out=$(cd "$out" && pwd)  # LAMMPS runs inside the output folders: every path absolute
 total_md=0 total_analysis=0
 stages=7
 say() { echo "main.sh: [$1] $2" >&2; }

@@ -335,7 +335,7 @@ void add_modes(CLI::App& app, ModesCommand& command) {
                   "--bins-per-decade per decade; 40 with --linear)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--bins-per-decade", o.bins_per_decade,
-                  "log bins per decade of the grid omega_0 10^(k/B) that alpha and the default DOS use (default 10)")
+                  "log bins per decade of the grid omega_0 10^((k+1/2)/B) that alpha and the default DOS use (default 10)")
       ->check(CLI::Range(1, 1000));
   sub->add_option("--kpm-moments", o.kpm_moments, "kpm: Chebyshev moments, even (default 1024)")
       ->check(CLI::PositiveNumber);

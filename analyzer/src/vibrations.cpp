@@ -107,6 +107,7 @@ class ModeCounts {
   // Whether every point in [lower, upper] is covered by the modes.
   bool modes_cover(double lower, double upper) const { return modes_ && lower >= lower_ && upper <= upper_; }
   const std::vector<double>* modes() const { return modes_; }
+  std::int64_t base() const { return base_; }
   std::string source() const {
     return from_modes_ && from_inertia_ ? "modes+inertia" : from_inertia_ ? "inertia" : "modes";
   }
@@ -135,7 +136,7 @@ AlphaFit estimate_alpha(ModeCounts& counts, const AlphaGrid& grid, AlphaWindow w
   AlphaFit fit;
   if (estimator == AlphaEstimator::Cumulative && counts.modes_cover(lower, upper)) {
     const std::vector<double>& omega = *counts.modes();
-    fit = fit_alpha_cumulative(omega, std::vector<std::int64_t>(omega.size(), 1), 0, lower, upper, bootstrap);
+    fit = fit_alpha_cumulative(omega, std::vector<std::int64_t>(omega.size(), 1), counts.base(), lower, upper, bootstrap);
     fit.source = "modes";
   } else {
     std::vector<double> edges;
@@ -143,6 +144,15 @@ AlphaFit estimate_alpha(ModeCounts& counts, const AlphaGrid& grid, AlphaWindow w
     for (int k = window.k_lower; k <= window.k_upper; ++k) {
       edges.push_back(grid.edge(k));
       below.push_back(counts.below(edges.back()));
+      // Counts mixed from a solver's modes and from inertia must not fall: if they do, a
+      // mode at the edge of a slice was counted twice.
+      if (below.size() > 1 && below.back() < below[below.size() - 2]) {
+        fit.estimator = alpha_estimator_name(estimator);
+        fit.omega_0 = grid.omega_0;
+        fit.note = "not fitted: the mode counts fall between " + std::to_string(edges[edges.size() - 2]) + " and " +
+                   std::to_string(edges.back()) + " (modes and inertia disagree)";
+        return fit;
+      }
     }
     if (estimator == AlphaEstimator::Bins) {
       std::vector<double> in_bin;
@@ -316,6 +326,15 @@ void check_modes_options(const ModesOptions& options) {
   }
 }
 
+AlphaFit alpha_of_modes(std::vector<double> omega, double omega_0, const ModesOptions& options) {
+  std::sort(omega.begin(), omega.end());
+  ModeCounts counts(nullptr, 0.0);
+  counts.set_modes(&omega, 0.0, HUGE_VAL, 0);
+  const AlphaGrid grid{omega_0, options.bins_per_decade};
+  const AlphaWindow window{grid.nearest(options.alpha_lower), grid.nearest(options.alpha_upper)};
+  return estimate_alpha(counts, grid, window, options.alpha_estimator, options.bootstrap);
+}
+
 ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions& options) {
   check_modes_options(options);
 
@@ -374,10 +393,19 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
   if (add_lowest && method == ModesMethod::Inertia) result.method += "+lowest";
 
   // The α grid, in units of ω_0 = √(k_n/m_L): the same bins for every frame and method.
-  const double largest_mass = *std::max_element(dynamical.masses().begin(), dynamical.masses().end());
-  const AlphaGrid grid{std::sqrt(options.matrix.stiffness / largest_mass), options.bins_per_decade};
+  // m_L is the median mass of the largest particles in the matrix (1 for unit masses), so
+  // that one odd mass cannot move the grid.
+  double largest_radius = 0.0;
+  for (int p : dynamical.particles()) largest_radius = std::max(largest_radius, frame.radii[p]);
+  std::vector<double> large_masses;
+  for (std::size_t row = 0; row < dynamical.particles().size(); ++row)
+    if (frame.radii[dynamical.particles()[row]] >= largest_radius * (1.0 - 1e-9))
+      large_masses.push_back(dynamical.masses()[row]);
+  std::nth_element(large_masses.begin(), large_masses.begin() + large_masses.size() / 2, large_masses.end());
+  const double mass_large = large_masses[large_masses.size() / 2];
+  const AlphaGrid grid{std::sqrt(options.matrix.stiffness / mass_large), options.bins_per_decade};
   result.omega_0 = grid.omega_0;
-  const int octave = static_cast<int>(std::lround(options.bins_per_decade * std::log10(2.0)));
+  const int octave = std::max(1, static_cast<int>(std::lround(options.bins_per_decade * std::log10(2.0))));
   const AlphaWindow window{grid.nearest(options.alpha_lower), grid.nearest(options.alpha_upper)};
   if (window.k_upper <= window.k_lower)
     throw UsageError("the alpha window [" + std::to_string(options.alpha_lower) + ", " +
@@ -454,6 +482,7 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       histogram_of_modes(modes.omega, 0.0, HUGE_VAL, dos);
       mode_counts.set_modes(&modes.omega, 0.0, HUGE_VAL, 0);
       fit_alphas();
+      result.seconds_counts = mode_counts.seconds();
       break;
     }
     case ModesMethod::Lowest:
@@ -470,6 +499,7 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
         // α's edges beyond the modes are counted with the same factorisation.
         mode_counts.set_counter(&counter, result.negative_modes + result.zero_modes);
         fit_alphas();
+        mode_counts.set_counter(nullptr, 0);  // the counter ends with this case
       } else {
         NearRequest request;
         request.settings = options.settings;
@@ -501,6 +531,7 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       mode_counts.set_modes(&modes.omega, options.window_lower, options.window_upper, base);
       mode_counts.set_counter(&counter, nonpositive);
       fit_alphas();
+      mode_counts.set_counter(nullptr, 0);  // the counter ends with this case
       result.seconds_counts = counter.seconds_symbolic() + counter.seconds_numeric();
       break;
     }
@@ -520,6 +551,7 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       dos.below = below_edge[0];
       dos.above = dos.nonzero_modes - below_edge[bins];
       fit_alphas();
+      mode_counts.set_counter(nullptr, 0);  // the counter ends with this case
       if (add_lowest) lowest_modes(counter, options.auto_lowest);
       result.seconds_counts = counter.seconds_symbolic() + counter.seconds_numeric();
       result.seconds_solve = since(started) - result.seconds_counts;

@@ -48,7 +48,7 @@ nlohmann::json alpha_json(const AlphaFit& fit) {
       out["dof"] = fit.dof;
       out["error_definition"] = "Fisher error times max(1, sqrt(deviance / dof))";
     }
-  } else {
+  } else if (fit.estimator == "cumulative") {
     out["fit"] = "N(omega) ~ omega^(alpha+1), least squares in log-log at every mode (or grid edge); error: Poisson bootstrap";
     out["points"] = fit.bins;
   }

@@ -90,8 +90,10 @@ TEST(Jamming, HalfRiseMarkerInterpolatesTheCrossing) {
 
 // Quenched frames: p = 0 below φ_J and p = c (φ − φ_J) above (linear contacts); the onset
 // extrapolated from the jammed frames is φ_J to rounding, also with the frames in any
-// order and a curvature c₂ (φ − φ_J)² that the 0.02 span keeps small (within 2 c₂/c ×
-// span² of φ_J); no jammed frame, or fewer than 3, is no density.
+// order and a curvature c₂ (φ − φ_J)² that the 0.02 span keeps small (a line through
+// c₂ x² on [0, s] sits c₂ s²/6 low at x = 0: the intercept moves by about c₂ s²/(6c) =
+// 1.9e-4; allowed 5e-4, a fifth of the grid step); no jammed frame, or fewer than 3, is
+// no density.
 TEST(Jamming, PressureOnsetExtrapolatesTheQuenchedPressure) {
   std::vector<double> phi, linear, curved;
   for (int k = 0; k < 60; ++k) {
@@ -107,7 +109,7 @@ TEST(Jamming, PressureOnsetExtrapolatesTheQuenchedPressure) {
   EXPECT_NEAR(exact.uncertainty, 0.5 * 0.0025, 1e-12);  // half the step below the first jammed frame
   const jamvib::BranchDensity bent = jamvib::pressure_onset(phi, curved);
   ASSERT_TRUE(bent.found);
-  EXPECT_NEAR(bent.phi, 0.8412, 2.0 * 2.0 / 0.7 * 0.02 * 0.02);
+  EXPECT_NEAR(bent.phi, 0.8412, 5e-4);
   EXPECT_FALSE(jamvib::pressure_onset(phi, std::vector<double>(phi.size(), 0.0)).found);
   EXPECT_FALSE(jamvib::pressure_onset({0.8, 0.9, 0.95}, {0.0, 0.01, 0.02}).found);
 }

@@ -351,8 +351,8 @@ TEST(Vibrations, CumulativeAlphaFitRecoversExactPowerLaws) {
 // valued) are the likelihood's fixed point: a comes back to rounding, the deviance is 0,
 // on the grid's log bins and on uneven bins, for a from −0.5 to 3. (2) Spectra drawn
 // from g ∝ ω^a on [10⁻³, 3] (20 000 modes at the quantiles (k + ½)/n of the law, so the
-// only error is the rounding of counts to integers): a = 0, 0.5, 1 within three
-// Fisher errors, which are themselves below 0.05. (3) Empty bins are data, not
+// only error is the rounding of counts to integers): a = 0, 0.5, 1 within 5e-3, with
+// Fisher errors (what a random draw would scatter by) below 0.05. (3) Empty bins are data, not
 // failures; fewer than three occupied bins is no fit.
 TEST(Vibrations, BinsAlphaRecoversPowerLaws) {
   const jamvib::AlphaGrid grid{1.0, 10};
@@ -385,7 +385,9 @@ TEST(Vibrations, BinsAlphaRecoversPowerLaws) {
     const jamvib::AlphaFit fit = jamvib::fit_alpha_bins(edges, counts);
     ASSERT_TRUE(fit.valid) << fit.note;
     EXPECT_LT(fit.error, 0.05) << a;
-    EXPECT_NEAR(fit.alpha, a, 3.0 * fit.error) << a;
+    // Quantile placement leaves only the rounding of counts to integers (< 1 per bin of
+    // hundreds): a bias far below the Poisson error of a random draw.
+    EXPECT_NEAR(fit.alpha, a, 5e-3) << a;
   }
   const jamvib::AlphaFit sparse = jamvib::fit_alpha_bins({1, 2, 3, 4, 5, 6}, {0, 3, 0, 1, 4});
   EXPECT_TRUE(sparse.valid) << sparse.note;

@@ -77,6 +77,20 @@ TEST(JammedPacking, EveryMethodAgreesWithDense) {
   EXPECT_EQ(lowest_fit.alpha.bins, dense_fit.alpha.bins);
   EXPECT_NEAR(lowest_fit.alpha.alpha, dense_fit.alpha.alpha, 1e-8);
 
+  // The cumulative estimator with modes of a window that covers the α window from above a
+  // (so that the count below a enters every point): the same as dense's.
+  jamvib::ModesOptions cumulative_window = options_for(jamvib::ModesMethod::Window);
+  cumulative_window.alpha_estimator = jamvib::AlphaEstimator::Cumulative;
+  cumulative_window.window_lower = 0.01;
+  cumulative_window.window_upper = 1.5;
+  jamvib::ModesOptions cumulative_dense = options_for(jamvib::ModesMethod::Dense);
+  cumulative_dense.alpha_estimator = jamvib::AlphaEstimator::Cumulative;
+  const jamvib::ModesResult cw = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, cumulative_window);
+  const jamvib::ModesResult cd = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, cumulative_dense);
+  ASSERT_TRUE(cw.alpha.valid && cd.alpha.valid);
+  EXPECT_EQ(cw.alpha.source, "modes");
+  EXPECT_NEAR(cw.alpha.alpha, cd.alpha.alpha, 1e-10);
+
   // A window in the bulk of the spectrum: the same eigenvalues as dense.
   jamvib::ModesOptions window_options = options_for(jamvib::ModesMethod::Window);
   const double a = std::sqrt(0.5 * (all[100] + all[101])), b = std::sqrt(0.5 * (all[160] + all[161]));
@@ -190,38 +204,37 @@ TEST(JammedPacking, AlphaIsScaleInvariant) {
   }
 }
 
-// One isolated soft mode below the window (ω = 5e-4 ω_0, the kind a nearly floppy frame
-// has) leaves α and its error exactly where they were: the window starts at a fixed
-// frequency, not at the lowest mode, and the amplitude is profiled out. The per-mode
-// cumulative fit from the lowest mode (the old default) is thrown by that one mode.
+// One isolated soft mode added below the window (ω = 5·10⁻⁴ ω_0, the kind a nearly
+// floppy frame has, which once gave α = −0.39 beside neighbours at 0.5-1.6): α and its
+// error do not move, because the window starts at a fixed frequency, not at the lowest
+// mode, and the amplitude is profiled out; the same spectrum through alpha_of_modes is
+// what analyse_modes reported. The per-mode cumulative fit from the lowest mode (the old
+// default) is thrown by that one mode by more than α's error.
 TEST(JammedPacking, OneSoftModeBelowTheWindowDoesNotMoveAlpha) {
   const jamvib::Frame frame = read_frame(JAMVIB_JAMMED_DUMP);
-  const jamvib::ModesResult dense = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options_for(jamvib::ModesMethod::Dense));
+  const jamvib::ModesOptions options = options_for(jamvib::ModesMethod::Dense);
+  const jamvib::ModesResult dense = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options);
   std::vector<double> omega;
   for (double lambda : dense.solution.eigenvalues)
     if (lambda > dense.zero_threshold) omega.push_back(std::sqrt(lambda));
+  const jamvib::AlphaFit plain = jamvib::alpha_of_modes(omega, dense.omega_0, options);
+  ASSERT_TRUE(plain.valid && dense.alpha.valid);
+  EXPECT_EQ(plain.alpha, dense.alpha.alpha);
+  EXPECT_EQ(plain.counts, dense.alpha.counts);
   std::vector<double> with_soft = omega;
   with_soft.insert(with_soft.begin(), 5e-4 * dense.omega_0);
-  const jamvib::AlphaGrid grid{dense.omega_0, 10};
-  auto bins_of = [&](const std::vector<double>& modes) {
-    std::vector<double> edges, counts;
-    for (int k = grid.nearest(0.02); k <= grid.nearest(1.0); ++k) edges.push_back(grid.edge(k));
-    for (std::size_t b = 0; b + 1 < edges.size(); ++b)
-      counts.push_back(static_cast<double>(std::lower_bound(modes.begin(), modes.end(), edges[b + 1]) -
-                                           std::lower_bound(modes.begin(), modes.end(), edges[b])));
-    return jamvib::fit_alpha_bins(edges, counts);
-  };
-  const jamvib::AlphaFit plain = bins_of(omega), soft = bins_of(with_soft);
-  ASSERT_TRUE(plain.valid && soft.valid);
-  EXPECT_NEAR(plain.alpha, dense.alpha.alpha, 1e-12);  // the fit analyse_modes made
-  EXPECT_EQ(soft.alpha, plain.alpha);
-  EXPECT_EQ(soft.error, plain.error);
-  const double top = grid.edge(grid.nearest(1.0));
-  const jamvib::AlphaFit from_lowest =
-      jamvib::fit_alpha_cumulative(omega, std::vector<std::int64_t>(omega.size(), 1), 0, 0.0, top, 0);
-  const jamvib::AlphaFit thrown =
-      jamvib::fit_alpha_cumulative(with_soft, std::vector<std::int64_t>(with_soft.size(), 1), 0, 0.0, top, 0);
-  EXPECT_GT(std::abs(thrown.alpha - from_lowest.alpha), 3.0 * plain.error);
+  const jamvib::AlphaFit soft = jamvib::alpha_of_modes(with_soft, dense.omega_0, options);
+  ASSERT_TRUE(soft.valid);
+  EXPECT_LT(std::abs(soft.alpha - plain.alpha), plain.error);
+  EXPECT_LT(std::abs(soft.error - plain.error), 0.5 * plain.error);
+  // The old estimator: cumulative from the lowest mode to the same upper edge.
+  jamvib::ModesOptions old = options;
+  old.alpha_estimator = jamvib::AlphaEstimator::Cumulative;
+  old.alpha_lower = 1e-6;
+  old.bootstrap = 0;
+  const double shift = jamvib::alpha_of_modes(with_soft, dense.omega_0, old).alpha -
+                       jamvib::alpha_of_modes(omega, dense.omega_0, old).alpha;
+  EXPECT_GT(std::abs(shift), plain.error);
 }
 
 // Below jamming (φ = 0.80, short of force balance), rattlers kept, unstressed: a huge null

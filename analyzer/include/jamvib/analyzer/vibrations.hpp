@@ -31,7 +31,7 @@ struct ModesOptions {
   double target_omega = 0.05;          // target: ω_t
   double window_lower = 0.0;           // window: ω range
   double window_upper = 0.0;
-  // DOS bins. 0 with log bins: the α grid ω_0 10^{k/B} (B = bins_per_decade) from
+  // DOS bins. 0 with log bins: the α grid ω_0 10^{(k+½)/B} (B = bins_per_decade) from
   // omega_min to omega_max, the same bins for every frame; N: N bins spread evenly
   // (in log, or linearly with log_bins false; 40 when 0) over [omega_min, omega_max].
   int bins = 0;
@@ -41,7 +41,7 @@ struct ModesOptions {
   double omega_max = 0.0;              // 0: √‖D‖_∞ (Gershgorin: no mode above)
   double zero_tolerance = 1e-10;
   // α (alpha_estimator.hpp): the estimator and its window in units of ω_0 = √(k_n/m_L),
-  // m_L the largest mass in the matrix. The window's ends are snapped to the grid.
+  // m_L the median mass of the largest particles. The window's ends are snapped to the grid.
   AlphaEstimator alpha_estimator = AlphaEstimator::Bins;
   double alpha_lower = 0.02;
   double alpha_upper = 1.0;
@@ -119,6 +119,9 @@ struct ModesResult {
 // call it before reading any frame, so that every rank refuses together.
 void check_modes_options(const ModesOptions& options);
 ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions& options);
+// α of a list of nonzero frequencies (a whole spectrum) by the options' estimator and
+// window on the grid of ω_0: what analyse_modes computes from a dense spectrum.
+AlphaFit alpha_of_modes(std::vector<double> omega, double omega_0, const ModesOptions& options);
 
 // Writers (tidy CSV, JSON text) of a result; `jamvib modes` puts them in files.
 std::string modes_table_header();
