@@ -16,6 +16,9 @@
 # Stages whose inputs and parameters did not change are skipped (--force reruns them).
 # Expects a build made by `cmake --workflow --preset build` (build/ by default).
 set -euo pipefail
+# The whole script is one compound command, read before it runs: editing main.sh during a
+# run cannot change what the run does.
+{
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
 out="$root/results"
@@ -72,6 +75,13 @@ py=/usr/bin/python3
 
 mkdir -p "$out"
 out=$(cd "$out" && pwd)  # LAMMPS runs inside the output folders: every path absolute
+# The LAMMPS inputs and the figures script as they are now: LAMMPS re-reads its input at
+# every `jump SELF`, so an edit during a run would otherwise change the run midway.
+mkdir -p "$out/.inputs"
+for f in protocol.lmp quench.lmp figures.py; do
+  cp "$here/$f" "$out/.inputs/$f.partial" && mv "$out/.inputs/$f.partial" "$out/.inputs/$f"
+done
+inputs="$out/.inputs"
 total_md=0 total_analysis=0
 stages=7
 say() { echo "main.sh: [$1] $2" >&2; }
@@ -80,13 +90,13 @@ say() { echo "main.sh: [$1] $2" >&2; }
 run_system() {
   local name=$1 delta=$2 seed=$3 dir=$4 label
   label="$name N=$n seed $seed"
-  local params="protocol=$(md5sum < "$here/protocol.lmp" | cut -c1-12) n=$n delta=$delta seed=$seed phi0=$phi0 phi_max=$phi_max rate=$rate gamma=$gamma extra=${extra[*]:-}"
+  local params="protocol=$(md5sum < "$inputs/protocol.lmp" | cut -c1-12) n=$n delta=$delta seed=$seed phi0=$phi0 phi_max=$phi_max rate=$rate gamma=$gamma extra=${extra[*]:-}"
   if [ "$force" = 1 ] || [ "$(cat "$dir/.md.stamp" 2>/dev/null)" != "$params" ]; then
     say "1/$stages" "$label: LAMMPS protocol (log: $dir.partial/log.lammps)"
     rm -rf "$dir.partial"
     mkdir -p "$dir.partial"
     local start=$SECONDS
-    (cd "$dir.partial" && LAMMPS_PLUGIN_PATH="$build" "$lmp" -nocite -in "$here/protocol.lmp" -var out . -var N "$n" \
+    (cd "$dir.partial" && LAMMPS_PLUGIN_PATH="$build" "$lmp" -nocite -in "$inputs/protocol.lmp" -var out . -var N "$n" \
        -var delta "$delta" -var seed "$seed" -var phi0 "$phi0" -var phi_max "$phi_max" -var rate "$rate" -var gamma "$gamma" \
        "${extra[@]}" -log log.lammps -screen none) || die "LAMMPS failed; see $dir.partial/log.lammps"
     echo $((SECONDS - start)) > "$dir.partial/.md.seconds"
@@ -96,7 +106,7 @@ run_system() {
     say "1/$stages" "$label: LAMMPS protocol up to date, skipped"
   fi
   total_md=$((total_md + $(cat "$dir/.md.seconds")))
-  local analysis="$params quench=$quench:$(md5sum < "$here/quench.lmp" | cut -c1-12) jamvib=$(stat -c %Y "$jamvib") figures=$(md5sum < "$here/figures.py" | cut -c1-12)"
+  local analysis="$params quench=$quench:$(md5sum < "$inputs/quench.lmp" | cut -c1-12) jamvib=$(stat -c %Y "$jamvib") figures=$(md5sum < "$inputs/figures.py" | cut -c1-12)"
   if [ "$force" = 0 ] && [ "$(cat "$dir/.analysis.stamp" 2>/dev/null)" = "$analysis" ]; then
     say "2-6/$stages" "$label: analyses up to date, skipped"
     return
@@ -114,7 +124,7 @@ run_system() {
     say "3/$stages" "$label: every frame quenched to force balance (FIRE; log: $dir/quenched/log.lammps)"
     rm -rf "$dir/quenched" && mkdir -p "$dir/quenched"
     ls "$dir"/cycle.*.dump | sed 's/.*cycle\.\([0-9]*\)\.dump$/\1/' | sort -n > "$dir/quenched/steps.txt"
-    (cd "$dir/quenched" && "$lmp" -nocite -in "$here/quench.lmp" -var in "$dir" -var list steps.txt -var out . \
+    (cd "$dir/quenched" && "$lmp" -nocite -in "$inputs/quench.lmp" -var in "$dir" -var list steps.txt -var out . \
        -var delta "$delta" -log log.lammps -screen none) || die "the quench failed; see $dir/quenched/log.lammps"
     "$jamvib" structure "$dir/quenched/cycle.*.dump" -o "$dir/quenched/structure.csv" --quiet || die "jamvib structure (quenched) failed"
     "$jamvib" jamming "$dir/quenched/structure.csv" --on pressure -o "$dir/quenched/jamming.json" >/dev/null \
@@ -193,7 +203,7 @@ for name in "${systems[@]}"; do
 done
 
 say "6/$stages" "figures (fig1_structure, fig3_dos, fig4_alpha, fig5_modes, figS_sq)"
-"$py" "$here/figures.py" "$out" || die "figures failed"
+"$py" "$inputs/figures.py" "$out" || die "figures failed"
 say "7/$stages" "summary"
 "$jamvib" info > "$out/stack.json.partial" && mv "$out/stack.json.partial" "$out/stack.json"
 "$py" - "$out" "$n" "$realisations" "$total_md" "$total_analysis" "${systems[@]}" <<'PY' || die "summary failed"
@@ -261,3 +271,5 @@ for name, entry in summary["systems"].items():
           f"KE/PE near phi_J {show('ke_pe_near_phi_J')}, near phi_uJ {show('ke_pe_near_phi_uJ')}", file=sys.stderr)
 PY
 echo "main.sh: done: $out (MD $total_md s, analysis $total_analysis s)" >&2
+exit
+}
