@@ -438,15 +438,4 @@ std::int64_t InertiaCounter::below(double shift) {
   return static_cast<std::int64_t>(negative);
 }
 
-InertiaCounts count_below(Mat matrix, const std::vector<double>& shifts) {
-  InertiaCounts counts;
-  if (shifts.empty()) return counts;
-  InertiaCounter counter(matrix);
-  for (double shift : shifts) counts.below.push_back(counter.below(shift));
-  counts.seconds_symbolic = counter.seconds_symbolic();
-  counts.seconds_numeric = counter.seconds_numeric();
-  counts.factorisations = counter.factorisations();
-  return counts;
-}
-
 }  // namespace jamvib

@@ -83,7 +83,6 @@ class ModeCounts {
     counter_ = counter;
     nonpositive_ = nonpositive;
   }
-  void remember(double omega, std::int64_t below) { known_[omega] = below; }
 
   std::int64_t below(double omega) {
     if (omega * omega <= threshold_) return 0;
@@ -308,6 +307,11 @@ void check_modes_options(const ModesOptions& options) {
     throw UsageError("--alpha-window needs 0 < omega_a < omega_b (in units of omega_0 = sqrt(k_n/m_L))");
   if (options.bootstrap < 0)
     throw UsageError("--bootstrap must be >= 0");
+  const AlphaGrid unit_grid{1.0, options.bins_per_decade};
+  if (unit_grid.nearest(options.alpha_upper) <= unit_grid.nearest(options.alpha_lower))
+    throw UsageError("the alpha window [" + std::to_string(options.alpha_lower) + ", " +
+                     std::to_string(options.alpha_upper) + "] omega_0 holds no bin of the grid (" +
+                     std::to_string(options.bins_per_decade) + " per decade): widen it");
   if (!(options.zero_tolerance > 0.0 && options.zero_tolerance < 1e-2))
     throw UsageError("--zero-tol must lie in (0, 1e-2) (a fraction of ||D||)");
   if (options.method == ModesMethod::Target && !(options.target_omega >= 0.0 && std::isfinite(options.target_omega)))
@@ -407,10 +411,6 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
   result.omega_0 = grid.omega_0;
   const int octave = std::max(1, static_cast<int>(std::lround(options.bins_per_decade * std::log10(2.0))));
   const AlphaWindow window{grid.nearest(options.alpha_lower), grid.nearest(options.alpha_upper)};
-  if (window.k_upper <= window.k_lower)
-    throw UsageError("the alpha window [" + std::to_string(options.alpha_lower) + ", " +
-                     std::to_string(options.alpha_upper) + "] omega_0 holds no bin of the grid (" +
-                     std::to_string(options.bins_per_decade) + " per decade)");
 
   DosHistogram& dos = result.dos;
   const double omega_max = options.omega_max > 0.0 ? options.omega_max : std::sqrt(norm);

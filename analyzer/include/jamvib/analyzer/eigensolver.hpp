@@ -104,16 +104,8 @@ GatheredMatrix gather_matrix(Mat matrix);
 // Matrix Market coordinate file (1-based, %.17g) written by rank 0, e.g. for SciPy's mmread.
 void write_matrix_market(Mat matrix, const std::string& path);
 
-struct InertiaCounts {
-  std::vector<std::int64_t> below;  // number of eigenvalues < shift, per shift
-  double seconds_symbolic = 0.0;
-  double seconds_numeric = 0.0;     // all numeric factorisations together
-  int factorisations = 0;
-};
-InertiaCounts count_below(Mat matrix, const std::vector<double>& shifts);
-
-// The same, one shift at a time, keeping the symbolic factorisation between calls (for
-// counts whose shifts depend on earlier results).
+// Eigenvalue counts below shifts, one shift at a time, keeping the symbolic factorisation
+// between calls (the shifts may depend on earlier results).
 class InertiaCounter {
  public:
   explicit InertiaCounter(Mat matrix);
