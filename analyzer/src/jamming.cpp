@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/output.hpp"
@@ -53,6 +54,17 @@ std::vector<double> five_point_derivative(const std::vector<double>& phi, const 
 }
 
 JammingPoint locate_jamming(std::vector<double> phi, std::vector<double> n, double bin_width) {
+  // Points without a finite φ and n say nothing about the transition; left in, they would
+  // break the ordering (and the binning would never advance past a NaN).
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < phi.size() && k < n.size(); ++k)
+    if (std::isfinite(phi[k]) && std::isfinite(n[k])) {
+      phi[kept] = phi[k];
+      n[kept] = n[k];
+      ++kept;
+    }
+  phi.resize(kept);
+  n.resize(kept);
   JammingPoint point;
   if (phi.size() != n.size() || phi.size() < 5) return point;
   std::vector<std::size_t> order(phi.size());
@@ -145,6 +157,9 @@ BranchDensity branch_density(const std::vector<double>& phi, const std::vector<d
 BranchDensity pressure_onset(const std::vector<double>& phi, const std::vector<double>& pressure, double span) {
   BranchDensity density;
   density.midpoint = std::nan("");
+  for (std::size_t k = 0; k < phi.size(); ++k)
+    if (!std::isfinite(phi[k]) || !std::isfinite(pressure[k]))
+      throw std::invalid_argument("pressure_onset: phi and pressure must be finite");
   std::vector<std::size_t> order(phi.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return phi[a] < phi[b]; });
@@ -193,6 +208,17 @@ BranchDensity pressure_onset(const std::vector<double>& phi, const std::vector<d
 
 namespace jamvib {
 
+namespace {
+// A density or fraction of a `jamvib structure` row: always a finite number there.
+double finite(const CsvTable& table, std::size_t row, const std::string& column) {
+  const double value = table.number(row, column);
+  if (!std::isfinite(value))
+    throw InputError(table.path, table.lines[row], "'" + column + "' must be a finite number, found '" +
+                                                        table.at(row, column) + "'");
+  return value;
+}
+}  // namespace
+
 JammingReport jamming_from_table(const std::string& csv_path, const std::string& on, double bin_width) {
   if (on != "rigid" && on != "contact" && on != "pressure")
     throw UsageError("--on must be 'rigid', 'contact' or 'pressure', got '" + on + "'");
@@ -202,8 +228,8 @@ JammingReport jamming_from_table(const std::string& csv_path, const std::string&
     std::vector<double> phi[2], pressure[2];
     for (std::size_t row = 0; row < table.rows.size(); ++row) {
       const int branch = table.at(row, "branch") == "compression" ? 0 : 1;
-      phi[branch].push_back(table.number(row, "phi"));
-      pressure[branch].push_back(table.number(row, "pressure"));
+      phi[branch].push_back(finite(table, row, "phi"));
+      pressure[branch].push_back(finite(table, row, "pressure"));
     }
     JammingReport report;
     report.on = on;
@@ -216,9 +242,9 @@ JammingReport jamming_from_table(const std::string& csv_path, const std::string&
   std::vector<double> phi[2], n_large[2], n_small[2];
   for (std::size_t row = 0; row < table.rows.size(); ++row) {
     const int branch = table.at(row, "branch") == "compression" ? 0 : 1;
-    phi[branch].push_back(table.number(row, "phi"));
-    n_large[branch].push_back(table.number(row, large));
-    n_small[branch].push_back(table.number(row, small));
+    phi[branch].push_back(finite(table, row, "phi"));
+    n_large[branch].push_back(finite(table, row, large));
+    n_small[branch].push_back(finite(table, row, small));
   }
   JammingReport report;
   report.on = on;

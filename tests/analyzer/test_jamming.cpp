@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <random>
+#include <string>
 
+#include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/jamming.hpp"
 
 // Five-point weights differentiate quartics exactly on any nodes; on an even grid they
@@ -112,4 +116,43 @@ TEST(Jamming, PressureOnsetExtrapolatesTheQuenchedPressure) {
   EXPECT_NEAR(bent.phi, 0.8412, 5e-4);
   EXPECT_FALSE(jamvib::pressure_onset(phi, std::vector<double>(phi.size(), 0.0)).found);
   EXPECT_FALSE(jamvib::pressure_onset({0.8, 0.9, 0.95}, {0.0, 0.01, 0.02}).found);
+}
+
+// A φ that is not a number once made the binning loop forever. In the library such points
+// are left out (the transition is found from the rest); in a `jamvib structure` table,
+// which never has them, an empty or NaN φ or fraction is an InputError at its line.
+TEST(Jamming, NonFiniteDensitiesNeitherHangNorPass) {
+  std::vector<double> phi, n;
+  for (int k = 0; k <= 80; ++k) {
+    phi.push_back(0.80 + 0.001 * k);
+    n.push_back(1.0 / (1.0 + std::exp(-(phi.back() - 0.84) / 0.003)));
+  }
+  std::vector<double> holed_phi = phi, holed_n = n;
+  holed_phi[10] = std::nan("");
+  holed_n[50] = std::nan("");
+  const jamvib::JammingPoint clean = jamvib::locate_jamming(phi, n, 0.002);
+  const jamvib::JammingPoint holed = jamvib::locate_jamming(holed_phi, holed_n, 0.002);
+  ASSERT_TRUE(clean.found && holed.found);
+  EXPECT_NEAR(holed.phi, clean.phi, 0.002);
+  for (const char* field : {"", "nan", "inf"}) {
+    const std::string path = std::string("jamming_nonfinite_") + (*field ? field : "empty") + ".csv";
+    {
+      std::ofstream out(path);
+      out << "step,phi,branch,rigid_L,rigid_S,pressure\n";
+      for (int k = 0; k < 20; ++k)
+        out << k << "," << (k == 7 ? std::string(field) : std::to_string(0.80 + 0.002 * k)) << ",compression,0.5,0.5,0.1\n";
+    }
+    for (const char* on : {"rigid", "pressure"}) {
+      try {
+        jamvib::jamming_from_table(path, on, 0.002);
+        ADD_FAILURE() << "a table with phi '" << field << "' was accepted (--on " << on << ")";
+      } catch (const jamvib::InputError& error) {
+        const std::string what = error.what();
+        EXPECT_NE(what.find(path), std::string::npos) << what;
+        EXPECT_NE(what.find("phi"), std::string::npos) << what;
+        EXPECT_NE(what.find("9"), std::string::npos) << what;  // the file line of that row
+      }
+    }
+    std::remove(path.c_str());
+  }
 }
