@@ -235,7 +235,6 @@ AlphaFit fit_alpha_cumulative(const std::vector<double>& omega, const std::vecto
     for (double a : replicas) square += (a - mean) * (a - mean);
     fit.error = std::sqrt(square / static_cast<double>(replicas.size() - 1));
   }
-  fit.poisson_error = fit.error;
   return fit;
 }
 

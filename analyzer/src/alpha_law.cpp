@@ -146,10 +146,20 @@ AlphaLawFit fit_alpha_law(const std::vector<double>& dphi, const std::vector<dou
   return fit;
 }
 
+CsvTable read_modes_table(const std::string& modes_csv) {
+  return read_csv(modes_csv, {"step", "phi", "alpha", "alpha_error"}, "a `jamvib modes` table");
+}
+
 AlphaBranches fit_alpha_branches(const std::string& modes_csv, double phi_jamming, double phi_unjamming, AlphaLaw law,
                                  const std::string& column) {
+  return fit_alpha_branches(read_modes_table(modes_csv), phi_jamming, phi_unjamming, law, column);
+}
+
+AlphaBranches fit_alpha_branches(const CsvTable& table, double phi_jamming, double phi_unjamming, AlphaLaw law,
+                                 const std::string& column) {
   const std::string error_column = column + "_error";
-  const CsvTable table = read_csv(modes_csv, {"step", "phi", column, error_column}, "a `jamvib modes` table");
+  for (const std::string& name : {column, error_column})
+    if (!table.column.count(name)) throw InputError(table.path, 1, "no '" + name + "' column in the `jamvib modes` table");
   struct Row {
     std::string step;
     double phi, alpha, error;
@@ -166,7 +176,7 @@ AlphaBranches fit_alpha_branches(const std::string& modes_csv, double phi_jammin
     if (!std::isfinite(row.error)) row.error = 0.0;
     rows.push_back(row);
   }
-  if (rows.empty()) throw InputError(modes_csv, 2, "no frames in the table");
+  if (rows.empty()) throw InputError(table.path, 2, "no frames in the table");
   const std::size_t densest =
       std::max_element(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.phi < b.phi; }) - rows.begin();
   AlphaBranches out;
@@ -193,23 +203,22 @@ AlphaBranches fit_alpha_branches(const std::string& modes_csv, double phi_jammin
 
 namespace jamvib {
 
-std::vector<AlphaSensitivity> alpha_sensitivity(const std::string& modes_csv, const std::vector<JammingChoice>& densities,
+std::vector<AlphaSensitivity> alpha_sensitivity(const CsvTable& table, const std::vector<JammingChoice>& densities,
                                                 AlphaLaw law) {
   static const std::pair<const char*, const char*> windows[] = {
       {"alpha", "window"}, {"alpha_down", "window shifted down x1/2"}, {"alpha_up", "window shifted up x2"}};
   // Tables of older versions have no shifted windows: their rows vary the density only.
-  const CsvTable header = read_csv(modes_csv, {"alpha"}, "a `jamvib modes` table");
   std::vector<AlphaSensitivity> out;
   for (const JammingChoice& density : densities) {
     for (const auto& window : windows) {
-      if (!header.column.count(window.first)) continue;
+      if (!table.column.count(window.first)) continue;
       AlphaSensitivity row;
       row.column = window.first;
       row.window = window.second;
       row.densities = density.name;
       row.phi_jamming = density.phi_jamming;
       row.phi_unjamming = density.phi_unjamming;
-      const AlphaBranches fits = fit_alpha_branches(modes_csv, density.phi_jamming, density.phi_unjamming, law, row.column);
+      const AlphaBranches fits = fit_alpha_branches(table, density.phi_jamming, density.phi_unjamming, law, row.column);
       row.compression = fits.compression;
       row.decompression = fits.decompression;
       out.push_back(row);

@@ -1,6 +1,7 @@
 #include "jamvib/analyzer/jamming.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -223,35 +224,30 @@ JammingReport jamming_from_table(const std::string& csv_path, const std::string&
   if (on != "rigid" && on != "contact" && on != "pressure")
     throw UsageError("--on must be 'rigid', 'contact' or 'pressure', got '" + on + "'");
   if (!(bin_width >= 0.0)) throw UsageError("--bin-width must be >= 0");
-  if (on == "pressure") {
-    const CsvTable table = read_csv(csv_path, {"phi", "branch", "pressure"}, "a `jamvib structure` table");
-    std::vector<double> phi[2], pressure[2];
-    for (std::size_t row = 0; row < table.rows.size(); ++row) {
-      const int branch = table.at(row, "branch") == "compression" ? 0 : 1;
-      phi[branch].push_back(finite(table, row, "phi"));
-      pressure[branch].push_back(finite(table, row, "pressure"));
-    }
-    JammingReport report;
-    report.on = on;
-    report.jamming = pressure_onset(phi[0], pressure[0]);
-    report.unjamming = pressure_onset(phi[1], pressure[1]);
-    return report;
-  }
-  const std::string large = on == "rigid" ? "rigid_L" : "n_L", small = on == "rigid" ? "rigid_S" : "n_S";
-  const CsvTable table = read_csv(csv_path, {"phi", "branch", large, small}, "a `jamvib structure` table");
-  std::vector<double> phi[2], n_large[2], n_small[2];
+  const std::vector<std::string> columns = on == "pressure" ? std::vector<std::string>{"pressure"}
+                                           : on == "rigid"  ? std::vector<std::string>{"rigid_L", "rigid_S"}
+                                                            : std::vector<std::string>{"n_L", "n_S"};
+  std::vector<std::string> required{"phi", "branch"};
+  required.insert(required.end(), columns.begin(), columns.end());
+  const CsvTable table = read_csv(csv_path, required, "a `jamvib structure` table");
+  // values[c][branch]: column c (φ first) on the compression (0) or decompression (1) branch.
+  std::vector<std::array<std::vector<double>, 2>> values(required.size() - 1);
   for (std::size_t row = 0; row < table.rows.size(); ++row) {
     const int branch = table.at(row, "branch") == "compression" ? 0 : 1;
-    phi[branch].push_back(finite(table, row, "phi"));
-    n_large[branch].push_back(finite(table, row, large));
-    n_small[branch].push_back(finite(table, row, small));
+    values[0][branch].push_back(finite(table, row, "phi"));
+    for (std::size_t c = 0; c < columns.size(); ++c) values[c + 1][branch].push_back(finite(table, row, columns[c]));
   }
   JammingReport report;
   report.on = on;
+  if (on == "pressure") {
+    report.jamming = pressure_onset(values[0][0], values[1][0]);
+    report.unjamming = pressure_onset(values[0][1], values[1][1]);
+    return report;
+  }
   // A species that never changes (monodisperse: no small particles) has no peak.
   report.bin_width = bin_width;
-  report.jamming = branch_density(phi[0], n_large[0], n_small[0], bin_width);
-  report.unjamming = branch_density(phi[1], n_large[1], n_small[1], bin_width);
+  report.jamming = branch_density(values[0][0], values[1][0], values[2][0], bin_width);
+  report.unjamming = branch_density(values[0][1], values[1][1], values[2][1], bin_width);
   return report;
 }
 

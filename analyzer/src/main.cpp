@@ -658,8 +658,9 @@ int main(int argc, char** argv) {
         choices.push_back({"quenched pressure -> 0", q_j, q_uj});
       }
       const jamvib::AlphaLaw law = alpha_law == "offset" ? jamvib::AlphaLaw::Offset : jamvib::AlphaLaw::Power;
-      const jamvib::AlphaBranches fits = jamvib::fit_alpha_branches(alpha_table, phi_j, phi_uj, law);
-      const std::vector<jamvib::AlphaSensitivity> sensitivity = jamvib::alpha_sensitivity(alpha_table, choices, law);
+      const jamvib::CsvTable modes_table = jamvib::read_modes_table(alpha_table);
+      const jamvib::AlphaBranches fits = jamvib::fit_alpha_branches(modes_table, phi_j, phi_uj, law);
+      const std::vector<jamvib::AlphaSensitivity> sensitivity = jamvib::alpha_sensitivity(modes_table, choices, law);
       nlohmann::json rows = nlohmann::json::array(), range = nlohmann::json::object();
       for (const char* branch : {"compression", "decompression"}) {
         double low = HUGE_VAL, high = -HUGE_VAL;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numeric>
 #include <map>
-#include <memory>
+#include <stdexcept>
 
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/kpm.hpp"
@@ -70,7 +70,7 @@ void histogram_of_modes(const std::vector<double>& omega, double covered_lower, 
 // Counts are remembered, so an α edge that is also a DOS edge costs nothing twice.
 class ModeCounts {
  public:
-  ModeCounts(Mat matrix, double threshold) : matrix_(matrix), threshold_(threshold) {}
+  explicit ModeCounts(double threshold) : threshold_(threshold) {}
   // Nonzero frequencies (ascending) complete over [lower, upper], with `base` below lower.
   void set_modes(const std::vector<double>* omega, double lower, double upper, std::int64_t base) {
     modes_ = omega;
@@ -92,16 +92,10 @@ class ModeCounts {
     }
     const auto found = known_.find(omega);
     if (found != known_.end()) return found->second;
-    if (!counter_) {
-      owned_ = std::make_unique<InertiaCounter>(matrix_);
-      counter_ = owned_.get();
-      nonpositive_ = counter_->below(threshold_);
-    }
-    const double before = counter_->seconds_symbolic() + counter_->seconds_numeric();
-    const std::int64_t count = counter_->below(omega * omega) - nonpositive_;
-    seconds_ += counter_->seconds_symbolic() + counter_->seconds_numeric() - before;
+    // Every method that leaves ω uncovered by its modes has a factorisation to count with.
+    if (!counter_) throw std::logic_error("ModeCounts: no modes cover omega and no factorisation counts it");
     from_inertia_ = true;
-    return known_[omega] = count;
+    return known_[omega] = counter_->below(omega * omega) - nonpositive_;
   }
   // Whether every point in [lower, upper] is covered by the modes.
   bool modes_cover(double lower, double upper) const { return modes_ && lower >= lower_ && upper <= upper_; }
@@ -111,20 +105,16 @@ class ModeCounts {
     return from_modes_ && from_inertia_ ? "modes+inertia" : from_inertia_ ? "inertia" : "modes";
   }
   void reset_sources() { from_modes_ = from_inertia_ = false; }
-  double seconds() const { return seconds_; }
 
  private:
-  Mat matrix_;
   double threshold_;
   const std::vector<double>* modes_ = nullptr;
   double lower_ = 0.0, upper_ = -1.0;
   std::int64_t base_ = 0;
   InertiaCounter* counter_ = nullptr;
-  std::unique_ptr<InertiaCounter> owned_;
   std::int64_t nonpositive_ = 0;
   std::map<double, std::int64_t> known_;
   bool from_modes_ = false, from_inertia_ = false;
-  double seconds_ = 0.0;
 };
 
 // α over the grid window [k_lower, k_upper] by the chosen estimator.
@@ -332,7 +322,7 @@ void check_modes_options(const ModesOptions& options) {
 
 AlphaFit alpha_of_modes(std::vector<double> omega, double omega_0, const ModesOptions& options) {
   std::sort(omega.begin(), omega.end());
-  ModeCounts counts(nullptr, 0.0);
+  ModeCounts counts(0.0);
   counts.set_modes(&omega, 0.0, HUGE_VAL, 0);
   const AlphaGrid grid{omega_0, options.bins_per_decade};
   const AlphaWindow window{grid.nearest(options.alpha_lower), grid.nearest(options.alpha_upper)};
@@ -427,7 +417,7 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
     }
   }
   const std::int64_t deflatable = std::max<std::int64_t>(0, result.dofs - d);
-  ModeCounts mode_counts(matrix, threshold);
+  ModeCounts mode_counts(threshold);
   Classified modes;  // the computed nonzero frequencies, for the counts
 
   // The checked near solve's pairs and verdict into the result.
@@ -439,16 +429,19 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       result.method_reason += (result.method_reason.empty() ? "" : "; ") + near.note;
     if (!near.complete) result.warnings.push_back("eigenpairs incomplete: " + near.note);
   };
-  // The K modes nearest σ below the spectrum, their histogram and their counts.
-  auto lowest_modes = [&](InertiaCounter& counter, int count) {
+  // The K modes nearest σ, translations deflated (never the modes asked for), checked.
+  auto near_modes = [&](InertiaCounter& counter, int count, double target, const char* name) {
     NearRequest request;
     request.settings = options.settings;
     request.count = static_cast<int>(std::min<std::int64_t>(count, deflatable));
-    request.target = -kLowestShiftFraction * norm;
+    request.target = target;
     request.deflation = dynamical.translations();
-    if (request.count < 1) throw UsageError("lowest: the matrix has only the d translation modes");
-    CheckedNear near = solve_near_checked(matrix, request, threshold, norm, counter, result.negative_modes, result.zero_modes);
-    take_near(std::move(near));
+    if (request.count < 1) throw UsageError(std::string(name) + ": the matrix has only the d translation modes");
+    take_near(solve_near_checked(matrix, request, threshold, norm, counter, result.negative_modes, result.zero_modes));
+  };
+  // The K lowest modes, and their counts.
+  auto lowest_modes = [&](InertiaCounter& counter, int count) {
+    near_modes(counter, count, -kLowestShiftFraction * norm, "lowest");
     modes = classify(result.solution.eigenvalues, threshold);
     // Every nonzero mode below the largest returned is known, if the solve was complete.
     if (result.complete && !modes.omega.empty()) mode_counts.set_modes(&modes.omega, 0.0, modes.omega.back(), 0);
@@ -482,7 +475,6 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
       histogram_of_modes(modes.omega, 0.0, HUGE_VAL, dos);
       mode_counts.set_modes(&modes.omega, 0.0, HUGE_VAL, 0);
       fit_alphas();
-      result.seconds_counts = mode_counts.seconds();
       break;
     }
     case ModesMethod::Lowest:
@@ -501,13 +493,7 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
         fit_alphas();
         mode_counts.set_counter(nullptr, 0);  // the counter ends with this case
       } else {
-        NearRequest request;
-        request.settings = options.settings;
-        request.count = static_cast<int>(std::min<std::int64_t>(options.count, deflatable));
-        request.target = options.target_omega * options.target_omega;
-        request.deflation = dynamical.translations();
-        if (request.count < 1) throw UsageError("target: the matrix has only the d translation modes");
-        take_near(solve_near_checked(matrix, request, threshold, norm, counter, result.negative_modes, result.zero_modes));
+        near_modes(counter, options.count, options.target_omega * options.target_omega, "target");
         result.alpha.note = "not fitted: --method target computes modes near a frequency, not the counts alpha needs";
       }
       result.seconds_counts = counter.seconds_symbolic() + counter.seconds_numeric();

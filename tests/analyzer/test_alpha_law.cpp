@@ -118,7 +118,7 @@ TEST(AlphaLaw, SensitivityCoversWindowsAndDensities) {
     }
   }
   const std::vector<jamvib::JammingChoice> choices{{"true", 0.83, 0.84}, {"shifted", 0.825, 0.835}};
-  const auto rows = jamvib::alpha_sensitivity(path, choices, jamvib::AlphaLaw::Power);
+  const auto rows = jamvib::alpha_sensitivity(jamvib::read_modes_table(path), choices, jamvib::AlphaLaw::Power);
   ASSERT_EQ(rows.size(), 6u);
   const double expected[] = {0.5, 0.6, 0.4};
   for (int w = 0; w < 3; ++w) {

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "jamvib/analyzer/output.hpp"
+
 namespace jamvib {
 
 enum class AlphaLaw { Offset, Power };
@@ -39,6 +41,10 @@ struct AlphaBranches {
 // decompression. `column` names the α column (and column + "_error" its error).
 AlphaBranches fit_alpha_branches(const std::string& modes_csv, double phi_jamming, double phi_unjamming, AlphaLaw law,
                                  const std::string& column = "alpha");
+// The same on a table read once (read_modes_table), for several fits of one table.
+CsvTable read_modes_table(const std::string& modes_csv);
+AlphaBranches fit_alpha_branches(const CsvTable& table, double phi_jamming, double phi_unjamming, AlphaLaw law,
+                                 const std::string& column = "alpha");
 
 // ν is only as good as the choices under it: the window of α and the density Δφ is
 // measured from. The sensitivity is the same fit for every pair of the three windows of
@@ -53,7 +59,7 @@ struct AlphaSensitivity {
   double phi_jamming = 0.0, phi_unjamming = 0.0;
   AlphaLawFit compression, decompression;
 };
-std::vector<AlphaSensitivity> alpha_sensitivity(const std::string& modes_csv, const std::vector<JammingChoice>& densities,
+std::vector<AlphaSensitivity> alpha_sensitivity(const CsvTable& table, const std::vector<JammingChoice>& densities,
                                                 AlphaLaw law);
 
 }  // namespace jamvib
