@@ -127,8 +127,10 @@ cmake --install "$cache/build-$recipe" >"$cache/build-$recipe/install.log" 2>&1 
 # The installed lmp must load its own liblammps, not a system liblammps0 (Debian's 2021 one).
 lib_used=$(readlink -f "$(ldd "$prefix/bin/lmp" | awk '/liblammps/ {print $3}')")
 [ "$lib_used" = "$(readlink -f "$prefix/lib/liblammps.so.0")" ] || die "installed lmp resolves liblammps to '$lib_used', not $prefix/lib"
-"$prefix/bin/lmp" -h 2>/dev/null | grep -qw "PLUGIN" \
-  || die "installed lmp does not report the PLUGIN package"
+# Captured first: with pipefail, `lmp -h | grep -q` fails whenever grep exits before lmp
+# has written its whole help text (lmp then dies of SIGPIPE).
+help_text=$("$prefix/bin/lmp" -h 2>/dev/null) || die "installed lmp -h failed"
+grep -qw "PLUGIN" <<<"$help_text" || die "installed lmp does not report the PLUGIN package"
 cp "$cache/build-$recipe/CMakeCache.txt" "$prefix/CMakeCache.lammps.txt"
 rm -rf "$cache/build-$recipe"
 touch "$prefix/.complete"

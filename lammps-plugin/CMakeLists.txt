@@ -6,6 +6,7 @@ add_library(jamvibplugin MODULE
   compute_contactorder_atom.cpp
   compute_nonaffine_atom.cpp
   species_selector.cpp
+  lammps_support.cpp
 )
 target_link_libraries(jamvibplugin PRIVATE jamvib::core jamvib_lammps)
 set_target_properties(jamvibplugin PROPERTIES PREFIX "" SUFFIX ".so"

@@ -4,6 +4,7 @@
 ------------------------------------------------------------------------- */
 
 #include "compute_contactorder_atom.h"
+#include "lammps_support.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -19,7 +20,6 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
-
 
 using namespace LAMMPS_NS;
 namespace core = jamvib::core;
@@ -69,7 +69,12 @@ ComputeContactOrderAtom::ComputeContactOrderAtom(LAMMPS *lmp, int narg, char **a
   size_peratom_cols = NCOLUMNS;
   vector_flag = 1;
   size_vector = core::ContactSummary::kSize;
-  extvector = 0;
+  // Entries 1-13 are means and fractions (intensive); entry 14, the number of contacts,
+  // is extensive: thermo_modify norm yes divides it by the number of atoms.
+  extvector = -1;
+  extlist = new int[size_vector];
+  std::fill(extlist, extlist + size_vector, 0);
+  extlist[size_vector - 1] = 1;
   comm_forward = 1;
   vector = new double[size_vector];
   std::fill(vector, vector + size_vector, 0.0);
@@ -79,6 +84,7 @@ ComputeContactOrderAtom::~ComputeContactOrderAtom()
 {
   memory->destroy(output);
   delete[] vector;
+  delete[] extlist;
 }
 
 void ComputeContactOrderAtom::init()
@@ -122,6 +128,7 @@ void ComputeContactOrderAtom::compute_peratom()
     memory->create(output, nmax, NCOLUMNS, "contactorder/atom:output");
     array_atom = output;
   }
+  jamvib_support::refresh_ghosts_if_box_changes(lmp);
   check_reach();
   neighbor->build_one(list);
   if (domain->dimension == 2)

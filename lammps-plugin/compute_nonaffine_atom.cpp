@@ -4,6 +4,7 @@
 ------------------------------------------------------------------------- */
 
 #include "compute_nonaffine_atom.h"
+#include "lammps_support.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -17,14 +18,20 @@
 #include "neigh_list.h"
 #include "neigh_request.h"
 #include "neighbor.h"
+#include "platform.h"
 #include "update.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
+#include <istream>
+#include <limits>
+#include <memory>
+
+#include <Eigen/Dense>
 
 #include "jamvib/core/contact_order.hpp"
+#include "jamvib/core/contact_search.hpp"
 #include "jamvib/core/dump_frame.hpp"
 #include "jamvib/core/nonaffine.hpp"
 
@@ -32,8 +39,20 @@ using namespace LAMMPS_NS;
 namespace core = jamvib::core;
 
 namespace {
-constexpr double kSearchMargin = 1.2;    // neighbour search reach over the strict one
-enum Total { X_ALL = 0, X_LARGE, X_SMALL, VALID, INVALID };
+constexpr int kBoxSlots = 12;            // see compute_nonaffine_atom.h
+// The search stays below this fraction of half the smallest periodic box length when it
+// is set up, so that a box shrinking by up to 20% during the run never lets two periodic
+// images of one atom into the list.
+constexpr double kImageSafety = 0.8;
+enum Total { X_ALL = 0, X_LARGE, X_SMALL, VALID, INVALID, LOST_ATOMS, LOST_NEIGHBORS, NTOTALS };
+
+// H = [[xprd, xy, xz], [0, yprd, yz], [0, 0, zprd]] from h = (xprd, yprd, zprd, yz, xz, xy).
+Eigen::Matrix3d box_matrix(const double *h)
+{
+  Eigen::Matrix3d m;
+  m << h[0], h[5], h[4], 0.0, h[1], h[3], 0.0, 0.0, h[2];
+  return m;
+}
 
 // Minimum image of a separation in a (possibly triclinic) periodic box
 // h = (xprd, yprd, zprd, yz, xz, xy), as Domain::minimum_image but for any stored box.
@@ -64,12 +83,14 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), region(Region::Cutoff), region_value(0.0), reference_mode(Reference::Now),
     update_every(0), next_update(0), neighbors_in_reference(true), normalize(false),
     min_neighbors(domain->dimension), species(lmp), store(nullptr), box_store(nullptr), list(nullptr),
-    list_cutoff(0.0), built_cutoff(0.0), nmax(0), output(nullptr), reference(nullptr)
+    list_cutoff(0.0), built_cutoff(0.0), init_radius(0.0), built_radius(0.0), nmax(0), output(nullptr),
+    reference(nullptr), warned_run(-1)
 {
   const std::string style = "Compute nonaffine/atom";
   if (narg < 4) utils::missing_cmd_args(FLERR, "compute nonaffine/atom", error);
   std::fill(file_box, file_box + 6, 0.0);
-  std::fill(totals, totals + 5, 0.0);
+  std::fill(file_lo, file_lo + 3, 0.0);
+  std::fill(totals, totals + NTOTALS, 0.0);
 
   int iarg = 3;
   const std::string how = arg[iarg];
@@ -139,11 +160,16 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
   if (!have_reference) error->all(FLERR, "{}: missing 'reference now|update N|file DUMPFILE'", style);
 
   const int dim = domain->dimension;
+  tail = 1 + dim * dim;
   peratom_flag = 1;
-  size_peratom_cols = 1 + dim * dim + 4;
+  size_peratom_cols = tail + NTAIL;
   vector_flag = 1;
-  size_vector = 5;
-  extvector = 0;
+  size_vector = 6;
+  // [X, X_L, X_S, mean χ, invalid atoms, atoms that lost reference neighbours]: sums and
+  // counts over atoms are extensive (thermo_modify norm yes divides them by the number of
+  // atoms), the mean is intensive.
+  extvector = -1;
+  extlist = new int[size_vector]{1, 1, 1, 0, 1, 1};
   comm_forward = 3;
   vector = new double[size_vector];
   std::fill(vector, vector + size_vector, 0.0);
@@ -155,13 +181,10 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
     // read_restart, defining this compute again restores it instead of taking a new one.
     id_store = std::string(id) + "_NONAFFINE_REFERENCE";
     id_box = std::string(id) + "_NONAFFINE_BOX";
-    store = dynamic_cast<FixStoreAtom *>(modify->get_fix_by_id(id_store));
-    if (!store)
-      store = dynamic_cast<FixStoreAtom *>(
-          modify->add_fix(fmt::format("{} {} STORE/ATOM 4 0 0 1", id_store, group->names[igroup])));
-    box_store = dynamic_cast<FixStoreGlobal *>(modify->get_fix_by_id(id_box));
-    if (!box_store)
-      box_store = dynamic_cast<FixStoreGlobal *>(modify->add_fix(fmt::format("{} all STORE/GLOBAL 8 1", id_box)));
+    if (!modify->get_fix_by_id(id_store))
+      modify->add_fix(fmt::format("{} {} STORE/ATOM 4 0 0 1", id_store, group->names[igroup]));
+    if (!modify->get_fix_by_id(id_box)) modify->add_fix(fmt::format("{} all STORE/GLOBAL {} 1", id_box, kBoxSlots));
+    bind_stores();
     const bool restored = store->restart_reset && box_store->vstore[0] != 0.0;
     store->restart_reset = 0;
     if (restored) {
@@ -183,6 +206,26 @@ ComputeNonaffineAtom::~ComputeNonaffineAtom()
   memory->destroy(output);
   memory->destroy(reference);
   delete[] vector;
+  delete[] extlist;
+}
+
+// The internal fixes by id, every time they are used: `unfix` of either leaves a clear
+// error instead of a dangling pointer.
+void ComputeNonaffineAtom::bind_stores()
+{
+  if (reference_mode == Reference::File) return;
+  store = dynamic_cast<FixStoreAtom *>(modify->get_fix_by_id(id_store));
+  box_store = dynamic_cast<FixStoreGlobal *>(modify->get_fix_by_id(id_box));
+  if (!store || !box_store)
+    error->all(FLERR,
+               "Compute nonaffine/atom {}: its reference is kept in the internal fixes {} and {}, and {} was "
+               "removed (unfix); define the compute again to take a new reference",
+               id, id_store, id_box, store ? id_box : id_store);
+  if (box_store->nrow < kBoxSlots)
+    error->all(FLERR,
+               "Compute nonaffine/atom {}: the reference box restored from the restart file has {} entries, not {} "
+               "(written by an older jamvib); take a new reference",
+               id, box_store->nrow, kBoxSlots);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -195,14 +238,19 @@ void ComputeNonaffineAtom::read_reference_file(const std::string &path)
   int status = 0;
   std::string message;
   if (comm->me == 0) {
-    std::ifstream in(path);
-    if (!in) {
+    // Readable first: a compressed file is read through a pipe, which opens anyway.
+    const bool readable = platform::file_is_readable(path);
+    jamvib_support::InputFile file(readable ? path : std::string());
+    if (!readable || !file.is_open()) {
       status = 1;
       message = "cannot open reference file " + path;
     } else {
       try {
+        std::istream in(&file);
         core::DumpFrameReader reader(in);
-        if (!reader.next(frame)) status = 1, message = "reference file " + path + " holds no frame";
+        if (!reader.next(frame))
+          status = 1, message = "reference file " + path + " holds no frame" +
+                                (file.compressed() ? " (is it a complete compressed file?)" : "");
       } catch (const core::DumpFormatError &failure) {
         status = 1;
         message = "reference file " + path + ":" + failure.what();
@@ -232,9 +280,11 @@ void ComputeNonaffineAtom::read_reference_file(const std::string &path)
   frame.positions.resize(count);
   MPI_Bcast(frame.ids.data(), static_cast<int>(count), MPI_INT64_T, 0, world);
   MPI_Bcast(frame.positions.data(), static_cast<int>(3 * count), MPI_DOUBLE, 0, world);
-  double box[6] = {frame.hi[0] - frame.lo[0], frame.hi[1] - frame.lo[1], frame.hi[2] - frame.lo[2], 0, 0, 0};
-  MPI_Bcast(box, 6, MPI_DOUBLE, 0, world);
+  double box[9] = {frame.hi[0] - frame.lo[0], frame.hi[1] - frame.lo[1], frame.hi[2] - frame.lo[2], 0, 0, 0,
+                   frame.lo[0], frame.lo[1], frame.lo[2]};
+  MPI_Bcast(box, 9, MPI_DOUBLE, 0, world);
   std::copy(box, box + 6, file_box);
+  std::copy(box + 6, box + 9, file_lo);
 
   std::int64_t max_id = 0;
   for (auto tag : frame.ids) max_id = std::max(max_id, tag);
@@ -267,16 +317,24 @@ void ComputeNonaffineAtom::store_reference()
     for (int d = 0; d < 3; d++) store->astore[i][d] = x[i][d];
     store->astore[i][3] = static_cast<double>(atom->tag[i]);
   }
-  box_store->vstore[0] = 1.0;
-  for (int k = 0; k < 6; k++) box_store->vstore[1 + k] = domain->h[k];
+  double *slots = box_store->vstore;
+  slots[0] = 1.0;
+  for (int k = 0; k < 6; k++) slots[1 + k] = domain->h[k];
   if (reference_mode == Reference::Update)
     next_update = (update->ntimestep / update_every + 1) * update_every;
-  box_store->vstore[7] = static_cast<double>(next_update);
+  slots[7] = static_cast<double>(next_update);
+  for (int d = 0; d < 3; d++) slots[8 + d] = domain->boxlo[d];
+  slots[11] = static_cast<double>(atom->natoms);
 }
 
 const double *ComputeNonaffineAtom::reference_box() const
 {
   return reference_mode == Reference::File ? file_box : box_store->vstore + 1;
+}
+
+const double *ComputeNonaffineAtom::reference_lo() const
+{
+  return reference_mode == Reference::File ? file_lo : box_store->vstore + 8;
 }
 
 // Reference positions of local atoms from the store or the file; ghosts from their owners.
@@ -303,49 +361,85 @@ void ComputeNonaffineAtom::load_reference()
     if (store->astore[i][3] != static_cast<double>(atom->tag[i])) missing = 1;
   }
   MPI_Allreduce(&missing, &any, 1, MPI_INT, MPI_MAX, world);
-  if (any)
-    error->all(FLERR, "Compute nonaffine/atom: atoms were added after the reference was taken; they have none");
+  if (any) {
+    const bigint then = static_cast<bigint>(box_store->vstore[11]);
+    if (atom->natoms > then)
+      error->all(FLERR,
+                 "Compute nonaffine/atom: atoms were added after the reference was taken ({} atoms then, {} now); "
+                 "they have no reference position (take a new reference after adding atoms)",
+                 then, atom->natoms);
+    error->all(FLERR,
+               "Compute nonaffine/atom: atom ids changed after the reference was taken (renumbered by "
+               "delete_atoms ... compress yes or reset_atoms id, or atoms replaced); the reference is stored by id, "
+               "so keep ids (compress no) or take a new reference");
+  }
   comm->forward_comm(this);
 }
 
-double ComputeNonaffineAtom::reach() const
+// Largest radius over all atoms (0 without radii or atoms).
+double ComputeNonaffineAtom::largest_radius() const
 {
-  if (region == Region::Cutoff) return region_value;
+  if (!atom->radius_flag) return 0.0;
   double local_max = 0.0, global_max = 0.0;
   for (int i = 0; i < atom->nlocal; i++) local_max = std::max(local_max, atom->radius[i]);
   MPI_Allreduce(&local_max, &global_max, 1, MPI_DOUBLE, MPI_MAX, world);
-  return (region == Region::Radius ? region_value : 1.0) * 2.0 * global_max;
+  return global_max;
 }
 
-// How much farther apart reference neighbours can be now: the largest L_now / L_ref.
-double ComputeNonaffineAtom::box_stretch() const
+// The largest distance the neighbourhood reaches in the configuration it is chosen in.
+double ComputeNonaffineAtom::reach() const
 {
-  const double *h = reference_box();
-  double stretch = 1.0;
-  for (int d = 0; d < domain->dimension; d++) stretch = std::max(stretch, domain->h[d] / h[d]);
-  return stretch;
+  if (region == Region::Cutoff) return region_value;
+  return (region == Region::Radius ? region_value : 1.0) * 2.0 * largest_radius();
+}
+
+// The neighbourhood's limit for the pair (i, j), local or ghost indices.
+double ComputeNonaffineAtom::limit_of(int i, int j) const
+{
+  if (region == Region::Cutoff) return region_value;
+  const double sum = atom->radius[i] + atom->radius[j];
+  return region == Region::Radius ? region_value * sum : sum;
+}
+
+// ‖A‖₂ of the affine map A = H_now H_ref⁻¹ of the box since the reference: the most a
+// reference separation r can grow by the box change alone, |A r| <= ‖A‖ |r|.
+double ComputeNonaffineAtom::stretch() const
+{
+  Eigen::Matrix3d then = box_matrix(reference_box()), now = box_matrix(domain->h);
+  if (domain->dimension == 2) then(2, 2) = now(2, 2) = 1.0, then(0, 2) = now(0, 2) = then(1, 2) = now(1, 2) = 0.0;
+  const Eigen::Matrix3d map = now * then.inverse();
+  return Eigen::JacobiSVD<Eigen::Matrix3d>(map).singularValues()(0);
 }
 
 void ComputeNonaffineAtom::init()
 {
-  // Neighbours chosen in the reference are searched for among the current ones, within
-  // the strict reach stretched by the box change and a 20% margin for nonaffine motion.
-  list_cutoff = reach() * (neighbors_in_reference ? kSearchMargin * box_stretch() : 1.0);
-  const double ghost = comm->get_comm_cutoff();
-  // rerun calls init() per frame but builds the list once: search as far as the ghosts
-  // allow, up to 1.5 times the need, so later frames of a growing box stay covered.
-  if (neighbors_in_reference) list_cutoff = std::max(list_cutoff, std::min(ghost, 1.5 * list_cutoff));
+  bind_stores();
+  // The neighbourhood is searched for among the current atoms: in the reference
+  // configuration's choice it can have been stretched by the box (‖A‖), and each
+  // nonaffine move takes some reference neighbours farther. The search reaches as far as
+  // the ghost atoms do, so raising comm_modify cutoff finds more of them; a reference
+  // neighbour beyond it is counted as lost (see count_lost), never dropped silently.
+  init_radius = largest_radius();
+  const double need = reach() * (neighbors_in_reference ? stretch() : 1.0);
+  const double ghost = jamvib_support::ghost_cutoff_at_init(lmp);
+  double half = std::numeric_limits<double>::infinity();
   for (int d = 0; d < domain->dimension; d++)
-    if (domain->periodicity[d] && list_cutoff >= 0.5 * domain->prd[d])
-      error->all(FLERR,
-                 "Compute nonaffine/atom: the neighbor search reaches {:.6g}, at least half the box length {:.6g}; "
-                 "periodic images would be counted twice (use a smaller neighbourhood or a larger box)",
-                 list_cutoff, domain->prd[d]);
-  if (list_cutoff > ghost)
+    if (domain->periodicity[d]) half = std::min(half, 0.5 * domain->prd[d]);
+  if (need >= half)
     error->all(FLERR,
-               "Compute nonaffine/atom: the neighbourhood needs a neighbor search to {:.6g} but ghost atoms reach "
-               "only {:.6g}; set comm_modify cutoff {:.6g} or more",
-               list_cutoff, ghost, list_cutoff);
+               "Compute nonaffine/atom: the neighbourhood reaches {:.6g}, at least half the box length {:.6g}; "
+               "periodic images would be counted twice (use a smaller neighbourhood or a larger box)",
+               need, 2.0 * half);
+  if (need > ghost)
+    error->all(FLERR,
+               "Compute nonaffine/atom: the neighbourhood needs a neighbor search to {:.6g}{} but ghost atoms will "
+               "reach only {:.6g} (the largest pair cutoff + neighbor skin, or comm_modify cutoff); set "
+               "comm_modify cutoff {:.6g} or more",
+               need, neighbors_in_reference ? fmt::format(" (reach {:.6g} stretched by the box by {:.6g})", reach(),
+                                                          stretch())
+                                            : "",
+               ghost, need);
+  list_cutoff = std::max(need, std::min(ghost, kImageSafety * half));
   neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL)->set_cutoff(list_cutoff);
 }
 
@@ -353,11 +447,13 @@ void ComputeNonaffineAtom::init_list(int, NeighList *ptr)
 {
   list = ptr;
   built_cutoff = list_cutoff;
+  built_radius = init_radius;
 }
 
 void ComputeNonaffineAtom::compute_peratom()
 {
   invoked_peratom = update->ntimestep;
+  bind_stores();
   if (atom->nmax > nmax) {
     memory->destroy(output);
     memory->destroy(reference);
@@ -366,11 +462,29 @@ void ComputeNonaffineAtom::compute_peratom()
     memory->create(reference, nmax, 3, "nonaffine/atom:reference");
     array_atom = output;
   }
-  if (neighbors_in_reference && reach() * kSearchMargin * box_stretch() > built_cutoff)
+  // The list is set up once per run (rerun: once per rerun command), the neighbourhood
+  // may have grown since: atoms inserted (fix pour) or grown, or the box stretched.
+  const double radius_now = largest_radius();
+  const double box_factor = neighbors_in_reference ? stretch() : 1.0;
+  const double need = reach() * box_factor;
+  if (need > built_cutoff) {
+    const std::string cause = region != Region::Cutoff && radius_now > built_radius
+        ? fmt::format("the largest radius is {:.6g} now, {:.6g} when the run began (atoms inserted or grown)",
+                      radius_now, built_radius)
+        : fmt::format("the box has stretched by {:.6g} relative to the reference", box_factor);
     error->all(FLERR,
-               "Compute nonaffine/atom: the box has grown by {:.3g} relative to the reference, beyond the neighbor "
-               "search of {:.6g} set up when the run (or rerun) began; raise comm_modify cutoff to at least {:.6g}",
-               box_stretch(), built_cutoff, reach() * kSearchMargin * box_stretch());
+               "Compute nonaffine/atom: the neighbourhood now reaches {:.6g} ({}), beyond the neighbor search of "
+               "{:.6g} set up when the run (or rerun) began; set comm_modify cutoff {:.6g} or more",
+               need, cause, built_cutoff, need);
+  }
+  for (int d = 0; d < domain->dimension; d++)
+    if (domain->periodicity[d] && built_cutoff >= 0.5 * domain->prd[d])
+      error->all(FLERR,
+                 "Compute nonaffine/atom: the box has shrunk to {:.6g} along {}, and the neighbor search of {:.6g} "
+                 "set up when the run began reaches half of it (periodic images would be counted twice); split the "
+                 "run into shorter ones",
+                 domain->prd[d], "xyz"[d], built_cutoff);
+  jamvib_support::refresh_ghosts_if_box_changes(lmp);
   load_reference();
   neighbor->build_one(list);
   if (domain->dimension == 2)
@@ -384,15 +498,16 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension()
 {
   double **x = atom->x;
   const int *mask = atom->mask;
-  const double *radius = atom->radius;
+  const int nlocal = atom->nlocal;
   const double *box = reference_box();
   int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
   if (Dim == 2) periodic[2] = 0;
-  std::fill(totals, totals + 5, 0.0);
+  std::fill(totals, totals + NTOTALS, 0.0);
 
   core::NonaffineFitter<Dim> fitter;
   const int columns = size_peratom_cols;
-  for (int i = 0; i < atom->nlocal; i++) std::fill(output[i], output[i] + columns, 0.0);
+  for (int i = 0; i < nlocal; i++) std::fill(output[i], output[i] + columns, 0.0);
+  found.assign(nlocal, 0.0);
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     double *row = output[i];
@@ -411,28 +526,38 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension()
       minimum_image(box, periodic, r);
       const double *chosen = neighbors_in_reference ? r : d;
       const double distance_squared = chosen[0] * chosen[0] + chosen[1] * chosen[1] + chosen[2] * chosen[2];
-      double limit = region_value;
-      if (region == Region::Radius) limit = region_value * (radius[i] + radius[j]);
-      if (region == Region::Contacts) limit = radius[i] + radius[j];
+      const double limit = limit_of(i, j);
       if (distance_squared >= limit * limit) continue;
       fitter.add(Eigen::Map<const Eigen::Matrix<double, Dim, 1>>(r), Eigen::Map<const Eigen::Matrix<double, Dim, 1>>(d));
     }
-    core::NonaffineFit<Dim> fit = fitter.fit();
-    if (fit.neighbors < min_neighbors) fit.valid = false;
-    const int species_of = species.of(i);
-    if (!fit.valid) {
-      row[columns - 2] = fit.neighbors;
+    const core::NonaffineFit<Dim> fit = fitter.fit();
+    found[i] = fit.neighbors;
+    row[tail + NEIGHBORS] = fit.neighbors;
+    if (!fit.valid || fit.neighbors < min_neighbors) continue;
+    row[0] = normalize ? fit.chi / fit.neighbors : fit.chi;
+    for (int a = 0; a < Dim; a++)
+      for (int b = 0; b < Dim; b++) row[1 + a * Dim + b] = fit.gradient(a, b);
+    row[tail + VOLUMETRIC] = fit.volumetric();
+    row[tail + DEVIATORIC] = fit.deviatoric();
+    row[tail + VALID] = 1.0;
+  }
+  if (neighbors_in_reference) count_lost<Dim>(built_cutoff);
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    double *row = output[i];
+    if (row[tail + LOST] > 0.0) {    // a neighbourhood with members missing: no χ at all
+      std::fill(row, row + tail + NEIGHBORS, 0.0);
+      row[tail + VALID] = 0.0;
+      totals[LOST_ATOMS] += 1;
+      totals[LOST_NEIGHBORS] += row[tail + LOST];
+    }
+    if (row[tail + VALID] == 0.0) {
       totals[INVALID] += 1;
       continue;
     }
-    const double chi = normalize ? fit.chi / fit.neighbors : fit.chi;
-    row[0] = chi;
-    for (int a = 0; a < Dim; a++)
-      for (int b = 0; b < Dim; b++) row[1 + a * Dim + b] = fit.gradient(a, b);
-    row[columns - 4] = fit.volumetric();
-    row[columns - 3] = fit.deviatoric();
-    row[columns - 2] = fit.neighbors;
-    row[columns - 1] = 1.0;
+    const double chi = row[0];
+    const int species_of = species.of(i);
     totals[X_ALL] += chi;
     if (species_of == core::kLarge) totals[X_LARGE] += chi;
     if (species_of == core::kSmall) totals[X_SMALL] += chi;
@@ -440,18 +565,160 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension()
   }
 }
 
-// [X = Σ χ, X_L, X_S, mean χ over valid atoms, number of invalid atoms]
+// Reference neighbours the list cannot hold: j is a reference neighbour of i when
+// |r_ij| < limit in the reference configuration; it is in i's list only when it is within
+// the search now. With u_i the displacement of i relative to the affine map of the box
+// (x_i - lo - A (X_i - lo_ref), minimum image), |d_ij| <= ‖A‖ limit + u_i + u_j, so when
+// ‖A‖ limit_i + u_i + max_j u_j is below the search every reference neighbour of i is in
+// its list. Atoms without that guarantee (none in a quasi-static deformation; many in a
+// flow) have their reference neighbours counted exactly: the reference positions and radii
+// of the group are gathered on every rank and searched with a cell list. The difference to
+// the neighbours the fit found is the `lost` column.
+template <int Dim> void ComputeNonaffineAtom::count_lost(double search)
+{
+  const int nlocal = atom->nlocal;
+  double **x = atom->x;
+  const int *mask = atom->mask;
+  const double *box = reference_box(), *lo_ref = reference_lo();
+  int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
+  if (Dim == 2) periodic[2] = 0;
+
+  Eigen::Matrix3d then = box_matrix(box), now = box_matrix(domain->h);
+  if (Dim == 2) then(2, 2) = now(2, 2) = 1.0, then(0, 2) = now(0, 2) = then(1, 2) = now(1, 2) = 0.0;
+  const Eigen::Matrix3d map = now * then.inverse();
+  const double norm = Eigen::JacobiSVD<Eigen::Matrix3d>(map).singularValues()(0);
+  const double radius_max = largest_radius();
+  double scale = 0.0;    // positions' magnitude, for the round-off allowance
+  for (int d = 0; d < Dim; d++)
+    scale = std::max({scale, std::fabs(domain->boxlo[d]), std::fabs(domain->boxhi[d]), std::fabs(lo_ref[d]) + box[d]});
+  const double allowance = 64.0 * std::numeric_limits<double>::epsilon() * scale;
+
+  std::vector<double> drift(nlocal, 0.0);
+  double drift_local = 0.0, drift_max = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+    for (int d = 0; d < Dim; d++) offset[d] = reference[i][d] - lo_ref[d];
+    const Eigen::Vector3d affine = map * offset;
+    double u[3] = {0.0, 0.0, 0.0};
+    for (int d = 0; d < Dim; d++) u[d] = x[i][d] - domain->boxlo[d] - affine[d];
+    minimum_image(domain->h, periodic, u);
+    drift[i] = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    drift_local = std::max(drift_local, drift[i]);
+  }
+  MPI_Allreduce(&drift_local, &drift_max, 1, MPI_DOUBLE, MPI_MAX, world);
+
+  std::vector<int> at_risk;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double limit = region == Region::Cutoff ? region_value
+        : (region == Region::Radius ? region_value : 1.0) * (atom->radius[i] + radius_max);
+    if (norm * limit + drift[i] + drift_max + allowance >= search) at_risk.push_back(i);
+  }
+  int risky = at_risk.empty() ? 0 : 1, any = 0;
+  MPI_Allreduce(&risky, &any, 1, MPI_INT, MPI_MAX, world);
+  if (!any) return;
+
+  // The group's reference positions, radii and current positions on every rank.
+  const int stride = 7;    // X (3), radius, x (3)
+  std::vector<double> mine;
+  std::vector<int> table_index(nlocal, -1);
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    table_index[i] = static_cast<int>(mine.size() / stride);
+    for (int d = 0; d < 3; d++) mine.push_back(reference[i][d]);
+    mine.push_back(atom->radius_flag ? atom->radius[i] : 0.0);
+    for (int d = 0; d < 3; d++) mine.push_back(x[i][d]);
+  }
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(comm->nprocs), offsets(comm->nprocs, 0);
+  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int p = 1; p < comm->nprocs; p++) offsets[p] = offsets[p - 1] + counts[p - 1];
+  std::vector<double> table(offsets.back() + counts.back());
+  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, table.data(), counts.data(), offsets.data(), MPI_DOUBLE, world);
+  const std::size_t n = table.size() / stride, first = offsets[comm->me] / stride;
+
+  const bool triclinic = box[3] != 0.0 || box[4] != 0.0 || box[5] != 0.0;
+  std::vector<core::Vector<Dim>> positions(n);
+  for (std::size_t k = 0; k < n; k++)
+    for (int d = 0; d < Dim; d++) positions[k][d] = table[stride * k + d];
+  core::Box<Dim> cell_box;
+  for (int d = 0; d < Dim; d++) {
+    cell_box.lo[d] = lo_ref[d];
+    cell_box.length[d] = box[d];
+    cell_box.periodic[d] = periodic[d] != 0;
+  }
+  const double limit_max = region == Region::Cutoff ? region_value : reach();
+  const auto limit_between = [&](std::size_t a, std::size_t b) {
+    if (region == Region::Cutoff) return region_value;
+    const double sum = table[stride * a + 3] + table[stride * b + 3];
+    return region == Region::Radius ? region_value * sum : sum;
+  };
+  double farthest = 0.0;
+  const auto visit = [&](std::size_t self, std::size_t j, int &expected) {
+    double r[3] = {0.0, 0.0, 0.0}, d[3] = {0.0, 0.0, 0.0};
+    for (int k = 0; k < Dim; k++) {
+      r[k] = table[stride * j + k] - table[stride * self + k];
+      d[k] = table[stride * j + 4 + k] - table[stride * self + 4 + k];
+    }
+    minimum_image(box, periodic, r);
+    const double limit = limit_between(self, j);
+    if (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] >= limit * limit) return;
+    expected++;
+    minimum_image(domain->h, periodic, d);
+    const double distance = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (distance >= search) farthest = std::max(farthest, distance);
+  };
+  std::unique_ptr<core::CellList<Dim>> cells;
+  if (!triclinic && limit_max > 0.0)
+    cells = std::make_unique<core::CellList<Dim>>(positions, cell_box, limit_max * (1.0 + 1e-9));
+  for (const int i : at_risk) {
+    const std::size_t self = first + static_cast<std::size_t>(table_index[i]);
+    int expected = 0;
+    if (cells) {
+      cells->for_each_near(self, [&](std::size_t j, const core::Vector<Dim> &) { visit(self, j, expected); });
+    } else {
+      for (std::size_t j = 0; j < n; j++)
+        if (j != self) visit(self, j, expected);
+    }
+    output[i][tail + LOST] = std::max(0.0, expected - found[i]);
+  }
+
+  double lost_local = 0.0, lost_total = 0.0, farthest_all = 0.0;
+  for (const int i : at_risk) lost_local += output[i][tail + LOST] > 0.0 ? 1.0 : 0.0;
+  MPI_Allreduce(&lost_local, &lost_total, 1, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(&farthest, &farthest_all, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (lost_total > 0.0 && warned_run != update->firststep) {
+    warned_run = update->firststep;
+    double half = std::numeric_limits<double>::infinity();
+    for (int d = 0; d < Dim; d++)
+      if (periodic[d]) half = std::min(half, 0.5 * domain->prd[d]);
+    const std::string remedy = farthest_all < kImageSafety * half
+        ? fmt::format("comm_modify cutoff {:.6g} would find them all", farthest_all * (1.0 + 1e-6))
+        : std::string("some are farther than half the box: take a more recent reference");
+    if (comm->me == 0)
+      error->warning(FLERR,
+                     "Compute nonaffine/atom {}: at step {}, {} atoms have reference neighbours that moved beyond the "
+                     "neighbor search of {:.6g} (up to {:.6g} away now); they are marked invalid (per-atom column {}, "
+                     "vector entry 6); {}. Reported once per run",
+                     id, update->ntimestep, static_cast<bigint>(lost_total), search, farthest_all, size_peratom_cols,
+                     remedy);
+  }
+}
+
+// [X = Σ χ, X_L, X_S, mean χ over valid atoms, invalid atoms, atoms that lost neighbours]
 void ComputeNonaffineAtom::compute_vector()
 {
   invoked_vector = update->ntimestep;
   if (invoked_peratom != update->ntimestep) compute_peratom();
-  double global[5];
-  MPI_Allreduce(totals, global, 5, MPI_DOUBLE, MPI_SUM, world);
+  double global[NTOTALS];
+  MPI_Allreduce(totals, global, NTOTALS, MPI_DOUBLE, MPI_SUM, world);
   vector[0] = global[X_ALL];
   vector[1] = global[X_LARGE];
   vector[2] = global[X_SMALL];
   vector[3] = global[VALID] > 0 ? global[X_ALL] / global[VALID] : 0.0;
   vector[4] = global[INVALID];
+  vector[5] = global[LOST_ATOMS];
 }
 
 int ComputeNonaffineAtom::pack_forward_comm(int n, int *indices, double *buf, int, int *)

@@ -39,28 +39,45 @@ class ComputeNonaffineAtom : public Compute {
   int min_neighbors;
   SpeciesSelector species;
 
-  std::string id_store;           // per-atom reference positions (now/update)
-  std::string id_box;             // reference box, global (now/update)
+  // Per-atom columns after χ and the d×d gradient F (1 + d² of them).
+  enum Tail { VOLUMETRIC = 0, DEVIATORIC, NEIGHBORS, VALID, LOST, NTAIL };
+  int tail;                       // index of the first Tail column: 1 + d²
+
+  // now/update: the reference lives in two internal fixes, looked up by id whenever it is
+  // used (a user may unfix them). Box slots: [0] set, [1..6] h, [7] next update, [8..10] boxlo,
+  // [11] number of atoms.
+  std::string id_store;           // per-atom reference positions and ids
+  std::string id_box;             // reference box
   class FixStoreAtom *store;
   class FixStoreGlobal *box_store;
   std::vector<double> file_positions;    // by atom id (file)
   std::vector<char> file_present;
-  double file_box[6];
+  double file_box[6];             // h of the file's box
+  double file_lo[3];
 
   class NeighList *list;
   double list_cutoff;             // asked for at init()
   double built_cutoff;            // of the list actually set up (init_list)
+  double init_radius;             // the largest radius at init()
+  double built_radius;            // ... when the list actually set up was asked for
   int nmax;
   double **output;
   double **reference;             // reference positions of local + ghost atoms
-  double totals[5];               // local sums of the last pass
+  std::vector<double> found;      // per local atom: reference neighbours found in the list
+  double totals[7];               // local sums of the last pass
+  bigint warned_run;              // update->firststep of the run lost neighbours were reported in
 
+  void bind_stores();
   const double *reference_box() const;
+  const double *reference_lo() const;
   void store_reference();
   void load_reference();
+  double largest_radius() const;
   double reach() const;
-  double box_stretch() const;
+  double limit_of(int i, int j) const;
+  double stretch() const;
   template <int Dim> void compute_dimension();
+  template <int Dim> void count_lost(double search);
   void read_reference_file(const std::string &path);
 };
 

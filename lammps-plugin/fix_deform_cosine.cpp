@@ -44,6 +44,16 @@ struct RestartRecord {
 
 jamvib_detail::ParentArguments::ParentArguments(LAMMPS *lmp, int narg, char **arg)
 {
+  // Checked before FixDeform parses the words, which would only say "Expected integer
+  // parameter instead of 'phi'" when N is missing.
+  if (narg < 4 || !utils::is_integer(arg[3]))
+    lmp->error->all(FLERR,
+                    "Fix deform/cosine: the first argument after the style must be N, the box update interval in "
+                    "steps (fix ID group deform/cosine N phi PHI_MAX period T ...), got '{}'",
+                    narg < 4 ? "" : arg[3]);
+  if (utils::inumeric(FLERR, arg[3], false, lmp) < 1)
+    lmp->error->all(FLERR, "Fix deform/cosine: N (the box update interval) must be at least 1 step, got {}", arg[3]);
+  if (narg < 6) utils::missing_cmd_args(FLERR, "fix deform/cosine", lmp->error);
   const int dimension = lmp->domain->dimension;
   for (int i = 0; i < 4 && i < narg; i++) words.emplace_back(arg[i]);
   static const char *names[3] = {"x", "y", "z"};
@@ -65,7 +75,6 @@ FixDeformCosine::FixDeformCosine(LAMMPS *lmp, int narg, char **arg) :
     phi_target(0.0), scale_target(0.0), period(0.0), cycles(1.0), start_time(0.0), definition_time(0.0),
     phi_initial(0.0), ndeformed(domain->dimension), restored(false)
 {
-  if (narg < 6) utils::missing_cmd_args(FLERR, "fix deform/cosine", error);
   if (domain->triclinic)
     error->all(FLERR, "Fix deform/cosine: triclinic boxes are not supported (isotropic scaling of an orthogonal box only)");
   for (int i = 0; i < ndeformed; i++) {

@@ -19,7 +19,7 @@ using jamvib_test::LammpsInstance;
 namespace {
 
 
-int columns_for(int dim) { return 1 + dim * dim + 4; }
+int columns_for(int dim) { return 1 + dim * dim + 5; }  // χ, F, tr, dev, neighbours, valid, lost
 
 // A perturbed lattice (hex in 2d, fcc in 3d) with nearest-neighbour distance ~2, periodic.
 void lattice(LammpsInstance& lammps, int dim, double jitter = 0.05) {
@@ -82,7 +82,7 @@ TEST(ComputeNonaffine, AffineMapsGiveZero) {
     const double scale = std::pow(c.strain * 2.5, 2);  // largest neighbour displacement, squared
     EXPECT_LE(max_column(values, columns, 0), 1e-20 * scale) << c.map.back();
     EXPECT_EQ(lammps.compute_vector("na", 4), 0.0) << "no invalid neighbourhoods";
-    for (size_t i = columns - 1; i < values.size(); i += columns) ASSERT_EQ(values[i], 1.0);
+    for (size_t i = columns - 2; i < values.size(); i += columns) ASSERT_EQ(values[i], 1.0);  // valid
     double gradient = 0.0;
     for (int column = 1; column <= c.dim * c.dim; ++column) gradient = std::max(gradient, max_column(values, columns, column));
     EXPECT_GT(gradient, 1e-3) << "the fitted gradient saw the map";

@@ -19,7 +19,8 @@ namespace {
 
 enum Column { ORDER = 0, CONTACTS, ORDER_SAME, ORDER_OTHER, RATTLER, NCOLUMNS };
 enum Entry { Q = 0, Z_MEAN = 5, N_L = 8, RIGID_L = 10, Z_RIGID = 12, CONTACT_COUNT = 13, NENTRIES = 14 };
-constexpr int kChiColumns = 9;  // 2d nonaffine/atom: χ, J (4), tr J, deviatoric, neighbours, valid
+constexpr int kChiColumns = 10;  // 2d nonaffine/atom: χ, J (4), tr J, deviatoric, neighbours, valid, lost
+constexpr int kChiValid = 8;     // its "valid" column
 
 std::string number(double value) {
   char text[40];
@@ -86,7 +87,7 @@ TEST(Stability, ContactsOrderAndChiAreScaleInvariant) {
       q.push_back(order[i * NCOLUMNS + ORDER]);
       z.push_back(order[i * NCOLUMNS + CONTACTS]);
       x.push_back(chi[i * kChiColumns] / (scale * scale));
-      ASSERT_EQ(chi[i * kChiColumns + kChiColumns - 1], 1.0) << "valid neighbourhood at scale " << scale;
+      ASSERT_EQ(chi[i * kChiColumns + kChiValid], 1.0) << "valid neighbourhood at scale " << scale;
     }
     if (scale == 1.0) {
       order_unit = q, contacts_unit = z, chi_unit = x;
@@ -178,7 +179,7 @@ TEST(Stability, OneAndTwoParticles) {
       ASSERT_TRUE(all_finite(chi)) << c.name;
       for (size_t i = 0; i < chi.size() / kChiColumns; ++i) {
         EXPECT_EQ(chi[i * kChiColumns], 0.0) << c.name;
-        EXPECT_EQ(chi[i * kChiColumns + kChiColumns - 1], 0.0) << c.name << ": flagged invalid";
+        EXPECT_EQ(chi[i * kChiColumns + kChiValid], 0.0) << c.name << ": flagged invalid";
       }
     }
   }
@@ -197,7 +198,7 @@ TEST(Stability, ZeroContacts) {
   for (size_t i = 0; i < 72; ++i) {
     EXPECT_EQ(values[i * NCOLUMNS + CONTACTS], 0.0);
     EXPECT_EQ(values[i * NCOLUMNS + RATTLER], 1.0);
-    EXPECT_EQ(chi[i * kChiColumns + kChiColumns - 1], 0.0);
+    EXPECT_EQ(chi[i * kChiColumns + kChiValid], 0.0);
   }
   for (int entry = 0; entry < NENTRIES; ++entry) EXPECT_EQ(lammps.compute_vector("co", entry), 0.0) << entry;
 }
