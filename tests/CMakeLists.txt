@@ -92,7 +92,7 @@ if(JAMVIB_BUILD_PLUGIN)
   else()
     add_executable(test_plugin_mpi plugin/test_plugin_load.cpp plugin/test_fix_deform_cosine.cpp
                                    plugin/test_compute_contactorder_atom.cpp plugin/test_compute_nonaffine_atom.cpp
-                                   plugin/test_stability.cpp
+                                   plugin/test_stability.cpp plugin/test_workflows.cpp
                                    plugin/lammps_fixture.cpp)
     target_link_libraries(test_plugin_mpi PRIVATE jamvib::core jamvib_lammps jamvib_mpi_gtest_main)
     target_compile_definitions(test_plugin_mpi PRIVATE
@@ -100,6 +100,12 @@ if(JAMVIB_BUILD_PLUGIN)
       JAMVIB_LAMMPS_BINARY="${LAMMPS_BINARY}")
     add_dependencies(test_plugin_mpi jamvibplugin)
     jamvib_mpi_test(plugin test_plugin_mpi RANKS 1 2 LABELS plugin)
+
+    # LAMMPS's own examples/pour/in.pour.2d with the plugin's styles added (1 and 2 ranks).
+    add_test(NAME plugin.lammps_example_pour2d
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plugin/test_lammps_example.sh ${LAMMPS_BINARY}
+                     $<TARGET_FILE:jamvibplugin> ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
+    set_tests_properties(plugin.lammps_example_pour2d PROPERTIES PROCESSORS 2 LABELS "plugin;mpi")
 
     add_executable(test_plugin_host plugin/test_plugin_host.cpp)
     target_link_libraries(test_plugin_host PRIVATE GTest::gtest_main)
