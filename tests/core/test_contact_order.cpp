@@ -304,3 +304,27 @@ TEST(ContactSearch, EqualsAllPairsSearch) {
   tiny.periodic.fill(true);
   EXPECT_THROW(find_contacts<2>({Vector<2>(0, 0)}, {1.0}, tiny, 0.0, graph), std::invalid_argument);
 }
+
+// Cells are never more than ~2N: 100 touching pairs scattered over a 10⁶ × 10⁶ periodic
+// box (2·10¹¹ cells of the contact reach) are found exactly, in O(N) memory. The cell
+// index used to overflow int here.
+TEST(ContactSearch, SparsePairsInAHugeBox) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Box<2> box;
+  box.lo.setConstant(-5e5);
+  box.length.setConstant(1e6);
+  box.periodic.fill(true);
+  std::vector<Vector<2>> x;
+  for (int k = 0; k < 100; ++k) {
+    const Vector<2> centre(box.lo[0] + 1e6 * unit(rng), box.lo[1] + 1e6 * unit(rng));
+    x.push_back(centre);
+    x.push_back(centre + Vector<2>(1.9, 0.0));  // radii 1: overlap 0.1
+  }
+  ContactGraph<2> graph;
+  find_contacts(x, std::vector<double>(x.size(), 1.0), box, 0.0, graph);
+  for (int i = 0; i < static_cast<int>(x.size()); ++i) {
+    ASSERT_EQ(graph.end(i) - graph.begin(i), 1) << "particle " << i;
+    EXPECT_EQ(graph.begin(i)->neighbor, i ^ 1);
+  }
+}
