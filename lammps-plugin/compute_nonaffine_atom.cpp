@@ -46,12 +46,23 @@ constexpr int kBoxSlots = 12;            // see compute_nonaffine_atom.h
 constexpr double kImageSafety = 0.8;
 enum Total { X_ALL = 0, X_LARGE, X_SMALL, VALID, INVALID, LOST_ATOMS, LOST_NEIGHBORS, NTOTALS };
 
-// H = [[xprd, xy, xz], [0, yprd, yz], [0, 0, zprd]] from h = (xprd, yprd, zprd, yz, xz, xy).
-Eigen::Matrix3d box_matrix(const double *h)
+// The affine map A = H_now H_ref⁻¹ of the box since the reference, with
+// H = [[xprd, xy, xz], [0, yprd, yz], [0, 0, zprd]] from h = (xprd, yprd, zprd, yz, xz, xy);
+// in 2d z is left alone.
+Eigen::Matrix3d affine_map(const double *then, const double *now, int dimension)
 {
-  Eigen::Matrix3d m;
-  m << h[0], h[5], h[4], 0.0, h[1], h[3], 0.0, 0.0, h[2];
-  return m;
+  auto box_matrix = [dimension](const double *h) {
+    Eigen::Matrix3d m;
+    m << h[0], h[5], h[4], 0.0, h[1], h[3], 0.0, 0.0, h[2];
+    if (dimension == 2) m(2, 2) = 1.0, m(0, 2) = m(1, 2) = 0.0;
+    return m;
+  };
+  return box_matrix(now) * box_matrix(then).inverse();
+}
+
+double spectral_norm(const Eigen::Matrix3d &map)
+{
+  return Eigen::JacobiSVD<Eigen::Matrix3d>(map).singularValues()(0);
 }
 
 // Minimum image of a separation in a (possibly triclinic) periodic box
@@ -405,10 +416,7 @@ double ComputeNonaffineAtom::limit_of(int i, int j) const
 // reference separation r can grow by the box change alone, |A r| <= ‖A‖ |r|.
 double ComputeNonaffineAtom::stretch() const
 {
-  Eigen::Matrix3d then = box_matrix(reference_box()), now = box_matrix(domain->h);
-  if (domain->dimension == 2) then(2, 2) = now(2, 2) = 1.0, then(0, 2) = now(0, 2) = then(1, 2) = now(1, 2) = 0.0;
-  const Eigen::Matrix3d map = now * then.inverse();
-  return Eigen::JacobiSVD<Eigen::Matrix3d>(map).singularValues()(0);
+  return spectral_norm(affine_map(reference_box(), domain->h, domain->dimension));
 }
 
 void ComputeNonaffineAtom::init()
@@ -583,10 +591,8 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search)
   int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
   if (Dim == 2) periodic[2] = 0;
 
-  Eigen::Matrix3d then = box_matrix(box), now = box_matrix(domain->h);
-  if (Dim == 2) then(2, 2) = now(2, 2) = 1.0, then(0, 2) = now(0, 2) = then(1, 2) = now(1, 2) = 0.0;
-  const Eigen::Matrix3d map = now * then.inverse();
-  const double norm = Eigen::JacobiSVD<Eigen::Matrix3d>(map).singularValues()(0);
+  const Eigen::Matrix3d map = affine_map(box, domain->h, Dim);
+  const double norm = spectral_norm(map);
   const double radius_max = largest_radius();
   double scale = 0.0;    // positions' magnitude, for the round-off allowance
   for (int d = 0; d < Dim; d++)
