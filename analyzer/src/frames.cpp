@@ -1,6 +1,7 @@
 #include "jamvib/analyzer/frames.hpp"
 
 #include <glob.h>
+#include <sys/stat.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -23,7 +24,9 @@ double Frame::packing_fraction() const {
 
 namespace {
 
-// A std::streambuf over zlib's gzFile, which reads gzip and plain files alike.
+// A std::streambuf over zlib's gzFile, which reads gzip and plain files alike. A read
+// error, a CRC or length mismatch, or a gzip stream cut short is remembered (zlib's own
+// message) rather than taken for the end of the file; the reader checks it.
 class GzipBuffer : public std::streambuf {
  public:
   explicit GzipBuffer(const std::string& path) : file_(gzopen(path.c_str(), "rb")) {
@@ -33,24 +36,42 @@ class GzipBuffer : public std::streambuf {
     if (file_) gzclose(file_);
   }
   bool ok() const { return file_ != nullptr; }
+  // "" while the data read so far is intact.
+  const std::string& failure() const { return failure_; }
 
  protected:
   int_type underflow() override {
     if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+    if (!failure_.empty()) return traits_type::eof();
     const int count = gzread(file_, buffer_, sizeof buffer_);
-    if (count <= 0) return traits_type::eof();
+    if (count <= 0) {
+      int code = Z_OK;
+      const char* message = gzerror(file_, &code);
+      // At a clean end zlib reports Z_OK; a truncated stream is Z_BUF_ERROR, a bad CRC or
+      // length Z_DATA_ERROR.
+      if (count < 0 || (code != Z_OK && code != Z_STREAM_END))
+        failure_ = std::string("corrupt or truncated gzip data (zlib: ") + (message ? message : "unknown error") + ")";
+      return traits_type::eof();
+    }
     setg(buffer_, buffer_, buffer_ + count);
     return traits_type::to_int_type(*gptr());
   }
 
  private:
   gzFile file_;
+  std::string failure_;
   char buffer_[1 << 16];
 };
 
 std::vector<std::string> expand(const std::vector<std::string>& patterns) {
   std::vector<std::string> files;
   for (const auto& pattern : patterns) {
+    // A path that exists is taken as it is, so a name such as a[1].dump is not a pattern.
+    struct stat info{};
+    if (stat(pattern.c_str(), &info) == 0) {
+      files.push_back(pattern);
+      continue;
+    }
     glob_t matches{};
     const int status = glob(pattern.c_str(), 0, nullptr, &matches);
     if (status == 0) {
@@ -69,8 +90,11 @@ std::int64_t first_timestep(const std::string& path) {
   core::DumpFrameReader reader(in);
   core::DumpFrame frame;
   try {
-    if (!reader.next(frame)) throw InputError(path, 1, "not a LAMMPS text dump: the file is empty");
+    const bool got = reader.next(frame);
+    if (!buffer.failure().empty()) throw InputError(path, 0, buffer.failure());
+    if (!got) throw InputError(path, 1, "not a LAMMPS text dump: the file is empty");
   } catch (const core::DumpFormatError& error) {
+    if (!buffer.failure().empty()) throw InputError(path, 0, buffer.failure());
     throw InputError(path, error.line(), "not a LAMMPS text dump: " + error.message());
   }
   return frame.timestep;
@@ -111,8 +135,11 @@ bool FrameStream::next(Frame& frame) {
     try {
       got = open_->reader.next(raw);
     } catch (const core::DumpFormatError& error) {
+      if (!open_->buffer.failure().empty()) throw InputError(files_[current_], error.line(), open_->buffer.failure());
       throw InputError(files_[current_], error.line(), error.message());
     }
+    // A frame that ends where the gzip data broke off may be cut short too.
+    if (!open_->buffer.failure().empty()) throw InputError(files_[current_], 0, open_->buffer.failure());
     if (got) break;
     open_.reset();
     ++current_;

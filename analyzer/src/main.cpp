@@ -79,27 +79,34 @@ int run_structure(const jamvib::PetscSession& session, StructureCommand& command
   using clock = std::chrono::steady_clock;
   const auto started = clock::now();
   jamvib::FrameStream stream(command.dumps, jamvib::ReadOptions{command.dimension});
+  const std::string summary_path =
+      command.summary.empty() ? jamvib::with_extension(command.output, ".json") : command.summary;
+  jamvib::check_output_paths({command.output, summary_path}, stream.files());
   std::vector<jamvib::StructureResult> rows;
-  std::vector<char> mine;
   jamvib::Frame frame;
+  jamvib::RankFailure failure;
   double analysis_seconds = 0.0;
   for (std::size_t k = 0; stream.next(frame); ++k) {
     rows.emplace_back();
     if (static_cast<int>(k % session.size()) != session.rank()) continue;
-    const auto begin = clock::now();
-    rows.back() = jamvib::analyse_structure(frame, command.options);
-    analysis_seconds += std::chrono::duration<double>(clock::now() - begin).count();
+    failure.run([&] {
+      const auto begin = clock::now();
+      rows.back() = jamvib::analyse_structure(frame, command.options);
+      analysis_seconds += std::chrono::duration<double>(clock::now() - begin).count();
+    });
     if (!command.quiet && session.rank() == 0) std::cerr << "\rstructure: frame " << k + 1 << std::flush;
   }
   if (!command.quiet && session.rank() == 0) std::cerr << "\rstructure: " << rows.size() << " frames\n";
+  failure.agree(session.comm());
   // Each rank filled its own rows; the others are zero, so a sum gathers them.
   const int width = 5 + static_cast<int>(jamvib::core::ContactSummary::kSize) + 4;
   std::vector<double> packed(rows.size() * width, 0.0), gathered(packed.size(), 0.0);
+  std::vector<long long> steps(rows.size(), 0), all_steps(rows.size(), 0);  // integers, not doubles: 2^53 + 1 survives
   for (std::size_t k = 0; k < rows.size(); ++k) {
     if (static_cast<int>(k % session.size()) != session.rank()) continue;
     const auto& r = rows[k];
     double* row = &packed[k * width];
-    row[0] = static_cast<double>(r.timestep);
+    steps[k] = r.timestep;
     row[1] = r.dimension;
     row[2] = static_cast<double>(r.particles);
     row[3] = r.phi;
@@ -112,10 +119,11 @@ int run_structure(const jamvib::PetscSession& session, StructureCommand& command
     row[width - 1] = r.kinetic_energy;
   }
   MPI_Allreduce(packed.data(), gathered.data(), static_cast<int>(packed.size()), MPI_DOUBLE, MPI_SUM, session.comm());
+  MPI_Allreduce(steps.data(), all_steps.data(), static_cast<int>(steps.size()), MPI_LONG_LONG, MPI_SUM, session.comm());
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const double* row = &gathered[k * width];
     auto& r = rows[k];
-    r.timestep = static_cast<std::int64_t>(row[0]);
+    r.timestep = all_steps[k];
     r.dimension = static_cast<int>(row[1]);
     r.particles = static_cast<std::size_t>(row[2]);
     r.phi = row[3];
@@ -151,8 +159,7 @@ int run_structure(const jamvib::PetscSession& session, StructureCommand& command
        {{"total", std::chrono::duration<double>(clock::now() - started).count()}, {"analysis_rank0", analysis_seconds}}},
       {"warnings", stream.precision_warning().empty() ? nlohmann::json::array()
                                                       : nlohmann::json::array({stream.precision_warning()})}};
-  const std::string path = command.summary.empty() ? jamvib::with_extension(command.output, ".json") : command.summary;
-  jamvib::write_file_atomically(path, summary.dump(2) + "\n");
+  jamvib::write_file_atomically(summary_path, summary.dump(2) + "\n");
   return 0;
 }
 
@@ -187,6 +194,7 @@ jamvib::core::StructureFactor frame_structure_factor(const jamvib::Frame& frame,
 int run_sq(const jamvib::PetscSession& session, const SqCommand& command) {
   const auto started = std::chrono::steady_clock::now();
   jamvib::FrameStream stream(command.dumps, jamvib::ReadOptions{command.dimension});
+  jamvib::check_output_paths({command.output, jamvib::with_extension(command.output, ".json")}, stream.files());
   jamvib::Frame frame;
   bool found = false;
   while (stream.next(frame))
@@ -246,6 +254,7 @@ int run_chi(const jamvib::PetscSession& session, ChiCommand& command) {
   jamvib::Frame reference;
   {
     jamvib::FrameStream stream({command.reference}, jamvib::ReadOptions{command.dimension});
+    jamvib::check_output_paths({command.output}, stream.files());
     bool found = false;
     while (stream.next(reference))
       if (command.reference_step < 0 || reference.timestep == command.reference_step) {
@@ -255,11 +264,16 @@ int run_chi(const jamvib::PetscSession& session, ChiCommand& command) {
     if (!found) throw jamvib::UsageError("no reference frame with timestep " + std::to_string(command.reference_step));
   }
   jamvib::FrameStream stream(command.dumps, jamvib::ReadOptions{command.dimension});
+  jamvib::check_output_paths({command.output}, stream.files());
   std::vector<std::array<double, 7>> rows;
+  std::vector<long long> steps;
   jamvib::Frame frame;
+  jamvib::RankFailure failure;
   for (std::size_t k = 0; stream.next(frame); ++k) {
     rows.push_back({});
+    steps.push_back(0);
     if (static_cast<int>(k % session.size()) != session.rank()) continue;
+    failure.run([&] {
     const jamvib::NonaffineResult r = jamvib::analyse_nonaffine(reference, frame, command.options);
     if (!command.per_atom.empty()) {
       std::string table = frame.dimension == 2 ? "id,type,x,y,chi\n" : "id,type,x,y,z,chi\n";
@@ -276,18 +290,22 @@ int run_chi(const jamvib::PetscSession& session, ChiCommand& command) {
       }
       jamvib::write_file_atomically(command.per_atom + "." + std::to_string(frame.timestep) + ".csv", table);
     }
-    rows.back() = {static_cast<double>(r.timestep), frame.packing_fraction(), r.total, r.large, r.small, r.mean,
-                   static_cast<double>(r.invalid)};
+    rows.back() = {0.0, frame.packing_fraction(), r.total, r.large, r.small, r.mean, static_cast<double>(r.invalid)};
+    steps.back() = r.timestep;
+    });
   }
+  failure.agree(session.comm());
   std::vector<double> packed(rows.size() * 7), gathered(rows.size() * 7);
+  std::vector<long long> all_steps(steps.size());
   for (std::size_t k = 0; k < rows.size(); ++k) std::copy(rows[k].begin(), rows[k].end(), packed.begin() + 7 * k);
   MPI_Allreduce(packed.data(), gathered.data(), static_cast<int>(packed.size()), MPI_DOUBLE, MPI_SUM, session.comm());
+  MPI_Allreduce(steps.data(), all_steps.data(), static_cast<int>(steps.size()), MPI_LONG_LONG, MPI_SUM, session.comm());
   if (session.rank() != 0) return 0;
   std::string csv = "step,phi,X,X_L,X_S,mean_chi,invalid\n";
   char line[512];
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const double* r = &gathered[7 * k];
-    std::snprintf(line, sizeof line, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%lld\n", static_cast<long long>(r[0]), r[1],
+    std::snprintf(line, sizeof line, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%lld\n", all_steps[k], r[1],
                   r[2], r[3], r[4], r[5], static_cast<long long>(r[6]));
     csv += line;
   }
@@ -413,9 +431,11 @@ int run_modes(const jamvib::PetscSession& session, ModesCommand& command) {
   const bool by_frames = command.distribute == "frames" && session.size() > 1;
   const MPI_Comm solve_comm = by_frames ? PETSC_COMM_SELF : session.comm();
   jamvib::FrameStream stream(command.dumps, jamvib::ReadOptions{command.dimension});
+  jamvib::check_output_paths({command.output + ".csv", command.output + ".json"}, stream.files());
   std::string my_rows, my_json;
   std::size_t frames = 0;
   jamvib::Frame frame;
+  jamvib::RankFailure failure;
   for (std::size_t k = 0; stream.next(frame);) {
     if (!command.steps.empty() &&
         std::find(command.steps.begin(), command.steps.end(), static_cast<long long>(frame.timestep)) == command.steps.end())
@@ -423,6 +443,9 @@ int run_modes(const jamvib::PetscSession& session, ModesCommand& command) {
     const std::size_t index = k++;
     ++frames;
     if (by_frames && static_cast<int>(index % session.size()) != session.rank()) continue;
+    // With frames over ranks this rank works alone until the gather below; otherwise the
+    // solve is collective and only the writes are rank 0's own, agreed on per frame.
+    failure.run([&] {
     const auto begin = clock::now();
     jamvib::ModesOptions frame_options = o;
     if (!command.export_matrix.empty())
@@ -449,7 +472,10 @@ int run_modes(const jamvib::PetscSession& session, ModesCommand& command) {
         if (!result.message.empty()) std::cerr << "jamvib: step " << frame.timestep << ": " << result.message << '\n';
       }
     }
+    });
+    if (!by_frames) failure.agree(session.comm());
   }
+  failure.agree(session.comm());
   if (frames == 0) throw jamvib::UsageError("no frame to analyse (check the dumps and --step)");
   // Rows come back as "index row"; order them by frame index.
   std::vector<std::string> row_parts = jamvib::gather_strings_on_zero(session.comm(), by_frames || session.rank() == 0 ? my_rows : "");
@@ -621,8 +647,10 @@ int main(int argc, char** argv) {
   petsc_argv.push_back(nullptr);
   int petsc_argc = static_cast<int>(petsc_storage.size());
   char** petsc_argv_data = petsc_argv.data();
+  int rank = 0;  // kept outside the session: MPI is finalized by the time an error is caught
   try {
     jamvib::PetscSession session(&petsc_argc, &petsc_argv_data);
+    rank = session.rank();
     if (*info) return run_info(session);
     if (app.got_subcommand("structure")) return run_structure(session, structure);
     if (*sq_app) return run_sq(session, sq);
@@ -657,6 +685,9 @@ int main(int argc, char** argv) {
           throw jamvib::InputError(alpha_quenched, 0, "no phi_J.phi or phi_uJ.phi");
         choices.push_back({"quenched pressure -> 0", q_j, q_uj});
       }
+      std::vector<std::string> alpha_inputs{alpha_table, alpha_jamming};
+      if (!alpha_quenched.empty()) alpha_inputs.push_back(alpha_quenched);
+      jamvib::check_output_paths({alpha_output, jamvib::with_extension(alpha_output, ".csv")}, alpha_inputs);
       const jamvib::AlphaLaw law = alpha_law == "offset" ? jamvib::AlphaLaw::Offset : jamvib::AlphaLaw::Power;
       const jamvib::CsvTable modes_table = jamvib::read_modes_table(alpha_table);
       const jamvib::AlphaBranches fits = jamvib::fit_alpha_branches(modes_table, phi_j, phi_uj, law);
@@ -687,6 +718,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*jamming) {
+      if (!jamming_output.empty()) jamvib::check_output_paths({jamming_output}, {jamming_table});
       const jamvib::JammingReport report = jamvib::jamming_from_table(jamming_table, jamming_on, jamming_bin);
       const nlohmann::json out = {{"table", jamming_table},
                                   {"on", report.on},
@@ -703,7 +735,12 @@ int main(int argc, char** argv) {
       return 0;
     }
   } catch (const std::exception& error) {
-    std::cerr << "jamvib: " << error.what() << '\n';
+    // Agreed errors and errors of the input or the options arise on every rank alike (every
+    // rank reads every frame): said once, by rank 0. Anything else is said where it arose.
+    const bool everywhere = dynamic_cast<const jamvib::CollectiveError*>(&error) ||
+                            dynamic_cast<const jamvib::InputError*>(&error) ||
+                            dynamic_cast<const jamvib::UsageError*>(&error);
+    if (rank == 0 || !everywhere) std::cerr << "jamvib: " << error.what() << '\n';
     return 1;
   }
   return 0;

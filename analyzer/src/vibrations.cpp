@@ -194,6 +194,18 @@ CheckedNear solve_near_checked(Mat matrix, NearRequest request, double threshold
   // faster LLᵀ factorisation serves the solve.
   request.positive_definite = request.target < -threshold && negative == 0;
   out.solution = solve_near(matrix, request);
+  // Fewer pairs than asked (and than the spectrum holds) means the solver stopped early
+  // (--max-it, a hard spectrum): never "complete".
+  PetscInt size = 0;
+  MatGetSize(matrix, &size, nullptr);
+  const std::int64_t available = static_cast<std::int64_t>(size) - out.solution.deflated;
+  const std::int64_t wanted = std::min<std::int64_t>(request.count, available);
+  const std::int64_t converged = static_cast<std::int64_t>(out.solution.eigenvalues.size());
+  if (converged < wanted) {
+    out.complete = false;
+    out.note = "the eigensolver converged " + std::to_string(converged) + " of the " + std::to_string(wanted) +
+               " pairs asked for (raise --max-it or loosen --tol)";
+  }
   if (out.solution.eigenvalues.empty()) return out;
   const double margin = std::max(threshold, 10.0 * request.settings.tolerance * norm);
   const double lower = out.solution.eigenvalues.front() - margin, upper = out.solution.eigenvalues.back() + margin;
@@ -290,7 +302,21 @@ double participation_ratio(const std::vector<double>& vector, int dimension) {
 }
 
 void check_modes_options(const ModesOptions& options) {
+  // Bounds from what an answer needs: a DOS of a million bins resolves any spectrum this
+  // tool can solve (at most a few million modes); counting by inertia costs one sparse
+  // LDLᵀ factorisation per bin edge; the bootstrap's error settles long before 10⁵ refits.
+  constexpr int kMostBins = 1000000, kMostInertiaBins = 10000, kMostBootstrap = 100000;
   if (options.bins < 0) throw UsageError("--bins must be at least 1");
+  if (options.bins > kMostBins)
+    throw UsageError("--bins " + std::to_string(options.bins) + " exceeds " + std::to_string(kMostBins) +
+                     " (the histogram alone would take " + std::to_string(options.bins / 1000 * 24) + " kB per frame)");
+  if (options.bins > kMostInertiaBins &&
+      (options.method == ModesMethod::Inertia || options.method == ModesMethod::Auto))
+    throw UsageError("--bins " + std::to_string(options.bins) + " by inertia needs one sparse LDL^T factorisation per "
+                     "bin edge; at most " + std::to_string(kMostInertiaBins) + " (use --method dense for finer bins)");
+  if (options.bootstrap > kMostBootstrap)
+    throw UsageError("--bootstrap " + std::to_string(options.bootstrap) + " exceeds " + std::to_string(kMostBootstrap) +
+                     " replicates (each refits alpha; the error settles within a few hundred)");
   if (options.bins_per_decade < 1 || options.bins_per_decade > 1000)
     throw UsageError("--bins-per-decade must lie in [1, 1000]");
   if (!(options.alpha_lower > 0.0 && options.alpha_upper > options.alpha_lower && std::isfinite(options.alpha_upper)))

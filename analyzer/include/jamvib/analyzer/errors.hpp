@@ -26,6 +26,12 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An error that every MPI rank throws together, after agreeing on it (RankFailure): main()
+// prints it once, on rank 0.
+class CollectiveError : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // PETSc or SLEPc reported an error; carries PETSc's own message and the failing call.
 class PetscFailure : public std::runtime_error {
  public:

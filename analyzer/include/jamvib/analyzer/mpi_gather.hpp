@@ -1,11 +1,15 @@
 #pragma once
 // What every rank holds, concatenated on rank 0 in rank order: the gather of the lengths,
-// their offsets and the MPI_Gatherv, in one place.
+// their offsets and the MPI_Gatherv, in one place. And RankFailure: errors of work done by
+// one rank alone, agreed on by all ranks before the next collective call.
 
 #include <mpi.h>
 
+#include <exception>
 #include <string>
 #include <vector>
+
+#include "jamvib/analyzer/errors.hpp"
 
 namespace jamvib {
 
@@ -52,5 +56,44 @@ inline std::vector<std::string> gather_strings_on_zero(MPI_Comm comm, const std:
   }
   return parts;
 }
+
+// Work that one rank does alone (its share of the frames) may fail there only; were that
+// rank to leave, the others would wait in their next collective call for ever. run()
+// keeps the first error of this rank and skips later work; agree(), called by every rank
+// before the next collective, makes every rank throw the same CollectiveError (the message
+// of the lowest failing rank) when any rank failed.
+class RankFailure {
+ public:
+  template <typename Work>
+  void run(Work&& work) {
+    if (failed_) return;
+    try {
+      work();
+    } catch (const std::exception& error) {
+      failed_ = true;
+      message_ = error.what();
+    }
+  }
+  bool failed() const { return failed_; }
+
+  void agree(MPI_Comm comm) const {
+    int rank = 0, ranks = 1;
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &ranks);
+    const int mine = failed_ ? rank : ranks;
+    int first = ranks;
+    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
+    if (first == ranks) return;
+    int length = rank == first ? static_cast<int>(message_.size()) : 0;
+    MPI_Bcast(&length, 1, MPI_INT, first, comm);
+    std::string message = rank == first ? message_ : std::string(static_cast<std::size_t>(length), ' ');
+    MPI_Bcast(message.data(), length, MPI_CHAR, first, comm);
+    throw CollectiveError(ranks > 1 ? "rank " + std::to_string(first) + ": " + message : message);
+  }
+
+ private:
+  bool failed_ = false;
+  std::string message_;
+};
 
 }  // namespace jamvib

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "jamvib/core/contact_graph.hpp"
+#include "jamvib/core/geometry.hpp"
 
 namespace jamvib::core {
 
@@ -62,12 +63,20 @@ class CellList {
     head_.assign(total, -1);
     next_.assign(positions.size(), -1);
     cell_.resize(positions.size());
+    std::vector<std::size_t> occupancy(total, 0);
     for (std::size_t i = 0; i < positions.size(); ++i) {
       const std::size_t c = index_of(positions[i], cell_[i]);
       next_[i] = head_[c];
       head_[c] = static_cast<long long>(i);
+      most_ = std::max(most_, ++occupancy[c]);
     }
+    cell_measure_ = 1.0;
+    for (int d = 0; d < Dim; ++d) cell_measure_ *= box.length[d] / cells_[d];
   }
+
+  // The most points in one cell, and a cell's area (volume): a query costs O(most).
+  std::size_t most_in_a_cell() const { return most_; }
+  double cell_measure() const { return cell_measure_; }
 
   // visit(j, separation) for every j != i in the neighbouring cells, separation being the
   // minimum image of x_j - x_i.
@@ -119,6 +128,8 @@ class CellList {
   std::array<int, Dim> cells_{};
   std::vector<long long> head_, next_;
   std::vector<std::array<int, Dim>> cell_;
+  std::size_t most_ = 0;
+  double cell_measure_ = 0.0;
   mutable std::vector<std::size_t> visited_;
 };
 
@@ -138,6 +149,15 @@ void find_contacts(const std::vector<Vector<Dim>>& positions, const std::vector<
       throw std::invalid_argument("contact search: the periodic box length " + std::to_string(box.length[d]) +
                                   " is less than twice the contact reach " + std::to_string(reach));
   const CellList<Dim> cells(positions, box, reach);
+  // Soft particles overlap, but a cell holding many more centres than discs of the
+  // smallest radius would tile it eight times over is no packing (atoms at one point):
+  // refused, rather than searched in O(N^2).
+  const double smallest = *std::min_element(radii.begin(), radii.end());
+  const double allowed = 64.0 + 8.0 * cells.cell_measure() / particle_measure(Dim, smallest);
+  if (static_cast<double>(cells.most_in_a_cell()) > allowed)
+    throw std::invalid_argument("contact search: " + std::to_string(cells.most_in_a_cell()) +
+                                " particle centres share one cell of the contact reach " + std::to_string(reach) +
+                                ", far denser than any packing (coincident atoms?)");
   for (int i = 0; i < n; ++i)
     cells.for_each_near(i, [&](std::size_t j, const Vector<Dim>& separation) {
       double distance = 0.0, overlap = 0.0;

@@ -7,10 +7,12 @@
 
 #include <array>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstdint>
 #include <istream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -55,15 +57,20 @@ class DumpFrameReader {
     std::string line;
     if (!read_line(line, /*allow_eof=*/true)) return false;
     frame.time = std::nan("");
+    if (line.rfind("ITEM: UNITS", 0) == 0) {  // dump_modify units yes: before the first frame's header
+      read_line(line);
+      read_line(line);
+    }
     if (line.rfind("ITEM: TIME", 0) == 0 && line.rfind("ITEM: TIMESTEP", 0) != 0) {
       frame.time = number<double>("a time");
+      if (!std::isfinite(frame.time)) throw DumpFormatError(line_, "the time must be finite");
       read_line(line);
     }
     expect(line, "ITEM: TIMESTEP");
-    frame.timestep = number<std::int64_t>("a timestep");
+    frame.timestep = number<long long>("a timestep (an integer)");
     read_line(line);
     expect(line, "ITEM: NUMBER OF ATOMS");
-    const std::int64_t count = number<std::int64_t>("the number of atoms");
+    const long long count = number<long long>("the number of atoms (an integer)");
     if (count < 0) throw DumpFormatError(line_, "negative number of atoms");
     read_line(line);
     if (line.rfind("ITEM: BOX BOUNDS", 0) != 0) throw DumpFormatError(line_, "expected 'ITEM: BOX BOUNDS'");
@@ -76,8 +83,20 @@ class DumpFrameReader {
     for (int d = 0; d < 3; ++d) {
       read_line(line);
       std::istringstream values(line);
-      if (!(values >> frame.lo[d] >> frame.hi[d]) || !(frame.hi[d] > frame.lo[d]))
-        throw DumpFormatError(line_, "expected box bounds 'lo hi' with hi > lo");
+      std::string lo, hi, extra;
+      bool ok = static_cast<bool>(values >> lo >> hi) && !(values >> extra);
+      if (ok) {
+        try {
+          frame.lo[d] = whole<double>(lo);
+          frame.hi[d] = whole<double>(hi);
+        } catch (const std::logic_error&) {
+          ok = false;
+        }
+      }
+      // hi - lo must be a finite length too: bounds of ±1e308 overflow it.
+      if (!ok || !std::isfinite(frame.lo[d]) || !std::isfinite(frame.hi[d]) || !(frame.hi[d] > frame.lo[d]) ||
+          !std::isfinite(frame.hi[d] - frame.lo[d]))
+        throw DumpFormatError(line_, "expected box bounds 'lo hi': two finite numbers with hi > lo");
     }
     read_line(line);
     if (line.rfind("ITEM: ATOMS", 0) != 0) throw DumpFormatError(line_, "expected 'ITEM: ATOMS'");
@@ -115,12 +134,14 @@ class DumpFrameReader {
     std::vector<std::string> fields(columns.size());
     for (std::int64_t k = 0; k < count; ++k) {
       if (!read_line(line, true))
-        throw DumpFormatError(line_, "truncated frame: " + std::to_string(k) + " of " + std::to_string(count) + " atoms");
+        throw DumpFormatError(line_, "truncated frame at timestep " + std::to_string(frame.timestep) + ": " +
+                                         std::to_string(k) + " of " + std::to_string(count) + " atoms");
       std::istringstream row(line);
       for (auto& field : fields)
         if (!(row >> field)) throw DumpFormatError(line_, "expected " + std::to_string(columns.size()) + " columns");
       try {
         frame.ids.push_back(whole<long long>(fields[id]));
+        if (frame.ids.back() < 0) throw DumpFormatError(line_, "negative atom id " + fields[id]);
         frame.positions.push_back({0.0, 0.0, 0.0});
         for (int d = 0; d < 3; ++d) {
           if (axis[d] < 0) continue;
@@ -130,7 +151,13 @@ class DumpFrameReader {
           frame.positions[k][d] = value;
           if (k < 64) frame.least_digits = std::min(frame.least_digits, significant_digits(fields[axis[d]]));
         }
-        if (type >= 0) frame.types.push_back(static_cast<int>(whole<long long>(fields[type])));
+        if (type >= 0) {
+          const long long value = whole<long long>(fields[type]);
+          if (value < 1 || value > std::numeric_limits<int>::max())
+            throw DumpFormatError(line_, "atom type " + fields[type] + " is not in 1.." +
+                                             std::to_string(std::numeric_limits<int>::max()));
+          frame.types.push_back(static_cast<int>(value));
+        }
         if (radius >= 0 || diameter >= 0) {
           const double value = whole<double>(fields[radius >= 0 ? radius : diameter]) * (radius >= 0 ? 1.0 : 0.5);
           if (!(value > 0.0) || !std::isfinite(value)) throw DumpFormatError(line_, "radius must be positive and finite");
@@ -168,21 +195,33 @@ class DumpFrameReader {
   void expect(const std::string& line, const std::string& item) {
     if (line.rfind(item, 0) != 0) throw DumpFormatError(line_, "expected '" + item + "'");
   }
+  // A header value: the whole line (surrounding blanks aside) must be the number, so a
+  // timestep "1e3", "3.7" or "12abc" is an error, not 1, 3 or 12.
   template <typename T>
   T number(const std::string& what) {
     std::string line;
     read_line(line);
-    std::istringstream value(line);
-    T result{};
-    if (!(value >> result)) throw DumpFormatError(line_, "expected " + what);
-    return result;
+    const auto first = line.find_first_not_of(" \t\r"), last = line.find_last_not_of(" \t\r");
+    try {
+      return whole<T>(line.substr(first, last - first + 1));
+    } catch (const std::logic_error&) {
+      throw DumpFormatError(line_, "expected " + what + ", found '" + line + "'");
+    }
   }
   // The whole field must be the number: "1abc" or a type "1.5" is an error, not 1.
+  // Integers are parsed as integers (std::from_chars): 2^53 + 1 keeps its last digit, and
+  // anything outside long long is out of range, not wrapped.
   template <typename T>
   static T whole(const std::string& text) {
     std::size_t used = 0;
     T value{};
-    if constexpr (std::is_same_v<T, double>) {
+    if constexpr (std::is_integral_v<T>) {
+      const char* begin = text.data() + (!text.empty() && text[0] == '+' ? 1 : 0);
+      const auto [end, status] = std::from_chars(begin, text.data() + text.size(), value);
+      if (status == std::errc::result_out_of_range) throw std::out_of_range(text);
+      if (status != std::errc() || end != text.data() + text.size() || begin == end) throw std::invalid_argument(text);
+      return value;
+    } else if constexpr (std::is_same_v<T, double>) {
       // strtod, not stod: a subnormal such as 4.9e-324 (a velocity LAMMPS damped to
       // nothing) is a number; stod throws on its underflow. Overflow (±inf) is refused.
       errno = 0;
@@ -191,8 +230,6 @@ class DumpFrameReader {
       used = static_cast<std::size_t>(end - text.c_str());
       if (used == 0) throw std::invalid_argument(text);
       if (errno == ERANGE && std::abs(value) > 1.0) throw std::out_of_range(text);
-    } else {
-      value = std::stoll(text, &used);
     }
     if (used != text.size()) throw std::invalid_argument(text);
     return value;

@@ -39,19 +39,23 @@ StructureFactor structure_factor(const std::vector<Eigen::Matrix<double, Dim, 1>
   if (!(q_max > 0.0) || !(bin_width > 0.0)) throw std::invalid_argument("structure factor: q_max and bin width must be positive");
   // The grid of q = 2π m / L up to q_max grows as (q_max L)^d; refuse sizes that could not
   // be stored or summed in reasonable time rather than fail in the allocator.
-  constexpr double kMostWavevectors = 1e10, kMostPowers = 5e8;
+  // The work is N per wavevector: 1e11 multiply-adds is a few minutes on one core, about
+  // 100 times the paper's 3000-disc frame at q_max = 20/r_L.
+  constexpr double kMostWavevectors = 1e10, kMostPowers = 5e8, kMostWork = 1e11;
   double lattice_points = 1.0, table = 0.0;
   for (int d = 0; d < Dim; ++d) {
     const double reach = std::floor(q_max * box_length[d] / (2.0 * pi));
     lattice_points *= 2.0 * reach + 1.0;
     table += static_cast<double>(n) * (reach + 1.0);
   }
-  if (lattice_points > kMostWavevectors || table > kMostPowers) {
-    char message[320];
+  const double work = lattice_points * static_cast<double>(n);
+  if (!std::isfinite(work) || lattice_points > kMostWavevectors || table > kMostPowers || work > kMostWork) {
+    char message[400];
     std::snprintf(message, sizeof message,
-                  "structure factor: q_max = %g over a box of length %g needs %.3g wavevectors and %.3g phase factors "
-                  "(at most %.0e and %.0e); lower q_max",
-                  q_max, box_length.maxCoeff(), lattice_points, table, kMostWavevectors, kMostPowers);
+                  "structure factor: q_max = %g over a box of length %g needs %.3g wavevectors, %.3g phase factors "
+                  "(%.3g GB) and %.3g multiply-adds over %zu particles (at most %.0e, %.0e and %.0e); lower q_max",
+                  q_max, box_length.maxCoeff(), lattice_points, table, 16.0 * table / 1e9, work, n, kMostWavevectors,
+                  kMostPowers, kMostWork);
     throw std::invalid_argument(message);
   }
   std::array<int, Dim> n_max{};
