@@ -28,6 +28,10 @@ extra=()
 die() { echo "main.sh: $*" >&2; exit 1; }
 while [ $# -gt 0 ]; do
   case "$1" in
+    --system|--n|--realisations|--phi0|--phi-max|--rate|--gamma|--out|--build)
+      [ $# -ge 2 ] && [ -n "$2" ] || die "$1 needs a value (see --help)" ;;
+  esac
+  case "$1" in
     --system) system=${2:-}; shift 2 ;;
     --paper) n=3000; realisations=3; shift ;;
     --n) n=${2:-}; shift 2 ;;
@@ -73,8 +77,11 @@ py=/usr/bin/python3
 [ -x "$py" ] || py=python3
 "$py" -c "import matplotlib" 2>/dev/null || die "$py has no matplotlib (Debian: apt-get install python3-matplotlib)"
 
-mkdir -p "$out"
+mkdir -p "$out" || die "cannot create the output folder $out"
 out=$(cd "$out" && pwd)  # LAMMPS runs inside the output folders: every path absolute
+# One main job per folder: a second one started into it would overwrite the first's files.
+exec 9>"$out/.lock"
+flock -n 9 || die "another main.sh is running in $out (lock $out/.lock); wait for it or use another --out"
 # The LAMMPS inputs and the figures script as they are now: LAMMPS re-reads its input at
 # every `jump SELF`, so an edit during a run would otherwise change the run midway.
 mkdir -p "$out/.inputs"

@@ -41,6 +41,11 @@ if(JAMVIB_BUILD_ANALYZER)
     add_dependencies(test_analyzer_frames jamvibplugin)
     gtest_discover_tests(test_analyzer_frames PROPERTIES LABELS analyzer)
 
+    add_test(NAME analyzer.hostile_inputs
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_hostile_inputs.sh $<TARGET_FILE:jamvib>
+                     ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
+    set_tests_properties(analyzer.hostile_inputs PROPERTIES PROCESSORS 2 LABELS "analyzer;mpi")
+
     add_test(NAME analyzer.frames_over_ranks
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_frames_over_ranks.sh ${LAMMPS_BINARY}
                      $<TARGET_FILE:jamvib> ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})

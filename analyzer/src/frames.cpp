@@ -73,7 +73,19 @@ std::vector<std::string> expand(const std::vector<std::string>& patterns) {
       continue;
     }
     glob_t matches{};
-    const int status = glob(pattern.c_str(), 0, nullptr, &matches);
+    int status = glob(pattern.c_str(), 0, nullptr, &matches);
+    const auto slash = pattern.rfind('/');
+    if (status == GLOB_NOMATCH && slash != std::string::npos) {
+      // The folder may hold glob characters itself (runs/a[1]/cycle.*.dump): take it literally.
+      std::string literal;
+      for (char c : pattern.substr(0, slash)) {
+        if (c == '[' || c == ']' || c == '*' || c == '?' || c == '\\') literal += '\\';
+        literal += c;
+      }
+      globfree(&matches);
+      matches = glob_t{};
+      status = glob((literal + pattern.substr(slash)).c_str(), 0, nullptr, &matches);
+    }
     if (status == 0) {
       for (std::size_t k = 0; k < matches.gl_pathc; ++k) files.emplace_back(matches.gl_pathv[k]);
     }

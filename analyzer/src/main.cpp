@@ -31,6 +31,32 @@
 
 namespace {
 
+// CLI11's PositiveNumber prints its range up to DBL_MAX in 310 digits; these say it plainly.
+const CLI::Validator kPositive(
+    [](std::string& text) {
+      double value = 0.0;
+      return CLI::detail::lexical_cast(text, value) && value > 0.0 && std::isfinite(value)
+                 ? std::string()
+                 : "must be a positive finite number, got " + text;
+    },
+    "POSITIVE");
+const CLI::Validator kNonNegative(
+    [](std::string& text) {
+      double value = 0.0;
+      return CLI::detail::lexical_cast(text, value) && value >= 0.0 && std::isfinite(value)
+                 ? std::string()
+                 : "must be a finite number >= 0, got " + text;
+    },
+    "NONNEGATIVE");
+
+// A type in both species lists would count its atoms twice.
+void check_species(const std::vector<int>& large, const std::vector<int>& small) {
+  for (int type : large)
+    if (std::find(small.begin(), small.end(), type) != small.end())
+      throw jamvib::UsageError("atom type " + std::to_string(type) +
+                               " is in both --large-types and --small-types; a type belongs to one species");
+}
+
 int run_info(const jamvib::PetscSession& session) {
   const jamvib::StackVersions versions = jamvib::stack_versions();
   if (session.rank() == 0) {
@@ -64,11 +90,11 @@ void add_structure(CLI::App& app, StructureCommand& command) {
   sub->add_option("--dim", command.dimension, "2 or 3 (default: 2 when all z are equal)")->check(CLI::IsMember({0, 2, 3}));
   sub->add_option("--degree", command.options.degree, "order L of Q_L")->check(CLI::Range(1, 32));
   sub->add_option("--zmin", command.options.minimum_contacts, "rattlers have fewer contacts (default d + 1)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_option("--contact-skin", command.options.contact_skin, "extra distance counted as contact")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_option("--kn", command.options.stiffness, "normal stiffness k_n of f = k_n delta")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   sub->add_option("--large-types", command.options.large_types, "atom types of the large species (default 1)");
   sub->add_option("--small-types", command.options.small_types, "atom types of the small species (default 2)");
   sub->add_flag("--quiet", command.quiet, "no progress on stderr");
@@ -76,6 +102,7 @@ void add_structure(CLI::App& app, StructureCommand& command) {
 
 // Frames are independent: rank r analyses frames r, r + size, ...; rank 0 writes.
 int run_structure(const jamvib::PetscSession& session, StructureCommand& command) {
+  check_species(command.options.large_types, command.options.small_types);
   using clock = std::chrono::steady_clock;
   const auto started = clock::now();
   jamvib::FrameStream stream(command.dumps, jamvib::ReadOptions{command.dimension});
@@ -171,6 +198,7 @@ struct SqCommand {
   double bin_width = 0.0;  // 1/length; 0: 0.05 / r_L
   int dimension = 0;
   std::vector<int> large_types{1}, small_types{2};
+  bool quiet = false;
 };
 
 template <int Dim>
@@ -192,6 +220,7 @@ jamvib::core::StructureFactor frame_structure_factor(const jamvib::Frame& frame,
 }
 
 int run_sq(const jamvib::PetscSession& session, const SqCommand& command) {
+  check_species(command.large_types, command.small_types);
   const auto started = std::chrono::steady_clock::now();
   jamvib::FrameStream stream(command.dumps, jamvib::ReadOptions{command.dimension});
   jamvib::check_output_paths({command.output, jamvib::with_extension(command.output, ".json")}, stream.files());
@@ -234,13 +263,14 @@ struct ChiCommand {
   std::string reference, output, per_atom;
   long long reference_step = -1;
   double cutoff = 0.0, radius_factor = 1.2;
-  bool contacts = false, current = false;
+  bool contacts = false, current = false, quiet = false;
   int dimension = 0;
   jamvib::NonaffineOptions options;
 };
 
 // X_q per frame against one reference frame (e.g. the phi_max frame): frames over ranks.
 int run_chi(const jamvib::PetscSession& session, ChiCommand& command) {
+  check_species(command.options.large_types, command.options.small_types);
   if (command.cutoff > 0.0) {
     command.options.region = jamvib::NonaffineOptions::Region::Cutoff;
     command.options.value = command.cutoff;
@@ -327,6 +357,7 @@ struct ModesCommand {
   std::string export_matrix;
   int dimension = 0;
   CLI::Option* nev_given = nullptr;
+  CLI::Option* target_given = nullptr;
   jamvib::ModesOptions options;
 };
 
@@ -344,20 +375,21 @@ void add_modes(CLI::App& app, ModesCommand& command) {
   CLI::Option* nev = sub->add_option("--nev", o.count,
                                      "lowest/target: number of modes K (default 100); auto: also the K lowest modes "
                                      "beside the counts (default none)")
-                          ->check(CLI::NonNegativeNumber);
+                          ->check(kNonNegative);
   command.nev_given = nev;
-  sub->add_option("--target-omega", o.target_omega, "target: frequency the modes are nearest to (default 0.05)");
+  command.target_given =
+      sub->add_option("--target-omega", o.target_omega, "target: frequency the modes are nearest to (default 0.05)");
   sub->add_option("--window", command.window, "window: omega_a omega_b")->expected(2);
   sub->add_option("--bins", o.bins,
                   "DOS bins spread evenly over [--omega-min, --omega-max] (default: log bins on the alpha grid, "
                   "--bins-per-decade per decade; 40 with --linear)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   sub->add_option("--bins-per-decade", o.bins_per_decade,
                   "log bins per decade of the grid omega_0 10^((k+1/2)/B) that alpha and the default DOS use (default 10)")
       ->check(CLI::Range(1, 1000));
   sub->add_option("--kpm-moments", o.kpm_moments, "kpm: Chebyshev moments, even (default 1024)")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--kpm-probes", o.kpm_probes, "kpm: random probe vectors (default 8)")->check(CLI::PositiveNumber);
+      ->check(kPositive);
+  sub->add_option("--kpm-probes", o.kpm_probes, "kpm: random probe vectors (default 8)")->check(kPositive);
   sub->add_flag("--linear", command.linear, "linear DOS bins (default logarithmic)");
   sub->add_option("--omega-min", o.omega_min, "lowest DOS edge (default 1e-3 omega_max, 0 with --linear)");
   sub->add_option("--omega-max", o.omega_max, "highest DOS edge (default sqrt(||D||_inf): above every mode)");
@@ -370,25 +402,25 @@ void add_modes(CLI::App& app, ModesCommand& command) {
                   "at every mode) or none (the DOS only: no counts for alpha)")
       ->check(CLI::IsMember({"bins", "cumulative", "none"}));
   sub->add_option("--bootstrap", o.bootstrap, "cumulative: bootstrap replicates for alpha's error (default 200)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_option("--tol", o.settings.tolerance, "eigensolver relative tolerance (default 1e-10)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   sub->add_option("--max-it", o.settings.max_iterations, "eigensolver iteration limit (default SLEPc's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_flag("--vectors", command.vectors, "write eigenvectors per atom (the --nev modes nearest --target-omega)");
-  sub->add_option("--kn", o.matrix.stiffness, "normal stiffness k_n (default 1)")->check(CLI::PositiveNumber);
+  sub->add_option("--kn", o.matrix.stiffness, "normal stiffness k_n (default 1)")->check(kPositive);
   sub->add_flag("--unstressed", command.unstressed, "drop the (f/r)(I - nn) stress term");
   sub->add_flag("--keep-rattlers", command.keep_rattlers, "keep rattlers in the matrix (their zero modes included)");
   sub->add_option("--zmin", o.matrix.minimum_contacts, "rattlers have fewer contacts (default d + 1)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_option("--masses", command.masses, "unit (the paper's choice, default), dump (mass column) or density")
       ->check(CLI::IsMember({"unit", "dump", "density"}));
   sub->add_option("--density", o.matrix.density, "with --masses density: m = rho * area (volume in 3d)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   sub->add_option("--memory-limit", command.memory_limit_gib, "dense: refuse above this many GiB (default half the RAM)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_option("--auto-dense-dofs", o.auto_dense_dofs, "auto: dense up to this many degrees of freedom (default 2000)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_option("--step", command.steps, "analyse only these timesteps (repeatable)");
   sub->add_option("--export-matrix", command.export_matrix,
                   "also write each frame's dynamical matrix as Matrix Market: PREFIX.<step>.mtx (give the PREFIX)");
@@ -413,11 +445,16 @@ int run_modes(const jamvib::PetscSession& session, ModesCommand& command) {
   o.memory_limit_bytes = command.memory_limit_gib * 1073741824.0;
   o.settings.vectors = command.vectors || o.method == jamvib::ModesMethod::Target;
   if (!command.window.empty()) {
+    if (o.method != jamvib::ModesMethod::Window)
+      throw jamvib::UsageError("--window applies to --method window only (the method is " + command.method + ")");
     o.window_lower = command.window[0];
     o.window_upper = command.window[1];
   } else if (o.method == jamvib::ModesMethod::Window) {
     throw jamvib::UsageError("--method window needs --window omega_a omega_b");
   }
+  if (command.target_given && command.target_given->count() > 0 && o.method != jamvib::ModesMethod::Target &&
+      !o.settings.vectors)
+    throw jamvib::UsageError("--target-omega applies to --method target (or --vectors) only");
   if (!command.alpha_window.empty()) {
     o.alpha_lower = command.alpha_window[0];
     o.alpha_upper = command.alpha_window[1];
@@ -589,9 +626,15 @@ int main(int argc, char** argv) {
   chi_app->add_option("--reference", chi.reference, "dump holding the reference frame (e.g. phi_max)")->required();
   chi_app->add_option("--reference-step", chi.reference_step, "timestep of the reference frame (default: its first)");
   chi_app->add_option("-o,--output", chi.output, "CSV table to write")->required();
-  chi_app->add_option("--cutoff", chi.cutoff, "neighbourhood: closer than this distance");
-  chi_app->add_option("--radius", chi.radius_factor, "neighbourhood: closer than F (r_i + r_j) (default 1.2)");
-  chi_app->add_flag("--contacts", chi.contacts, "neighbourhood: the contacts");
+  CLI::Option* chi_cutoff =
+      chi_app->add_option("--cutoff", chi.cutoff, "neighbourhood: closer than this distance")->check(kPositive);
+  CLI::Option* chi_radius =
+      chi_app->add_option("--radius", chi.radius_factor, "neighbourhood: closer than F (r_i + r_j) (default 1.2)")
+          ->check(kPositive);
+  CLI::Option* chi_contacts = chi_app->add_flag("--contacts", chi.contacts, "neighbourhood: the contacts");
+  chi_cutoff->excludes(chi_radius)->excludes(chi_contacts);
+  chi_radius->excludes(chi_contacts);
+  chi_app->add_flag("--quiet", chi.quiet, "no progress on stderr (chi prints none; accepted as by every subcommand)");
   chi_app->add_option("--per-atom", chi.per_atom, "also write chi per atom: PREFIX.<step>.csv (id, type, x, y, chi)");
   chi_app->add_flag("--current", chi.current, "choose neighbours in the current frame, not the reference");
   chi_app->add_flag("--normalize", chi.options.normalize, "divide chi by the number of neighbours");
@@ -603,11 +646,12 @@ int main(int argc, char** argv) {
   sq_app->add_option("dumps", sq.dumps, "LAMMPS text dumps (plain or .gz, globs allowed)")->required();
   sq_app->add_option("-o,--output", sq.output, "CSV table to write (one row per |q| bin)")->required();
   sq_app->add_option("--step", sq.step, "timestep of the frame (default: the first)");
-  sq_app->add_option("--qmax", sq.q_max, "largest |q| (1/length; default 20/r_L, r_L the largest radius)")->check(CLI::PositiveNumber);
-  sq_app->add_option("--dq", sq.bin_width, "width of the |q| bins (1/length; default 0.05/r_L)")->check(CLI::PositiveNumber);
+  sq_app->add_option("--qmax", sq.q_max, "largest |q| (1/length; default 20/r_L, r_L the largest radius)")->check(kPositive);
+  sq_app->add_option("--dq", sq.bin_width, "width of the |q| bins (1/length; default 0.05/r_L)")->check(kPositive);
   sq_app->add_option("--dim", sq.dimension, "2 or 3 (default: 2 when all z are equal)")->check(CLI::IsMember({0, 2, 3}));
   sq_app->add_option("--large-types", sq.large_types, "atom types of the large species (default 1)");
   sq_app->add_option("--small-types", sq.small_types, "atom types of the small species (default 2)");
+  sq_app->add_flag("--quiet", sq.quiet, "no progress on stderr (sq prints none; accepted as by every subcommand)");
   ModesCommand modes;
   add_modes(app, modes);
   std::string alpha_table, alpha_jamming, alpha_quenched, alpha_law = "power", alpha_output;
@@ -632,7 +676,7 @@ int main(int argc, char** argv) {
                       "pressure extrapolated to zero)");
   jamming->add_option("-o,--output", jamming_output, "JSON file to write (default: stdout only)");
   jamming->add_option("--bin-width", jamming_bin, "average frames in phi bins of this width first (default 0.002; 0: none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
 
   std::vector<std::string> own_args(split.own.rbegin(), split.own.rend() - 1);
   try {
@@ -641,6 +685,12 @@ int main(int argc, char** argv) {
     return app.exit(error);
   }
 
+  // PETSc's own failure here is a traceback from PetscInitialize: check the file first.
+  for (std::size_t k = 0; k + 1 < split.petsc.size(); ++k)
+    if (split.petsc[k] == "-options_file" && !std::ifstream(split.petsc[k + 1])) {
+      std::cerr << "jamvib: -options_file " << split.petsc[k + 1] << ": cannot open the PETSc options file\n";
+      return 1;
+    }
   std::vector<std::string> petsc_storage = split.petsc;
   std::vector<char*> petsc_argv;
   for (std::string& token : petsc_storage) petsc_argv.push_back(token.data());
@@ -657,6 +707,9 @@ int main(int argc, char** argv) {
     if (*chi_app) return run_chi(session, chi);
     if (app.got_subcommand("modes")) return run_modes(session, modes);
     if (*alpha_app) {
+      std::vector<std::string> alpha_inputs{alpha_table, alpha_jamming};
+      if (!alpha_quenched.empty()) alpha_inputs.push_back(alpha_quenched);
+      jamvib::check_output_paths({alpha_output, jamvib::with_extension(alpha_output, ".csv")}, alpha_inputs);
       auto read_json = [](const std::string& path) {
         std::ifstream in(path);
         if (!in) throw jamvib::InputError(path, 0, "cannot open the jamming summary");
@@ -685,9 +738,6 @@ int main(int argc, char** argv) {
           throw jamvib::InputError(alpha_quenched, 0, "no phi_J.phi or phi_uJ.phi");
         choices.push_back({"quenched pressure -> 0", q_j, q_uj});
       }
-      std::vector<std::string> alpha_inputs{alpha_table, alpha_jamming};
-      if (!alpha_quenched.empty()) alpha_inputs.push_back(alpha_quenched);
-      jamvib::check_output_paths({alpha_output, jamvib::with_extension(alpha_output, ".csv")}, alpha_inputs);
       const jamvib::AlphaLaw law = alpha_law == "offset" ? jamvib::AlphaLaw::Offset : jamvib::AlphaLaw::Power;
       const jamvib::CsvTable modes_table = jamvib::read_modes_table(alpha_table);
       const jamvib::AlphaBranches fits = jamvib::fit_alpha_branches(modes_table, phi_j, phi_uj, law);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "jamvib/core/contact_graph.hpp"
@@ -94,4 +95,71 @@ TEST(DumpFrame, MalformedTextIsAnErrorAtItsLine) {
 TEST(Contact, CoincidentCentresAreNoContact) {
   double distance = 1.0, overlap = 1.0;
   EXPECT_FALSE(jamvib::core::in_contact<2>(jamvib::core::Vector<2>(0.0, 0.0), 1.0, 1.0, 0.0, &distance, &overlap));
+}
+
+namespace {
+// A one-atom frame with the given timestep and count lines, type field and box line.
+std::string one_atom(const std::string& step, const std::string& count = "1", const std::string& type = "1",
+                     const std::string& box_x = "0 10") {
+  return "ITEM: TIMESTEP\n" + step + "\nITEM: NUMBER OF ATOMS\n" + count + "\nITEM: BOX BOUNDS pp pp pp\n" + box_x +
+         "\n-5 5\n-0.5 0.5\nITEM: ATOMS id type x y z radius\n1 " + type + " 1.5 2.5 0 0.5\n";
+}
+std::int64_t timestep_of(const std::string& text) {
+  std::istringstream in(text);
+  DumpFrameReader reader(in);
+  DumpFrame frame;
+  reader.next(frame);
+  return frame.timestep;
+}
+}  // namespace
+
+// Integers are integers: no double on the way (2^53 + 1 and INT64_MAX survive), and the
+// whole field must be the number ("1e3", "3.7", "12abc" and a count "1abc" are errors at
+// their line, not 1, 3, 12 and 1); a type beyond int is an error, not wrapped.
+TEST(DumpFrame, IntegersParsedWholeAndExactly) {
+  EXPECT_EQ(timestep_of(one_atom("9007199254740993")), 9007199254740993LL);
+  EXPECT_EQ(timestep_of(one_atom("9223372036854775807")), std::numeric_limits<std::int64_t>::max());
+  EXPECT_EQ(timestep_of(one_atom("  42 ")), 42);
+  for (const char* bad : {"1e3", "3.7", "12abc", "-", "9223372036854775808"}) EXPECT_EQ(error_line(one_atom(bad)), 2) << bad;
+  EXPECT_EQ(error_line(one_atom("0", "1abc")), 4);
+  EXPECT_EQ(error_line(one_atom("0", "1", "4294967298")), 10);
+  EXPECT_EQ(error_line(one_atom("0", "1", "0")), 10);
+}
+
+// Box bounds must be two finite numbers whose difference is finite: ±1e308 overflows the
+// length (it once gave Z = 79 and Q6 = NaN).
+TEST(DumpFrame, BoxBoundsAndLengthMustBeFinite) {
+  EXPECT_EQ(error_line(one_atom("0", "1", "1", "-1e308 1e308")), 6);
+  EXPECT_EQ(error_line(one_atom("0", "1", "1", "0 inf")), 6);
+  EXPECT_EQ(error_line(one_atom("0", "1", "1", "0 10 3")), 6);
+  EXPECT_EQ(error_line(one_atom("0", "1", "1", "0 10x")), 6);
+  EXPECT_EQ(error_line(one_atom("0", "1", "1", "-1e307 1e307")), 0);
+}
+
+// dump_modify units yes writes ITEM: UNITS before the first frame; a z of exactly 0 (2d)
+// does not count as a coordinate written with 0 significant digits.
+TEST(DumpFrame, UnitsItemAndZeroZ) {
+  std::istringstream in("ITEM: UNITS\nlj\nITEM: TIME\n0.5\n" + one_atom("0") + one_atom("100"));
+  DumpFrameReader reader(in);
+  DumpFrame frame;
+  ASSERT_TRUE(reader.next(frame));
+  EXPECT_EQ(frame.time, 0.5);
+  EXPECT_EQ(frame.least_digits, 2);  // 1.5 and 2.5; the z = 0 says nothing
+  ASSERT_TRUE(reader.next(frame));
+  EXPECT_EQ(frame.timestep, 100);
+  EXPECT_FALSE(reader.next(frame));
+}
+
+// A truncated last frame is an error naming its timestep.
+TEST(DumpFrame, TruncatedFrameNamesItsTimestep) {
+  std::istringstream in(one_atom("0") + one_atom("300", "2"));
+  DumpFrameReader reader(in);
+  DumpFrame frame;
+  ASSERT_TRUE(reader.next(frame));
+  try {
+    reader.next(frame);
+    FAIL() << "a frame of 2 atoms with 1 row must be an error";
+  } catch (const DumpFormatError& error) {
+    EXPECT_NE(std::string(error.what()).find("timestep 300"), std::string::npos) << error.what();
+  }
 }

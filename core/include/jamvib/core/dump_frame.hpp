@@ -149,7 +149,9 @@ class DumpFrameReader {
           if (scaled[d]) value = frame.lo[d] + value * (frame.hi[d] - frame.lo[d]);
           if (!std::isfinite(value)) throw DumpFormatError(line_, "non-finite coordinate");
           frame.positions[k][d] = value;
-          if (k < 64) frame.least_digits = std::min(frame.least_digits, significant_digits(fields[axis[d]]));
+          // An exact 0 (z of a 2d run) says nothing about the precision the dump was written with.
+          if (k < 64 && value != 0.0)
+            frame.least_digits = std::min(frame.least_digits, significant_digits(fields[axis[d]]));
         }
         if (type >= 0) {
           const long long value = whole<long long>(fields[type]);
