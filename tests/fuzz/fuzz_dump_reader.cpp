@@ -1,0 +1,38 @@
+// libFuzzer target: the LAMMPS dump parser (core::DumpFrameReader) on arbitrary bytes.
+// Any input must end in frames or a DumpFormatError; anything else (a crash, an ASan or
+// UBSan report, another exception, a frame that breaks the reader's own promises) is a
+// finding. Built with clang by the `fuzz` preset; run by tests/fuzz/run.sh.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+
+#include "jamvib/core/dump_frame.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
+  jamvib::core::DumpFrameReader reader(in);
+  jamvib::core::DumpFrame frame;
+  try {
+    for (int frames = 0; frames < 64 && reader.next(frame); ++frames) {
+      // What the reader promises of every frame it returns.
+      if (frame.ids.size() != frame.positions.size()) std::abort();
+      if (!frame.types.empty() && frame.types.size() != frame.ids.size()) std::abort();
+      if (!frame.radii.empty() && frame.radii.size() != frame.ids.size()) std::abort();
+      for (int d = 0; d < 3; ++d)
+        if (!(frame.hi[d] > frame.lo[d]) || !std::isfinite(frame.hi[d] - frame.lo[d])) std::abort();
+      for (const auto& x : frame.positions)
+        for (double v : x)
+          if (!std::isfinite(v)) std::abort();
+      for (double r : frame.radii)
+        if (!(r > 0.0) || !std::isfinite(r)) std::abort();
+      for (int t : frame.types)
+        if (t < 1) std::abort();
+    }
+  } catch (const jamvib::core::DumpFormatError&) {
+    // the expected refusal of bad text
+  }
+  return 0;
+}
