@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs everything jamvib needs on Debian bookworm: the toolchain, Open MPI, PETSc,
 # SLEPc, Eigen, OpenBLAS (selected as the system BLAS/LAPACK), GoogleTest, the analyzer's
-# libraries, the plotting stack, GNU time (the benchmarks' peak memory), and then the
-# host LAMMPS (cmake/build-lammps.sh).
+# libraries, the plotting stack, GNU time (the benchmarks' peak memory), clang with libFuzzer
+# (the dump-parser fuzz target), and then the host LAMMPS (cmake/build-lammps.sh).
 # Idempotent and quiet when everything is already present. Run as root (or with sudo).
 set -euo pipefail
 
@@ -18,6 +18,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev
   python3-numpy python3-scipy python3-matplotlib
   time
+  clang libclang-rt-14-dev
 )
 
 [ -r /etc/os-release ] || die "cannot read /etc/os-release; this installer targets Debian bookworm"

@@ -9,6 +9,15 @@ if(_jamvib_uid STREQUAL "0")
   list(APPEND JAMVIB_MPIEXEC_FLAGS --allow-run-as-root)
 endif()
 
+# Under JAMVIB_SANITIZE the plugin is instrumented but the host lmp is not: processes that
+# load it need the ASan runtime first in their library list (LD_PRELOAD).
+set(JAMVIB_TEST_ENVIRONMENT "")
+if(JAMVIB_SANITIZE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE _jamvib_libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(JAMVIB_TEST_ENVIRONMENT "LD_PRELOAD=${_jamvib_libasan}")
+endif()
+
 add_library(jamvib_mpi_gtest_main STATIC support/mpi_gtest_main.cpp)
 target_link_libraries(jamvib_mpi_gtest_main PUBLIC GTest::gtest MPI::MPI_CXX)
 
@@ -39,7 +48,7 @@ if(JAMVIB_BUILD_ANALYZER)
     target_compile_definitions(test_analyzer_frames PRIVATE
       JAMVIB_PLUGIN_FILE="$<TARGET_FILE:jamvibplugin>" JAMVIB_LAMMPS_BINARY="${LAMMPS_BINARY}")
     add_dependencies(test_analyzer_frames jamvibplugin)
-    gtest_discover_tests(test_analyzer_frames PROPERTIES LABELS analyzer)
+    gtest_discover_tests(test_analyzer_frames PROPERTIES LABELS analyzer ENVIRONMENT "${JAMVIB_TEST_ENVIRONMENT}")
 
     add_test(NAME analyzer.hostile_inputs
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_hostile_inputs.sh $<TARGET_FILE:jamvib>
@@ -118,7 +127,7 @@ if(JAMVIB_BUILD_PLUGIN)
       JAMVIB_PLUGIN_FILE="$<TARGET_FILE:jamvibplugin>" JAMVIB_LAMMPS_BINARY="${LAMMPS_BINARY}"
       JAMVIB_LAMMPS_LIBRARY="${LAMMPS_LIBRARY}")
     add_dependencies(test_plugin_host jamvibplugin)
-    gtest_discover_tests(test_plugin_host PROPERTIES LABELS plugin)
+    gtest_discover_tests(test_plugin_host PROPERTIES LABELS plugin ENVIRONMENT "${JAMVIB_TEST_ENVIRONMENT}")
   endif()
 endif()
 
@@ -137,3 +146,10 @@ set_tests_properties(toolchain.build_lammps_errors PROPERTIES LABELS toolchain)
 # Benchmarks: built with the project, run by tests/benchmarks/run.sh, never by ctest.
 add_executable(bench_structure_factor benchmarks/bench_structure_factor.cpp)
 target_link_libraries(bench_structure_factor PRIVATE jamvib::core)
+
+# Every test added here (not the discovered GoogleTest cases, set above) gets the
+# sanitizer environment.
+if(JAMVIB_TEST_ENVIRONMENT)
+  get_property(_jamvib_tests DIRECTORY PROPERTY TESTS)
+  set_tests_properties(${_jamvib_tests} PROPERTIES ENVIRONMENT "${JAMVIB_TEST_ENVIRONMENT}")
+endif()
