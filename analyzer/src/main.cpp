@@ -304,24 +304,24 @@ int run_chi(const jamvib::PetscSession& session, ChiCommand& command) {
     steps.push_back(0);
     if (static_cast<int>(k % session.size()) != session.rank()) continue;
     failure.run([&] {
-    const jamvib::NonaffineResult r = jamvib::analyse_nonaffine(reference, frame, command.options);
-    if (!command.per_atom.empty()) {
-      std::string table = frame.dimension == 2 ? "id,type,x,y,chi\n" : "id,type,x,y,z,chi\n";
-      char line[256];
-      for (std::size_t i = 0; i < frame.size(); ++i) {
-        const auto& x = frame.positions[i];
-        if (frame.dimension == 2)
-          std::snprintf(line, sizeof line, "%lld,%d,%.17g,%.17g,%.17g\n", static_cast<long long>(frame.ids[i]), frame.types[i],
-                        x[0], x[1], r.chi[i]);
-        else
-          std::snprintf(line, sizeof line, "%lld,%d,%.17g,%.17g,%.17g,%.17g\n", static_cast<long long>(frame.ids[i]),
-                        frame.types[i], x[0], x[1], x[2], r.chi[i]);
-        table += line;
+      const jamvib::NonaffineResult r = jamvib::analyse_nonaffine(reference, frame, command.options);
+      if (!command.per_atom.empty()) {
+        std::string table = frame.dimension == 2 ? "id,type,x,y,chi\n" : "id,type,x,y,z,chi\n";
+        char line[256];
+        for (std::size_t i = 0; i < frame.size(); ++i) {
+          const auto& x = frame.positions[i];
+          if (frame.dimension == 2)
+            std::snprintf(line, sizeof line, "%lld,%d,%.17g,%.17g,%.17g\n", static_cast<long long>(frame.ids[i]), frame.types[i],
+                          x[0], x[1], r.chi[i]);
+          else
+            std::snprintf(line, sizeof line, "%lld,%d,%.17g,%.17g,%.17g,%.17g\n", static_cast<long long>(frame.ids[i]),
+                          frame.types[i], x[0], x[1], x[2], r.chi[i]);
+          table += line;
+        }
+        jamvib::write_file_atomically(command.per_atom + "." + std::to_string(frame.timestep) + ".csv", table);
       }
-      jamvib::write_file_atomically(command.per_atom + "." + std::to_string(frame.timestep) + ".csv", table);
-    }
-    rows.back() = {0.0, frame.packing_fraction(), r.total, r.large, r.small, r.mean, static_cast<double>(r.invalid)};
-    steps.back() = r.timestep;
+      rows.back() = {0.0, frame.packing_fraction(), r.total, r.large, r.small, r.mean, static_cast<double>(r.invalid)};
+      steps.back() = r.timestep;
     });
   }
   failure.agree(session.comm());
@@ -483,32 +483,32 @@ int run_modes(const jamvib::PetscSession& session, ModesCommand& command) {
     // With frames over ranks this rank works alone until the gather below; otherwise the
     // solve is collective and only the writes are rank 0's own, agreed on per frame.
     failure.run([&] {
-    const auto begin = clock::now();
-    jamvib::ModesOptions frame_options = o;
-    if (!command.export_matrix.empty())
-      frame_options.matrix_market = command.export_matrix + "." + std::to_string(frame.timestep) + ".mtx";
-    const jamvib::ModesResult result = jamvib::analyse_modes(solve_comm, frame, frame_options);
-    const bool writer = by_frames || session.rank() == 0;
-    if (writer) {
-      const std::string stem = command.output + "." + std::to_string(frame.timestep);
-      if (!result.dos.edges.empty()) jamvib::write_file_atomically(stem + ".dos.csv", jamvib::dos_csv(result));
-      if (!result.solution.eigenvalues.empty())
-        jamvib::write_file_atomically(stem + ".eigenvalues.csv", jamvib::eigenvalues_csv(result));
-      if (o.settings.vectors && !result.solution.vectors.empty())
-        jamvib::write_file_atomically(
-            stem + ".modes.csv",
-            jamvib::mode_vectors_csv(result, frame, jamvib::modes_near(result, o.target_omega, o.count)));
-      my_rows += std::to_string(index) + " " + jamvib::modes_table_row(result);
-      my_json += jamvib::modes_json(result) + "\n\x1e";
-      if (!command.quiet) {
-        std::cerr << "modes: step " << frame.timestep << ": " << result.method << ", " << result.dofs << " dofs, "
-                  << result.zero_modes << " zero modes";
-        if (result.alpha.valid) std::cerr << ", alpha = " << result.alpha.alpha << " +- " << result.alpha.error;
-        std::cerr << " (" << std::chrono::duration<double>(clock::now() - begin).count() << " s)\n";
-        for (const std::string& warning : result.warnings) std::cerr << "jamvib: warning: step " << frame.timestep << ": " << warning << '\n';
-        if (!result.message.empty()) std::cerr << "jamvib: step " << frame.timestep << ": " << result.message << '\n';
+      const auto begin = clock::now();
+      jamvib::ModesOptions frame_options = o;
+      if (!command.export_matrix.empty())
+        frame_options.matrix_market = command.export_matrix + "." + std::to_string(frame.timestep) + ".mtx";
+      const jamvib::ModesResult result = jamvib::analyse_modes(solve_comm, frame, frame_options);
+      const bool writer = by_frames || session.rank() == 0;
+      if (writer) {
+        const std::string stem = command.output + "." + std::to_string(frame.timestep);
+        if (!result.dos.edges.empty()) jamvib::write_file_atomically(stem + ".dos.csv", jamvib::dos_csv(result));
+        if (!result.solution.eigenvalues.empty())
+          jamvib::write_file_atomically(stem + ".eigenvalues.csv", jamvib::eigenvalues_csv(result));
+        if (o.settings.vectors && !result.solution.vectors.empty())
+          jamvib::write_file_atomically(
+              stem + ".modes.csv",
+              jamvib::mode_vectors_csv(result, frame, jamvib::modes_near(result, o.target_omega, o.count)));
+        my_rows += std::to_string(index) + " " + jamvib::modes_table_row(result);
+        my_json += jamvib::modes_json(result) + "\n\x1e";
+        if (!command.quiet) {
+          std::cerr << "modes: step " << frame.timestep << ": " << result.method << ", " << result.dofs << " dofs, "
+                    << result.zero_modes << " zero modes";
+          if (result.alpha.valid) std::cerr << ", alpha = " << result.alpha.alpha << " +- " << result.alpha.error;
+          std::cerr << " (" << std::chrono::duration<double>(clock::now() - begin).count() << " s)\n";
+          for (const std::string& warning : result.warnings) std::cerr << "jamvib: warning: step " << frame.timestep << ": " << warning << '\n';
+          if (!result.message.empty()) std::cerr << "jamvib: step " << frame.timestep << ": " << result.message << '\n';
+        }
       }
-    }
     });
     if (!by_frames) failure.agree(session.comm());
   }
