@@ -95,7 +95,7 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
     update_every(0), next_update(0), neighbors_in_reference(true), normalize(false),
     min_neighbors(domain->dimension), species(lmp), store(nullptr), box_store(nullptr), list(nullptr),
     list_cutoff(0.0), built_cutoff(0.0), init_radius(0.0), built_radius(0.0), nmax(0), output(nullptr),
-    reference(nullptr), warned_run(-1)
+    reference(nullptr), warned_run(-1), warned_unreferenced(-1)
 {
   const std::string style = "Compute nonaffine/atom";
   if (narg < 4) utils::missing_cmd_args(FLERR, "compute nonaffine/atom", error);
@@ -366,13 +366,26 @@ void ComputeNonaffineAtom::load_reference()
     if (any) error->all(FLERR, "Compute nonaffine/atom: atoms were added that the reference file does not have");
     return;
   }
-  int missing = 0, any = 0;
+  // A row whose id slot is not the atom's id belongs to an atom the reference does not know:
+  // its reference is NaN ("none"), which the fit and the lost-neighbour count leave out.
+  bigint missing = 0, any = 0;
   for (int i = 0; i < nlocal; i++) {
-    for (int d = 0; d < 3; d++) reference[i][d] = store->astore[i][d];
-    if (store->astore[i][3] != static_cast<double>(atom->tag[i])) missing = 1;
+    const bool known = store->astore[i][3] == static_cast<double>(atom->tag[i]);
+    for (int d = 0; d < 3; d++) reference[i][d] = known ? store->astore[i][d] : std::nan("");
+    if (!known) missing++;
   }
-  MPI_Allreduce(&missing, &any, 1, MPI_INT, MPI_MAX, world);
-  if (any) {
+  MPI_Allreduce(&missing, &any, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (any && reference_mode == Reference::Update) {
+    // Atoms inserted (fix pour, create_atoms) or renumbered since the last update get a
+    // reference at the next one; until then they are invalid.
+    if (comm->me == 0 && warned_unreferenced != update->firststep)
+      error->warning(FLERR,
+                     "Compute nonaffine/atom {}: {} atoms have no reference yet (inserted, or ids renumbered, since "
+                     "the reference was taken); they are invalid until the reference is next updated (step {}). "
+                     "Reported once per run",
+                     id, any, next_update);
+    warned_unreferenced = update->firststep;
+  } else if (any) {
     const bigint then = static_cast<bigint>(box_store->vstore[11]);
     if (atom->natoms > then)
       error->all(FLERR,
@@ -520,11 +533,12 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension()
     const int i = list->ilist[ii];
     double *row = output[i];
     if (!(mask[i] & groupbit)) continue;
+    if (std::isnan(reference[i][0])) continue;    // no reference yet (reference update): invalid
     fitter.clear();
     const int *neighbors = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = neighbors[jj] & NEIGHMASK;
-      if (!(mask[j] & groupbit)) continue;
+      if (!(mask[j] & groupbit) || std::isnan(reference[j][0])) continue;
       double r[3], d[3];
       for (int k = 0; k < 3; k++) {
         r[k] = reference[j][k] - reference[i][k];
@@ -602,7 +616,7 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search)
   std::vector<double> drift(nlocal, 0.0);
   double drift_local = 0.0, drift_max = 0.0;
   for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
+    if (!(mask[i] & groupbit) || std::isnan(reference[i][0])) continue;
     Eigen::Vector3d offset = Eigen::Vector3d::Zero();
     for (int d = 0; d < Dim; d++) offset[d] = reference[i][d] - lo_ref[d];
     const Eigen::Vector3d affine = map * offset;
@@ -616,7 +630,7 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search)
 
   std::vector<int> at_risk;
   for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
+    if (!(mask[i] & groupbit) || std::isnan(reference[i][0])) continue;
     const double limit = region == Region::Cutoff ? region_value
         : (region == Region::Radius ? region_value : 1.0) * (atom->radius[i] + radius_max);
     if (norm * limit + drift[i] + drift_max + allowance >= search) at_risk.push_back(i);
@@ -630,7 +644,7 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search)
   std::vector<double> mine;
   std::vector<int> table_index(nlocal, -1);
   for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
+    if (!(mask[i] & groupbit) || std::isnan(reference[i][0])) continue;    // not in anyone's reference neighbourhood
     table_index[i] = static_cast<int>(mine.size() / stride);
     for (int d = 0; d < 3; d++) mine.push_back(reference[i][d]);
     mine.push_back(atom->radius_flag ? atom->radius[i] : 0.0);

@@ -66,6 +66,7 @@ class ComputeNonaffineAtom : public Compute {
   std::vector<double> found;      // per local atom: reference neighbours found in the list
   double totals[7];               // local sums of the last pass
   bigint warned_run;              // update->firststep of the run lost neighbours were reported in
+  bigint warned_unreferenced;     // ... atoms without a reference (reference update) were
 
   void bind_stores();
   const double *reference_box() const;

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "atom.h"
+#include "lammps.h"
 #include "lammps_fixture.h"
 
 using jamvib_test::error_of;
@@ -229,22 +231,36 @@ TEST(Workflows, ErrorsNameTheirRealCause) {
     EXPECT_NE(message.find("renumbered"), std::string::npos) << message;
     EXPECT_EQ(message.find("added"), std::string::npos) << message;
   }
-  {  // atoms inserted during the run (the neighbourhood's reach grows with them): the
-     // message says so, and a reference taken after insertion works
-    LammpsInstance lammps;
-    lammps.load_plugin();
-    lammps.commands({"units lj", "dimension 3", "atom_style sphere", "atom_modify map array", "boundary p p p",
-                     "comm_modify vel yes", "region box block 0 8 0 8 0 8", "create_box 1 box"});
-    lammps.commands(kGranularPair);
-    lammps.commands({"compute na all nonaffine/atom contacts reference update 50", "region slab block 1 7 1 7 4 7",
-                     "fix gravity all gravity 1.0 vector 0 0 -1",
-                     "fix pour all pour 40 1 4767548 diam one 1.0 region slab", "fix integrate all nve/sphere",
-                     "timestep 0.005",
-                     "thermo_style custom step atoms c_na[1]", "thermo 50"});
-    const std::string message = error_of(lammps, "run 100");
-    EXPECT_NE(message.find("atoms were added"), std::string::npos) << message;
-    EXPECT_EQ(message.find("box has"), std::string::npos) << message;
+}
+
+// Defect 4, with fix pour: atoms inserted during a run under `reference update N` are
+// invalid until the next update (one warning), then get χ; the neighbourhood's reach grows
+// with them without any false "the box has grown" error.
+TEST(Workflows, InsertedAtomsWaitForTheNextReferenceUpdate) {
+  const std::string log = jamvib_test::scratch_file("pour.log");
+  auto lammps = std::make_unique<LammpsInstance>(log);
+  lammps->load_plugin();
+  lammps->commands({"units lj", "dimension 3", "atom_style sphere", "atom_modify map array", "boundary p p p",
+                    "comm_modify vel yes cutoff 3.5", "region box block 0 8 0 8 0 8", "create_box 1 box"});
+  lammps->commands(kGranularPair);
+  lammps->commands({"compute na all nonaffine/atom radius 3.0 reference update 50", "region slab block 1 7 1 7 4 7",
+                    "fix gravity all gravity 1.0 vector 0 0 -1",
+                    "fix pour all pour 40 1 4767548 diam one 1.0 region slab", "fix integrate all nve/sphere",
+                    "timestep 0.005", "thermo_style custom step atoms c_na[5]", "thermo 50", "run 50"});
+  const double atoms = static_cast<double>(lammps->lmp()->atom->natoms);
+  ASSERT_GT(atoms, 0.0) << "fix pour inserted atoms";
+  EXPECT_EQ(lammps->compute_vector("na", 4), atoms) << "at step 50 none has a reference yet";
+  EXPECT_EQ(lammps->compute_vector("na", 0), 0.0);
+  lammps->command("run 50");
+  EXPECT_LT(lammps->compute_vector("na", 4), atoms) << "after the update at step 50 they have one";
+  EXPECT_GT(lammps->compute_vector("na", 0), 0.0) << "and they fell: chi > 0";
+  lammps.reset();
+  jamvib_test::barrier();
+  if (jamvib_test::mpi_rank() == 0) {
+    EXPECT_TRUE(log_contains(log, "have no reference yet"));
+    EXPECT_FALSE(log_contains(log, "box has"));
   }
+  jamvib_test::remove_scratch(log);
 }
 
 // Defect 5: a reference written by dump custom/gz equals the plain one.
