@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A bounded fuzz run of the dump parser: builds the `fuzz` preset (clang, libFuzzer, ASan,
-# UBSan), seeds a corpus from tests/fuzz/seeds, fuzzes for SECONDS (default 60) and prints
+# UBSan), seeds a corpus from tests/fuzz/seeds (and the suite's LAMMPS dumps when built), fuzzes for SECONDS (default 60) and prints
 # the corpus size and executions per second. Exits non-zero when libFuzzer finds a crash,
 # a sanitizer report or a leak; the reproducer is left in build-fuzz/findings/.
 #   tests/fuzz/run.sh [SECONDS]
@@ -14,6 +14,8 @@ cmake --build --preset fuzz -j "$(nproc)" >/dev/null
 corpus=build-fuzz/corpus findings=build-fuzz/findings
 mkdir -p "$corpus" "$findings"
 cp tests/fuzz/seeds/* "$corpus/"
+# The test suite's own LAMMPS dumps, when a build has made them (read up to -max_len).
+for dump in $(ls build/tests/packings/*.dump 2>/dev/null | head -4); do cp "$dump" "$corpus/packing.$(basename "$dump")"; done
 log=build-fuzz/fuzz.log
 status=0
 ASAN_OPTIONS=detect_leaks=1 build-fuzz/tests/fuzz/fuzz_dump_reader "$corpus" -dict=tests/fuzz/dump.dict \
