@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # A bounded fuzz run of the dump parser: builds the `fuzz` preset (clang, libFuzzer, ASan,
 # UBSan), seeds a corpus from tests/fuzz/seeds (and the suite's LAMMPS dumps when built),
-# fuzzes for SECONDS (default 60) and prints the corpus size and executions per second. Exits non-zero when libFuzzer finds a crash,
-# a sanitizer report or a leak; the reproducer is left in build-fuzz/findings/.
+# fuzzes for SECONDS (default 60) and prints the corpus size and executions per second.
+# Exits non-zero when libFuzzer finds a crash, a sanitizer report or a leak; the
+# reproducer is left in build-fuzz/findings/.
 #   tests/fuzz/run.sh [SECONDS]
 set -euo pipefail
 seconds=${1:-60}
