@@ -112,11 +112,15 @@ void ComputeContactOrderAtom::check_reach()
   MPI_Allreduce(&local_max, &global_max, 1, MPI_DOUBLE, MPI_MAX, world);
   const double reach = 2.0 * global_max + contact_skin;
   const double ghost = comm->get_comm_cutoff();
-  if (reach > neighbor->cutneighmax || reach > ghost)
+  // Pairs have come closer by up to the skin since ghosts were chosen: ghosts must reach
+  // the contacts plus the skin (with contact/skin 0 a granular pair cutoff does exactly).
+  const double slack = 1e-12 * std::max(1.0, ghost);
+  if (reach > neighbor->cutneighmax + slack || reach + neighbor->skin > ghost + slack)
     error->all(FLERR,
                "Compute contactorder/atom: contacts reach 2 r_max + contact/skin = {:.6g}, but neighbor lists "
-               "reach {:.6g} (pair cutoff + skin) and ghost atoms {:.6g}; raise the pair cutoff or comm_modify cutoff",
-               reach, neighbor->cutneighmax, ghost);
+               "reach {:.6g} (pair cutoff + skin) and ghost atoms {:.6g}, which must cover the contacts plus the "
+               "skin {:.6g}; raise the pair cutoff or set comm_modify cutoff {:.6g}",
+               reach, neighbor->cutneighmax, ghost, neighbor->skin, reach + neighbor->skin);
 }
 
 void ComputeContactOrderAtom::compute_peratom()

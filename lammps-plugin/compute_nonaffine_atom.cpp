@@ -235,7 +235,7 @@ void ComputeNonaffineAtom::bind_stores()
   if (box_store->nrow < kBoxSlots)
     error->all(FLERR,
                "Compute nonaffine/atom {}: the reference box restored from the restart file has {} entries, not {} "
-               "(written by an older jamvib); take a new reference",
+               "(written by an older jamvib); define the compute with another ID to take a new reference",
                id, box_store->nrow, kBoxSlots);
 }
 
@@ -262,6 +262,8 @@ void ComputeNonaffineAtom::read_reference_file(const std::string &path)
         if (!reader.next(frame))
           status = 1, message = "reference file " + path + " holds no frame" +
                                 (file.compressed() ? " (is it a complete compressed file?)" : "");
+        else if (!file.finish())    // a cut or corrupt stream can still end in a parsable frame
+          status = 1, message = "reference file " + path + ": the decompressor reports a corrupt or truncated file";
       } catch (const core::DumpFormatError &failure) {
         status = 1;
         message = "reference file " + path + ":" + failure.what();
@@ -442,7 +444,11 @@ void ComputeNonaffineAtom::init()
   // neighbour beyond it is counted as lost (see count_lost), never dropped silently.
   init_radius = largest_radius();
   const double need = reach() * (neighbors_in_reference ? stretch() : 1.0);
-  const double ghost = jamvib_support::ghost_cutoff_at_init(lmp);
+  // Ghosts are chosen when atoms are last exchanged; pairs have come closer by up to the
+  // skin since (the reneighbouring criterion), so an occasional list is complete only to
+  // the ghost cutoff minus the skin (as compute rdf requires cutoff + skin <= ghost cutoff).
+  const double ghost = jamvib_support::ghost_cutoff_at_init(lmp) - neighbor->skin;
+  const double slack = 1e-12 * std::max(1.0, ghost);    // the stretch's SVD rounding
   double half = std::numeric_limits<double>::infinity();
   for (int d = 0; d < domain->dimension; d++)
     if (domain->periodicity[d]) half = std::min(half, 0.5 * domain->prd[d]);
@@ -451,16 +457,16 @@ void ComputeNonaffineAtom::init()
                "Compute nonaffine/atom: the neighbourhood reaches {:.6g}, at least half the box length {:.6g}; "
                "periodic images would be counted twice (use a smaller neighbourhood or a larger box)",
                need, 2.0 * half);
-  if (need > ghost)
+  if (need > ghost + slack)
     error->all(FLERR,
                "Compute nonaffine/atom: the neighbourhood needs a neighbor search to {:.6g}{} but ghost atoms will "
-               "reach only {:.6g} (the largest pair cutoff + neighbor skin, or comm_modify cutoff); set "
-               "comm_modify cutoff {:.6g} or more",
+               "reach only {:.6g} (the largest pair cutoff + neighbor skin, or comm_modify cutoff) and a search is "
+               "complete to that minus the skin {:.6g}; set comm_modify cutoff {:.6g} or more",
                need, neighbors_in_reference ? fmt::format(" (reach {:.6g} stretched by the box by {:.6g})", reach(),
                                                           stretch())
                                             : "",
-               ghost, need);
-  list_cutoff = std::max(need, std::min(ghost, kImageSafety * half));
+               ghost + neighbor->skin, neighbor->skin, need + neighbor->skin);
+  list_cutoff = std::max(std::min(need, ghost), std::min(ghost, kImageSafety * half));
   neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL)->set_cutoff(list_cutoff);
 }
 
@@ -488,7 +494,7 @@ void ComputeNonaffineAtom::compute_peratom()
   const double radius_now = largest_radius();
   const double box_factor = neighbors_in_reference ? stretch() : 1.0;
   const double need = reach() * box_factor;
-  if (need > built_cutoff) {
+  if (need > built_cutoff * (1.0 + 1e-12)) {
     const std::string cause = region != Region::Cutoff && radius_now > built_radius
         ? fmt::format("the largest radius is {:.6g} now, {:.6g} when the run began (atoms inserted or grown)",
                       radius_now, built_radius)
@@ -496,7 +502,7 @@ void ComputeNonaffineAtom::compute_peratom()
     error->all(FLERR,
                "Compute nonaffine/atom: the neighbourhood now reaches {:.6g} ({}), beyond the neighbor search of "
                "{:.6g} set up when the run (or rerun) began; set comm_modify cutoff {:.6g} or more",
-               need, cause, built_cutoff, need);
+               need, cause, built_cutoff, need + neighbor->skin);
   }
   for (int d = 0; d < domain->dimension; d++)
     if (domain->periodicity[d] && built_cutoff >= 0.5 * domain->prd[d])
@@ -527,6 +533,7 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension()
 
   core::NonaffineFitter<Dim> fitter;
   const int columns = size_peratom_cols;
+  const double search_squared = built_cutoff * built_cutoff;
   for (int i = 0; i < nlocal; i++) std::fill(output[i], output[i] + columns, 0.0);
   found.assign(nlocal, 0.0);
   for (int ii = 0; ii < list->inum; ii++) {
@@ -546,6 +553,10 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension()
       }
       if (Dim == 2) r[2] = d[2] = 0.0;
       minimum_image(box, periodic, r);
+      // The list may hold pairs beyond the search (LAMMPS widens a short custom cutoff to
+      // the pair list's); only those within it are there on every rank and after any
+      // history of exchanges, so only those count as found.
+      if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > search_squared) continue;
       const double *chosen = neighbors_in_reference ? r : d;
       const double distance_squared = chosen[0] * chosen[0] + chosen[1] * chosen[1] + chosen[2] * chosen[2];
       const double limit = limit_of(i, j);
@@ -714,7 +725,7 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search)
     for (int d = 0; d < Dim; d++)
       if (periodic[d]) half = std::min(half, 0.5 * domain->prd[d]);
     const std::string remedy = farthest_all < kImageSafety * half
-        ? fmt::format("comm_modify cutoff {:.6g} would find them all", farthest_all * (1.0 + 1e-6))
+        ? fmt::format("comm_modify cutoff {:.6g} would find them all", farthest_all * (1.0 + 1e-6) + neighbor->skin)
         : std::string("some are farther than half the box: take a more recent reference");
     if (comm->me == 0)
       error->warning(FLERR,

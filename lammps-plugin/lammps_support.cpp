@@ -52,6 +52,16 @@ InputFile::~InputFile()
     fclose(file);
 }
 
+bool InputFile::finish()
+{
+  if (!file) return true;
+  while (fread(buffer, 1, sizeof buffer, file) > 0) {
+  }
+  const int status = piped ? platform::pclose(file) : fclose(file);
+  file = nullptr;
+  return status == 0;
+}
+
 InputFile::int_type InputFile::underflow()
 {
   if (!file) return traits_type::eof();

@@ -43,6 +43,9 @@ class InputFile : public std::streambuf {
   InputFile &operator=(const InputFile &) = delete;
   bool is_open() const { return file != nullptr; }
   bool compressed() const { return piped; }
+  // Reads to the end and closes: false when the decompressor exited with an error (a
+  // truncated or corrupt compressed file), true for plain files.
+  bool finish();
 
  protected:
   int_type underflow() override;

@@ -209,17 +209,24 @@ void write_matrix_market(Mat matrix, const std::string& path) {
   const GatheredMatrix gathered = gather_matrix(matrix);
   int rank = 0;
   MPI_Comm_rank(communicator(matrix), &rank);
-  if (rank != 0) return;
-  std::string text = "%%MatrixMarket matrix coordinate real general\n% jamvib dynamical matrix\n";
-  char line[96];
-  std::snprintf(line, sizeof line, "%lld %lld %zu\n", static_cast<long long>(gathered.size),
-                static_cast<long long>(gathered.size), gathered.values.size());
-  text += line;
-  for (std::size_t k = 0; k < gathered.values.size(); ++k) {
-    std::snprintf(line, sizeof line, "%lld %lld %.17g\n", gathered.rows[k] + 1, gathered.columns[k] + 1, gathered.values[k]);
-    text += line;
-  }
-  write_file_atomically(path, text);
+  // Only rank 0 writes, the others go on to the collective solve: its failure is agreed on
+  // here, or they would wait for it there.
+  RankFailure failure;
+  if (rank == 0)
+    failure.run([&] {
+      std::string text = "%%MatrixMarket matrix coordinate real general\n% jamvib dynamical matrix\n";
+      char line[96];
+      std::snprintf(line, sizeof line, "%lld %lld %zu\n", static_cast<long long>(gathered.size),
+                    static_cast<long long>(gathered.size), gathered.values.size());
+      text += line;
+      for (std::size_t k = 0; k < gathered.values.size(); ++k) {
+        std::snprintf(line, sizeof line, "%lld %lld %.17g\n", gathered.rows[k] + 1, gathered.columns[k] + 1,
+                      gathered.values[k]);
+        text += line;
+      }
+      write_file_atomically(path, text);
+    });
+  failure.agree(communicator(matrix));
 }
 
 EigenSolution solve_dense(Mat matrix, const DenseRequest& request) {
@@ -228,7 +235,9 @@ EigenSolution solve_dense(Mat matrix, const DenseRequest& request) {
   EigenSolution solution;
   solution.method = "dense";
   solution.matrix_norm = infinity_norm(matrix);
-  const double limit = request.memory_limit_bytes > 0.0 ? request.memory_limit_bytes : 0.5 * physical_memory_bytes();
+  // Half the RAM of the smallest node: every rank must come to the same verdict.
+  double limit = request.memory_limit_bytes > 0.0 ? request.memory_limit_bytes : 0.5 * physical_memory_bytes();
+  MPI_Allreduce(MPI_IN_PLACE, &limit, 1, MPI_DOUBLE, MPI_MIN, communicator(matrix));
   const double needed = dense_memory_bytes(n, request.vectors);
   if (limit > 0.0 && needed > limit)
     throw UsageError("dense eigenvalues: " + std::to_string(n) + " degrees of freedom need " +
@@ -243,7 +252,8 @@ EigenSolution solve_dense(Mat matrix, const DenseRequest& request) {
   const std::size_t total = gathered.values.size();
   solution.eigenvalues.assign(static_cast<std::size_t>(n), 0.0);
   int info = 0;
-  if (rank == 0 && n > 0) {
+  RankFailure failure;  // rank 0 works alone (an allocation may fail there only)
+  if (rank == 0 && n > 0) failure.run([&] {
     const int size = static_cast<int>(n);
     std::vector<double> a(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0.0);
     for (std::size_t k = 0; k < total; ++k)
@@ -283,7 +293,8 @@ EigenSolution solve_dense(Mat matrix, const DenseRequest& request) {
           solution.orthogonality_loss = std::max(solution.orthogonality_loss, std::abs(dot - (s == j ? 1.0 : 0.0)));
         }
     }
-  }
+  });
+  failure.agree(comm);
   MPI_Bcast(&info, 1, MPI_INT, 0, comm);
   if (info != 0) throw UsageError("dense eigenvalues: LAPACK dsyevd failed with info = " + std::to_string(info));
   MPI_Bcast(solution.eigenvalues.data(), static_cast<int>(n), MPI_DOUBLE, 0, comm);

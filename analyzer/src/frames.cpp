@@ -72,20 +72,25 @@ std::vector<std::string> expand(const std::vector<std::string>& patterns) {
       files.push_back(pattern);
       continue;
     }
-    glob_t matches{};
-    int status = glob(pattern.c_str(), 0, nullptr, &matches);
+    // A folder that exists as written is taken literally, glob characters and all
+    // (runs/a[1]/cycle.*.dump); only the name is then a pattern.
+    std::string effective = pattern;
     const auto slash = pattern.rfind('/');
-    if (status == GLOB_NOMATCH && slash != std::string::npos) {
-      // The folder may hold glob characters itself (runs/a[1]/cycle.*.dump): take it literally.
-      std::string literal;
-      for (char c : pattern.substr(0, slash)) {
-        if (c == '[' || c == ']' || c == '*' || c == '?' || c == '\\') literal += '\\';
-        literal += c;
+    if (slash != std::string::npos && slash > 0) {
+      const std::string folder = pattern.substr(0, slash);
+      struct stat folder_info{};
+      if (folder.find_first_of("[]*?") != std::string::npos && stat(folder.c_str(), &folder_info) == 0 &&
+          S_ISDIR(folder_info.st_mode)) {
+        effective.clear();
+        for (char c : folder) {
+          if (c == '[' || c == ']' || c == '*' || c == '?' || c == '\\') effective += '\\';
+          effective += c;
+        }
+        effective += pattern.substr(slash);
       }
-      globfree(&matches);
-      matches = glob_t{};
-      status = glob((literal + pattern.substr(slash)).c_str(), 0, nullptr, &matches);
     }
+    glob_t matches{};
+    const int status = glob(effective.c_str(), 0, nullptr, &matches);
     if (status == 0) {
       for (std::size_t k = 0; k < matches.gl_pathc; ++k) files.emplace_back(matches.gl_pathv[k]);
     }

@@ -84,7 +84,7 @@ TEST(ComputeContactOrder, SquareLatticeHasNoSixfoldOrder) {
 TEST(ComputeContactOrder, BarelyApartLatticeHasNoContacts) {
   LammpsInstance lammps;
   lammps.load_plugin();
-  lattice(lammps, "hex", 2.0 * (1.0 + 1e-9));
+  lattice(lammps, "hex", 2.0 * (1.0 + 1e-9), "comm_modify cutoff 2.4");  // contacts + skin + the contact skin
   lammps.commands({"compute co all contactorder/atom", "compute skin all contactorder/atom contact/skin 1e-6",
                    "run 0"});
   const std::vector<double> values = lammps.per_atom("c_co", NCOLUMNS), skin = lammps.per_atom("c_skin", NCOLUMNS);

@@ -119,7 +119,7 @@ TEST(Workflows, DeformingRunEqualsRerunAtEveryOutputStep) {
 
 // Defect 2: a triangular lattice (a = 2) sheared by u_x = A sin(2π y / L_y), A = 3.5: adjacent rows move
 // apart by up to 2A sin(π√3 a / L_y), so near the largest gradient some reference neighbours (|r| < 2.5) end beyond the
-// search, which reaches the ghost cutoff (comm_modify cutoff 3). The lost column must
+// search, which reaches the ghost cutoff (comm_modify cutoff 3) minus the skin. The lost column must
 // equal an independent count from the reference and current positions, those atoms are
 // invalid with χ = 0, vector entry 6 counts them and the log warns once.
 TEST(Workflows, ChiCountsReferenceNeighboursBeyondTheSearchAsLost) {
@@ -127,11 +127,12 @@ TEST(Workflows, ChiCountsReferenceNeighboursBeyondTheSearchAsLost) {
   auto lammps_owner = std::make_unique<LammpsInstance>(log);
   LammpsInstance& lammps = *lammps_owner;
   lammps.load_plugin();
-  const double a = 2.0, search = 3.0, limit = 2.5, amplitude = 3.5;
+  // The search is complete to the ghost cutoff minus the skin: 3.0 - 0.3.
+  const double a = 2.0, ghost = 3.0, search = 2.7, limit = 2.5, amplitude = 3.5;
   lammps.commands({"units lj", "dimension 2", "atom_style sphere", "atom_modify map array", "boundary p p p",
                    "lattice hex " + std::to_string(2.0 / (std::sqrt(3.0) * a * a)), "region box block 0 8 0 6 -0.5 0.5",
                    "create_box 1 box", "create_atoms 1 box", "pair_style zero 2.6", "pair_coeff * *",
-                   "neighbor 0.3 bin", "comm_modify cutoff " + std::to_string(search),
+                   "neighbor 0.3 bin", "comm_modify cutoff " + std::to_string(ghost),
                    "compute na all nonaffine/atom cutoff " + std::to_string(limit) + " reference now"});
   const std::vector<double> x0 = lammps.gather("x", 3);
   const double L[2] = {lammps.box_length(0), lammps.box_length(1)};
@@ -207,8 +208,67 @@ TEST(Workflows, NonaffineWorksOnAFirstRunWithThePairGhostCutoff) {
     lammps.command("compute na all nonaffine/atom cutoff 3.0 reference now neighbors current");
     const std::string message = error_of(lammps, "run 0");
     EXPECT_NE(message.find("reach only 2.8"), std::string::npos) << message;
-    EXPECT_NE(message.find("comm_modify cutoff 3 "), std::string::npos) << message;
+    EXPECT_NE(message.find("comm_modify cutoff 3.3 "), std::string::npos) << message;  // 3.0 + the skin
   }
+}
+
+// An occasional list is complete only to the ghost cutoff minus the skin (atoms move up to
+// the skin between reneighbourings). A hot WCA fluid on several ranks with neighbours in
+// the current frame near that limit: the neighbour counts of the run must equal rerun's at
+// every output step, and a neighbourhood that the skin would cut is refused at init.
+TEST(Workflows, CurrentNeighboursNearTheGhostCutoffEqualRerun) {
+  const std::string frames = jamvib_test::scratch_file("wca-frames.dump");
+  auto fluid = [](LammpsInstance& lammps) {
+    lammps.commands({"units lj", "dimension 2", "atom_style atomic", "atom_modify map array", "boundary p p p",
+                     "region box block 0 24 0 24 -0.5 0.5", "create_box 1 box", "create_atoms 1 random 400 551 NULL",
+                     "mass 1 1.0", "pair_style lj/cut 1.122462", "pair_coeff * * 1.0 1.0", "pair_modify shift yes",
+                     "neighbor 0.3 bin"});
+  };
+  {
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    fluid(lammps);
+    lammps.command("compute na all nonaffine/atom cutoff 1.4 reference now neighbors current");
+    const std::string message = error_of(lammps, "run 0");
+    EXPECT_NE(message.find("comm_modify cutoff 1.7 "), std::string::npos) << message;
+  }
+  const int outputs = 25, every = 7;
+  std::vector<std::vector<double>> live;
+  {
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    fluid(lammps);
+    lammps.commands({"comm_modify cutoff 1.7", "minimize 0 0 100 1000", "velocity all create 2.0 87287 loop geom",
+                     "fix integrate all nve", "fix flat all enforce2d", "timestep 0.002",
+                     "compute na all nonaffine/atom cutoff 1.4 reference now neighbors current"});
+    for (int k = 0; k < outputs; ++k) {
+      lammps.command("run " + std::to_string(every));
+      live.push_back(lammps.per_atom("c_na", kChi2d));
+      lammps.command("write_dump all custom " + frames + " id type x y modify format float %.17g" +
+                     (k > 0 ? " append yes" : ""));
+    }
+  }
+  jamvib_test::barrier();
+  LammpsInstance replay;
+  replay.load_plugin();
+  fluid(replay);
+  replay.commands({"comm_modify cutoff 1.7", "compute na all nonaffine/atom cutoff 1.4 reference now neighbors current"});
+  const std::vector<std::string> steps = [&] {
+    std::vector<std::string> list;
+    std::ifstream in(frames);
+    for (std::string line; std::getline(in, line);)
+      if (line == "ITEM: TIMESTEP" && std::getline(in, line)) list.push_back(line);
+    return list;
+  }();
+  ASSERT_EQ(static_cast<int>(steps.size()), outputs);
+  for (int k = 0; k < outputs; ++k) {
+    replay.command("rerun " + frames + " first " + steps[k] + " last " + steps[k] + " dump x y box yes");
+    const std::vector<double> again = replay.per_atom("c_na", kChi2d);
+    int differ = 0;
+    for (size_t i = 7; i < again.size(); i += kChi2d) differ += again[i] != live[k][i];
+    EXPECT_EQ(differ, 0) << "neighbour counts at step " << steps[k];
+  }
+  jamvib_test::remove_scratch(frames);
 }
 
 // Defect 4: errors name their real cause.

@@ -117,7 +117,7 @@ class CellList {
       double s = (x[d] - box_.lo[d]) / box_.length[d];
       if (box_.periodic[d]) s -= std::floor(s);
       const double scaled = s * cells_[d];
-      c[d] = scaled < 0.0 ? 0 : scaled >= cells_[d] - 1 ? cells_[d] - 1 : static_cast<int>(scaled);  // NaN-safe
+      c[d] = !(scaled >= 0.0) ? 0 : scaled >= cells_[d] - 1 ? cells_[d] - 1 : static_cast<int>(scaled);  // NaN: cell 0
       index = index * static_cast<std::size_t>(cells_[d]) + static_cast<std::size_t>(c[d]);
     }
     return index;
