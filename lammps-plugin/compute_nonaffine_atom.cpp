@@ -266,7 +266,10 @@ void ComputeNonaffineAtom::read_reference_file(const std::string &path)
           status = 1, message = "reference file " + path + ": the decompressor reports a corrupt or truncated file";
       } catch (const core::DumpFormatError &failure) {
         status = 1;
-        message = "reference file " + path + ":" + failure.what();
+        // Text cut by a broken compressed stream reads as malformed: name the real cause.
+        message = file.compressed() && !file.finish()
+            ? "reference file " + path + ": the decompressor reports a corrupt or truncated file"
+            : "reference file " + path + ":" + failure.what();
       } catch (const std::exception &failure) {    // never leave rank 0 alone with the others in MPI_Bcast
         status = 1;
         message = "reference file " + path + ": " + failure.what();

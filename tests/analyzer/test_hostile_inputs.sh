@@ -135,5 +135,11 @@ flock -n 8 || fail "cannot take the test's own lock"
 expect_error "main.sh into a folder in use" "another main.sh is running" -- \
   bash "$main_sh" --build "$build_dir" --out busy --n 20
 exec 8>&-
+# Rank 0 alone writes the exported matrix, before the collective solve: its failure too.
+for ranks in 2 3; do
+  expect_error "modes --export-matrix into a missing folder, $ranks ranks" "cannot write" -- \
+    "$mpiexec" -n $ranks "${mpi_flags[@]}" "$jamvib" modes good.dump -o x$ranks --method dense \
+    --export-matrix nonexistent/dir/D --quiet
+done
 [ $failed -eq 0 ] && echo "hostile inputs: all refused cleanly or answered"
 exit $failed

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -339,13 +340,26 @@ TEST(Workflows, GzipReferenceEqualsPlainReference) {
   const std::vector<double> a = lammps.per_atom("c_plain", kChi3d), b = lammps.per_atom("c_packed", kChi3d);
   EXPECT_EQ(a, b);
   EXPECT_GT(lammps.compute_vector("packed", 0), 0.0);
+  // A .gz cut short by 10 bytes decompresses to a frame whose last line is cut: a
+  // shortened last number, or a missing field. Either way the error must name the broken
+  // compressed file, never accept the shortened coordinate.
+  jamvib_test::barrier();
+  if (jamvib_test::mpi_rank() == 0) {
+    std::ifstream in(packed, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream cut(packed, std::ios::binary | std::ios::trunc);
+    cut << bytes.substr(0, bytes.size() - 10);
+  }
+  jamvib_test::barrier();
+  std::string message = error_of(lammps, "compute cut all nonaffine/atom contacts reference file " + packed);
+  EXPECT_NE(message.find("corrupt or truncated"), std::string::npos) << message;
   jamvib_test::barrier();
   if (jamvib_test::mpi_rank() == 0) {
     std::ofstream cut(packed, std::ios::trunc);
     cut << "not gzip";
   }
   jamvib_test::barrier();
-  const std::string message = error_of(lammps, "compute broken all nonaffine/atom contacts reference file " + packed);
+  message = error_of(lammps, "compute broken all nonaffine/atom contacts reference file " + packed);
   EXPECT_NE(message.find(packed), std::string::npos) << message;
   jamvib_test::remove_scratch(plain);
   jamvib_test::remove_scratch(packed);
