@@ -44,7 +44,6 @@ constexpr int kBoxSlots = 12;            // see compute_nonaffine_atom.h
 // is set up, so that a box shrinking by up to 20% during the run never lets two periodic
 // images of one atom into the list.
 constexpr double kImageSafety = 0.8;
-enum Total { X_ALL = 0, X_LARGE, X_SMALL, VALID, INVALID, LOST_ATOMS, LOST_NEIGHBORS, NTOTALS };
 
 // The affine map A = H_now H_ref⁻¹ of the box since the reference, with
 // H = [[xprd, xy, xz], [0, yprd, yz], [0, 0, zprd]] from h = (xprd, yprd, zprd, yz, xz, xy);
@@ -249,6 +248,7 @@ void ComputeNonaffineAtom::read_reference_file(const std::string &path)
   int status = 0;
   std::string message;
   if (comm->me == 0) {
+    const std::string broken = "reference file " + path + ": the decompressor reports a corrupt or truncated file";
     // Readable first: a compressed file is read through a pipe, which opens anyway.
     const bool readable = platform::file_is_readable(path);
     jamvib_support::InputFile file(readable ? path : std::string());
@@ -263,13 +263,11 @@ void ComputeNonaffineAtom::read_reference_file(const std::string &path)
           status = 1, message = "reference file " + path + " holds no frame" +
                                 (file.compressed() ? " (is it a complete compressed file?)" : "");
         else if (!file.finish())    // a cut or corrupt stream can still end in a parsable frame
-          status = 1, message = "reference file " + path + ": the decompressor reports a corrupt or truncated file";
+          status = 1, message = broken;
       } catch (const core::DumpFormatError &failure) {
         status = 1;
         // Text cut by a broken compressed stream reads as malformed: name the real cause.
-        message = file.compressed() && !file.finish()
-            ? "reference file " + path + ": the decompressor reports a corrupt or truncated file"
-            : "reference file " + path + ":" + failure.what();
+        message = file.compressed() && !file.finish() ? broken : "reference file " + path + ":" + failure.what();
       } catch (const std::exception &failure) {    // never leave rank 0 alone with the others in MPI_Bcast
         status = 1;
         message = "reference file " + path + ": " + failure.what();
@@ -415,19 +413,19 @@ double ComputeNonaffineAtom::largest_radius() const
   return global_max;
 }
 
-// The largest distance the neighbourhood reaches in the configuration it is chosen in.
-double ComputeNonaffineAtom::reach() const
+// The neighbourhood's rule: j is a neighbour of i closer than this (radii r_i, r_j; the
+// cutoff region ignores them). Every limit below comes from here.
+double ComputeNonaffineAtom::pair_limit(double radius_i, double radius_j) const
 {
   if (region == Region::Cutoff) return region_value;
-  return (region == Region::Radius ? region_value : 1.0) * 2.0 * largest_radius();
+  const double sum = radius_i + radius_j;
+  return region == Region::Radius ? region_value * sum : sum;
 }
 
-// The neighbourhood's limit for the pair (i, j), local or ghost indices.
-double ComputeNonaffineAtom::limit_of(int i, int j) const
+// The largest distance the neighbourhood reaches, for a largest radius r_max.
+double ComputeNonaffineAtom::reach(double radius_max) const
 {
-  if (region == Region::Cutoff) return region_value;
-  const double sum = atom->radius[i] + atom->radius[j];
-  return region == Region::Radius ? region_value * sum : sum;
+  return pair_limit(radius_max, radius_max);
 }
 
 // ‖A‖₂ of the affine map A = H_now H_ref⁻¹ of the box since the reference: the most a
@@ -443,10 +441,10 @@ void ComputeNonaffineAtom::init()
   // The neighbourhood is searched for among the current atoms: in the reference
   // configuration's choice it can have been stretched by the box (‖A‖), and each
   // nonaffine move takes some reference neighbours farther. The search reaches as far as
-  // the ghost atoms do, so raising comm_modify cutoff finds more of them; a reference
-  // neighbour beyond it is counted as lost (see count_lost), never dropped silently.
+  // the ghost atoms guarantee, so raising comm_modify cutoff finds more of them; a
+  // reference neighbour beyond it is counted as lost (see count_lost), never dropped.
   init_radius = largest_radius();
-  const double need = reach() * (neighbors_in_reference ? stretch() : 1.0);
+  const double need = reach(init_radius) * (neighbors_in_reference ? stretch() : 1.0);
   // Ghosts are chosen when atoms are last exchanged; pairs have come closer by up to the
   // skin since (the reneighbouring criterion), so an occasional list is complete only to
   // the ghost cutoff minus the skin (as compute rdf requires cutoff + skin <= ghost cutoff).
@@ -465,7 +463,7 @@ void ComputeNonaffineAtom::init()
                "Compute nonaffine/atom: the neighbourhood needs a neighbor search to {:.6g}{} but ghost atoms will "
                "reach only {:.6g} (the largest pair cutoff + neighbor skin, or comm_modify cutoff) and a search is "
                "complete to that minus the skin {:.6g}; set comm_modify cutoff {:.6g} or more",
-               need, neighbors_in_reference ? fmt::format(" (reach {:.6g} stretched by the box by {:.6g})", reach(),
+               need, neighbors_in_reference ? fmt::format(" (reach {:.6g} stretched by the box by {:.6g})", reach(init_radius),
                                                           stretch())
                                             : "",
                ghost + neighbor->skin, neighbor->skin, need + neighbor->skin);
@@ -496,7 +494,7 @@ void ComputeNonaffineAtom::compute_peratom()
   // may have grown since: atoms inserted (fix pour) or grown, or the box stretched.
   const double radius_now = largest_radius();
   const double box_factor = neighbors_in_reference ? stretch() : 1.0;
-  const double need = reach() * box_factor;
+  const double need = reach(radius_now) * box_factor;
   if (need > built_cutoff * (1.0 + 1e-12)) {
     const std::string cause = region != Region::Cutoff && radius_now > built_radius
         ? fmt::format("the largest radius is {:.6g} now, {:.6g} when the run began (atoms inserted or grown)",
@@ -518,13 +516,13 @@ void ComputeNonaffineAtom::compute_peratom()
   load_reference();
   neighbor->build_one(list);
   if (domain->dimension == 2)
-    compute_dimension<2>();
+    compute_dimension<2>(radius_now);
   else
-    compute_dimension<3>();
+    compute_dimension<3>(radius_now);
   if (reference_mode == Reference::Update && update->ntimestep >= next_update) store_reference();
 }
 
-template <int Dim> void ComputeNonaffineAtom::compute_dimension()
+template <int Dim> void ComputeNonaffineAtom::compute_dimension(double radius_max)
 {
   double **x = atom->x;
   const int *mask = atom->mask;
@@ -538,7 +536,6 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension()
   const int columns = size_peratom_cols;
   const double search_squared = built_cutoff * built_cutoff;
   for (int i = 0; i < nlocal; i++) std::fill(output[i], output[i] + columns, 0.0);
-  found.assign(nlocal, 0.0);
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     double *row = output[i];
@@ -562,12 +559,11 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension()
       if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > search_squared) continue;
       const double *chosen = neighbors_in_reference ? r : d;
       const double distance_squared = chosen[0] * chosen[0] + chosen[1] * chosen[1] + chosen[2] * chosen[2];
-      const double limit = limit_of(i, j);
+      const double limit = region == Region::Cutoff ? region_value : pair_limit(atom->radius[i], atom->radius[j]);
       if (distance_squared >= limit * limit) continue;
       fitter.add(Eigen::Map<const Eigen::Matrix<double, Dim, 1>>(r), Eigen::Map<const Eigen::Matrix<double, Dim, 1>>(d));
     }
     const core::NonaffineFit<Dim> fit = fitter.fit();
-    found[i] = fit.neighbors;
     row[tail + NEIGHBORS] = fit.neighbors;
     if (!fit.valid || fit.neighbors < min_neighbors) continue;
     row[0] = normalize ? fit.chi / fit.neighbors : fit.chi;
@@ -577,7 +573,7 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension()
     row[tail + DEVIATORIC] = fit.deviatoric();
     row[tail + VALID] = 1.0;
   }
-  if (neighbors_in_reference) count_lost<Dim>(built_cutoff);
+  if (neighbors_in_reference) count_lost<Dim>(built_cutoff, radius_max);
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
@@ -586,18 +582,17 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension()
       std::fill(row, row + tail + NEIGHBORS, 0.0);
       row[tail + VALID] = 0.0;
       totals[LOST_ATOMS] += 1;
-      totals[LOST_NEIGHBORS] += row[tail + LOST];
     }
     if (row[tail + VALID] == 0.0) {
-      totals[INVALID] += 1;
+      totals[INVALID_ATOMS] += 1;
       continue;
     }
     const double chi = row[0];
     const int species_of = species.of(i);
-    totals[X_ALL] += chi;
-    if (species_of == core::kLarge) totals[X_LARGE] += chi;
-    if (species_of == core::kSmall) totals[X_SMALL] += chi;
-    totals[VALID] += 1;
+    totals[SUM_X] += chi;
+    if (species_of == core::kLarge) totals[SUM_X_LARGE] += chi;
+    if (species_of == core::kSmall) totals[SUM_X_SMALL] += chi;
+    totals[VALID_ATOMS] += 1;
   }
 }
 
@@ -610,7 +605,7 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension()
 // flow) have their reference neighbours counted exactly: the reference positions and radii
 // of the group are gathered on every rank and searched with a cell list. The difference to
 // the neighbours the fit found is the `lost` column.
-template <int Dim> void ComputeNonaffineAtom::count_lost(double search)
+template <int Dim> void ComputeNonaffineAtom::count_lost(double search, double radius_max)
 {
   const int nlocal = atom->nlocal;
   double **x = atom->x;
@@ -621,7 +616,6 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search)
 
   const Eigen::Matrix3d map = affine_map(box, domain->h, Dim);
   const double norm = spectral_norm(map);
-  const double radius_max = largest_radius();
   double scale = 0.0;    // positions' magnitude, for the round-off allowance
   for (int d = 0; d < Dim; d++)
     scale = std::max({scale, std::fabs(domain->boxlo[d]), std::fabs(domain->boxhi[d]), std::fabs(lo_ref[d]) + box[d]});
@@ -645,8 +639,7 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search)
   std::vector<int> at_risk;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit) || std::isnan(reference[i][0])) continue;
-    const double limit = region == Region::Cutoff ? region_value
-        : (region == Region::Radius ? region_value : 1.0) * (atom->radius[i] + radius_max);
+    const double limit = region == Region::Cutoff ? region_value : pair_limit(atom->radius[i], radius_max);
     if (norm * limit + drift[i] + drift_max + allowance >= search) at_risk.push_back(i);
   }
   int risky = at_risk.empty() ? 0 : 1, any = 0;
@@ -682,12 +675,7 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search)
     cell_box.length[d] = box[d];
     cell_box.periodic[d] = periodic[d] != 0;
   }
-  const double limit_max = region == Region::Cutoff ? region_value : reach();
-  const auto limit_between = [&](std::size_t a, std::size_t b) {
-    if (region == Region::Cutoff) return region_value;
-    const double sum = table[stride * a + 3] + table[stride * b + 3];
-    return region == Region::Radius ? region_value * sum : sum;
-  };
+  const double limit_max = reach(radius_max);
   double farthest = 0.0;
   const auto visit = [&](std::size_t self, std::size_t j, int &expected) {
     double r[3] = {0.0, 0.0, 0.0}, d[3] = {0.0, 0.0, 0.0};
@@ -696,7 +684,7 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search)
       d[k] = table[stride * j + 4 + k] - table[stride * self + 4 + k];
     }
     minimum_image(box, periodic, r);
-    const double limit = limit_between(self, j);
+    const double limit = pair_limit(table[stride * self + 3], table[stride * j + 3]);
     if (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] >= limit * limit) return;
     expected++;
     minimum_image(domain->h, periodic, d);
@@ -715,7 +703,7 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search)
       for (std::size_t j = 0; j < n; j++)
         if (j != self) visit(self, j, expected);
     }
-    output[i][tail + LOST] = std::max(0.0, expected - found[i]);
+    output[i][tail + LOST] = std::max(0.0, expected - output[i][tail + NEIGHBORS]);
   }
 
   double lost_local = 0.0, lost_total = 0.0, farthest_all = 0.0;
@@ -747,11 +735,11 @@ void ComputeNonaffineAtom::compute_vector()
   if (invoked_peratom != update->ntimestep) compute_peratom();
   double global[NTOTALS];
   MPI_Allreduce(totals, global, NTOTALS, MPI_DOUBLE, MPI_SUM, world);
-  vector[0] = global[X_ALL];
-  vector[1] = global[X_LARGE];
-  vector[2] = global[X_SMALL];
-  vector[3] = global[VALID] > 0 ? global[X_ALL] / global[VALID] : 0.0;
-  vector[4] = global[INVALID];
+  vector[0] = global[SUM_X];
+  vector[1] = global[SUM_X_LARGE];
+  vector[2] = global[SUM_X_SMALL];
+  vector[3] = global[VALID_ATOMS] > 0 ? global[SUM_X] / global[VALID_ATOMS] : 0.0;
+  vector[4] = global[INVALID_ATOMS];
   vector[5] = global[LOST_ATOMS];
 }
 

@@ -63,8 +63,9 @@ class ComputeNonaffineAtom : public Compute {
   int nmax;
   double **output;
   double **reference;             // reference positions of local + ghost atoms
-  std::vector<double> found;      // per local atom: reference neighbours found in the list
-  double totals[7];               // local sums of the last pass
+  // Sums over local atoms of the last pass (names apart from Tail's: both are class scope).
+  enum Total { SUM_X = 0, SUM_X_LARGE, SUM_X_SMALL, VALID_ATOMS, INVALID_ATOMS, LOST_ATOMS, NTOTALS };
+  double totals[NTOTALS];
   bigint warned_run;              // update->firststep of the run lost neighbours were reported in
   bigint warned_unreferenced;     // ... atoms without a reference (reference update) were
 
@@ -74,11 +75,11 @@ class ComputeNonaffineAtom : public Compute {
   void store_reference();
   void load_reference();
   double largest_radius() const;
-  double reach() const;
-  double limit_of(int i, int j) const;
+  double pair_limit(double radius_i, double radius_j) const;
+  double reach(double radius_max) const;
   double stretch() const;
-  template <int Dim> void compute_dimension();
-  template <int Dim> void count_lost(double search);
+  template <int Dim> void compute_dimension(double radius_max);
+  template <int Dim> void count_lost(double search, double radius_max);
   void read_reference_file(const std::string &path);
 };
 

@@ -100,20 +100,30 @@ std::vector<std::string> expand(const std::vector<std::string>& patterns) {
   return files;
 }
 
+// The next frame of a file read through `buffer`; false at its clean end. Broken gzip data
+// is the error whenever there is some: the text it cut off reads as malformed, and a frame
+// may end just where the data broke off. `context` prefixes format errors.
+bool next_frame(core::DumpFrameReader& reader, const GzipBuffer& buffer, const std::string& path,
+                const std::string& context, core::DumpFrame& frame) {
+  bool got = false;
+  try {
+    got = reader.next(frame);
+  } catch (const core::DumpFormatError& error) {
+    if (!buffer.failure().empty()) throw InputError(path, error.line(), buffer.failure());
+    throw InputError(path, error.line(), context + error.message());
+  }
+  if (!buffer.failure().empty()) throw InputError(path, 0, buffer.failure());
+  return got;
+}
+
 std::int64_t first_timestep(const std::string& path) {
   GzipBuffer buffer(path);
   if (!buffer.ok()) throw InputError(path, 0, "cannot open");
   std::istream in(&buffer);
   core::DumpFrameReader reader(in);
   core::DumpFrame frame;
-  try {
-    const bool got = reader.next(frame);
-    if (!buffer.failure().empty()) throw InputError(path, 0, buffer.failure());
-    if (!got) throw InputError(path, 1, "not a LAMMPS text dump: the file is empty");
-  } catch (const core::DumpFormatError& error) {
-    if (!buffer.failure().empty()) throw InputError(path, 0, buffer.failure());
-    throw InputError(path, error.line(), "not a LAMMPS text dump: " + error.message());
-  }
+  if (!next_frame(reader, buffer, path, "not a LAMMPS text dump: ", frame))
+    throw InputError(path, 1, "not a LAMMPS text dump: the file is empty");
   return frame.timestep;
 }
 
@@ -148,16 +158,7 @@ bool FrameStream::next(Frame& frame) {
       open_ = std::make_unique<Open>(files_[current_]);
       if (!open_->buffer.ok()) throw InputError(files_[current_], 0, "cannot open");
     }
-    bool got = false;
-    try {
-      got = open_->reader.next(raw);
-    } catch (const core::DumpFormatError& error) {
-      if (!open_->buffer.failure().empty()) throw InputError(files_[current_], error.line(), open_->buffer.failure());
-      throw InputError(files_[current_], error.line(), error.message());
-    }
-    // A frame that ends where the gzip data broke off may be cut short too.
-    if (!open_->buffer.failure().empty()) throw InputError(files_[current_], 0, open_->buffer.failure());
-    if (got) break;
+    if (next_frame(open_->reader, open_->buffer, files_[current_], "", raw)) break;
     open_.reset();
     ++current_;
   }

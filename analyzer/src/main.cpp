@@ -32,22 +32,19 @@
 namespace {
 
 // CLI11's PositiveNumber prints its range up to DBL_MAX in 310 digits; these say it plainly.
-const CLI::Validator kPositive(
-    [](std::string& text) {
-      double value = 0.0;
-      return CLI::detail::lexical_cast(text, value) && value > 0.0 && std::isfinite(value)
-                 ? std::string()
-                 : "must be a positive finite number, got " + text;
-    },
-    "POSITIVE");
-const CLI::Validator kNonNegative(
-    [](std::string& text) {
-      double value = 0.0;
-      return CLI::detail::lexical_cast(text, value) && value >= 0.0 && std::isfinite(value)
-                 ? std::string()
-                 : "must be a finite number >= 0, got " + text;
-    },
-    "NONNEGATIVE");
+CLI::Validator finite_number(bool positive) {
+  return CLI::Validator(
+      [positive](std::string& text) {
+        double value = 0.0;
+        const bool ok = CLI::detail::lexical_cast(text, value) && std::isfinite(value) &&
+                        (positive ? value > 0.0 : value >= 0.0);
+        if (ok) return std::string();
+        return std::string(positive ? "must be a positive finite number" : "must be a finite number >= 0") + ", got " +
+               text;
+      },
+      positive ? "POSITIVE" : "NONNEGATIVE");
+}
+const CLI::Validator kPositive = finite_number(true), kNonNegative = finite_number(false);
 
 // A type in both species lists would count its atoms twice.
 void check_species(const std::vector<int>& large, const std::vector<int>& small) {
@@ -282,9 +279,10 @@ int run_chi(const jamvib::PetscSession& session, ChiCommand& command) {
   }
   command.options.neighbors_in_reference = !command.current;
   jamvib::Frame reference;
+  std::vector<std::string> inputs;
   {
     jamvib::FrameStream stream({command.reference}, jamvib::ReadOptions{command.dimension});
-    jamvib::check_output_paths({command.output}, stream.files());
+    inputs = stream.files();
     bool found = false;
     while (stream.next(reference))
       if (command.reference_step < 0 || reference.timestep == command.reference_step) {
@@ -294,7 +292,8 @@ int run_chi(const jamvib::PetscSession& session, ChiCommand& command) {
     if (!found) throw jamvib::UsageError("no reference frame with timestep " + std::to_string(command.reference_step));
   }
   jamvib::FrameStream stream(command.dumps, jamvib::ReadOptions{command.dimension});
-  jamvib::check_output_paths({command.output}, stream.files());
+  inputs.insert(inputs.end(), stream.files().begin(), stream.files().end());
+  jamvib::check_output_paths({command.output}, inputs);
   std::vector<std::array<double, 7>> rows;
   std::vector<long long> steps;
   jamvib::Frame frame;
@@ -452,8 +451,7 @@ int run_modes(const jamvib::PetscSession& session, ModesCommand& command) {
   } else if (o.method == jamvib::ModesMethod::Window) {
     throw jamvib::UsageError("--method window needs --window omega_a omega_b");
   }
-  if (command.target_given && command.target_given->count() > 0 && o.method != jamvib::ModesMethod::Target &&
-      !o.settings.vectors)
+  if (command.target_given && command.target_given->count() > 0 && !o.settings.vectors)  // target implies vectors
     throw jamvib::UsageError("--target-omega applies to --method target (or --vectors) only");
   if (!command.alpha_window.empty()) {
     o.alpha_lower = command.alpha_window[0];

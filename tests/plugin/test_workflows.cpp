@@ -60,6 +60,16 @@ Snapshot snapshot(const LammpsInstance& lammps, int chi_columns) {
           lammps.per_atom("c_na", chi_columns)};
 }
 
+// The error of the first `run 0` after `setup` and the compute definition `compute`.
+template <typename Setup>
+std::string first_run_error(Setup&& setup, const std::string& compute) {
+  LammpsInstance lammps;
+  lammps.load_plugin();
+  setup(lammps);
+  lammps.command(compute);
+  return error_of(lammps, "run 0");
+}
+
 bool log_contains(const std::string& path, const std::string& text) {
   std::ifstream in(path);
   std::stringstream all;
@@ -202,15 +212,10 @@ TEST(Workflows, NonaffineWorksOnAFirstRunWithThePairGhostCutoff) {
     EXPECT_EQ(lammps.compute_vector("na", 4), 0.0) << "every neighbourhood valid";
     EXPECT_LE(lammps.compute_vector("na", 0), 1e-20);
   }
-  {
-    LammpsInstance lammps;
-    lammps.load_plugin();
-    lj_lattice(lammps);
-    lammps.command("compute na all nonaffine/atom cutoff 3.0 reference now neighbors current");
-    const std::string message = error_of(lammps, "run 0");
-    EXPECT_NE(message.find("reach only 2.8"), std::string::npos) << message;
-    EXPECT_NE(message.find("comm_modify cutoff 3.3 "), std::string::npos) << message;  // 3.0 + the skin
-  }
+  const std::string message =
+      first_run_error(lj_lattice, "compute na all nonaffine/atom cutoff 3.0 reference now neighbors current");
+  EXPECT_NE(message.find("reach only 2.8"), std::string::npos) << message;
+  EXPECT_NE(message.find("comm_modify cutoff 3.3 "), std::string::npos) << message;  // 3.0 + the skin
 }
 
 // An occasional list is complete only to the ghost cutoff minus the skin (atoms move up to
@@ -225,14 +230,9 @@ TEST(Workflows, CurrentNeighboursNearTheGhostCutoffEqualRerun) {
                      "mass 1 1.0", "pair_style lj/cut 1.122462", "pair_coeff * * 1.0 1.0", "pair_modify shift yes",
                      "neighbor 0.3 bin"});
   };
-  {
-    LammpsInstance lammps;
-    lammps.load_plugin();
-    fluid(lammps);
-    lammps.command("compute na all nonaffine/atom cutoff 1.4 reference now neighbors current");
-    const std::string message = error_of(lammps, "run 0");
-    EXPECT_NE(message.find("comm_modify cutoff 1.7 "), std::string::npos) << message;
-  }
+  const std::string message =
+      first_run_error(fluid, "compute na all nonaffine/atom cutoff 1.4 reference now neighbors current");
+  EXPECT_NE(message.find("comm_modify cutoff 1.7 "), std::string::npos) << message;
   const int outputs = 25, every = 7;
   std::vector<std::vector<double>> live;
   {
