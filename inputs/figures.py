@@ -1,4 +1,4 @@
-"""Figures of the main job, mirroring the seed paper's Figs. 1, 3, 4, 5 and Supplemental
+"""Figures of the main job, mirroring [PGS]'s Figs. 1, 3, 4, 5 and Supplemental
 S(q), from the tables `inputs/main.sh` writes under RESULTS/<system>/.
 
     python3 inputs/figures.py RESULTS
@@ -94,7 +94,7 @@ def fig1(results, systems):
                     axes[row][3].plot([a for a, _ in points], [b for _, b in points], marker=marker, mfc=face,
                                       label=f"X_{q}, {branch}", **kw)
         titles = ["rigid (non-rattler) fraction n_q", "mean contact number ⟨Z_q⟩", "contact orientational order Q6",
-                  "nonaffine X_q against the φ_max frame", "kinetic / elastic energy (seed: ~1e-4 near φ_J, φ_uJ)"]
+                  "nonaffine X_q against the φ_max frame", "kinetic / elastic energy (paper: ~1e-4 near φ_J, φ_uJ)"]
         for col, ax in enumerate(axes[row]):
             ax.set_xlabel("φ̂  (φ − φ_max < 0: compression; φ_max − φ > 0: decompression)", fontsize=8)
             ax.set_title(f"{label}: {titles[col]}", fontsize=10)

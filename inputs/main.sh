@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# jamvib's main job: the seed paper's compression–decompression protocol
+# jamvib's main job: [PGS]'s compression–decompression protocol
 # (inputs/protocol.lmp) in the host LAMMPS with jamvibplugin.so, for the monodisperse and
 # the bidisperse system, then every analysis and the figures, into RESULTS (results/).
 #
@@ -10,7 +10,7 @@
 # Default scene: both systems, N = 500, one realisation (a minute or two on 2 cores).
 # --paper: N = 3000, three realisations (seeds 12345, 13345, 14345), both systems.
 # --gamma: background damping of the cycle (default 10: KE/PE ~ 1e-4 near the transitions,
-#          as the seed's; 0.05 is the inertial cycle of earlier versions).
+#          as [PGS]'s; 0.05 is the inertial cycle of earlier versions).
 # --quench: also every frame quenched to force balance (inputs/quench.lmp, FIRE), with its
 #          own structure, pressure-onset densities, DOS and alpha, in DIR/<system>/quenched.
 # Stages whose inputs and parameters did not change are skipped (--force reruns them).

@@ -1,6 +1,6 @@
 /* -*- c++ -*- ----------------------------------------------------------
    jamvib: compute contactorder/atom — contact numbers, rattlers and the contact-based
-   orientational order Q_L with species partials (seed, Supplemental Sec. V).
+   orientational order Q_L with species partials ([PGS], Supplemental Sec. V).
    Doc: lammps-plugin/doc/compute_contactorder_atom.rst
 ------------------------------------------------------------------------- */
 

@@ -1,5 +1,5 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   jamvib: compute nonaffine/atom — per-atom nonaffine parameter χ (seed, Supplemental
+   jamvib: compute nonaffine/atom — per-atom nonaffine parameter χ ([PGS], Supplemental
    Sec. VI) against a stored, updated or file-read reference; works with rerun.
    Doc: lammps-plugin/doc/compute_nonaffine_atom.rst
 ------------------------------------------------------------------------- */

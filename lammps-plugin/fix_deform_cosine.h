@@ -1,6 +1,6 @@
 /* -*- c++ -*- ----------------------------------------------------------
    jamvib: fix deform/cosine — isotropic compression–decompression of a periodic box on
-   the cosine profile of the seed paper (Supplemental Sec. I, Eq. (1)), driven by
+   the cosine profile of [PGS] (Supplemental Sec. I, Eq. (1)), driven by
    packing fraction. Doc: lammps-plugin/doc/fix_deform_cosine.rst
 ------------------------------------------------------------------------- */
 

@@ -1,5 +1,5 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   jamvib: the large/small species of the seed paper as chosen in a compute's
+   jamvib: the large/small species of [PGS] as chosen in a compute's
    arguments: `species types LTYPES STYPES` or `species radius R` (default: type 1 = L,
    type 2 = S). Shared by the jamvib computes.
 ------------------------------------------------------------------------- */

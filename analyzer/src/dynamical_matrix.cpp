@@ -51,7 +51,7 @@ void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& o
   }
   const PetscInt blocks = static_cast<PetscInt>(particles.size());
   PetscInt local = PETSC_DECIDE, global = blocks;
-  jamvib_petsc_check(PetscSplitOwnership(comm, &local, &global));
+  JAMVIB_PETSC_CALL(PetscSplitOwnership(comm, &local, &global));
   PetscInt first = 0;
   MPI_Scan(&local, &first, 1, MPIU_INT, MPI_SUM, comm);
   first -= local;
@@ -70,12 +70,12 @@ void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& o
     columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
     for (int column : columns) (column >= first && column < last ? diagonal_nnz : off_nnz)[row - first]++;
   }
-  jamvib_petsc_check(MatCreate(comm, matrix));
-  jamvib_petsc_check(MatSetSizes(*matrix, local * Dim, local * Dim, blocks * Dim, blocks * Dim));
-  jamvib_petsc_check(MatSetType(*matrix, MATAIJ));
-  jamvib_petsc_check(MatSetBlockSize(*matrix, Dim));
-  jamvib_petsc_check(MatXAIJSetPreallocation(*matrix, Dim, diagonal_nnz.data(), off_nnz.data(), nullptr, nullptr));
-  jamvib_petsc_check(MatSetOption(*matrix, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
+  JAMVIB_PETSC_CALL(MatCreate(comm, matrix));
+  JAMVIB_PETSC_CALL(MatSetSizes(*matrix, local * Dim, local * Dim, blocks * Dim, blocks * Dim));
+  JAMVIB_PETSC_CALL(MatSetType(*matrix, MATAIJ));
+  JAMVIB_PETSC_CALL(MatSetBlockSize(*matrix, Dim));
+  JAMVIB_PETSC_CALL(MatXAIJSetPreallocation(*matrix, Dim, diagonal_nnz.data(), off_nnz.data(), nullptr, nullptr));
+  JAMVIB_PETSC_CALL(MatSetOption(*matrix, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
 
   for (PetscInt row = first; row < last; ++row) {
     const int i = particles[row];
@@ -88,14 +88,14 @@ void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& o
       // M^{-1/2} H M^{-1/2}: the diagonal sum rule holds for H, before the scaling.
       const core::Block<Dim> scaled = block / std::sqrt(masses[row] * masses[column]);
       const PetscInt block_column = column;
-      jamvib_petsc_check(MatSetValuesBlocked(*matrix, 1, &row, 1, &block_column, scaled.data(), ADD_VALUES));
+      JAMVIB_PETSC_CALL(MatSetValuesBlocked(*matrix, 1, &row, 1, &block_column, scaled.data(), ADD_VALUES));
     }
     diagonal /= masses[row];
-    jamvib_petsc_check(MatSetValuesBlocked(*matrix, 1, &row, 1, &row, diagonal.data(), ADD_VALUES));
+    JAMVIB_PETSC_CALL(MatSetValuesBlocked(*matrix, 1, &row, 1, &row, diagonal.data(), ADD_VALUES));
   }
-  jamvib_petsc_check(MatAssemblyBegin(*matrix, MAT_FINAL_ASSEMBLY));
-  jamvib_petsc_check(MatAssemblyEnd(*matrix, MAT_FINAL_ASSEMBLY));
-  jamvib_petsc_check(MatSetOption(*matrix, MAT_SYMMETRIC, PETSC_TRUE));  // blocks D_ij = D_ji are symmetric
+  JAMVIB_PETSC_CALL(MatAssemblyBegin(*matrix, MAT_FINAL_ASSEMBLY));
+  JAMVIB_PETSC_CALL(MatAssemblyEnd(*matrix, MAT_FINAL_ASSEMBLY));
+  JAMVIB_PETSC_CALL(MatSetOption(*matrix, MAT_SYMMETRIC, PETSC_TRUE));  // blocks D_ij = D_ji are symmetric
 }
 
 }  // namespace
@@ -117,18 +117,18 @@ DynamicalMatrix::DynamicalMatrix(MPI_Comm comm, const Frame& frame, const Dynami
 const std::vector<Vec>& DynamicalMatrix::translations() const {
   if (!translations_.empty() || particles_.empty()) return translations_;
   PetscInt first = 0, last = 0;
-  jamvib_petsc_check(MatGetOwnershipRange(matrix_, &first, &last));
+  JAMVIB_PETSC_CALL(MatGetOwnershipRange(matrix_, &first, &last));
   double total_mass = 0.0;
   for (double m : masses_) total_mass += m;
   for (int axis = 0; axis < dimension_; ++axis) {
     Vec v = nullptr;
-    jamvib_petsc_check(MatCreateVecs(matrix_, &v, nullptr));
+    JAMVIB_PETSC_CALL(MatCreateVecs(matrix_, &v, nullptr));
     translations_.push_back(v);
     for (PetscInt row = first; row < last; ++row)
       if (row % dimension_ == axis)
-        jamvib_petsc_check(VecSetValue(v, row, std::sqrt(masses_[row / dimension_] / total_mass), INSERT_VALUES));
-    jamvib_petsc_check(VecAssemblyBegin(v));
-    jamvib_petsc_check(VecAssemblyEnd(v));
+        JAMVIB_PETSC_CALL(VecSetValue(v, row, std::sqrt(masses_[row / dimension_] / total_mass), INSERT_VALUES));
+    JAMVIB_PETSC_CALL(VecAssemblyBegin(v));
+    JAMVIB_PETSC_CALL(VecAssemblyEnd(v));
   }
   return translations_;
 }

@@ -42,32 +42,32 @@ using OwnedVec = Owned<Vec, VecDestroy>;
 
 MPI_Comm communicator(Mat matrix) {
   MPI_Comm comm = MPI_COMM_NULL;
-  jamvib_petsc_check(PetscObjectGetComm(reinterpret_cast<PetscObject>(matrix), &comm));
+  JAMVIB_PETSC_CALL(PetscObjectGetComm(reinterpret_cast<PetscObject>(matrix), &comm));
   return comm;
 }
 
 PetscInt square_size(Mat matrix, const char* method) {
   PetscInt rows = 0, columns = 0;
-  jamvib_petsc_check(MatGetSize(matrix, &rows, &columns));
+  JAMVIB_PETSC_CALL(MatGetSize(matrix, &rows, &columns));
   if (rows != columns) throw UsageError(std::string(method) + ": the matrix is not square");
   return rows;
 }
 
 double infinity_norm(Mat matrix) {
   PetscReal norm = 0.0;
-  jamvib_petsc_check(MatNorm(matrix, NORM_INFINITY, &norm));
+  JAMVIB_PETSC_CALL(MatNorm(matrix, NORM_INFINITY, &norm));
   return norm;
 }
 
 // ‖A v − λ v‖ / (‖A‖_∞ ‖v‖).
 double relative_residual(Mat matrix, Vec vector, double value, double norm) {
   OwnedVec product;
-  jamvib_petsc_check(VecDuplicate(vector, &product.handle));
-  jamvib_petsc_check(MatMult(matrix, vector, product.handle));
-  jamvib_petsc_check(VecAXPY(product.handle, -value, vector));
+  JAMVIB_PETSC_CALL(VecDuplicate(vector, &product.handle));
+  JAMVIB_PETSC_CALL(MatMult(matrix, vector, product.handle));
+  JAMVIB_PETSC_CALL(VecAXPY(product.handle, -value, vector));
   PetscReal residual = 0.0, length = 0.0;
-  jamvib_petsc_check(VecNorm(product.handle, NORM_2, &residual));
-  jamvib_petsc_check(VecNorm(vector, NORM_2, &length));
+  JAMVIB_PETSC_CALL(VecNorm(product.handle, NORM_2, &residual));
+  JAMVIB_PETSC_CALL(VecNorm(vector, NORM_2, &length));
   return norm > 0.0 ? residual / (norm * length) : 0.0;
 }
 
@@ -75,15 +75,15 @@ double relative_residual(Mat matrix, Vec vector, double value, double norm) {
 std::vector<double> gather_on_zero(Vec vector) {
   Owned<VecScatter, VecScatterDestroy> scatter;
   OwnedVec whole;
-  jamvib_petsc_check(VecScatterCreateToZero(vector, &scatter.handle, &whole.handle));
-  jamvib_petsc_check(VecScatterBegin(scatter.handle, vector, whole.handle, INSERT_VALUES, SCATTER_FORWARD));
-  jamvib_petsc_check(VecScatterEnd(scatter.handle, vector, whole.handle, INSERT_VALUES, SCATTER_FORWARD));
+  JAMVIB_PETSC_CALL(VecScatterCreateToZero(vector, &scatter.handle, &whole.handle));
+  JAMVIB_PETSC_CALL(VecScatterBegin(scatter.handle, vector, whole.handle, INSERT_VALUES, SCATTER_FORWARD));
+  JAMVIB_PETSC_CALL(VecScatterEnd(scatter.handle, vector, whole.handle, INSERT_VALUES, SCATTER_FORWARD));
   PetscInt length = 0;
-  jamvib_petsc_check(VecGetLocalSize(whole.handle, &length));
+  JAMVIB_PETSC_CALL(VecGetLocalSize(whole.handle, &length));
   const PetscScalar* data = nullptr;
-  jamvib_petsc_check(VecGetArrayRead(whole.handle, &data));
+  JAMVIB_PETSC_CALL(VecGetArrayRead(whole.handle, &data));
   std::vector<double> result(data, data + length);
-  jamvib_petsc_check(VecRestoreArrayRead(whole.handle, &data));
+  JAMVIB_PETSC_CALL(VecRestoreArrayRead(whole.handle, &data));
   return result;
 }
 
@@ -91,18 +91,18 @@ std::vector<double> gather_on_zero(Vec vector) {
 // the vectors gathered on rank 0.
 void collect_pairs(EPS eps, Mat matrix, PetscInt wanted, bool keep_vectors, EigenSolution& solution) {
   PetscInt converged = 0, iterations = 0;
-  jamvib_petsc_check(EPSGetConverged(eps, &converged));
-  jamvib_petsc_check(EPSGetIterationNumber(eps, &iterations));
+  JAMVIB_PETSC_CALL(EPSGetConverged(eps, &converged));
+  JAMVIB_PETSC_CALL(EPSGetIterationNumber(eps, &iterations));
   solution.converged = static_cast<int>(converged);
   solution.iterations = static_cast<int>(iterations);
   const PetscInt kept = wanted > 0 ? std::min(converged, wanted) : converged;
   std::vector<OwnedVec> vectors(static_cast<std::size_t>(kept));
   std::vector<double> values(static_cast<std::size_t>(kept));
   for (PetscInt i = 0; i < kept; ++i) {
-    jamvib_petsc_check(MatCreateVecs(matrix, &vectors[i].handle, nullptr));
+    JAMVIB_PETSC_CALL(MatCreateVecs(matrix, &vectors[i].handle, nullptr));
     PetscScalar value = 0.0;
-    jamvib_petsc_check(EPSGetEigenpair(eps, i, &value, nullptr, vectors[i].handle, nullptr));
-    jamvib_petsc_check(VecNormalize(vectors[i].handle, nullptr));
+    JAMVIB_PETSC_CALL(EPSGetEigenpair(eps, i, &value, nullptr, vectors[i].handle, nullptr));
+    JAMVIB_PETSC_CALL(VecNormalize(vectors[i].handle, nullptr));
     values[i] = PetscRealPart(value);
   }
   std::vector<std::size_t> order(static_cast<std::size_t>(kept));
@@ -121,7 +121,7 @@ void collect_pairs(EPS eps, Mat matrix, PetscInt wanted, bool keep_vectors, Eige
   std::vector<PetscScalar> dots(handles.size());
   double loss = 0.0;
   for (std::size_t i = 0; i < handles.size(); ++i) {
-    jamvib_petsc_check(VecMDot(handles[i], static_cast<PetscInt>(i + 1), handles.data(), dots.data()));
+    JAMVIB_PETSC_CALL(VecMDot(handles[i], static_cast<PetscInt>(i + 1), handles.data(), dots.data()));
     for (std::size_t j = 0; j <= i; ++j) loss = std::max(loss, std::abs(PetscRealPart(dots[j]) - (i == j ? 1.0 : 0.0)));
   }
   solution.orthogonality_loss = loss;
@@ -142,23 +142,23 @@ void configure_shift_invert(EPS eps, bool cholmod_allowed = false) {
   ST st = nullptr;
   KSP ksp = nullptr;
   PC pc = nullptr;
-  jamvib_petsc_check(EPSGetST(eps, &st));
-  jamvib_petsc_check(STSetType(st, STSINVERT));
-  jamvib_petsc_check(STGetKSP(st, &ksp));
-  jamvib_petsc_check(KSPSetType(ksp, KSPPREONLY));
-  jamvib_petsc_check(KSPGetPC(ksp, &pc));
-  jamvib_petsc_check(PCSetType(pc, PCCHOLESKY));
+  JAMVIB_PETSC_CALL(EPSGetST(eps, &st));
+  JAMVIB_PETSC_CALL(STSetType(st, STSINVERT));
+  JAMVIB_PETSC_CALL(STGetKSP(st, &ksp));
+  JAMVIB_PETSC_CALL(KSPSetType(ksp, KSPPREONLY));
+  JAMVIB_PETSC_CALL(KSPGetPC(ksp, &pc));
+  JAMVIB_PETSC_CALL(PCSetType(pc, PCCHOLESKY));
   const char* solver = MATSOLVERMUMPS;
   if (cholmod_allowed) {
     int ranks = 1;
     MPI_Comm_size(PetscObjectComm(reinterpret_cast<PetscObject>(eps)), &ranks);
     PetscBool type_found = PETSC_FALSE, solver_found = PETSC_FALSE;
     MatSolverFunction create = nullptr;
-    jamvib_petsc_check(
+    JAMVIB_PETSC_CALL(
         MatSolverTypeGet(MATSOLVERCHOLMOD, MATSEQAIJ, MAT_FACTOR_CHOLESKY, &type_found, &solver_found, &create));
     if (ranks == 1 && solver_found && create) solver = MATSOLVERCHOLMOD;
   }
-  jamvib_petsc_check(PCFactorSetMatSolverType(pc, solver));
+  JAMVIB_PETSC_CALL(PCFactorSetMatSolverType(pc, solver));
 }
 
 double physical_memory_bytes() {
@@ -184,20 +184,20 @@ GatheredMatrix gather_matrix(Mat matrix) {
   out.size = square_size(matrix, "gathering a matrix");
   const MPI_Comm comm = communicator(matrix);
   PetscInt first = 0, last = 0;
-  jamvib_petsc_check(MatGetOwnershipRange(matrix, &first, &last));
+  JAMVIB_PETSC_CALL(MatGetOwnershipRange(matrix, &first, &last));
   std::vector<long long> rows, columns;
   std::vector<double> values;
   for (PetscInt row = first; row < last; ++row) {
     PetscInt count = 0;
     const PetscInt* cols = nullptr;
     const PetscScalar* entries = nullptr;
-    jamvib_petsc_check(MatGetRow(matrix, row, &count, &cols, &entries));
+    JAMVIB_PETSC_CALL(MatGetRow(matrix, row, &count, &cols, &entries));
     for (PetscInt k = 0; k < count; ++k) {
       rows.push_back(row);
       columns.push_back(cols[k]);
       values.push_back(PetscRealPart(entries[k]));
     }
-    jamvib_petsc_check(MatRestoreRow(matrix, row, &count, &cols, &entries));
+    JAMVIB_PETSC_CALL(MatRestoreRow(matrix, row, &count, &cols, &entries));
   }
   out.values = gather_on_zero(comm, values);
   out.rows = gather_on_zero(comm, rows);
@@ -335,23 +335,23 @@ EigenSolution solve_near(Mat matrix, const NearRequest& request) {
   }
 
   Owned<EPS, EPSDestroy> eps;
-  jamvib_petsc_check(EPSCreate(communicator(matrix), &eps.handle));
-  jamvib_petsc_check(EPSSetOperators(eps.handle, matrix, nullptr));
-  jamvib_petsc_check(EPSSetProblemType(eps.handle, EPS_HEP));
-  jamvib_petsc_check(EPSSetWhichEigenpairs(eps.handle, EPS_TARGET_MAGNITUDE));
-  jamvib_petsc_check(EPSSetTarget(eps.handle, request.target));
-  jamvib_petsc_check(EPSSetDimensions(eps.handle, request.count, PETSC_DEFAULT, PETSC_DEFAULT));
-  jamvib_petsc_check(EPSSetTolerances(eps.handle, request.settings.tolerance,
+  JAMVIB_PETSC_CALL(EPSCreate(communicator(matrix), &eps.handle));
+  JAMVIB_PETSC_CALL(EPSSetOperators(eps.handle, matrix, nullptr));
+  JAMVIB_PETSC_CALL(EPSSetProblemType(eps.handle, EPS_HEP));
+  JAMVIB_PETSC_CALL(EPSSetWhichEigenpairs(eps.handle, EPS_TARGET_MAGNITUDE));
+  JAMVIB_PETSC_CALL(EPSSetTarget(eps.handle, request.target));
+  JAMVIB_PETSC_CALL(EPSSetDimensions(eps.handle, request.count, PETSC_DEFAULT, PETSC_DEFAULT));
+  JAMVIB_PETSC_CALL(EPSSetTolerances(eps.handle, request.settings.tolerance,
                                       request.settings.max_iterations > 0 ? request.settings.max_iterations : PETSC_DEFAULT));
   if (deflated > 0) {
     std::vector<Vec> space = request.deflation;
-    jamvib_petsc_check(EPSSetDeflationSpace(eps.handle, deflated, space.data()));
+    JAMVIB_PETSC_CALL(EPSSetDeflationSpace(eps.handle, deflated, space.data()));
   }
   configure_shift_invert(eps.handle, request.positive_definite);
   if (!request.settings.options_prefix.empty())
-    jamvib_petsc_check(EPSSetOptionsPrefix(eps.handle, request.settings.options_prefix.c_str()));
-  jamvib_petsc_check(EPSSetFromOptions(eps.handle));
-  jamvib_petsc_check(EPSSolve(eps.handle));
+    JAMVIB_PETSC_CALL(EPSSetOptionsPrefix(eps.handle, request.settings.options_prefix.c_str()));
+  JAMVIB_PETSC_CALL(EPSSetFromOptions(eps.handle));
+  JAMVIB_PETSC_CALL(EPSSolve(eps.handle));
   collect_pairs(eps.handle, matrix, request.count, request.settings.vectors, solution);
   solution.seconds = since(started);
   return solution;
@@ -381,17 +381,17 @@ EigenSolution solve_window(Mat matrix, double lower, double upper, const SolverS
   solution.matrix_norm = infinity_norm(matrix);
 
   Owned<EPS, EPSDestroy> eps;
-  jamvib_petsc_check(EPSCreate(communicator(matrix), &eps.handle));
-  jamvib_petsc_check(EPSSetOperators(eps.handle, matrix, nullptr));
-  jamvib_petsc_check(EPSSetProblemType(eps.handle, EPS_HEP));
-  jamvib_petsc_check(EPSSetType(eps.handle, EPSKRYLOVSCHUR));
-  jamvib_petsc_check(EPSSetWhichEigenpairs(eps.handle, EPS_ALL));
-  jamvib_petsc_check(EPSSetInterval(eps.handle, lower, upper));
-  jamvib_petsc_check(EPSSetTolerances(eps.handle, settings.tolerance,
+  JAMVIB_PETSC_CALL(EPSCreate(communicator(matrix), &eps.handle));
+  JAMVIB_PETSC_CALL(EPSSetOperators(eps.handle, matrix, nullptr));
+  JAMVIB_PETSC_CALL(EPSSetProblemType(eps.handle, EPS_HEP));
+  JAMVIB_PETSC_CALL(EPSSetType(eps.handle, EPSKRYLOVSCHUR));
+  JAMVIB_PETSC_CALL(EPSSetWhichEigenpairs(eps.handle, EPS_ALL));
+  JAMVIB_PETSC_CALL(EPSSetInterval(eps.handle, lower, upper));
+  JAMVIB_PETSC_CALL(EPSSetTolerances(eps.handle, settings.tolerance,
                                       settings.max_iterations > 0 ? settings.max_iterations : PETSC_DEFAULT));
   configure_shift_invert(eps.handle);
   if (!settings.options_prefix.empty())
-    jamvib_petsc_check(EPSSetOptionsPrefix(eps.handle, settings.options_prefix.c_str()));
+    JAMVIB_PETSC_CALL(EPSSetOptionsPrefix(eps.handle, settings.options_prefix.c_str()));
   // Slicing counts eigenvalues by MUMPS inertia: over several ranks that needs ICNTL(13) = 1
   // (no ScaLAPACK on the root front). SLEPc creates the factor inside EPSSetUp, so it goes
   // through the options database under the solver's prefix, unless the user set it.
@@ -401,11 +401,11 @@ EigenSolution solve_window(Mat matrix, double lower, double upper, const SolverS
   for (const char* key : {"mat_mumps_icntl_13"}) {
     const std::string name = "-" + st_prefix + key;
     PetscBool set = PETSC_FALSE;
-    jamvib_petsc_check(PetscOptionsHasName(nullptr, nullptr, name.c_str(), &set));
-    if (!set) jamvib_petsc_check(PetscOptionsSetValue(nullptr, name.c_str(), "1"));
+    JAMVIB_PETSC_CALL(PetscOptionsHasName(nullptr, nullptr, name.c_str(), &set));
+    if (!set) JAMVIB_PETSC_CALL(PetscOptionsSetValue(nullptr, name.c_str(), "1"));
   }
-  jamvib_petsc_check(EPSSetFromOptions(eps.handle));
-  jamvib_petsc_check(EPSSolve(eps.handle));
+  JAMVIB_PETSC_CALL(EPSSetFromOptions(eps.handle));
+  JAMVIB_PETSC_CALL(EPSSolve(eps.handle));
   collect_pairs(eps.handle, matrix, 0, settings.vectors, solution);
   solution.seconds = since(started);
   return solution;
@@ -420,14 +420,14 @@ InertiaCounter::InertiaCounter(Mat matrix) : matrix_(matrix), factor_(std::make_
   const auto started = clock_type::now();
   square_size(matrix, "eigenvalue counts");
   Owned<IS, ISDestroy> row_order, column_order;
-  jamvib_petsc_check(MatDuplicate(matrix, MAT_COPY_VALUES, &factor_->shifted.handle));
-  jamvib_petsc_check(MatGetFactor(factor_->shifted.handle, MATSOLVERMUMPS, MAT_FACTOR_CHOLESKY, &factor_->factor.handle));
+  JAMVIB_PETSC_CALL(MatDuplicate(matrix, MAT_COPY_VALUES, &factor_->shifted.handle));
+  JAMVIB_PETSC_CALL(MatGetFactor(factor_->shifted.handle, MATSOLVERMUMPS, MAT_FACTOR_CHOLESKY, &factor_->factor.handle));
   // The inertia of a factorisation spread over ranks is only exact without ScaLAPACK on
   // the root front (MUMPS ICNTL(13) = 1).
-  jamvib_petsc_check(MatMumpsSetIcntl(factor_->factor.handle, 13, 1));
-  jamvib_petsc_check(MatFactorInfoInitialize(&factor_->info));
-  jamvib_petsc_check(MatGetOrdering(factor_->shifted.handle, MATORDERINGNATURAL, &row_order.handle, &column_order.handle));
-  jamvib_petsc_check(
+  JAMVIB_PETSC_CALL(MatMumpsSetIcntl(factor_->factor.handle, 13, 1));
+  JAMVIB_PETSC_CALL(MatFactorInfoInitialize(&factor_->info));
+  JAMVIB_PETSC_CALL(MatGetOrdering(factor_->shifted.handle, MATORDERINGNATURAL, &row_order.handle, &column_order.handle));
+  JAMVIB_PETSC_CALL(
       MatCholeskyFactorSymbolic(factor_->factor.handle, factor_->shifted.handle, row_order.handle, &factor_->info));
   seconds_symbolic_ = since(started);
 }
@@ -437,13 +437,13 @@ InertiaCounter::~InertiaCounter() = default;
 std::int64_t InertiaCounter::below(double shift) {
   if (!std::isfinite(shift)) throw UsageError("eigenvalue counts: a shift is not finite");
   const auto started = clock_type::now();
-  jamvib_petsc_check(MatCopy(matrix_, factor_->shifted.handle, SAME_NONZERO_PATTERN));
-  jamvib_petsc_check(MatShift(factor_->shifted.handle, -shift));
-  jamvib_petsc_check(MatCholeskyFactorNumeric(factor_->factor.handle, factor_->shifted.handle, &factor_->info));
+  JAMVIB_PETSC_CALL(MatCopy(matrix_, factor_->shifted.handle, SAME_NONZERO_PATTERN));
+  JAMVIB_PETSC_CALL(MatShift(factor_->shifted.handle, -shift));
+  JAMVIB_PETSC_CALL(MatCholeskyFactorNumeric(factor_->factor.handle, factor_->shifted.handle, &factor_->info));
   // Only the negative pivots: zero pivots would need MUMPS's null-pivot detection
   // (ICNTL(24)), which perturbs the factorisation; a shift is never an eigenvalue here.
   PetscInt negative = 0;
-  jamvib_petsc_check(MatGetInertia(factor_->factor.handle, &negative, nullptr, nullptr));
+  JAMVIB_PETSC_CALL(MatGetInertia(factor_->factor.handle, &negative, nullptr, nullptr));
   seconds_numeric_ += since(started);
   ++factorisations_;
   return static_cast<std::int64_t>(negative);

@@ -19,8 +19,8 @@ std::uint64_t splitmix64(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
-// A sign from (seed, probe, global index): the same probe vector on any number of ranks;
-// (seed, probe) is hashed first, so no two probes share a vector.
+// A sign from ([PGS], probe, global index): the same probe vector on any number of ranks;
+// ([PGS], probe) is hashed first, so no two probes share a vector.
 double rademacher(unsigned seed, int probe, PetscInt index) {
   const std::uint64_t stream = splitmix64((static_cast<std::uint64_t>(seed) << 32) | static_cast<std::uint32_t>(probe));
   return (splitmix64(stream + static_cast<std::uint64_t>(index)) & 1u) ? 1.0 : -1.0;
@@ -29,18 +29,18 @@ double rademacher(unsigned seed, int probe, PetscInt index) {
 // Gershgorin bounds of the spectrum over every rank's rows.
 void gershgorin(Mat matrix, double& lower, double& upper) {
   PetscInt first = 0, last = 0;
-  jamvib_petsc_check(MatGetOwnershipRange(matrix, &first, &last));
+  JAMVIB_PETSC_CALL(MatGetOwnershipRange(matrix, &first, &last));
   double low = std::numeric_limits<double>::infinity(), high = -low;
   for (PetscInt row = first; row < last; ++row) {
     PetscInt count = 0;
     const PetscInt* columns = nullptr;
     const PetscScalar* values = nullptr;
-    jamvib_petsc_check(MatGetRow(matrix, row, &count, &columns, &values));
+    JAMVIB_PETSC_CALL(MatGetRow(matrix, row, &count, &columns, &values));
     double diagonal = 0.0, off = 0.0;
     for (PetscInt k = 0; k < count; ++k)
       if (columns[k] == row) diagonal = PetscRealPart(values[k]);
       else off += std::abs(values[k]);
-    jamvib_petsc_check(MatRestoreRow(matrix, row, &count, &columns, &values));
+    JAMVIB_PETSC_CALL(MatRestoreRow(matrix, row, &count, &columns, &values));
     low = std::min(low, diagonal - off);
     high = std::max(high, diagonal + off);
   }
@@ -84,45 +84,45 @@ KpmMoments kpm_moments(Mat matrix, const KpmRequest& request) {
   result.mu.assign(request.moments, 0.0);
 
   Vec previous = nullptr, current = nullptr, next = nullptr;
-  jamvib_petsc_check(MatCreateVecs(matrix, &current, nullptr));
-  jamvib_petsc_check(VecDuplicate(current, &previous));
-  jamvib_petsc_check(VecDuplicate(current, &next));
+  JAMVIB_PETSC_CALL(MatCreateVecs(matrix, &current, nullptr));
+  JAMVIB_PETSC_CALL(VecDuplicate(current, &previous));
+  JAMVIB_PETSC_CALL(VecDuplicate(current, &next));
   // next = (A x − c x) / h, the scaled operator Ã.
   auto apply = [&](Vec x, Vec y) {
-    jamvib_petsc_check(MatMult(matrix, x, y));
-    jamvib_petsc_check(VecAXPBY(y, -centre / half, 1.0 / half, x));
+    JAMVIB_PETSC_CALL(MatMult(matrix, x, y));
+    JAMVIB_PETSC_CALL(VecAXPBY(y, -centre / half, 1.0 / half, x));
     ++result.products;
   };
   PetscInt first = 0, last = 0;
-  jamvib_petsc_check(VecGetOwnershipRange(current, &first, &last));
+  JAMVIB_PETSC_CALL(VecGetOwnershipRange(current, &first, &last));
   const int half_moments = request.moments / 2;
   for (int probe = 0; probe < request.probes; ++probe) {
     PetscScalar* values = nullptr;
-    jamvib_petsc_check(VecGetArray(previous, &values));
+    JAMVIB_PETSC_CALL(VecGetArray(previous, &values));
     for (PetscInt i = first; i < last; ++i) values[i - first] = rademacher(request.seed, probe, i);
-    jamvib_petsc_check(VecRestoreArray(previous, &values));
+    JAMVIB_PETSC_CALL(VecRestoreArray(previous, &values));
     // Null vectors are exact eigenvectors of A, so projecting the start vector removes them
     // from every T_n(Ã) v.
     for (Vec null_vector : request.deflation) {
       PetscScalar overlap = 0.0;
-      jamvib_petsc_check(VecDot(previous, null_vector, &overlap));
-      jamvib_petsc_check(VecAXPY(previous, -overlap, null_vector));
+      JAMVIB_PETSC_CALL(VecDot(previous, null_vector, &overlap));
+      JAMVIB_PETSC_CALL(VecAXPY(previous, -overlap, null_vector));
     }
     // α_0 = v, α_1 = Ã v; μ_{2n} = 2⟨α_n, α_n⟩ − μ_0, μ_{2n+1} = 2⟨α_{n+1}, α_n⟩ − μ_1
     // (Weiße et al. Eq. (35)): M moments from M/2 products.
     std::vector<double> mu(request.moments, 0.0);
     PetscScalar mu0 = 0.0, mu1 = 0.0;
     apply(previous, current);
-    jamvib_petsc_check(VecDot(previous, previous, &mu0));
-    jamvib_petsc_check(VecDot(current, previous, &mu1));
+    JAMVIB_PETSC_CALL(VecDot(previous, previous, &mu0));
+    JAMVIB_PETSC_CALL(VecDot(current, previous, &mu1));
     mu[0] = mu0;
     mu[1] = mu1;
     for (int n = 1; n < half_moments; ++n) {
       apply(current, next);  // α_{n+1} = 2 Ã α_n − α_{n−1}
-      jamvib_petsc_check(VecAXPBY(next, -1.0, 2.0, previous));
+      JAMVIB_PETSC_CALL(VecAXPBY(next, -1.0, 2.0, previous));
       PetscScalar square = 0.0, cross = 0.0;
-      jamvib_petsc_check(VecDot(current, current, &square));
-      jamvib_petsc_check(VecDot(next, current, &cross));
+      JAMVIB_PETSC_CALL(VecDot(current, current, &square));
+      JAMVIB_PETSC_CALL(VecDot(next, current, &cross));
       mu[2 * n] = 2.0 * square - mu0;
       mu[2 * n + 1] = 2.0 * cross - mu1;
       std::swap(previous, current);  // previous ← α_n, current ← α_{n+1}
@@ -131,9 +131,9 @@ KpmMoments kpm_moments(Mat matrix, const KpmRequest& request) {
     for (int n = 0; n < request.moments; ++n) result.mu[n] += mu[n] / request.probes;
     result.per_probe.push_back(std::move(mu));
   }
-  jamvib_petsc_check(VecDestroy(&previous));
-  jamvib_petsc_check(VecDestroy(&current));
-  jamvib_petsc_check(VecDestroy(&next));
+  JAMVIB_PETSC_CALL(VecDestroy(&previous));
+  JAMVIB_PETSC_CALL(VecDestroy(&current));
+  JAMVIB_PETSC_CALL(VecDestroy(&next));
   return result;
 }
 

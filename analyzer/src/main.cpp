@@ -79,7 +79,7 @@ struct StructureCommand {
 
 void add_structure(CLI::App& app, StructureCommand& command) {
   CLI::App* sub = app.add_subcommand(
-      "structure", "per frame: n_q, <Z_q>, rattlers, Q6 and partials, Z - Z_iso, pressure, elastic energy (seed Fig. 1) as CSV");
+      "structure", "per frame: n_q, <Z_q>, rattlers, Q6 and partials, Z - Z_iso, pressure, elastic energy ([PGS] Fig. 1) as CSV");
   sub->add_option("dumps", command.dumps, "LAMMPS text dumps (plain or .gz, globs allowed), in timestep order")
       ->required();
   sub->add_option("-o,--output", command.output, "CSV table to write (one row per frame)")->required();
@@ -363,7 +363,7 @@ struct ModesCommand {
 void add_modes(CLI::App& app, ModesCommand& command) {
   CLI::App* sub = app.add_subcommand(
       "modes", "dynamical matrix spectrum per frame: DOS g(omega), zero/negative modes, low-omega exponent alpha, "
-               "eigenvectors near a target omega (seed Figs. 3-5)");
+               "eigenvectors near a target omega ([PGS] Figs. 3-5)");
   auto& o = command.options;
   sub->add_option("dumps", command.dumps, "LAMMPS text dumps (plain or .gz, globs allowed)")->required();
   sub->add_option("-o,--output", command.output,
@@ -640,7 +640,7 @@ int main(int argc, char** argv) {
   chi_app->add_option("--large-types", chi.options.large_types, "atom types of the large species (default 1)");
   chi_app->add_option("--small-types", chi.options.small_types, "atom types of the small species (default 2)");
   SqCommand sq;
-  CLI::App* sq_app = app.add_subcommand("sq", "partial structure factors S_LL, S_SS, S_mix and S(q) of one frame (seed Sec. III)");
+  CLI::App* sq_app = app.add_subcommand("sq", "partial structure factors S_LL, S_SS, S_mix and S(q) of one frame ([PGS] Sec. III)");
   sq_app->add_option("dumps", sq.dumps, "LAMMPS text dumps (plain or .gz, globs allowed)")->required();
   sq_app->add_option("-o,--output", sq.output, "CSV table to write (one row per |q| bin)")->required();
   sq_app->add_option("--step", sq.step, "timestep of the frame (default: the first)");
@@ -654,7 +654,7 @@ int main(int argc, char** argv) {
   add_modes(app, modes);
   std::string alpha_table, alpha_jamming, alpha_quenched, alpha_law = "power", alpha_output;
   CLI::App* alpha_app = app.add_subcommand(
-      "alpha", "fits of alpha(dphi) per branch (seed Fig. 4): alpha0 dphi^nu (power) or alpha0 + A dphi^nu (offset)");
+      "alpha", "fits of alpha(dphi) per branch ([PGS] Fig. 4): alpha0 dphi^nu (power) or alpha0 + A dphi^nu (offset)");
   alpha_app->add_option("table", alpha_table, "CSV written by `jamvib modes` (frames in cycle order)")->required();
   alpha_app->add_option("--jamming", alpha_jamming, "JSON written by `jamvib jamming` (phi_J, phi_uJ)")->required();
   alpha_app->add_option("--quenched-jamming", alpha_quenched,

@@ -18,7 +18,7 @@ void throw_petsc_failure(PetscErrorCode code, const char* call) {
 PetscSession::PetscSession(int* argc, char*** argv) {
   const PetscErrorCode code = SlepcInitialize(argc, argv, nullptr, nullptr);
   if (code) throw PetscFailure(static_cast<int>(code), "SlepcInitialize", "cannot initialise MPI/PETSc/SLEPc");
-  jamvib_petsc_check(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr));
+  JAMVIB_PETSC_CALL(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr));
 }
 
 PetscSession::~PetscSession() {

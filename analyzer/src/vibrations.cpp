@@ -380,7 +380,7 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
     return result;
   }
   PetscReal norm = 0.0;
-  jamvib_petsc_check(MatNorm(matrix, NORM_INFINITY, &norm));
+  JAMVIB_PETSC_CALL(MatNorm(matrix, NORM_INFINITY, &norm));
   result.matrix_norm = norm;
   if (norm == 0.0) {
     result.method = "none";

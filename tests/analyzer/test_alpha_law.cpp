@@ -1,4 +1,4 @@
-// Fits of α(Δφ) (seed Fig. 4): exact laws are recovered to rounding; on noisy data the
+// Fits of α(Δφ) ([PGS] Fig. 4): exact laws are recovered to rounding; on noisy data the
 // reported errors are honest — the pulls (fit − truth)/error over many noise draws have
 // unit spread.
 #include <gtest/gtest.h>

@@ -16,17 +16,17 @@ namespace {
 
 Mat chain_laplacian(PetscInt n, double stiffness) {
   Mat matrix = nullptr;
-  jamvib_petsc_check(MatCreateAIJ(PETSC_COMM_WORLD, PETSC_DECIDE, PETSC_DECIDE, n, n, 3, nullptr, 2, nullptr, &matrix));
+  JAMVIB_PETSC_CALL(MatCreateAIJ(PETSC_COMM_WORLD, PETSC_DECIDE, PETSC_DECIDE, n, n, 3, nullptr, 2, nullptr, &matrix));
   PetscInt first = 0, last = 0;
-  jamvib_petsc_check(MatGetOwnershipRange(matrix, &first, &last));
+  JAMVIB_PETSC_CALL(MatGetOwnershipRange(matrix, &first, &last));
   for (PetscInt row = first; row < last; ++row) {
     const PetscInt columns[3] = {(row + n - 1) % n, row, (row + 1) % n};
     const PetscScalar values[3] = {-stiffness, 2.0 * stiffness, -stiffness};
-    jamvib_petsc_check(MatSetValues(matrix, 1, &row, 3, columns, values, INSERT_VALUES));
+    JAMVIB_PETSC_CALL(MatSetValues(matrix, 1, &row, 3, columns, values, INSERT_VALUES));
   }
-  jamvib_petsc_check(MatAssemblyBegin(matrix, MAT_FINAL_ASSEMBLY));
-  jamvib_petsc_check(MatAssemblyEnd(matrix, MAT_FINAL_ASSEMBLY));
-  jamvib_petsc_check(MatSetOption(matrix, MAT_SYMMETRIC, PETSC_TRUE));
+  JAMVIB_PETSC_CALL(MatAssemblyBegin(matrix, MAT_FINAL_ASSEMBLY));
+  JAMVIB_PETSC_CALL(MatAssemblyEnd(matrix, MAT_FINAL_ASSEMBLY));
+  JAMVIB_PETSC_CALL(MatSetOption(matrix, MAT_SYMMETRIC, PETSC_TRUE));
   return matrix;
 }
 
@@ -132,7 +132,7 @@ TEST_F(SlepcChain, DynamicalMatrixMatchesDenseAssembly) {
     dense.block<2, 2>(2 * row[i], 2 * row[j]) += b;
   });
   PetscReal frobenius = 0.0;
-  jamvib_petsc_check(MatNorm(dynamical.matrix(), NORM_FROBENIUS, &frobenius));
+  JAMVIB_PETSC_CALL(MatNorm(dynamical.matrix(), NORM_FROBENIUS, &frobenius));
   EXPECT_NEAR(frobenius, dense.norm(), 1e-12 * dense.norm());
 
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(dense);

@@ -1,4 +1,4 @@
-// The cosine profile against its closed form (seed, Supplemental Eq. (1)) and calculus.
+// The cosine profile against its closed form ([PGS], Supplemental Eq. (1)) and calculus.
 #include <gtest/gtest.h>
 
 #include <cmath>

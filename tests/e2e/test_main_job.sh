@@ -3,7 +3,7 @@
 # rate, with the quench): LAMMPS with the plugin, every analysis and the figures, checked for
 # physics — φ reaches φ_max; the rigid fraction goes from < 0.2 below jamming to > 0.9 above
 # on both branches; φ_J and φ_uJ lie in [0.80, 0.87] away from the branch ends; KE/PE near
-# both transitions lies within a factor 10 of the seed's 1e-4; the three states of Figs. 3
+# both transitions lies within a factor 10 of [PGS]'s 1e-4; the three states of Figs. 3
 # and 5 are jammed (2 zero modes, an α, modes at ω = 0.05); the DOS at φ_max has d = 2 zero
 # modes; α at φ_max exceeds α near jamming; the quenched frames are at force balance
 # (residual force below 1e-9 k_n r_L, no negative mode where the network is rigid) and their pressure onset lies within
@@ -54,7 +54,7 @@ for branch, density in (("compression", phi_j), ("decompression", phi_uj)):
     above = [rigid(r) for r in part if float(r["phi"]) > density + 0.04]
     assert below and max(below) < 0.2, (branch, below[:5])
     assert above and min(above) > 0.9, (branch, above[:5])
-    # Quasi-static: the seed's KE/PE ~ 1e-4 near the transition (median over the frames
+    # Quasi-static: [PGS]'s KE/PE ~ 1e-4 near the transition (median over the frames
     # 0.002-0.01 above it), within a factor 10.
     ratios = sorted(float(r["ke_pe"]) for r in part if r["ke_pe"] and 0.002 <= float(r["phi"]) - density <= 0.01)
     assert ratios, (branch, "no frame near the transition has a KE/PE")

@@ -1,5 +1,5 @@
 #pragma once
-// The low-frequency exponent α of g(ω) ~ ω^α (seed Sec. IV, Figs. 3-4) of one spectrum.
+// The low-frequency exponent α of g(ω) ~ ω^α ([PGS] Sec. IV, Figs. 3-4) of one spectrum.
 //
 // α is a property of the spectrum, so it is defined on what every method can give exactly:
 // the number of nonzero modes below a frequency, N(ω). The default estimator ("bins") reads

@@ -1,5 +1,5 @@
 #pragma once
-// The low-frequency exponent against the distance from jamming (seed Fig. 4):
+// The low-frequency exponent against the distance from jamming ([PGS] Fig. 4):
 //   offset law  α = α0 + A Δφ^ν   (the paper's monodisperse fit)
 //   power law   α = α0 Δφ^ν       (the paper's bidisperse fit)
 // by weighted least squares (weights 1/σ_α²). For a fixed ν both laws are linear in their

@@ -1,7 +1,7 @@
 #pragma once
 // The sparse dynamical matrix of a frame in PETSc (AIJ with block size d, preallocated
 // exactly, block rows distributed over the ranks of the communicator), from the contact
-// graph of the core kernels (core/hessian.hpp). Unit masses are the seed paper's choice;
+// graph of the core kernels (core/hessian.hpp). Unit masses are [PGS]'s choice;
 // with real masses the matrix is M^{-1/2} H M^{-1/2}, whose eigenvalues are ω².
 
 #include <petscmat.h>

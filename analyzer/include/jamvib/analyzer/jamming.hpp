@@ -1,5 +1,5 @@
 #pragma once
-// Jamming and unjamming densities from a fraction n(φ) along one branch (seed,
+// Jamming and unjamming densities from a fraction n(φ) along one branch ([PGS],
 // Supplemental Sec. II): the peak of dn/dφ by the five-point finite-difference stencil,
 // O(Δφ⁴) (Fornberg's weights, so uneven φ steps are exact to the same order), refined
 // between grid points by the parabola through the peak and its neighbours.
@@ -63,7 +63,7 @@ namespace jamvib {
 // φ_J (compression branch) and φ_uJ (decompression branch) from a `jamvib structure`
 // table. `on` = "rigid" (non-rattler fractions rigid_L, rigid_S: the default, since the
 // fraction with any contact jumps at the start of a dynamic compression, long before the
-// packing is rigid), "contact" (n_L, n_S, the seed paper's n_q) or "pressure" (quenched
+// packing is rigid), "contact" (n_L, n_S, [PGS]'s n_q) or "pressure" (quenched
 // frames only: pressure_onset).
 struct JammingReport {
   std::string on;

@@ -1,7 +1,7 @@
 #pragma once
 // χ of every atom of a frame against a reference frame (matched by atom id), with the
 // same kernel and options as the plugin's compute nonaffine/atom; the cumulative
-// X = Σ χ per species (seed, Supplemental Sec. VI).
+// X = Σ χ per species ([PGS], Supplemental Sec. VI).
 
 #include <vector>
 

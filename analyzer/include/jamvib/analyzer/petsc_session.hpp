@@ -2,7 +2,7 @@
 // Lifetime of MPI + PETSc + SLEPc for one process, and the error check for PETSc calls.
 //
 // Library code never prints: the session installs PETSc's "return" error handler, so a
-// failing PETSc call hands its code back and jamvib_petsc_check throws PetscFailure with
+// failing PETSc call hands its code back and JAMVIB_PETSC_CALL throws PetscFailure with
 // PETSc's message. All solver knobs stay reachable through PETSc's options database
 // (-eps_*, -st_*, -ksp_*, -log_view), which the session fills from the command line.
 
@@ -17,7 +17,7 @@ namespace jamvib {
 
 [[noreturn]] void throw_petsc_failure(PetscErrorCode code, const char* call);
 
-#define jamvib_petsc_check(call)                                      \
+#define JAMVIB_PETSC_CALL(call)                                      \
   do {                                                                \
     const PetscErrorCode jamvib_petsc_code_ = (call);                 \
     if (jamvib_petsc_code_) ::jamvib::throw_petsc_failure(jamvib_petsc_code_, #call); \

@@ -1,5 +1,5 @@
 #pragma once
-// The seed paper's Fig. 1 quantities of one frame, from the same core kernels as the
+// [PGS]'s Fig. 1 quantities of one frame, from the same core kernels as the
 // plugin's compute contactorder/atom: contacts, rattlers, n_q, ⟨Z_q⟩, Q_L with species
 // partials, the isostatic excess, and the pressure and elastic energy of the linear contact law f = k_n δ.
 
@@ -31,7 +31,7 @@ struct StructureResult {
   double energy = 0.0;               // elastic energy per particle (1/N) Σ_contacts ½ k_n δ²
   // Kinetic energy per particle (1/N) Σ ½ m v², from the dump's velocities and masses
   // (NaN without them): KE/PE says how far a dynamic frame is from mechanical equilibrium
-  // (the seed keeps it ~1e-4 near the transitions).
+  // ([PGS] keeps it ~1e-4 near the transitions).
   double kinetic_energy = 0.0;
 };
 
@@ -49,7 +49,7 @@ namespace jamvib {
 
 // The per-frame table: one row per frame with φ̂ and the branch, splitting the sequence at
 // its densest frame (compression φ̂ = φ − φ_max ≤ 0 up to it, decompression φ̂ = φ_max − φ
-// > 0 after it, as the seed paper's Fig. 1).
+// > 0 after it, as [PGS]'s Fig. 1).
 std::string structure_csv(const std::vector<StructureResult>& rows);
 
 }  // namespace jamvib

@@ -1,8 +1,8 @@
 #pragma once
 // Vibrations of one frame: the dynamical matrix (dynamical_matrix.hpp), the part of its
-// spectrum a request needs (eigensolver.hpp), and what the seed paper reads off it —
+// spectrum a request needs (eigensolver.hpp), and what [PGS] reads off it —
 // zero and negative modes, the DOS g(ω) and the low-frequency exponent α of
-// g(ω) ~ ω^α (seed Sec. IV, Figs. 3-5).
+// g(ω) ~ ω^α ([PGS] Sec. IV, Figs. 3-5).
 //
 // Frequencies are ω = √λ of the eigenvalues λ of D (unit masses) or M^{-1/2} H M^{-1/2}.
 // An eigenvalue with |λ| ≤ τ ‖D‖_∞ is a zero mode (τ = zero_tolerance, relative so that it

@@ -1,7 +1,7 @@
 #pragma once
 // Orientational order of a set of unit vectors (the contact normals of one particle):
 //   2d: ψ_L = |(1/N_c) Σ_k exp(i L θ_k)|, θ_k the angle of n_k from the x axis
-//       (seed, Supplemental Sec. V: Q6_j for L = 6);
+//       ([PGS], Supplemental Sec. V: Q6_j for L = 6);
 //   3d: Steinhardt's q_L = sqrt(4π/(2L+1) Σ_m |(1/N_c) Σ_k Y_Lm(n_k)|²)
 //       (Steinhardt, Nelson, Ronchetti, PRB 28, 784 (1983)), here over contacts.
 // Zero contacts give 0, never NaN.

@@ -1,5 +1,5 @@
 #pragma once
-// Contact-network statistics of the seed paper (Fig. 1; Supplemental Sec. V): contact
+// Contact-network statistics of [PGS] (Fig. 1; Supplemental Sec. V): contact
 // numbers Z, rattlers, contact orientational order Q_L and its species partials, all from
 // one ContactGraph.
 //

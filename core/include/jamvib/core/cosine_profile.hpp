@@ -1,6 +1,6 @@
 #pragma once
 // The cosine boundary profile of the paper's compression–decompression protocol
-// (seed, Supplemental Sec. I, Eq. (1)):
+// ([PGS], Supplemental Sec. I, Eq. (1)):
 //
 //     L(t) = L_f + (L_0 - L_f)/2 * (1 + cos(2π (t - t0)/T)),
 //

@@ -1,6 +1,6 @@
 #pragma once
 // Blocks of the dynamical matrix (Hessian of the harmonic contact energy
-// U = Σ_contacts ½ k δ², δ = r_i + r_j − r_ij > 0) from the contact graph (seed,
+// U = Σ_contacts ½ k δ², δ = r_i + r_j − r_ij > 0) from the contact graph ([PGS],
 // Supplemental Sec. IV, Eq. for D_ij):
 //
 //   D_ij = −k n⊗n + (f_ij / r_ij)(I − n⊗n),   f_ij = k δ_ij,   D_ii = −Σ_j D_ij,

@@ -1,5 +1,5 @@
 #pragma once
-// Nonaffine parameter of a particle's neighbourhood (seed, Supplemental Sec. VI;
+// Nonaffine parameter of a particle's neighbourhood ([PGS], Supplemental Sec. VI;
 // Ganguly et al., PRE 87, 042801 (2013); Falk & Langer, PRE 57, 7192 (1998)):
 //
 //   ε_i = Q Δ,  Q = (RᵀR)⁻¹ Rᵀ,   χ_i = Δᵀ P Δ,  P = I − R Q,

@@ -1,5 +1,5 @@
 #pragma once
-// Partial static structure factors on the reciprocal lattice of a periodic box (seed,
+// Partial static structure factors on the reciprocal lattice of a periodic box ([PGS],
 // Supplemental Sec. III, Eq. for S_νβ):
 //
 //   S_νβ(q) = (1/N) Σ_{i∈ν} Σ_{j∈β} [cos(q·r_i) cos(q·r_j) + sin(q·r_i) sin(q·r_j)]
