@@ -9,6 +9,7 @@ add_library(jamvib_analyzer
   src/petsc_session.cpp
   src/alpha_law.cpp
   src/alpha_estimator.cpp
+  src/dense_eigensolver.cpp
   src/eigensolver.cpp
   src/dynamical_matrix.cpp
   src/frames.cpp
@@ -17,15 +18,28 @@ add_library(jamvib_analyzer
   src/nonaffine.cpp
   src/output.cpp
   src/structure.cpp
+  src/modes_methods.cpp
+  src/modes_work.cpp
   src/vibrations.cpp
   src/vibrations_output.cpp
 )
 add_library(jamvib::analyzer ALIAS jamvib_analyzer)
 target_include_directories(jamvib_analyzer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(jamvib_analyzer PUBLIC jamvib::core PkgConfig::SLEPC PkgConfig::PETSC MPI::MPI_CXX
-                                      PRIVATE ZLIB::ZLIB LAPACK::LAPACK nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+                                             nlohmann_json::nlohmann_json
+                                      PRIVATE ZLIB::ZLIB LAPACK::LAPACK ${CMAKE_DL_LIBS})
 target_compile_definitions(jamvib_analyzer PUBLIC JAMVIB_VERSION="${PROJECT_VERSION}")
 
-add_executable(jamvib src/main.cpp)
-target_link_libraries(jamvib PRIVATE jamvib::analyzer nlohmann_json::nlohmann_json CLI11::CLI11)
+add_executable(jamvib
+  src/main.cpp
+  src/cli/alpha.cpp
+  src/cli/chi.cpp
+  src/cli/common.cpp
+  src/cli/info.cpp
+  src/cli/jamming.cpp
+  src/cli/modes.cpp
+  src/cli/sq.cpp
+  src/cli/structure.cpp
+)
+target_link_libraries(jamvib PRIVATE jamvib::analyzer CLI11::CLI11)
 install(TARGETS jamvib RUNTIME DESTINATION bin)

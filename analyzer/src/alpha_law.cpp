@@ -199,10 +199,6 @@ AlphaBranches fit_alpha_branches(const CsvTable& table, double phi_jamming, doub
   return out;
 }
 
-}  // namespace jamvib
-
-namespace jamvib {
-
 std::vector<AlphaSensitivity> alpha_sensitivity(const CsvTable& table, const std::vector<JammingChoice>& densities,
                                                 AlphaLaw law) {
   static const std::pair<const char*, const char*> windows[] = {

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "jamvib/analyzer/errors.hpp"
-#include "jamvib/analyzer/petsc_session.hpp"
 #include "jamvib/core/contact_order.hpp"
 #include "jamvib/core/contact_search.hpp"
 #include "jamvib/core/geometry.hpp"
@@ -102,16 +101,17 @@ void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& o
 
 DynamicalMatrix::DynamicalMatrix(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& options)
     : dimension_(frame.dimension) {
-  if (!(options.stiffness > 0.0) || !std::isfinite(options.stiffness)) throw UsageError("--kn must be positive and finite");
+  if (!(options.stiffness > 0.0) || !std::isfinite(options.stiffness))
+    throw OptionError("stiffness", "the normal stiffness k_n", "must be positive and finite");
   if (options.masses == DynamicalMatrixOptions::Masses::Dump && frame.masses.size() != frame.size())
     throw InputError(frame.source, 0, "masses from the dump were asked for, but the frame at timestep " +
                                           std::to_string(frame.timestep) + " has no 'mass' column");
   if (options.masses == DynamicalMatrixOptions::Masses::Density && !(options.density > 0.0 && std::isfinite(options.density)))
-    throw UsageError("--density must be positive and finite");
+    throw OptionError("density", "the mass density", "must be positive and finite");
   if (frame.dimension == 2)
-    assemble<2>(comm, frame, options, &matrix_, particles_, masses_, contacts_);
+    assemble<2>(comm, frame, options, matrix_.out(), particles_, masses_, contacts_);
   else
-    assemble<3>(comm, frame, options, &matrix_, particles_, masses_, contacts_);
+    assemble<3>(comm, frame, options, matrix_.out(), particles_, masses_, contacts_);
 }
 
 const std::vector<Vec>& DynamicalMatrix::translations() const {
@@ -121,8 +121,9 @@ const std::vector<Vec>& DynamicalMatrix::translations() const {
   double total_mass = 0.0;
   for (double m : masses_) total_mass += m;
   for (int axis = 0; axis < dimension_; ++axis) {
-    Vec v = nullptr;
-    JAMVIB_PETSC_CALL(MatCreateVecs(matrix_, &v, nullptr));
+    owned_translations_.emplace_back();
+    JAMVIB_PETSC_CALL(MatCreateVecs(matrix_, owned_translations_.back().out(), nullptr));
+    const Vec v = owned_translations_.back();
     translations_.push_back(v);
     for (PetscInt row = first; row < last; ++row)
       if (row % dimension_ == axis)
@@ -131,11 +132,6 @@ const std::vector<Vec>& DynamicalMatrix::translations() const {
     JAMVIB_PETSC_CALL(VecAssemblyEnd(v));
   }
   return translations_;
-}
-
-DynamicalMatrix::~DynamicalMatrix() {
-  for (Vec& v : translations_) VecDestroy(&v);
-  if (matrix_) MatDestroy(&matrix_);
 }
 
 }  // namespace jamvib

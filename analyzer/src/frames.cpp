@@ -138,7 +138,7 @@ struct FrameStream::Open {
 
 FrameStream::FrameStream(const std::vector<std::string>& patterns, ReadOptions options) : options_(options) {
   if (options.dimension != 0 && options.dimension != 2 && options.dimension != 3)
-    throw UsageError("--dim must be 2 or 3");
+    throw OptionError("dimension", "the dimension", "must be 2 or 3");
   files_ = expand(patterns);
   if (files_.empty()) throw UsageError("no dump files given");
   std::vector<std::pair<std::int64_t, std::string>> ordered;
@@ -212,6 +212,12 @@ bool FrameStream::next(Frame& frame) {
     precision_warning_ = file + ": coordinates carry only " + std::to_string(frame.least_digits) +
                          " significant digits; overlaps of 1e-4 are then noise (use dump_modify format float %.17g)";
   return true;
+}
+
+bool find_frame(FrameStream& stream, long long step, Frame& frame) {
+  while (stream.next(frame))
+    if (step < 0 || frame.timestep == step) return true;
+  return false;
 }
 
 }  // namespace jamvib

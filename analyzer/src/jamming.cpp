@@ -204,11 +204,6 @@ BranchDensity pressure_onset(const std::vector<double>& phi, const std::vector<d
   return density;
 }
 
-}  // namespace jamvib
-
-
-namespace jamvib {
-
 namespace {
 // A density or fraction of a `jamvib structure` row: always a finite number there.
 double finite(const CsvTable& table, std::size_t row, const std::string& column) {
@@ -222,8 +217,8 @@ double finite(const CsvTable& table, std::size_t row, const std::string& column)
 
 JammingReport jamming_from_table(const std::string& csv_path, const std::string& on, double bin_width) {
   if (on != "rigid" && on != "contact" && on != "pressure")
-    throw UsageError("--on must be 'rigid', 'contact' or 'pressure', got '" + on + "'");
-  if (!(bin_width >= 0.0)) throw UsageError("--bin-width must be >= 0");
+    throw OptionError("on", "the fraction to detect on", "must be 'rigid', 'contact' or 'pressure', got '" + on + "'");
+  if (!(bin_width >= 0.0)) throw OptionError("bin_width", "the packing-fraction bin width", "must be >= 0");
   const std::vector<std::string> columns = on == "pressure" ? std::vector<std::string>{"pressure"}
                                            : on == "rigid"  ? std::vector<std::string>{"rigid_L", "rigid_S"}
                                                             : std::vector<std::string>{"n_L", "n_S"};

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "jamvib/analyzer/errors.hpp"
-#include "jamvib/analyzer/petsc_session.hpp"
+#include "jamvib/analyzer/petsc_handles.hpp"
 
 namespace jamvib {
 
@@ -66,9 +66,11 @@ double KpmMoments::resolution() const {
 
 void check_kpm_request(int moments, int probes) {
   if (moments < 2 || moments % 2 != 0 || moments > (1 << 20))
-    throw UsageError("--kpm-moments must be even, from 2 to 1048576 (got " + std::to_string(moments) + ")");
+    throw OptionError("kpm_moments", "the number of Chebyshev moments",
+                      "must be even, from 2 to 1048576 (got " + std::to_string(moments) + ")");
   if (probes < 1 || probes > (1 << 16))
-    throw UsageError("--kpm-probes must be from 1 to 65536 (got " + std::to_string(probes) + ")");
+    throw OptionError("kpm_probes", "the number of KPM probe vectors",
+                      "must be from 1 to 65536 (got " + std::to_string(probes) + ")");
 }
 
 KpmMoments kpm_moments(Mat matrix, const KpmRequest& request) {
@@ -83,10 +85,10 @@ KpmMoments kpm_moments(Mat matrix, const KpmRequest& request) {
   const double centre = 0.5 * (result.upper + result.lower), half = 0.5 * (result.upper - result.lower);
   result.mu.assign(request.moments, 0.0);
 
-  Vec previous = nullptr, current = nullptr, next = nullptr;
-  JAMVIB_PETSC_CALL(MatCreateVecs(matrix, &current, nullptr));
-  JAMVIB_PETSC_CALL(VecDuplicate(current, &previous));
-  JAMVIB_PETSC_CALL(VecDuplicate(current, &next));
+  VecHandle previous, current, next;
+  JAMVIB_PETSC_CALL(MatCreateVecs(matrix, current.out(), nullptr));
+  JAMVIB_PETSC_CALL(VecDuplicate(current, previous.out()));
+  JAMVIB_PETSC_CALL(VecDuplicate(current, next.out()));
   // next = (A x − c x) / h, the scaled operator Ã.
   auto apply = [&](Vec x, Vec y) {
     JAMVIB_PETSC_CALL(MatMult(matrix, x, y));
@@ -131,9 +133,6 @@ KpmMoments kpm_moments(Mat matrix, const KpmRequest& request) {
     for (int n = 0; n < request.moments; ++n) result.mu[n] += mu[n] / request.probes;
     result.per_probe.push_back(std::move(mu));
   }
-  JAMVIB_PETSC_CALL(VecDestroy(&previous));
-  JAMVIB_PETSC_CALL(VecDestroy(&current));
-  JAMVIB_PETSC_CALL(VecDestroy(&next));
   return result;
 }
 

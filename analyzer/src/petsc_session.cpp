@@ -63,10 +63,6 @@ StackVersions stack_versions() {
   return versions;
 }
 
-}  // namespace jamvib
-
-namespace jamvib {
-
 namespace {
 bool is_petsc_option(const std::string& token) {
   return token.size() > 2 && token[0] == '-' && std::isalpha(static_cast<unsigned char>(token[1]));

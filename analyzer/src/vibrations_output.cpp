@@ -148,7 +148,7 @@ std::string mode_vectors_csv(const ModesResult& r, const Frame& frame, const std
   return csv;
 }
 
-std::string modes_json(const ModesResult& r) {
+nlohmann::json modes_json(const ModesResult& r) {
   using nlohmann::json;
   const EigenSolution& s = r.solution;
   auto finite = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
@@ -204,7 +204,7 @@ std::string modes_json(const ModesResult& r) {
                   {"omega_resolution", r.kpm_omega_resolution},
                   {"deflated", "rigid translations"},
                   {"zero_and_negative_modes", "not counted (-1)"}};
-  return out.dump(2);
+  return out;
 }
 
 }  // namespace jamvib

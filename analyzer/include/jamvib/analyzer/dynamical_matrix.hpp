@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "jamvib/analyzer/frames.hpp"
+#include "jamvib/analyzer/petsc_handles.hpp"
 
 namespace jamvib {
 
@@ -25,9 +26,6 @@ struct DynamicalMatrixOptions {
 class DynamicalMatrix {
  public:
   DynamicalMatrix(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& options);
-  ~DynamicalMatrix();
-  DynamicalMatrix(const DynamicalMatrix&) = delete;
-  DynamicalMatrix& operator=(const DynamicalMatrix&) = delete;
 
   Mat matrix() const { return matrix_; }
   int dimension() const { return dimension_; }
@@ -41,12 +39,13 @@ class DynamicalMatrix {
   const std::vector<Vec>& translations() const;
 
  private:
-  Mat matrix_ = nullptr;
+  MatHandle matrix_;
   int dimension_ = 2;
   std::vector<int> particles_;
   std::size_t contacts_ = 0;
   std::vector<double> masses_;
-  mutable std::vector<Vec> translations_;
+  mutable std::vector<VecHandle> owned_translations_;
+  mutable std::vector<Vec> translations_;  // views of owned_translations_, for deflation requests
 };
 
 }  // namespace jamvib

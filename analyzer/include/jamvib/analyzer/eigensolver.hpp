@@ -80,6 +80,8 @@ EigenSolution solve_near(Mat matrix, const NearRequest& request);
 // "lowest" targets σ = −kLowestShiftFraction ‖A‖_∞: below every eigenvalue of a stable
 // packing, so A − σI is positive definite, and close enough to 0 for fast convergence.
 inline constexpr double kLowestShiftFraction = 1e-3;
+// σ of the lowest-mode solve for a matrix of norm ‖A‖_∞ = `norm`.
+inline double lowest_shift(double norm, double fraction = kLowestShiftFraction) { return -fraction * norm; }
 
 // `near` at σ = −shift_fraction ‖A‖_∞.
 struct LowestRequest {

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace jamvib {
 
@@ -21,9 +22,41 @@ class InputError : public std::runtime_error {
   long line_;
 };
 
-// A request that cannot be served as asked (bad option value, a size that would not fit).
+// A request that cannot be served as asked (a size that would not fit, options that
+// contradict each other, a frame that does not exist).
 class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
+};
+
+// One option of a request is out of range. The library names the quantity in its own
+// terms ("the number of DOS bins"); `option()` is the library's name for it (the field of
+// the options struct) and `problem()` the complaint, so the command line can say it with
+// its own flag: "--bins must be at least 1".
+class OptionError : public UsageError {
+ public:
+  OptionError(std::string option, const std::string& quantity, std::string problem)
+      : UsageError(quantity + " " + problem), option_(std::move(option)), problem_(std::move(problem)) {}
+  const std::string& option() const { return option_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string option_, problem_;
+};
+
+// A computation that failed on valid input (LAPACK's info != 0, a factorisation that
+// broke down).
+class NumericalError : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// An output that could not be written (missing folder, disk full, rename refused).
+class OutputError : public std::runtime_error {
+ public:
+  OutputError(const std::string& file, const std::string& what) : std::runtime_error(file + ": " + what), file_(file) {}
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
 };
 
 // An error that every MPI rank throws together, after agreeing on it (RankFailure): main()

@@ -79,4 +79,8 @@ class FrameStream {
   int dimension_ = 0;        // of the first frame: all must match
 };
 
+// The first frame with this timestep (the first frame of all when step < 0) into `frame`;
+// false when the stream has none.
+bool find_frame(FrameStream& stream, long long step, Frame& frame);
+
 }  // namespace jamvib

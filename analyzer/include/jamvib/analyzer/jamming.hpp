@@ -56,10 +56,6 @@ BranchDensity branch_density(const std::vector<double>& phi, const std::vector<d
 // last unjammed and the first jammed frame.
 BranchDensity pressure_onset(const std::vector<double>& phi, const std::vector<double>& pressure, double span = 0.02);
 
-}  // namespace jamvib
-
-namespace jamvib {
-
 // φ_J (compression branch) and φ_uJ (decompression branch) from a `jamvib structure`
 // table. `on` = "rigid" (non-rattler fractions rigid_L, rigid_S: the default, since the
 // fraction with any contact jumps at the start of a dynamic compression, long before the

@@ -11,17 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/petsc_handles.hpp"
 
 namespace jamvib {
-
-[[noreturn]] void throw_petsc_failure(PetscErrorCode code, const char* call);
-
-#define JAMVIB_PETSC_CALL(call)                                      \
-  do {                                                                \
-    const PetscErrorCode jamvib_petsc_code_ = (call);                 \
-    if (jamvib_petsc_code_) ::jamvib::throw_petsc_failure(jamvib_petsc_code_, #call); \
-  } while (0)
 
 class PetscSession {
  public:
@@ -44,10 +36,6 @@ struct StackVersions {
   std::string blas;  // the shared object that provides LAPACK's dsyev_, and OpenBLAS's config
 };
 StackVersions stack_versions();
-
-}  // namespace jamvib
-
-namespace jamvib {
 
 // Splits a command line into jamvib's own arguments and PETSc/SLEPc options database
 // entries. A PETSc option is a single dash, a letter and at least one more character

@@ -9,6 +9,8 @@
 // scales with k_n); λ < −τ ‖D‖_∞ is negative (a packing not at force balance). g(ω) is
 // normalised over the nonzero modes: Σ_b g_b Δω_b = 1 when every mode falls in a bin.
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -23,6 +25,9 @@ namespace jamvib {
 enum class ModesMethod { Auto, Dense, Lowest, Window, Inertia, Target, Kpm };
 ModesMethod parse_modes_method(const std::string& name);
 const char* method_name(ModesMethod method);
+// Every method's name, in the order of the enum ("auto", "dense", ...), and as prose.
+std::vector<std::string> modes_method_names();
+std::string modes_method_list();
 
 struct ModesOptions {
   DynamicalMatrixOptions matrix;
@@ -133,6 +138,6 @@ std::string dos_csv(const ModesResult& result);             // bins: edges, cent
 std::string mode_vectors_csv(const ModesResult& result, const Frame& frame, const std::vector<std::size_t>& modes);
 // The modes to write: the `count` computed ones nearest the frequency `omega`.
 std::vector<std::size_t> modes_near(const ModesResult& result, double omega, int count);
-std::string modes_json(const ModesResult& result);          // counts, α, accuracy, timings, warnings
+nlohmann::json modes_json(const ModesResult& result);       // counts, α, accuracy, timings, warnings
 
 }  // namespace jamvib

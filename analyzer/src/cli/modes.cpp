@@ -1,0 +1,267 @@
+// jamvib modes: the dynamical matrix's spectrum per frame ([PGS] Figs. 3-5) — the DOS,
+// zero and negative modes, α and eigenvectors — every frame over all ranks (one
+// distributed solve) or one frame per rank.
+
+#include <algorithm>
+#include <iostream>
+#include <memory>
+
+#include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/frames_over_ranks.hpp"
+#include "jamvib/analyzer/mpi_gather.hpp"
+#include "jamvib/analyzer/output.hpp"
+#include "jamvib/analyzer/vibrations.hpp"
+#include "subcommands.hpp"
+
+namespace jamvib::cli {
+
+namespace {
+
+struct ModesCommand {
+  std::vector<std::string> dumps;
+  std::string output;
+  std::string method = "auto";
+  std::string masses = "unit";
+  std::string alpha_estimator = "bins";
+  std::vector<long long> steps;
+  std::vector<double> window, alpha_window;
+  double memory_limit_gib = 0.0;
+  bool linear = false, unstressed = false, keep_rattlers = false, quiet = false, vectors = false;
+  std::string distribute = "matrix";
+  std::string export_matrix;
+  int dimension = 0;
+  CLI::Option* nev_given = nullptr;
+  CLI::Option* target_given = nullptr;
+  ModesOptions options;
+};
+
+// The library's options from the command line, with the checks that concern flags given
+// together.
+ModesOptions resolve_options(ModesCommand& command) {
+  ModesOptions o = command.options;
+  o.method = parse_modes_method(command.method);
+  o.log_bins = !command.linear;
+  o.matrix.stressed = !command.unstressed;
+  o.matrix.remove_rattlers = !command.keep_rattlers;
+  o.matrix.masses = command.masses == "dump"      ? DynamicalMatrixOptions::Masses::Dump
+                    : command.masses == "density" ? DynamicalMatrixOptions::Masses::Density
+                                                  : DynamicalMatrixOptions::Masses::Unit;
+  o.memory_limit_bytes = command.memory_limit_gib * 1073741824.0;
+  o.settings.vectors = command.vectors || o.method == ModesMethod::Target;
+  if (!command.window.empty()) {
+    if (o.method != ModesMethod::Window)
+      throw UsageError("--window applies to --method window only (the method is " + command.method + ")");
+    o.window_lower = command.window[0];
+    o.window_upper = command.window[1];
+  } else if (o.method == ModesMethod::Window) {
+    throw UsageError("--method window needs --window omega_a omega_b");
+  }
+  if (command.target_given && command.target_given->count() > 0 && !o.settings.vectors)  // target implies vectors
+    throw UsageError("--target-omega applies to --method target (or --vectors) only");
+  if (!command.alpha_window.empty()) {
+    o.alpha_lower = command.alpha_window[0];
+    o.alpha_upper = command.alpha_window[1];
+  }
+  o.alpha_estimator = parse_alpha_estimator(command.alpha_estimator);
+  if (o.method == ModesMethod::Auto && command.nev_given && command.nev_given->count() > 0) o.auto_lowest = o.count;
+  if ((o.method == ModesMethod::Lowest || o.method == ModesMethod::Target) && o.count < 1)
+    throw UsageError("--method " + command.method + " needs --nev >= 1");
+  check_modes_options(o);
+  return o;
+}
+
+// What one frame leaves for the summary: its table row and its JSON, by frame index.
+struct FrameRecord {
+  std::size_t index = 0;
+  std::string row;
+  nlohmann::json summary;
+};
+
+// The records of every rank on rank 0, in frame order. They travel as CBOR, which keeps
+// every double exactly.
+std::vector<FrameRecord> gather_records(MPI_Comm comm, const std::vector<FrameRecord>& mine) {
+  nlohmann::json packed = nlohmann::json::array();
+  for (const FrameRecord& record : mine) packed.push_back({record.index, record.row, record.summary});
+  const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(packed);
+  std::vector<int> lengths;
+  const std::vector<char> all = gather_on_zero(comm, std::vector<char>(bytes.begin(), bytes.end()), &lengths);
+  std::vector<FrameRecord> records;
+  std::size_t offset = 0;
+  for (int length : lengths) {
+    const auto first = reinterpret_cast<const std::uint8_t*>(all.data() + offset);
+    for (const auto& entry : nlohmann::json::from_cbor(first, first + length))
+      records.push_back({entry[0].get<std::size_t>(), entry[1].get<std::string>(), entry[2]});
+    offset += static_cast<std::size_t>(length);
+  }
+  std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
+  return records;
+}
+
+// A frame's own files: DOS, eigenvalues and (when asked) eigenvectors.
+void write_frame_files(const ModesCommand& command, const ModesOptions& o, const Frame& frame,
+                       const ModesResult& result) {
+  const std::string stem = command.output + "." + std::to_string(frame.timestep);
+  if (!result.dos.edges.empty()) write_file_atomically(stem + ".dos.csv", dos_csv(result));
+  if (!result.solution.eigenvalues.empty()) write_file_atomically(stem + ".eigenvalues.csv", eigenvalues_csv(result));
+  if (o.settings.vectors && !result.solution.vectors.empty())
+    write_file_atomically(stem + ".modes.csv",
+                          mode_vectors_csv(result, frame, modes_near(result, o.target_omega, o.count)));
+}
+
+void report_frame(const Frame& frame, const ModesResult& result, double seconds) {
+  std::cerr << "modes: step " << frame.timestep << ": " << result.method << ", " << result.dofs << " dofs, "
+            << result.zero_modes << " zero modes";
+  if (result.alpha.valid) std::cerr << ", alpha = " << result.alpha.alpha << " +- " << result.alpha.error;
+  std::cerr << " (" << seconds << " s)\n";
+  for (const std::string& warning : result.warnings)
+    std::cerr << "jamvib: warning: step " << frame.timestep << ": " << warning << '\n';
+  if (!result.message.empty()) std::cerr << "jamvib: step " << frame.timestep << ": " << result.message << '\n';
+}
+
+nlohmann::json options_json(const ModesCommand& command, const ModesOptions& o, bool by_frames) {
+  return {{"method", command.method},
+          {"nev", o.count},
+          {"target_omega", o.target_omega},
+          {"window", command.window},
+          {"bins", o.bins},
+          {"log_bins", o.log_bins},
+          {"omega_min", o.omega_min},
+          {"omega_max", o.omega_max},
+          {"zero_tolerance", o.zero_tolerance},
+          {"bins_per_decade", o.bins_per_decade},
+          {"alpha_estimator", command.alpha_estimator},
+          {"alpha_window_in_omega_0", {o.alpha_lower, o.alpha_upper}},
+          {"tolerance", o.settings.tolerance},
+          {"kn", o.matrix.stiffness},
+          {"stressed", o.matrix.stressed},
+          {"rattlers_removed", o.matrix.remove_rattlers},
+          {"masses", command.masses},
+          {"distribute", by_frames ? "frames" : "matrix"}};
+}
+
+int run_modes(const PetscSession& session, ModesCommand& command) {
+  const Stopwatch started;
+  const ModesOptions o = resolve_options(command);
+  const bool by_frames = command.distribute == "frames" && session.size() > 1;
+  // With frames over ranks each rank solves alone until the gather; otherwise every solve
+  // is collective and only the writes are rank 0's own, agreed on per frame.
+  const FrameDistribution distribution(
+      session.comm(), by_frames ? FrameDistribution::Mode::OneRankPerFrame : FrameDistribution::Mode::AllRanksPerFrame);
+  const MPI_Comm solve_comm = by_frames ? PETSC_COMM_SELF : session.comm();
+  const bool writer = by_frames || session.rank() == 0;
+  FrameStream stream(command.dumps, ReadOptions{command.dimension});
+  check_output_paths({command.output + ".csv", command.output + ".json"}, stream.files());
+  std::vector<FrameRecord> mine;
+  auto selected = [&](const Frame& frame) {
+    return command.steps.empty() ||
+           std::find(command.steps.begin(), command.steps.end(), static_cast<long long>(frame.timestep)) !=
+               command.steps.end();
+  };
+  auto analyse = [&](std::size_t index, const Frame& frame) {
+    const Stopwatch frame_clock;
+    ModesOptions frame_options = o;
+    if (!command.export_matrix.empty())
+      frame_options.matrix_market = command.export_matrix + "." + std::to_string(frame.timestep) + ".mtx";
+    const ModesResult result = analyse_modes(solve_comm, frame, frame_options);
+    if (!writer) return;
+    write_frame_files(command, o, frame, result);
+    mine.push_back({index, modes_table_row(result), modes_json(result)});
+    if (!command.quiet) report_frame(frame, result, frame_clock.seconds());
+  };
+  const std::size_t frames =
+      frames_over_ranks(stream, distribution, selected, analyse, [](std::size_t, const Frame&) {});
+  if (frames == 0) throw UsageError("no frame to analyse (check the dumps and --step)");
+  const std::vector<FrameRecord> records = gather_records(session.comm(), mine);
+  if (session.rank() != 0) return 0;
+  std::string table = modes_table_header();
+  nlohmann::json frames_json = nlohmann::json::array();
+  for (const FrameRecord& record : records) {
+    table += record.row;
+    frames_json.push_back(record.summary);
+  }
+  write_file_atomically(command.output + ".csv", table);
+  const nlohmann::json summary = {{"command", "modes"},
+                                  {"inputs", stream.files()},
+                                  {"options", options_json(command, o, by_frames)},
+                                  {"versions", versions_json(true)},
+                                  {"mpi_ranks", session.size()},
+                                  {"frames", frames_json},
+                                  {"seconds_total", started.seconds()},
+                                  {"warnings", warnings_json(stream)}};
+  write_file_atomically(command.output + ".json", summary.dump(2) + "\n");
+  print_stream_warning(stream);
+  return 0;
+}
+
+}  // namespace
+
+Subcommand register_modes(CLI::App& parent) {
+  auto command = std::make_shared<ModesCommand>();
+  CLI::App* sub = parent.add_subcommand(
+      "modes", "dynamical matrix spectrum per frame: DOS g(omega), zero/negative modes, low-omega exponent alpha, "
+               "eigenvectors near a target omega ([PGS] Figs. 3-5)");
+  auto& o = command->options;
+  sub->add_option("dumps", command->dumps, "LAMMPS text dumps (plain or .gz, globs allowed)")->required();
+  sub->add_option("-o,--output", command->output,
+                  "output prefix: PREFIX.csv (one row per frame), PREFIX.json, PREFIX.<step>.{dos,eigenvalues,modes}.csv")
+      ->required();
+  sub->add_option("--method", command->method, modes_method_list() + " (default auto)")
+      ->check(CLI::IsMember(modes_method_names()));
+  command->nev_given = sub->add_option("--nev", o.count,
+                                       "lowest/target: number of modes K (default 100); auto: also the K lowest modes "
+                                       "beside the counts (default none)")
+                           ->check(kNonNegative);
+  command->target_given =
+      sub->add_option("--target-omega", o.target_omega, "target: frequency the modes are nearest to (default 0.05)");
+  sub->add_option("--window", command->window, "window: omega_a omega_b")->expected(2);
+  sub->add_option("--bins", o.bins,
+                  "DOS bins spread evenly over [--omega-min, --omega-max] (default: log bins on the alpha grid, "
+                  "--bins-per-decade per decade; 40 with --linear)")
+      ->check(kPositive);
+  sub->add_option("--bins-per-decade", o.bins_per_decade,
+                  "log bins per decade of the grid omega_0 10^((k+1/2)/B) that alpha and the default DOS use (default 10)")
+      ->check(CLI::Range(1, 1000));
+  sub->add_option("--kpm-moments", o.kpm_moments, "kpm: Chebyshev moments, even (default 1024)")->check(kPositive);
+  sub->add_option("--kpm-probes", o.kpm_probes, "kpm: random probe vectors (default 8)")->check(kPositive);
+  sub->add_flag("--linear", command->linear, "linear DOS bins (default logarithmic)");
+  sub->add_option("--omega-min", o.omega_min, "lowest DOS edge (default 1e-3 omega_max, 0 with --linear)");
+  sub->add_option("--omega-max", o.omega_max, "highest DOS edge (default sqrt(||D||_inf): above every mode)");
+  sub->add_option("--zero-tol", o.zero_tolerance, "|lambda| <= tol ||D||_inf is a zero mode (default 1e-10)");
+  sub->add_option("--alpha-window", command->alpha_window,
+                  "alpha's window in units of omega_0 = sqrt(k_n/m_L), snapped to the grid (default 0.02 1)")
+      ->expected(2);
+  sub->add_option("--alpha-estimator", command->alpha_estimator,
+                  "bins (Poisson likelihood on the grid's bin counts, default), cumulative (log N against log omega "
+                  "at every mode) or none (the DOS only: no counts for alpha)")
+      ->check(CLI::IsMember({"bins", "cumulative", "none"}));
+  sub->add_option("--bootstrap", o.bootstrap, "cumulative: bootstrap replicates for alpha's error (default 200)")
+      ->check(kNonNegative);
+  sub->add_option("--tol", o.settings.tolerance, "eigensolver relative tolerance (default 1e-10)")->check(kPositive);
+  sub->add_option("--max-it", o.settings.max_iterations, "eigensolver iteration limit (default SLEPc's)")
+      ->check(kNonNegative);
+  sub->add_flag("--vectors", command->vectors, "write eigenvectors per atom (the --nev modes nearest --target-omega)");
+  sub->add_option("--kn", o.matrix.stiffness, "normal stiffness k_n (default 1)")->check(kPositive);
+  sub->add_flag("--unstressed", command->unstressed, "drop the (f/r)(I - nn) stress term");
+  sub->add_flag("--keep-rattlers", command->keep_rattlers, "keep rattlers in the matrix (their zero modes included)");
+  sub->add_option("--zmin", o.matrix.minimum_contacts, "rattlers have fewer contacts (default d + 1)")
+      ->check(kNonNegative);
+  sub->add_option("--masses", command->masses, "unit (the paper's choice, default), dump (mass column) or density")
+      ->check(CLI::IsMember({"unit", "dump", "density"}));
+  sub->add_option("--density", o.matrix.density, "with --masses density: m = rho * area (volume in 3d)")
+      ->check(kPositive);
+  sub->add_option("--memory-limit", command->memory_limit_gib, "dense: refuse above this many GiB (default half the RAM)")
+      ->check(kNonNegative);
+  sub->add_option("--auto-dense-dofs", o.auto_dense_dofs, "auto: dense up to this many degrees of freedom (default 2000)")
+      ->check(kNonNegative);
+  sub->add_option("--step", command->steps, "analyse only these timesteps (repeatable)");
+  sub->add_option("--export-matrix", command->export_matrix,
+                  "also write each frame's dynamical matrix as Matrix Market: PREFIX.<step>.mtx (give the PREFIX)");
+  sub->add_option("--distribute", command->distribute,
+                  "matrix: every frame over all ranks (default); frames: one frame per rank at a time")
+      ->check(CLI::IsMember({"matrix", "frames"}));
+  add_dimension_option(*sub, command->dimension);
+  sub->add_flag("--quiet", command->quiet, "no progress on stderr");
+  return {sub, [command](const PetscSession& session) { return run_modes(session, *command); }};
+}
+
+}  // namespace jamvib::cli

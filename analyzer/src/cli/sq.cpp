@@ -1,0 +1,100 @@
+// jamvib sq: the partial structure factors of one frame ([PGS] Sec. III).
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/output.hpp"
+#include "jamvib/core/species.hpp"
+#include "jamvib/core/structure_factor.hpp"
+#include "subcommands.hpp"
+
+namespace jamvib::cli {
+
+namespace {
+
+struct SqCommand {
+  std::vector<std::string> dumps;
+  std::string output;
+  long long step = -1;
+  double q_max = 0.0;      // 1/length; 0: 20 / r_L (r_L the largest radius of the frame)
+  double bin_width = 0.0;  // 1/length; 0: 0.05 / r_L
+  int dimension = 0;
+  std::vector<int> large_types{1}, small_types{2};
+  bool quiet = false;
+};
+
+template <int Dim>
+core::StructureFactor frame_structure_factor(const Frame& frame, const SqCommand& command) {
+  std::vector<Eigen::Matrix<double, Dim, 1>> x(frame.size());
+  std::vector<int> species(frame.size(), -1);
+  Eigen::Matrix<double, Dim, 1> length;
+  for (int d = 0; d < Dim; ++d) length[d] = frame.box.length[d];
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    for (int d = 0; d < Dim; ++d) x[i][d] = frame.positions[i][d] - frame.box.lo[d];
+    species[i] = core::species_of(frame.types[i], command.large_types, command.small_types);
+  }
+  try {
+    return core::structure_factor<Dim>(x, species, length, command.q_max, command.bin_width);
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(frame.source + ", timestep " + std::to_string(frame.timestep) + ": " + error.what() + " (--qmax)");
+  }
+}
+
+std::string structure_factor_csv(const core::StructureFactor& s) {
+  std::string csv = "q_lo,q_hi,q,wavevectors,S_LL,S_SS,S_mix,S\n";
+  char line[512];
+  for (std::size_t b = 0; b < s.s_total.size(); ++b) {
+    if (s.wavevectors[b] == 0) continue;
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%ld,%.17g,%.17g,%.17g,%.17g\n", s.q_lo[b], s.q_hi[b],
+                  0.5 * (s.q_lo[b] + s.q_hi[b]), s.wavevectors[b], s.s_ll[b], s.s_ss[b], s.s_mix[b], s.s_total[b]);
+    csv += line;
+  }
+  return csv;
+}
+
+int run_sq(const PetscSession& session, const SqCommand& command) {
+  check_species(command.large_types, command.small_types);
+  const Stopwatch started;
+  FrameStream stream(command.dumps, ReadOptions{command.dimension});
+  check_output_paths({command.output, with_extension(command.output, ".json")}, stream.files());
+  const Frame frame = require_frame(stream, command.step, "frame");
+  if (session.rank() != 0) return 0;
+  // Defaults in units of the large radius, so that S(q) of a rescaled packing is the same
+  // function of q r_L.
+  SqCommand resolved = command;
+  const double r_large = frame.radii.empty() ? 1.0 : *std::max_element(frame.radii.begin(), frame.radii.end());
+  if (resolved.q_max == 0.0) resolved.q_max = 20.0 / r_large;
+  if (resolved.bin_width == 0.0) resolved.bin_width = 0.05 / r_large;
+  const auto s =
+      frame.dimension == 2 ? frame_structure_factor<2>(frame, resolved) : frame_structure_factor<3>(frame, resolved);
+  write_file_atomically(command.output, structure_factor_csv(s));
+  const nlohmann::json summary = {
+      {"command", "sq"}, {"input", frame.source}, {"timestep", frame.timestep}, {"particles", frame.size()},
+      {"phi", frame.packing_fraction()}, {"q_max", resolved.q_max}, {"bin_width", resolved.bin_width},
+      {"normalisation", "1/N; S = S_LL + S_SS + 2 S_mix"}, {"seconds", started.seconds()}};
+  write_file_atomically(with_extension(command.output, ".json"), summary.dump(2) + "\n");
+  return 0;
+}
+
+}  // namespace
+
+Subcommand register_sq(CLI::App& parent) {
+  auto command = std::make_shared<SqCommand>();
+  CLI::App* app =
+      parent.add_subcommand("sq", "partial structure factors S_LL, S_SS, S_mix and S(q) of one frame ([PGS] Sec. III)");
+  app->add_option("dumps", command->dumps, "LAMMPS text dumps (plain or .gz, globs allowed)")->required();
+  app->add_option("-o,--output", command->output, "CSV table to write (one row per |q| bin)")->required();
+  app->add_option("--step", command->step, "timestep of the frame (default: the first)");
+  app->add_option("--qmax", command->q_max, "largest |q| (1/length; default 20/r_L, r_L the largest radius)")
+      ->check(kPositive);
+  app->add_option("--dq", command->bin_width, "width of the |q| bins (1/length; default 0.05/r_L)")->check(kPositive);
+  add_dimension_option(*app, command->dimension);
+  add_species_options(*app, command->large_types, command->small_types);
+  app->add_flag("--quiet", command->quiet, "no progress on stderr (sq prints none; accepted as by every subcommand)");
+  return {app, [command](const PetscSession& session) { return run_sq(session, *command); }};
+}
+
+}  // namespace jamvib::cli

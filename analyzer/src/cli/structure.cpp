@@ -1,0 +1,131 @@
+// jamvib structure: [PGS] Fig. 1's quantities per frame, frames spread over the ranks.
+
+#include <iostream>
+#include <memory>
+
+#include "jamvib/analyzer/frames_over_ranks.hpp"
+#include "jamvib/analyzer/output.hpp"
+#include "jamvib/analyzer/structure.hpp"
+#include "subcommands.hpp"
+
+namespace jamvib::cli {
+
+namespace {
+
+struct StructureCommand {
+  std::vector<std::string> dumps;
+  std::string output;
+  std::string summary;
+  int dimension = 0;
+  bool quiet = false;
+  StructureOptions options;
+};
+
+// Every number of a row, in one order, for the exchange between ranks.
+template <typename Row, typename Visit>
+void for_each_number(Row& row, Visit&& visit) {
+  visit(row.time);
+  visit(row.dimension);
+  visit(row.particles);
+  visit(row.phi);
+  auto& s = row.summary;
+  for (auto* field : {&s.q, &s.q_ll, &s.q_ss, &s.q_ls, &s.q_sl, &s.z_mean, &s.z_large, &s.z_small, &s.n_large,
+                      &s.n_small, &s.rigid_large, &s.rigid_small, &s.z_rigid, &s.contacts})
+    visit(*field);
+  visit(row.isostatic_excess);
+  visit(row.pressure);
+  visit(row.energy);
+  visit(row.kinetic_energy);
+}
+
+// Each rank contributes the rows of its own frames and zeros for the others, so a sum over
+// the ranks gathers them. Timesteps travel as integers: 2^53 + 1 survives.
+void gather_rows(const FrameDistribution& distribution, std::vector<StructureResult>& rows) {
+  std::vector<double> numbers;
+  std::vector<long long> steps;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const bool mine = distribution.mine(k);
+    for_each_number(rows[k], [&](const auto& value) { numbers.push_back(mine ? static_cast<double>(value) : 0.0); });
+    steps.push_back(mine ? rows[k].timestep : 0);
+  }
+  const MPI_Comm comm = distribution.comm();
+  MPI_Allreduce(MPI_IN_PLACE, numbers.data(), static_cast<int>(numbers.size()), MPI_DOUBLE, MPI_SUM, comm);
+  MPI_Allreduce(MPI_IN_PLACE, steps.data(), static_cast<int>(steps.size()), MPI_LONG_LONG, MPI_SUM, comm);
+  std::size_t next = 0;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    for_each_number(rows[k], [&](auto& value) { value = static_cast<std::decay_t<decltype(value)>>(numbers[next++]); });
+    rows[k].timestep = steps[k];
+  }
+}
+
+int run_structure(const PetscSession& session, StructureCommand& command) {
+  check_species(command.options.large_types, command.options.small_types);
+  const Stopwatch started;
+  FrameStream stream(command.dumps, ReadOptions{command.dimension});
+  const std::string summary_path = command.summary.empty() ? with_extension(command.output, ".json") : command.summary;
+  check_output_paths({command.output, summary_path}, stream.files());
+  std::vector<StructureResult> rows;
+  double analysis_seconds = 0.0;
+  const FrameDistribution distribution(session.comm(), FrameDistribution::Mode::OneRankPerFrame);
+  const bool progress = !command.quiet && session.rank() == 0;
+  const std::size_t frames = frames_over_ranks(
+      stream, distribution, [](const Frame&) { return true; },
+      [&](std::size_t index, const Frame& frame) {
+        const Stopwatch analysis;
+        rows.resize(index + 1);
+        rows[index] = analyse_structure(frame, command.options);
+        analysis_seconds += analysis.seconds();
+      },
+      [&](std::size_t index, const Frame&) {
+        if (progress) std::cerr << "\rstructure: frame " << index + 1 << std::flush;
+      });
+  if (progress) std::cerr << "\rstructure: " << frames << " frames\n";
+  rows.resize(frames);
+  gather_rows(distribution, rows);
+  if (session.rank() != 0) return 0;
+  print_stream_warning(stream);
+  write_file_atomically(command.output, structure_csv(rows));
+  const nlohmann::json summary = {
+      {"command", "structure"},
+      {"inputs", stream.files()},
+      {"frames", rows.size()},
+      {"options",
+       {{"degree", command.options.degree},
+        {"zmin", command.options.minimum_contacts},
+        {"contact_skin", command.options.contact_skin},
+        {"kn", command.options.stiffness},
+        {"large_types", command.options.large_types},
+        {"small_types", command.options.small_types},
+        {"dim", command.dimension}}},
+      {"versions", versions_json()},
+      {"mpi_ranks", session.size()},
+      {"seconds", {{"total", started.seconds()}, {"analysis_rank0", analysis_seconds}}},
+      {"warnings", warnings_json(stream)}};
+  write_file_atomically(summary_path, summary.dump(2) + "\n");
+  return 0;
+}
+
+}  // namespace
+
+Subcommand register_structure(CLI::App& parent) {
+  auto command = std::make_shared<StructureCommand>();
+  CLI::App* app = parent.add_subcommand(
+      "structure",
+      "per frame: n_q, <Z_q>, rattlers, Q6 and partials, Z - Z_iso, pressure, elastic energy ([PGS] Fig. 1) as CSV");
+  app->add_option("dumps", command->dumps, "LAMMPS text dumps (plain or .gz, globs allowed), in timestep order")
+      ->required();
+  app->add_option("-o,--output", command->output, "CSV table to write (one row per frame)")->required();
+  app->add_option("--summary", command->summary, "JSON summary to write (default: OUTPUT with .json)");
+  add_dimension_option(*app, command->dimension);
+  app->add_option("--degree", command->options.degree, "order L of Q_L")->check(CLI::Range(1, 32));
+  app->add_option("--zmin", command->options.minimum_contacts, "rattlers have fewer contacts (default d + 1)")
+      ->check(kNonNegative);
+  app->add_option("--contact-skin", command->options.contact_skin, "extra distance counted as contact")
+      ->check(kNonNegative);
+  app->add_option("--kn", command->options.stiffness, "normal stiffness k_n of f = k_n delta")->check(kPositive);
+  add_species_options(*app, command->options.large_types, command->options.small_types);
+  app->add_flag("--quiet", command->quiet, "no progress on stderr");
+  return {app, [command](const PetscSession& session) { return run_structure(session, *command); }};
+}
+
+}  // namespace jamvib::cli

@@ -1,0 +1,56 @@
+#pragma once
+// The jamvib command line: one file per subcommand (register_X adds its options to the
+// parser and returns how to run it), and what they share. The CLI parses arguments and
+// calls the analyzer library; it holds no analysis of its own.
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "jamvib/analyzer/frames.hpp"
+#include "jamvib/analyzer/petsc_session.hpp"
+
+namespace jamvib::cli {
+
+// A registered subcommand: CLI11 fills its options; `run` executes it after parsing.
+struct Subcommand {
+  CLI::App* app = nullptr;
+  std::function<int(const PetscSession&)> run;
+};
+
+Subcommand register_info(CLI::App& parent);
+Subcommand register_structure(CLI::App& parent);
+Subcommand register_chi(CLI::App& parent);
+Subcommand register_sq(CLI::App& parent);
+Subcommand register_modes(CLI::App& parent);
+Subcommand register_alpha(CLI::App& parent);
+Subcommand register_jamming(CLI::App& parent);
+
+// Validators with plain messages (CLI11's PositiveNumber prints its range up to DBL_MAX
+// in 310 digits).
+extern const CLI::Validator kPositive;
+extern const CLI::Validator kNonNegative;
+
+// --dim, --large-types and --small-types, as every frame-reading subcommand has them.
+void add_dimension_option(CLI::App& app, int& dimension);
+void add_species_options(CLI::App& app, std::vector<int>& large_types, std::vector<int>& small_types);
+// A type in both species lists would count its atoms twice.
+void check_species(const std::vector<int>& large, const std::vector<int>& small);
+
+// The frame with this timestep (the first when step < 0), or a UsageError naming `what`.
+Frame require_frame(FrameStream& stream, long long step, const std::string& what);
+
+// The command-line flag of a library option (OptionError::option()), e.g. "--bins".
+std::string flag_of(const std::string& option);
+
+// Versions of jamvib, PETSc and SLEPc (and BLAS when asked) for a JSON summary.
+nlohmann::json versions_json(bool with_blas = false);
+// The stream's precision warning as a JSON list (empty when none).
+nlohmann::json warnings_json(const FrameStream& stream);
+// Prints the stream's precision warning on stderr, if any.
+void print_stream_warning(const FrameStream& stream);
+
+}  // namespace jamvib::cli
