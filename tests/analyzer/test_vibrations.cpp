@@ -152,31 +152,39 @@ INSTANTIATE_TEST_SUITE_P(Stiffness, Crystal,
 
 // The spectrum for k_n = 1e9 and 1e-6 is exactly k_n times the one for k_n = 1, by every
 // method, and the counts are identical integers.
-TEST(Vibrations, SpectrumScalesWithStiffness) {
+class EveryMethod : public ::testing::TestWithParam<jamvib::ModesMethod> {};
+std::string method_label(const ::testing::TestParamInfo<jamvib::ModesMethod>& info) {
+  return jamvib::method_name(info.param);
+}
+
+TEST_P(EveryMethod, SpectrumScalesWithStiffness) {
+  const jamvib::ModesMethod method = GetParam();
   const jamvib::Frame frame = jamvib::testing::triangular_crystal(6, 1.96, 1.0, 0.02, 7);
-  for (auto method : {jamvib::ModesMethod::Dense, jamvib::ModesMethod::Lowest, jamvib::ModesMethod::Inertia}) {
-    jamvib::ModesOptions unit = options_for(method, 1.0);
-    unit.count = 20;
-    unit.omega_min = 0.05;
-    unit.omega_max = 3.0;
-    const jamvib::ModesResult reference = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, unit);
-    for (double k : {1e-6, 1e9}) {
-      jamvib::ModesOptions scaled = unit;
-      scaled.matrix.stiffness = k;
-      scaled.omega_min = unit.omega_min * std::sqrt(k);
-      scaled.omega_max = unit.omega_max * std::sqrt(k);
-      const jamvib::ModesResult result = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, scaled);
-      EXPECT_EQ(result.zero_modes, reference.zero_modes);
-      EXPECT_EQ(result.negative_modes, reference.negative_modes);
-      EXPECT_EQ(result.dos.counts, reference.dos.counts) << jamvib::method_name(method) << " k = " << k;
-      ASSERT_EQ(result.solution.eigenvalues.size(), reference.solution.eigenvalues.size());
-      const double scale = reference.matrix_norm;
-      for (std::size_t i = 0; i < result.solution.eigenvalues.size(); ++i)
-        EXPECT_NEAR(result.solution.eigenvalues[i] / k, reference.solution.eigenvalues[i], 1e-10 * scale)
-            << jamvib::method_name(method) << " k = " << k << " eigenvalue " << i;
-    }
+  jamvib::ModesOptions unit = options_for(method, 1.0);
+  unit.count = 20;
+  unit.omega_min = 0.05;
+  unit.omega_max = 3.0;
+  const jamvib::ModesResult reference = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, unit);
+  for (double k : {1e-6, 1e9}) {
+    jamvib::ModesOptions scaled = unit;
+    scaled.matrix.stiffness = k;
+    scaled.omega_min = unit.omega_min * std::sqrt(k);
+    scaled.omega_max = unit.omega_max * std::sqrt(k);
+    const jamvib::ModesResult result = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, scaled);
+    EXPECT_EQ(result.zero_modes, reference.zero_modes);
+    EXPECT_EQ(result.negative_modes, reference.negative_modes);
+    EXPECT_EQ(result.dos.counts, reference.dos.counts) << " k = " << k;
+    ASSERT_EQ(result.solution.eigenvalues.size(), reference.solution.eigenvalues.size());
+    const double scale = reference.matrix_norm;
+    for (std::size_t i = 0; i < result.solution.eigenvalues.size(); ++i)
+      EXPECT_NEAR(result.solution.eigenvalues[i] / k, reference.solution.eigenvalues[i], 1e-10 * scale)
+          << " k = " << k << " eigenvalue " << i;
   }
 }
+INSTANTIATE_TEST_SUITE_P(Stiffness, EveryMethod,
+                         ::testing::Values(jamvib::ModesMethod::Dense, jamvib::ModesMethod::Lowest,
+                                           jamvib::ModesMethod::Inertia),
+                         method_label);
 
 // Lengths drop out of D (k n n and k δ/r are scale-free): a packing scaled to box sizes of
 // 1e-6 and 1e6 has the same spectrum and the same counts.
@@ -398,24 +406,28 @@ TEST(Vibrations, BinsAlphaRecoversPowerLaws) {
 
 // A perfect crystal, whose degenerate shells a per-mode fit reads as steps: every method
 // puts the same counts in the same bins, so α agrees to rounding.
-TEST(Vibrations, CrystalAlphaDoesNotDependOnTheMethod) {
+class CrystalAlpha : public ::testing::TestWithParam<jamvib::ModesMethod> {};
+
+TEST_P(CrystalAlpha, DoesNotDependOnTheMethod) {
   const jamvib::Frame frame = jamvib::testing::triangular_crystal(16, 1.96, 1.0);
   jamvib::ModesOptions options;
   options.method = jamvib::ModesMethod::Dense;
   options.settings.tolerance = 1e-12;
   const jamvib::ModesResult dense = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options);
   ASSERT_TRUE(dense.alpha.valid) << dense.alpha.note;
-  for (jamvib::ModesMethod method : {jamvib::ModesMethod::Inertia, jamvib::ModesMethod::Lowest, jamvib::ModesMethod::Auto}) {
-    jamvib::ModesOptions other = options;
-    other.method = method;
-    other.count = 40;
-    other.auto_dense_dofs = 10;
-    const jamvib::ModesResult result = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, other);
-    ASSERT_TRUE(result.alpha.valid) << jamvib::method_name(method) << ": " << result.alpha.note;
-    EXPECT_EQ(result.alpha.counts, dense.alpha.counts) << jamvib::method_name(method);
-    EXPECT_NEAR(result.alpha.alpha, dense.alpha.alpha, 1e-10) << jamvib::method_name(method);
-  }
+  jamvib::ModesOptions other = options;
+  other.method = GetParam();
+  other.count = 40;
+  other.auto_dense_dofs = 10;
+  const jamvib::ModesResult result = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, other);
+  ASSERT_TRUE(result.alpha.valid) << result.alpha.note;
+  EXPECT_EQ(result.alpha.counts, dense.alpha.counts);
+  EXPECT_NEAR(result.alpha.alpha, dense.alpha.alpha, 1e-10);
 }
+INSTANTIATE_TEST_SUITE_P(Methods, CrystalAlpha,
+                         ::testing::Values(jamvib::ModesMethod::Inertia, jamvib::ModesMethod::Lowest,
+                                           jamvib::ModesMethod::Auto),
+                         method_label);
 
 // Participation ratio: 1 for a mode spread evenly over all particles, 1/N on one particle.
 TEST(Vibrations, ParticipationRatioLimits) {

@@ -34,25 +34,49 @@ jamvib::ModesOptions options_for(jamvib::ModesMethod method) {
 
 }  // namespace
 
-TEST(JammedPacking, EveryMethodAgreesWithDense) {
-  const jamvib::Frame frame = read_frame(JAMVIB_JAMMED_DUMP);
-  const jamvib::ModesResult dense = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options_for(jamvib::ModesMethod::Dense));
-  ASSERT_GT(dense.dofs, 400);
+// The dense spectrum of the jammed packing: the reference every method is held to,
+// computed once (collectively: every rank runs the tests in the same order).
+struct DenseReference {
+  jamvib::Frame frame;
+  jamvib::ModesResult dense;
+};
+const DenseReference& dense_reference() {
+  static const DenseReference reference = [] {
+    DenseReference r;
+    r.frame = read_frame(JAMVIB_JAMMED_DUMP);
+    r.dense = jamvib::analyse_modes(PETSC_COMM_WORLD, r.frame, options_for(jamvib::ModesMethod::Dense));
+    return r;
+  }();
+  return reference;
+}
+
+class JammedVersusDense : public ::testing::Test {
+ protected:
+  const jamvib::Frame& frame = dense_reference().frame;
+  const jamvib::ModesResult& dense = dense_reference().dense;
+  const std::vector<double>& all = dense.solution.eigenvalues;
   const double norm = dense.matrix_norm;
-  // An energy minimum: positive semi-definite, only the two translations are zero modes.
+};
+
+TEST_F(JammedVersusDense, DenseIsAnEnergyMinimum) {
+  ASSERT_GT(dense.dofs, 400);
+  // Positive semi-definite, only the two translations are zero modes.
   EXPECT_EQ(dense.negative_modes, 0);
   EXPECT_EQ(dense.zero_modes, 2);
   EXPECT_TRUE(dense.warnings.empty()) << dense.warnings.front();
-  const std::vector<double>& all = dense.solution.eigenvalues;
+  EXPECT_EQ(dense.dos.above, 0);  // √‖D‖_∞ bounds every frequency (Gershgorin)
+}
 
+TEST_F(JammedVersusDense, InertiaCountsEqualDense) {
   const jamvib::ModesResult inertia = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options_for(jamvib::ModesMethod::Inertia));
   EXPECT_EQ(inertia.zero_modes, dense.zero_modes);
   EXPECT_EQ(inertia.negative_modes, dense.negative_modes);
   EXPECT_EQ(inertia.dos.counts, dense.dos.counts);
   EXPECT_EQ(inertia.dos.below, dense.dos.below);
   EXPECT_EQ(inertia.dos.above, 0);
-  EXPECT_EQ(dense.dos.above, 0);  // √‖D‖_∞ bounds every frequency (Gershgorin)
+}
 
+TEST_F(JammedVersusDense, LowestModesEqualDense) {
   jamvib::ModesOptions lowest_options = options_for(jamvib::ModesMethod::Lowest);
   lowest_options.count = 60;
   const jamvib::ModesResult lowest = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, lowest_options);
@@ -61,8 +85,11 @@ TEST(JammedPacking, EveryMethodAgreesWithDense) {
   for (int i = 0; i < 60; ++i) EXPECT_NEAR(lowest.solution.eigenvalues[i], all[i + 2], 1e-10 * norm) << i;
   EXPECT_LT(lowest.solution.max_relative_residual(), 1e-10);
   EXPECT_EQ(lowest.zero_modes, 2);
-  // The cumulative estimator from the same modes over a window both cover (below the 40th
-  // nonzero mode) is the same number.
+}
+
+// The cumulative estimator from the same modes over a window both cover (below the 40th
+// nonzero mode) is the same number.
+TEST_F(JammedVersusDense, CumulativeAlphaFromLowestModesEqualsDense) {
   jamvib::ModesOptions window_fit = options_for(jamvib::ModesMethod::Dense);
   window_fit.alpha_estimator = jamvib::AlphaEstimator::Cumulative;
   window_fit.alpha_lower = 1e-3;
@@ -76,9 +103,11 @@ TEST(JammedPacking, EveryMethodAgreesWithDense) {
   EXPECT_EQ(lowest_fit.alpha.source, "modes");
   EXPECT_EQ(lowest_fit.alpha.bins, dense_fit.alpha.bins);
   EXPECT_NEAR(lowest_fit.alpha.alpha, dense_fit.alpha.alpha, 1e-8);
+}
 
-  // The cumulative estimator with modes of a window that covers the α window from above a
-  // (so that the count below a enters every point): the same as dense's.
+// The cumulative estimator with modes of a window that covers the α window from above a
+// (so that the count below a enters every point): the same as dense's.
+TEST_F(JammedVersusDense, CumulativeAlphaFromWindowModesEqualsDense) {
   jamvib::ModesOptions cumulative_window = options_for(jamvib::ModesMethod::Window);
   cumulative_window.alpha_estimator = jamvib::AlphaEstimator::Cumulative;
   cumulative_window.window_lower = 0.01;
@@ -90,8 +119,10 @@ TEST(JammedPacking, EveryMethodAgreesWithDense) {
   ASSERT_TRUE(cw.alpha.valid && cd.alpha.valid);
   EXPECT_EQ(cw.alpha.source, "modes");
   EXPECT_NEAR(cw.alpha.alpha, cd.alpha.alpha, 1e-10);
+}
 
-  // A window in the bulk of the spectrum: the same eigenvalues as dense.
+// A window in the bulk of the spectrum: the same eigenvalues as dense.
+TEST_F(JammedVersusDense, WindowInTheBulkEqualsDense) {
   jamvib::ModesOptions window_options = options_for(jamvib::ModesMethod::Window);
   const double a = std::sqrt(0.5 * (all[100] + all[101])), b = std::sqrt(0.5 * (all[160] + all[161]));
   window_options.window_lower = a;
@@ -99,8 +130,10 @@ TEST(JammedPacking, EveryMethodAgreesWithDense) {
   const jamvib::ModesResult window = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, window_options);
   ASSERT_EQ(window.solution.eigenvalues.size(), 60u);
   for (int i = 0; i < 60; ++i) EXPECT_NEAR(window.solution.eigenvalues[i], all[101 + i], 1e-10 * norm) << i;
+}
 
-  // The modes nearest ω = 0.5 (inside the spectrum: an indefinite factorisation).
+// The modes nearest ω = 0.5 (inside the spectrum: an indefinite factorisation).
+TEST_F(JammedVersusDense, TargetModesEqualDense) {
   jamvib::ModesOptions target_options = options_for(jamvib::ModesMethod::Target);
   target_options.target_omega = 0.5;
   target_options.count = 8;
@@ -122,8 +155,10 @@ TEST(JammedPacking, EveryMethodAgreesWithDense) {
       EXPECT_LE(pr, 1.0 + 1e-12);
     }
   }
+}
 
-  // auto on a "large" system: exact counts, and the lowest modes only when asked for.
+// auto on a "large" system: exact counts, and the lowest modes only when asked for.
+TEST_F(JammedVersusDense, AutoCountsExactlyAndSolvesLowestModesWhenAsked) {
   jamvib::ModesOptions automatic = options_for(jamvib::ModesMethod::Auto);
   automatic.auto_dense_dofs = 100;
   const jamvib::ModesResult counts_only = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, automatic);
@@ -142,38 +177,52 @@ TEST(JammedPacking, EveryMethodAgreesWithDense) {
 // the α window, inertia outside it), inertia (counts only) and auto give the same α —
 // the same integers in the same bins, so the same maximum-likelihood fit to rounding —
 // for the window and for both shifted windows.
-TEST(JammedPacking, AlphaDoesNotDependOnTheMethod) {
-  const jamvib::Frame frame = read_frame(JAMVIB_JAMMED_DUMP);
-  const jamvib::ModesResult dense = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options_for(jamvib::ModesMethod::Dense));
+TEST_F(JammedVersusDense, DenseAlphaIsAMeasurement) {
   ASSERT_TRUE(dense.alpha.valid) << dense.alpha.note;
   ASSERT_TRUE(dense.alpha_shifted_down.valid && dense.alpha_shifted_up.valid);
   EXPECT_EQ(dense.alpha.source, "modes");
   EXPECT_GT(dense.alpha.modes, 50);
   EXPECT_GT(dense.alpha.error, 0.0);
   EXPECT_LT(dense.alpha.error, 0.5);
-  std::vector<jamvib::ModesOptions> others;
-  jamvib::ModesOptions lowest = options_for(jamvib::ModesMethod::Lowest);
-  lowest.count = 60;
-  others.push_back(lowest);
-  jamvib::ModesOptions window = options_for(jamvib::ModesMethod::Window);
-  window.window_lower = 0.1;
-  window.window_upper = 0.4;
-  others.push_back(window);
-  others.push_back(options_for(jamvib::ModesMethod::Inertia));
-  jamvib::ModesOptions automatic = options_for(jamvib::ModesMethod::Auto);
-  automatic.auto_dense_dofs = 100;
-  others.push_back(automatic);
-  for (const jamvib::ModesOptions& options : others) {
-    const jamvib::ModesResult other = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options);
-    const std::string name = jamvib::method_name(options.method);
-    ASSERT_TRUE(other.alpha.valid) << name << ": " << other.alpha.note;
-    EXPECT_EQ(other.alpha.counts, dense.alpha.counts) << name;
-    EXPECT_NEAR(other.alpha.alpha, dense.alpha.alpha, 1e-10) << name;
-    EXPECT_NEAR(other.alpha.error, dense.alpha.error, 1e-10) << name;
-    EXPECT_NEAR(other.alpha_shifted_down.alpha, dense.alpha_shifted_down.alpha, 1e-10) << name;
-    EXPECT_NEAR(other.alpha_shifted_up.alpha, dense.alpha_shifted_up.alpha, 1e-10) << name;
-  }
 }
+
+class JammedAlpha : public JammedVersusDense, public ::testing::WithParamInterface<jamvib::ModesOptions> {};
+
+TEST_P(JammedAlpha, DoesNotDependOnTheMethod) {
+  const jamvib::ModesOptions& options = GetParam();
+  const jamvib::ModesResult other = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options);
+  const std::string name = jamvib::method_name(options.method);
+  ASSERT_TRUE(dense.alpha.valid) << dense.alpha.note;
+  ASSERT_TRUE(other.alpha.valid) << name << ": " << other.alpha.note;
+  EXPECT_EQ(other.alpha.counts, dense.alpha.counts) << name;
+  EXPECT_NEAR(other.alpha.alpha, dense.alpha.alpha, 1e-10) << name;
+  EXPECT_NEAR(other.alpha.error, dense.alpha.error, 1e-10) << name;
+  EXPECT_NEAR(other.alpha_shifted_down.alpha, dense.alpha_shifted_down.alpha, 1e-10) << name;
+  EXPECT_NEAR(other.alpha_shifted_up.alpha, dense.alpha_shifted_up.alpha, 1e-10) << name;
+}
+
+jamvib::ModesOptions lowest_60() {
+  jamvib::ModesOptions options = options_for(jamvib::ModesMethod::Lowest);
+  options.count = 60;
+  return options;
+}
+jamvib::ModesOptions window_inside_alpha() {
+  jamvib::ModesOptions options = options_for(jamvib::ModesMethod::Window);
+  options.window_lower = 0.1;
+  options.window_upper = 0.4;
+  return options;
+}
+jamvib::ModesOptions auto_beyond_dense() {
+  jamvib::ModesOptions options = options_for(jamvib::ModesMethod::Auto);
+  options.auto_dense_dofs = 100;
+  return options;
+}
+INSTANTIATE_TEST_SUITE_P(Methods, JammedAlpha,
+                         ::testing::Values(lowest_60(), window_inside_alpha(), options_for(jamvib::ModesMethod::Inertia),
+                                           auto_beyond_dense()),
+                         [](const ::testing::TestParamInfo<jamvib::ModesOptions>& info) {
+                           return std::string(jamvib::method_name(info.param.method));
+                         });
 
 // The same packing at lengths 1e-6 and 1e6 with k_n = 1e-6 and 1e9 (ω scales with
 // √(k_n/m_L), lengths drop out): the same α from the same counts.
