@@ -49,7 +49,7 @@ void gershgorin(Mat matrix, double& lower, double& upper) {
   MPI_Allreduce(&high, &upper, 1, MPI_DOUBLE, MPI_MAX, comm);
 }
 
-// Jackson kernel g_n, n = 0 … M−1, for M moments (Weiße et al. Eq. (71)).
+// Jackson kernel g_n, n = 0 … M−1, for M moments ([WWAF] Eq. (71)).
 std::vector<double> jackson(int moments) {
   const double q = M_PI / (moments + 1);
   std::vector<double> g(moments);
@@ -111,7 +111,7 @@ KpmMoments kpm_moments(Mat matrix, const KpmRequest& request) {
       JAMVIB_PETSC_CALL(VecAXPY(previous, -overlap, null_vector));
     }
     // α_0 = v, α_1 = Ã v; μ_{2n} = 2⟨α_n, α_n⟩ − μ_0, μ_{2n+1} = 2⟨α_{n+1}, α_n⟩ − μ_1
-    // (Weiße et al. Eq. (35)): M moments from M/2 products.
+    // ([WWAF] Eq. (35)): M moments from M/2 products.
     std::vector<double> mu(request.moments, 0.0);
     PetscScalar mu0 = 0.0, mu1 = 0.0;
     apply(previous, current);

@@ -48,7 +48,7 @@ BranchDensity branch_density(const std::vector<double>& phi, const std::vector<d
                              const std::vector<double>& n_small, double bin_width = 0.0);
 
 // The density of one branch of force-balanced (quenched) frames from their pressure: for
-// linear contacts p ∝ φ − φ_J just above jamming (O'Hern et al. 2003), so a straight line
+// linear contacts p ∝ φ − φ_J just above jamming ([OSLN]), so a straight line
 // through the jammed frames (p > 10⁻⁵ of the branch's largest: below that a quenched
 // frame has relaxed its overlaps, p = 0 to the minimiser's tolerance) within
 // `span` in φ of the least dense jammed frame is extrapolated to p = 0. The uncertainty

@@ -1,6 +1,6 @@
 #pragma once
-// The kernel polynomial method (KPM; Weiße, Wellein, Alvermann & Fehske, Rev. Mod. Phys.
-// 78, 275 (2006)): the eigenvalue density of a symmetric matrix from Chebyshev moments
+// The kernel polynomial method (KPM; [WWAF]):
+// the eigenvalue density of a symmetric matrix from Chebyshev moments
 // μ_n = Tr T_n(Ã), estimated with random ±1 probe vectors, damped by the Jackson kernel.
 // Only products A·v are needed, so its cost is (moments × probes) sparse products and
 // its memory three vectors: the one DOS estimate that scales to any size.
