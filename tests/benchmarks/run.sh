@@ -8,6 +8,8 @@
 #   on 2 cores; --quick: 3 rounds, shorter MD runs, faster timestep sweep, no 10^6 scaling
 #   point). --only WORD runs one benchmark and appends its row: deform/cosine, hexorder,
 #   contact/atom, nonaffine, sq, structure, modes, scaling, tolerance, dynmat, timestep, dos.
+# This script builds the inputs, runs and times; the Python side (the numpy/scipy peers,
+# the analysis of what a benchmark leaves in the work directory, the plots) is bench.py.
 set -euo pipefail
 shopt -s inherit_errexit
 here=$(cd "$(dirname "$0")" && pwd)
@@ -65,8 +67,11 @@ dense_reference() {  # -> prefix of the dense solve of the 3000-disc packing, ma
 stats() {  # values... -> "median min max"
   printf '%s\n' "$@" | sort -g | awk '{v[NR]=$1} END {m = NR%2 ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2; print m, v[1], v[NR]}'
 }
+bench() {  # SUBCOMMAND ARGS...: the Python side (peers, analysis, plots); bench.py -h lists them
+  /usr/bin/python3 "$here/bench.py" "$@"
+}
 
-blas=$("$build/analyzer/jamvib" info 2>/dev/null | /usr/bin/python3 -c 'import json, sys; import os; p = json.load(sys.stdin)["blas_lapack"]; print(os.path.basename(os.path.dirname(p)) + "/" + os.path.basename(p).split(" ")[0])' 2>/dev/null || echo unknown)
+blas=$("$build/analyzer/jamvib" info 2>/dev/null | bench blas 2>/dev/null || echo unknown)
 machine="$(nproc) cores, $(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1), BLAS $blas"
 # A whole run writes RESULTS.md afresh (into a scratch copy, moved into place only when
 # every benchmark has finished); --only appends its rows to the existing file.
@@ -90,8 +95,8 @@ compare() {
   local shift=0
   if [ -n "$base" ]; then
     read -r shift _ _ < <(stats "${baseline[@]}")
-    ours=($(printf '%s\n' "${ours[@]}" | awk -v s="$shift" '{print $1 - s}'))
-    peer=($(printf '%s\n' "${peer[@]}" | awk -v s="$shift" '{print $1 - s}'))
+    mapfile -t ours < <(printf '%s\n' "${ours[@]}" | awk -v s="$shift" '{print $1 - s}')
+    mapfile -t peer < <(printf '%s\n' "${peer[@]}" | awk -v s="$shift" '{print $1 - s}')
     title="$title (MD baseline $shift s subtracted)"
   fi
   read -r om omin omax < <(stats "${ours[@]}")
@@ -148,7 +153,6 @@ fi
 if [[ -z "$only" || "modes" == *"$only"* ]]; then
   echo "benchmark: jamvib modes vs numpy/scipy (making the 3000-disc packing, ~40 s)" >&2
   jammed=$(packing 3000)
-  peer="/usr/bin/python3 $here/peer_eigen.py"
   run_modes "$work/export" "$jammed" --method inertia --export-matrix "$work/m"
   mtx=$(ls "$work"/m.*.mtx)
   step=$(column "$work/export.csv" step)
@@ -163,14 +167,10 @@ if [[ -z "$only" || "modes" == *"$only"* ]]; then
     for ((i = 0; i < repeats; i++)); do
       run_modes "$work/ours" "$jammed" "${args[@]}"
       ours+=("$(seconds "$work/ours")")
-      theirs+=("$($peer "$mtx" "${peer_args[@]}")")
+      theirs+=("$(bench peer-eigen "$mtx" "${peer_args[@]}")")
     done
     local agreement
-    agreement=$(/usr/bin/python3 -c "
-import numpy as np
-a = np.loadtxt('$work/ours.$step.eigenvalues.csv', delimiter=',', skiprows=1, usecols=1)
-b = np.loadtxt('$mtx.${peer_args[0]}.txt')[$skip:]
-print('%.1e' % (np.abs(a - b[:len(a)]).max() / np.abs(b).max()))")
+    agreement=$(bench modes-agreement "$work/ours.$step.eigenvalues.csv" "$mtx.${peer_args[0]}.txt" "$skip")
     read -r om omin omax < <(stats "${ours[@]}")
     read -r pm pmin pmax < <(stats "${theirs[@]}")
     local ratio
@@ -262,59 +262,20 @@ if [[ -z "$only" || "tolerance" == *"$only"* ]]; then
   jammed=$(packing 3000)
   ref=$(dense_reference)
   sweep="$work/sweep.csv"
-  echo "method,tol,seconds,max_error,max_residual" > "$sweep"
+  rm -f "$sweep"
   for method in lowest window; do
     for tol in 1e-4 1e-6 1e-8 1e-10 1e-12; do
       args=(--method "$method" --tol "$tol" --nev 100)
       [ "$method" = window ] && args+=(--window 0.5 0.8)
       run_modes "$work/tol" "$jammed" "${args[@]}"
-      /usr/bin/python3 - "$work" "$method" "$tol" "$ref" "$(seconds "$work/tol")" >> "$sweep" <<'PY'
-import csv, sys
-import numpy as np
-work, method, tol, reference, seconds = sys.argv[1:6]
-row = next(csv.DictReader(open(f"{work}/tol.csv")))
-step = row["step"]
-ref = np.loadtxt(f"{reference}.{step}.eigenvalues.csv", delimiter=",", skiprows=1, usecols=1)
-got = np.loadtxt(f"{work}/tol.{step}.eigenvalues.csv", delimiter=",", skiprows=1, usecols=1, ndmin=1)
-norm = abs(ref).max()  # within 1 of ||D||_inf for the scale of the errors
-# Each computed eigenvalue against the nearest exact one.
-error = max(abs(ref[np.abs(ref - g).argmin()] - g) for g in got) / norm
-print(f"{method},{tol},{seconds},{error:.3e},{row['max_relative_residual']}")
-PY
+      bench tolerance-point "$sweep" "$work" "$method" "$tol" "$ref" "$(seconds "$work/tol")"
     done
   done
   dense_seconds=$(column "$ref.csv" seconds_solve)
-  /usr/bin/python3 - "$sweep" "$here/error_vs_time.png" "$dense_seconds" <<'PY'
-import csv, sys
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-rows = list(csv.DictReader(open(sys.argv[1])))
-fig, ax = plt.subplots(figsize=(6, 4.5))
-for method, marker in (("lowest", "o"), ("window", "s")):
-    part = [r for r in rows if r["method"] == method]
-    t = [float(r["seconds"]) for r in part]
-    e = [max(float(r["max_error"]), 1e-17) for r in part]
-    ax.loglog(t, e, marker=marker, label=f"{method}")
-    for r, x, y in zip(part, t, e):
-        ax.annotate(r["tol"], (x, y), fontsize=7)
-# The Pareto front: runs no other run beats in both time and error.
-front = sorted((float(r["seconds"]), max(float(r["max_error"]), 1e-17), r) for r in rows)
-front = [p for k, p in enumerate(front) if all(p[1] < q[1] for q in front[:k])]
-ax.loglog([p[0] for p in front], [p[1] for p in front], "k:", lw=1, label="Pareto front")
-with open(sys.argv[1] + ".front", "w") as out:
-    out.write(", ".join(f"{p[2]['method']} tol {p[2]['tol']}" for p in front))
-ax.axvline(float(sys.argv[3]), color="gray", ls="-.", lw=1, label="dense (the reference)")
-ax.set_xlabel("solve + inertia check time [s]")
-ax.set_ylabel("max |Δλ| / ‖D‖ against dense")
-ax.set_title("jamvib modes, 3000-disc jammed packing: error vs time (labels: --tol)", fontsize=9)
-ax.legend()
-fig.tight_layout()
-fig.savefig(sys.argv[2], dpi=110)
-PY
-  table=$(awk -F, 'NR > 1 {printf "%s%s tol %s: %.3g s, err %s, res %.1e", (NR > 2 ? "; " : ""), $1, $2, $3, $4, $5}' "$sweep")
+  summary=$(bench tolerance-summary "$sweep" "$here/error_vs_time.png" "$dense_seconds")
+  table=${summary%%$'\n'*} front=${summary#*$'\n'}
   printf '| %s | error vs time of jamvib modes on the 3000-disc jammed packing (lowest --nev 100 and window 0.5–0.8 per --tol: max abs(Δλ)/‖D‖ against the dense eigenvalues, max relative residual, solve + inertia check time from the analyzer'"'"'s timers; dense itself %.3g s): %s; Pareto front: %s; plot tests/benchmarks/error_vs_time.png | `tests/benchmarks/run.sh%s --only tolerance` | 3000 | - | %s | - | - | - |\n' \
-    "$(date -u +%F)" "$dense_seconds" "$table" "$(cat "$sweep.front")" "$flag" "$machine" >> "$results"
+    "$(date -u +%F)" "$dense_seconds" "$table" "$front" "$flag" "$machine" >> "$results"
   echo "tolerance sweep: $table" >&2
 fi
 
@@ -356,7 +317,7 @@ if [[ -z "$only" || "timestep" == *"$only"* ]]; then
   if [ "$repeats" -ge 5 ]; then rate=1e-4; seeds=(12345 13345 14345 15345); else rate=1e-3; seeds=(12345 13345); fi
   jamvib="$build/analyzer/jamvib"
   sweep="$work/timestep.csv"
-  echo "divisor,dt,seed,seconds,phi_J,phi_uJ,ke_over_pe,energy_drift" > "$sweep"
+  rm -f "$sweep"
   for divisor in 10 20 50 100 200; do
     dt=$(awk -v t="$t_c" -v k="$divisor" 'BEGIN {printf "%.6g", t / k}')
     for seed in "${seeds[@]}"; do
@@ -372,87 +333,12 @@ if [[ -z "$only" || "timestep" == *"$only"* ]]; then
       "$lmp" -nocite -screen none -log "$run_dir/drift.log" -in "$here/energy_drift.lmp" -var in "$run_dir/cycle.$densest.dump" \
         -var step "$densest" -var dt "$dt" >/dev/null \
         || die "energy_drift.lmp failed at dt $dt: $(grep -m1 ERROR "$run_dir/drift.log")"
-      /usr/bin/python3 - "$run_dir" "$densest" "$divisor" "$dt" "$seed" "$seconds" >> "$sweep" <<'PY'
-import csv, json, sys
-import numpy as np
-run, densest, divisor, dt, seed, seconds = sys.argv[1:7]
-jam = json.load(open(f"{run}/jamming.json"))
-energy = {r["step"]: float(r["energy"]) for r in csv.DictReader(open(f"{run}/structure.csv"))}[densest]
-# Thermo blocks (one per run) of a LAMMPS log, as lists of rows by column name.
-def thermo(path):
-    blocks, header = [], None
-    for line in open(path):
-        words = line.split()
-        if words and words[0] == "Step":
-            header = words
-            blocks.append([])
-        elif header and words and words[0] == "Loop":
-            header = None
-        elif header and len(words) == len(header):
-            blocks[-1].append(dict(zip(header, map(float, words))))
-    return blocks
-# The cycle's KE line nearest the densest frame.
-cycle = [r for block in thermo(f"{run}/log.lammps") for r in block if "f_cycle" in r]
-ke = min(cycle, key=lambda r: abs(r["Step"] - int(densest)))["KinEng"]
-# The NVE run is the last block (the first, run 0, has no velocities yet).
-e = np.array([r["TotEng"] for r in thermo(f"{run}/drift.log")[-1]])
-balance = np.abs(e - e[0]).max() / abs(e[0])
-print(f"{divisor},{dt},{seed},{seconds},{jam['phi_J']['phi']},{jam['phi_uJ']['phi']},{ke / energy:.6g},{balance:.6g}")
-PY
+      bench timestep-point "$sweep" "$run_dir" "$densest" "$divisor" "$dt" "$seed" "$seconds"
       rm -f "$run_dir"/cycle.*.dump
       echo "  dt = t_c/$divisor, seed $seed: $(tail -1 "$sweep")" >&2
     done
   done
-  summary=$(/usr/bin/python3 - "$sweep" "$here/timestep_vs_error.png" <<'PY'
-# Chaos makes trajectories of different dt diverge whatever the integration error, so each
-# dt is a sample over the seeds: error = |mean(dt) − mean(finest)| ± the combined standard
-# error of the two means (the noise floor below which dt does not matter).
-import csv, sys
-from collections import defaultdict
-import numpy as np
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-rows = list(csv.DictReader(open(sys.argv[1])))
-by = defaultdict(list)
-for r in rows: by[int(r["divisor"])].append(r)
-def column(rs, k): return np.array([float(r[k]) for r in rs])
-def sem(x): return x.std(ddof=1) / np.sqrt(len(x)) if len(x) > 1 else float("nan")
-finest = max(by)
-stats = []
-for divisor in sorted(by):
-    s = dict(divisor=divisor, seconds=column(by[divisor], "seconds").mean(),
-             drift=column(by[divisor], "energy_drift").mean())
-    for key in ("phi_J", "phi_uJ", "ke_over_pe"):
-        x, ref = column(by[divisor], key), column(by[finest], key)
-        s[key] = x.mean()
-        s[key + "_error"] = x.mean() - ref.mean()
-        s[key + "_noise"] = np.hypot(sem(x), sem(ref)) if divisor != finest else sem(x)
-    stats.append(s)
-fig, ax = plt.subplots(1, 3, figsize=(14, 4.2))
-t = np.array([s["seconds"] for s in stats])
-# Means over the seeds with their standard errors: a dt whose mean lies within the noise
-# of the others changes nothing the seeds could resolve.
-for key, label in (("phi_J", "φ_J"), ("phi_uJ", "φ_uJ")):
-    noise = [sem(column(by[s["divisor"]], key)) for s in stats]
-    ax[0].errorbar(t, [s[key] for s in stats], yerr=noise, marker="o", capsize=3, label=label + " ± s.e.m. over seeds")
-for s in stats: ax[0].annotate(f"t_c/{s['divisor']}", (s["seconds"], s["phi_J"]), fontsize=7)
-ax[0].set_xscale("log"); ax[0].set_xlabel("MD loop time [s]"); ax[0].set_ylabel("packing fraction")
-ax[0].legend(fontsize=8)
-ax[1].errorbar(t, [s["ke_over_pe"] for s in stats], yerr=[sem(column(by[s["divisor"]], "ke_over_pe")) for s in stats],
-               marker="o", capsize=3, color="C2")
-ax[1].set_xscale("log"); ax[1].set_yscale("log")
-ax[1].set_xlabel("MD loop time [s]"); ax[1].set_ylabel("KE / PE at φ_max")
-ax[2].loglog(t, [s["drift"] for s in stats], "s-", color="C3")
-for s in stats: ax[2].annotate(f"t_c/{s['divisor']}", (s["seconds"], s["drift"]), fontsize=7)
-ax[2].set_xlabel("MD loop time [s]"); ax[2].set_ylabel("max |E(t) − E(0)| / E(0), no dissipation")
-fig.suptitle(f"protocol timestep: error vs run time (N = 500 bidisperse, {len(by[finest])} seeds)", fontsize=10)
-fig.tight_layout(); fig.savefig(sys.argv[2], dpi=110)
-print("; ".join(f"t_c/{s['divisor']}: {s['seconds']:.3g} s, phi_J {s['phi_J']:.4f} (d {s['phi_J_error']:+.1e} ± {s['phi_J_noise']:.0e}), "
-                f"phi_uJ {s['phi_uJ']:.4f} (d {s['phi_uJ_error']:+.1e} ± {s['phi_uJ_noise']:.0e}), KE/PE {s['ke_over_pe']:.2g} ± "
-                f"{s['ke_over_pe_noise']:.0e}, drift {s['drift']:.1e}" for s in stats))
-PY
-)
+  summary=$(bench timestep-summary "$sweep" "$here/timestep_vs_error.png")
   printf '| %s | MD timestep sweep (protocol, rate %s, %s seed(s); per dt the means over the seeds and, as d, their differences from dt = t_c/200 ± the combined standard error; KE/PE at phi_max; energy drift without dissipation at phi_max; LAMMPS loop times): %s; plot tests/benchmarks/timestep_vs_error.png | `tests/benchmarks/run.sh%s --only timestep` | 500 | - | %s | - | - | - |\n' \
     "$(date -u +%F)" "$rate" "${#seeds[@]}" "$summary" "$flag" "$machine" >> "$results"
   echo "timestep sweep: $summary" >&2
@@ -467,7 +353,7 @@ if [[ -z "$only" || "dos" == *"$only"* ]]; then
   jammed=$(packing 3000)
   ref=$(dense_reference)
   dos_sweep="$work/dos.csv"
-  echo "method,moments,probes,seconds,l1,l1_resolved,omega_resolution" > "$dos_sweep"
+  rm -f "$dos_sweep"
   dos_row() {  # LABEL MOMENTS PROBES jamvib-arguments...
     local label=$1 moments=$2 probes=$3
     shift 3
@@ -477,20 +363,7 @@ if [[ -z "$only" || "dos" == *"$only"* ]]; then
       times+=("$(seconds "$work/dostry")")
     done
     read -r median _ _ < <(stats "${times[@]}")
-    /usr/bin/python3 - "$work" "$label" "$moments" "$probes" "$median" "$ref" >> "$dos_sweep" <<'PY'
-import csv, json, sys
-work, label, moments, probes, seconds, reference = sys.argv[1:7]
-step = next(csv.DictReader(open(f"{work}/dostry.csv")))["step"]
-exact = list(csv.DictReader(open(f"{reference}.{step}.dos.csv")))
-ours = list(csv.DictReader(open(f"{work}/dostry.{step}.dos.csv")))
-summary = json.load(open(f"{work}/dostry.json"))["frames"][0]
-resolution = summary.get("kpm", {}).get("omega_resolution", 0.0)
-total = sum(float(b["count"]) for b in exact)
-l1 = sum(abs(float(a["count"]) - float(b["count"])) for a, b in zip(ours, exact)) / total
-resolved = [(a, b) for a, b in zip(ours, exact) if float(b["omega_lo"]) >= resolution]
-l1_resolved = sum(abs(float(a["count"]) - float(b["count"])) for a, b in resolved) / max(1.0, sum(float(b["count"]) for _, b in resolved))
-print(f"{label},{moments},{probes},{seconds},{l1:.3e},{l1_resolved:.3e},{resolution:.3g}")
-PY
+    bench dos-point "$dos_sweep" "$work" "$label" "$moments" "$probes" "$median" "$ref"
     echo "  $(tail -1 "$dos_sweep")" >&2
   }
   dos_row inertia - - --method inertia --alpha-estimator none
@@ -500,32 +373,7 @@ PY
     done
   done
   dense_seconds=$(column "$ref.csv" seconds_solve)
-  /usr/bin/python3 - "$dos_sweep" "$here/dos_error_vs_time.png" "$dense_seconds" <<'PY'
-import csv, sys
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-rows = list(csv.DictReader(open(sys.argv[1])))
-fig, ax = plt.subplots(figsize=(6.4, 4.6))
-for k, (probes, marker) in enumerate((("1", "o"), ("4", "s"), ("16", "^"))):
-    part = [r for r in rows if r["method"] == "kpm" and r["probes"] == probes]
-    t = [float(r["seconds"]) for r in part]
-    ax.loglog(t, [float(r["l1"]) for r in part], marker=marker, color=f"C{k}", label=f"kpm, {probes} probe(s): all bins")
-    ax.loglog(t, [float(r["l1_resolved"]) for r in part], marker=marker, color=f"C{k}", ls=":", mfc="none",
-              label=f"kpm, {probes} probe(s): bins above ω_res")
-    for r, x in zip(part, t):
-        ax.annotate(f"M={r['moments']}", (x, float(r["l1"])), fontsize=6)
-inertia = next(r for r in rows if r["method"] == "inertia")
-ax.axvline(float(inertia["seconds"]), color="k", ls="--", lw=1, label="inertia (exact counts)")
-ax.axvline(float(sys.argv[3]), color="gray", ls="-.", lw=1, label="dense (exact)")
-ax.set_xlabel("solve time [s]")
-ax.set_ylabel("L1 distance of the 40-bin DOS from the exact one")
-ax.set_title("jamvib modes, 3000-disc jammed packing: DOS error vs time", fontsize=9)
-ax.legend(fontsize=6)
-fig.tight_layout()
-fig.savefig(sys.argv[2], dpi=110)
-PY
-  table=$(awk -F, 'NR > 1 {printf "%s%s%s: %.3g s, L1 %s (above omega_res %s: %s)", (NR > 2 ? "; " : ""), $1, ($2 == "-" ? "" : " M " $2 " R " $3), $4, $5, $7, $6}' "$dos_sweep")
+  table=$(bench dos-summary "$dos_sweep" "$here/dos_error_vs_time.png" "$dense_seconds")
   printf '| %s | DOS error vs time (L1 of the default log bins against dense, dense solve %.3g s): %s; plot tests/benchmarks/dos_error_vs_time.png | `tests/benchmarks/run.sh%s --only dos` | 3000 | - | %s | - | - | - |\n' \
     "$(date -u +%F)" "$dense_seconds" "$table" "$flag" "$machine" >> "$results"
   echo "DOS error vs time: $table" >&2
