@@ -22,6 +22,7 @@
 #include "update.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <istream>
@@ -30,16 +31,34 @@
 
 #include <Eigen/Dense>
 
-#include "jamvib/core/contact_order.hpp"
 #include "jamvib/core/contact_search.hpp"
 #include "jamvib/core/dump_frame.hpp"
 #include "jamvib/core/nonaffine.hpp"
+#include "jamvib/core/species.hpp"
 
 using namespace LAMMPS_NS;
 namespace core = jamvib::core;
 
 namespace {
-constexpr int kBoxSlots = 12;            // see compute_nonaffine_atom.h
+// Domain::h: the box lengths, then the tilts.
+enum Shape { XPRD = 0, YPRD, ZPRD, YZ, XZ, XY, NSHAPE };
+// Slots of the internal fixes; restart files hold them in this order, so it stays.
+// Per atom: the reference position and the atom's id (rows of atoms added later hold
+// anything else there).
+enum AtomSlot { ATOM_X = 0, ATOM_ID = ATOM_X + 3, NATOMSLOTS };
+// The reference box: whether one was stored, h, the step of the next update (reference
+// update), boxlo, and the number of atoms then.
+enum BoxSlot { BOX_SET = 0, BOX_H, NEXT_UPDATE = BOX_H + NSHAPE, BOX_LO, BOX_NATOMS = BOX_LO + 3, NBOXSLOTS };
+// One row of the table count_lost gathers from every rank: the reference position, the
+// radius and the current position.
+enum TableSlot { TABLE_X = 0, TABLE_RADIUS = TABLE_X + 3, TABLE_NOW, TABLE_STRIDE = TABLE_NOW + 3 };
+// A reference file's positions are kept in an array indexed by atom id (one lookup per
+// atom and step, no hash). Ids with gaps (atoms deleted before the dump was written) are
+// accepted up to this many slots per atom, plus a few for small systems with deletions;
+// beyond that the array would be sized by the largest id, not the atom count (an id of
+// 10^9 would take 24 GB).
+constexpr bigint kIdSlotsPerAtom = 4;
+constexpr bigint kIdSlotsSpare = 16;
 // The search stays below this fraction of half the smallest periodic box length when it
 // is set up, so that a box shrinking by up to 20% during the run never lets two periodic
 // images of one atom into the list.
@@ -52,8 +71,11 @@ Eigen::Matrix3d affine_map(const double *then, const double *now, int dimension)
 {
   auto box_matrix = [dimension](const double *h) {
     Eigen::Matrix3d m;
-    m << h[0], h[5], h[4], 0.0, h[1], h[3], 0.0, 0.0, h[2];
-    if (dimension == 2) m(2, 2) = 1.0, m(0, 2) = m(1, 2) = 0.0;
+    m << h[XPRD], h[XY], h[XZ], 0.0, h[YPRD], h[YZ], 0.0, 0.0, h[ZPRD];
+    if (dimension == 2) {
+      m(2, 2) = 1.0;
+      m(0, 2) = m(1, 2) = 0.0;
+    }
     return m;
   };
   return box_matrix(now) * box_matrix(then).inverse();
@@ -69,17 +91,17 @@ double spectral_norm(const Eigen::Matrix3d &map)
 void minimum_image(const double *h, const int *periodic, double *dx)
 {
   if (periodic[2]) {
-    const double n = std::round(dx[2] / h[2]);
-    dx[2] -= n * h[2];
-    dx[1] -= n * h[3];
-    dx[0] -= n * h[4];
+    const double n = std::round(dx[2] / h[ZPRD]);
+    dx[2] -= n * h[ZPRD];
+    dx[1] -= n * h[YZ];
+    dx[0] -= n * h[XZ];
   }
   if (periodic[1]) {
-    const double n = std::round(dx[1] / h[1]);
-    dx[1] -= n * h[1];
-    dx[0] -= n * h[5];
+    const double n = std::round(dx[1] / h[YPRD]);
+    dx[1] -= n * h[YPRD];
+    dx[0] -= n * h[XY];
   }
-  if (periodic[0]) dx[0] -= std::round(dx[0] / h[0]) * h[0];
+  if (periodic[0]) dx[0] -= std::round(dx[0] / h[XPRD]) * h[XPRD];
 }
 }    // namespace
 
@@ -90,33 +112,32 @@ void minimum_image(const double *h, const int *periodic, double *dx)
 ------------------------------------------------------------------------- */
 
 ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
-    Compute(lmp, narg, arg), region(Region::Cutoff), region_value(0.0), reference_mode(Reference::Now),
+    Compute(lmp, narg, arg), neighbourhood{core::NeighbourRegion::Cutoff, 0.0}, reference_mode(Reference::Now),
     update_every(0), next_update(0), neighbors_in_reference(true), normalize(false),
     min_neighbors(domain->dimension), species(lmp), store(nullptr), box_store(nullptr), list(nullptr),
     list_cutoff(0.0), built_cutoff(0.0), init_radius(0.0), built_radius(0.0), nmax(0), output(nullptr),
-    reference(nullptr), warned_run(-1), warned_unreferenced(-1)
+    reference(nullptr), lost_atoms(0.0), warned_run(-1), warned_unreferenced(-1)
 {
   const std::string style = "Compute nonaffine/atom";
   if (narg < 4) utils::missing_cmd_args(FLERR, "compute nonaffine/atom", error);
-  std::fill(file_box, file_box + 6, 0.0);
+  std::fill(file_box, file_box + NSHAPE, 0.0);
   std::fill(file_lo, file_lo + 3, 0.0);
-  std::fill(totals, totals + NTOTALS, 0.0);
 
   int iarg = 3;
   const std::string how = arg[iarg];
   if (how == "cutoff" || how == "radius") {
     if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute nonaffine/atom " + how, error);
-    region = how == "cutoff" ? Region::Cutoff : Region::Radius;
-    region_value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-    if (!(region_value > 0.0)) error->all(FLERR, "{}: {} must be > 0, got {}", style, how, arg[iarg + 1]);
+    neighbourhood.region = how == "cutoff" ? core::NeighbourRegion::Cutoff : core::NeighbourRegion::Radius;
+    neighbourhood.value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (!(neighbourhood.value > 0.0)) error->all(FLERR, "{}: {} must be > 0, got {}", style, how, arg[iarg + 1]);
     iarg += 2;
   } else if (how == "contacts") {
-    region = Region::Contacts;
+    neighbourhood.region = core::NeighbourRegion::Contacts;
     iarg += 1;
   } else {
     error->all(FLERR, "{}: the neighbourhood must be 'cutoff C', 'radius F' or 'contacts', got '{}'", style, how);
   }
-  if ((region != Region::Cutoff) && !atom->radius_flag)
+  if (neighbourhood.uses_radii() && !atom->radius_flag)
     error->all(FLERR, "{}: '{}' needs per-atom radii (atom_style sphere)", style, how);
 
   std::string file;
@@ -170,17 +191,18 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
   if (!have_reference) error->all(FLERR, "{}: missing 'reference now|update N|file DUMPFILE'", style);
 
   const int dim = domain->dimension;
-  tail = 1 + dim * dim;
+  tail = GRADIENT + dim * dim;
   peratom_flag = 1;
   size_peratom_cols = tail + NTAIL;
   vector_flag = 1;
-  size_vector = 6;
-  // [X, X_L, X_S, mean χ, invalid atoms, atoms that lost reference neighbours]: sums and
-  // counts over atoms are extensive (thermo_modify norm yes divides them by the number of
-  // atoms), the mean is intensive.
+  size_vector = NENTRIES;
+  // Sums and counts over atoms are extensive (thermo_modify norm yes divides them by the
+  // number of atoms), the mean is intensive.
   extvector = -1;
-  extlist = new int[size_vector]{1, 1, 1, 0, 1, 1};
-  comm_forward = 3;
+  extlist = new int[size_vector];
+  std::fill(extlist, extlist + size_vector, 1);
+  extlist[CHI_MEAN] = 0;
+  comm_forward = 3;    // a ghost's reference position
   vector = new double[size_vector];
   std::fill(vector, vector + size_vector, 0.0);
 
@@ -192,13 +214,15 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
     id_store = std::string(id) + "_NONAFFINE_REFERENCE";
     id_box = std::string(id) + "_NONAFFINE_BOX";
     if (!modify->get_fix_by_id(id_store))
-      modify->add_fix(fmt::format("{} {} STORE/ATOM 4 0 0 1", id_store, group->names[igroup]));
-    if (!modify->get_fix_by_id(id_box)) modify->add_fix(fmt::format("{} all STORE/GLOBAL {} 1", id_box, kBoxSlots));
+      modify->add_fix(fmt::format("{} {} STORE/ATOM {} 0 0 1", id_store, group->names[igroup],
+                                  static_cast<int>(NATOMSLOTS)));
+    if (!modify->get_fix_by_id(id_box))
+      modify->add_fix(fmt::format("{} all STORE/GLOBAL {} 1", id_box, static_cast<int>(NBOXSLOTS)));
     bind_stores();
-    const bool restored = store->restart_reset && box_store->vstore[0] != 0.0;
+    const bool restored = store->restart_reset && box_store->vstore[BOX_SET] != 0.0;
     store->restart_reset = 0;
     if (restored) {
-      next_update = static_cast<bigint>(box_store->vstore[7]);
+      next_update = static_cast<bigint>(box_store->vstore[NEXT_UPDATE]);
     } else {
       store_reference();
     }
@@ -231,11 +255,11 @@ void ComputeNonaffineAtom::bind_stores()
                "Compute nonaffine/atom {}: its reference is kept in the internal fixes {} and {}, and {} was "
                "removed (unfix); define the compute again to take a new reference",
                id, id_store, id_box, store ? id_box : id_store);
-  if (box_store->nrow < kBoxSlots)
+  if (box_store->nrow < NBOXSLOTS)
     error->all(FLERR,
                "Compute nonaffine/atom {}: the reference box restored from the restart file has {} entries, not {} "
                "(written by an older jamvib); define the compute with another ID to take a new reference",
-               id, box_store->nrow, kBoxSlots);
+               id, box_store->nrow, static_cast<int>(NBOXSLOTS));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -259,11 +283,14 @@ void ComputeNonaffineAtom::read_reference_file(const std::string &path)
       try {
         std::istream in(&file);
         core::DumpFrameReader reader(in);
-        if (!reader.next(frame))
-          status = 1, message = "reference file " + path + " holds no frame" +
-                                (file.compressed() ? " (is it a complete compressed file?)" : "");
-        else if (!file.finish())    // a cut or corrupt stream can still end in a parsable frame
-          status = 1, message = broken;
+        if (!reader.next(frame)) {
+          status = 1;
+          message = "reference file " + path + " holds no frame" +
+                    (file.compressed() ? " (is it a complete compressed file?)" : "");
+        } else if (!file.finish()) {    // a cut or corrupt stream can still end in a parsable frame
+          status = 1;
+          message = broken;
+        }
       } catch (const core::DumpFormatError &failure) {
         status = 1;
         // Text cut by a broken compressed stream reads as malformed: name the real cause.
@@ -294,15 +321,17 @@ void ComputeNonaffineAtom::read_reference_file(const std::string &path)
   frame.positions.resize(count);
   MPI_Bcast(frame.ids.data(), static_cast<int>(count), MPI_INT64_T, 0, world);
   MPI_Bcast(frame.positions.data(), static_cast<int>(3 * count), MPI_DOUBLE, 0, world);
-  double box[9] = {frame.hi[0] - frame.lo[0], frame.hi[1] - frame.lo[1], frame.hi[2] - frame.lo[2], 0, 0, 0,
-                   frame.lo[0], frame.lo[1], frame.lo[2]};
-  MPI_Bcast(box, 9, MPI_DOUBLE, 0, world);
-  std::copy(box, box + 6, file_box);
-  std::copy(box + 6, box + 9, file_lo);
+  // A dump's box is orthogonal: h has no tilts.
+  for (int d = 0; d < 3; d++) {
+    file_box[XPRD + d] = frame.hi[d] - frame.lo[d];
+    file_lo[d] = frame.lo[d];
+  }
+  MPI_Bcast(file_box, NSHAPE, MPI_DOUBLE, 0, world);
+  MPI_Bcast(file_lo, 3, MPI_DOUBLE, 0, world);
 
   std::int64_t max_id = 0;
   for (auto tag : frame.ids) max_id = std::max(max_id, tag);
-  if (max_id > 4 * atom->natoms + 16)
+  if (max_id > kIdSlotsPerAtom * atom->natoms + kIdSlotsSpare)
     error->all(FLERR, "{}: reference file {} has atom id {} for {} atoms (ids must be dense)", style, path, max_id,
                atom->natoms);
   file_positions.assign(3 * (max_id + 1), 0.0);
@@ -325,30 +354,29 @@ void ComputeNonaffineAtom::read_reference_file(const std::string &path)
 // Stores the current positions and box as the reference (now / update).
 void ComputeNonaffineAtom::store_reference()
 {
-  // The 4th slot holds the atom's id: rows of atoms added later hold anything else.
   double **x = atom->x;
   for (int i = 0; i < atom->nlocal; i++) {
-    for (int d = 0; d < 3; d++) store->astore[i][d] = x[i][d];
-    store->astore[i][3] = static_cast<double>(atom->tag[i]);
+    for (int d = 0; d < 3; d++) store->astore[i][ATOM_X + d] = x[i][d];
+    store->astore[i][ATOM_ID] = static_cast<double>(atom->tag[i]);
   }
   double *slots = box_store->vstore;
-  slots[0] = 1.0;
-  for (int k = 0; k < 6; k++) slots[1 + k] = domain->h[k];
+  slots[BOX_SET] = 1.0;
+  for (int k = 0; k < NSHAPE; k++) slots[BOX_H + k] = domain->h[k];
   if (reference_mode == Reference::Update)
     next_update = (update->ntimestep / update_every + 1) * update_every;
-  slots[7] = static_cast<double>(next_update);
-  for (int d = 0; d < 3; d++) slots[8 + d] = domain->boxlo[d];
-  slots[11] = static_cast<double>(atom->natoms);
+  slots[NEXT_UPDATE] = static_cast<double>(next_update);
+  for (int d = 0; d < 3; d++) slots[BOX_LO + d] = domain->boxlo[d];
+  slots[BOX_NATOMS] = static_cast<double>(atom->natoms);
 }
 
 const double *ComputeNonaffineAtom::reference_box() const
 {
-  return reference_mode == Reference::File ? file_box : box_store->vstore + 1;
+  return reference_mode == Reference::File ? file_box : box_store->vstore + BOX_H;
 }
 
 const double *ComputeNonaffineAtom::reference_lo() const
 {
-  return reference_mode == Reference::File ? file_lo : box_store->vstore + 8;
+  return reference_mode == Reference::File ? file_lo : box_store->vstore + BOX_LO;
 }
 
 // Reference positions of local atoms from the store or the file; ghosts from their owners.
@@ -373,8 +401,8 @@ void ComputeNonaffineAtom::load_reference()
   // its reference is NaN ("none"), which the fit and the lost-neighbour count leave out.
   bigint missing = 0, any = 0;
   for (int i = 0; i < nlocal; i++) {
-    const bool known = store->astore[i][3] == static_cast<double>(atom->tag[i]);
-    for (int d = 0; d < 3; d++) reference[i][d] = known ? store->astore[i][d] : std::nan("");
+    const bool known = store->astore[i][ATOM_ID] == static_cast<double>(atom->tag[i]);
+    for (int d = 0; d < 3; d++) reference[i][d] = known ? store->astore[i][ATOM_X + d] : std::nan("");
     if (!known) missing++;
   }
   MPI_Allreduce(&missing, &any, 1, MPI_LMP_BIGINT, MPI_SUM, world);
@@ -389,7 +417,7 @@ void ComputeNonaffineAtom::load_reference()
                      id, any, next_update);
     warned_unreferenced = update->firststep;
   } else if (any) {
-    const bigint then = static_cast<bigint>(box_store->vstore[11]);
+    const bigint then = static_cast<bigint>(box_store->vstore[BOX_NATOMS]);
     if (atom->natoms > then)
       error->all(FLERR,
                  "Compute nonaffine/atom: atoms were added after the reference was taken ({} atoms then, {} now); "
@@ -413,19 +441,11 @@ double ComputeNonaffineAtom::largest_radius() const
   return global_max;
 }
 
-// The neighbourhood's rule: j is a neighbour of i closer than this (radii r_i, r_j; the
-// cutoff region ignores them). Every limit below comes from here.
-double ComputeNonaffineAtom::pair_limit(double radius_i, double radius_j) const
+// Radius of atom i (local or ghost) for the neighbourhood rule; 0 without per-atom radii,
+// which only the cutoff neighbourhood allows and which ignores them.
+double ComputeNonaffineAtom::radius_of(int i) const
 {
-  if (region == Region::Cutoff) return region_value;
-  const double sum = radius_i + radius_j;
-  return region == Region::Radius ? region_value * sum : sum;
-}
-
-// The largest distance the neighbourhood reaches, for a largest radius r_max.
-double ComputeNonaffineAtom::reach(double radius_max) const
-{
-  return pair_limit(radius_max, radius_max);
+  return atom->radius_flag ? atom->radius[i] : 0.0;
 }
 
 // ‖A‖₂ of the affine map A = H_now H_ref⁻¹ of the box since the reference: the most a
@@ -444,7 +464,7 @@ void ComputeNonaffineAtom::init()
   // the ghost atoms guarantee, so raising comm_modify cutoff finds more of them; a
   // reference neighbour beyond it is counted as lost (see count_lost), never dropped.
   init_radius = largest_radius();
-  const double need = reach(init_radius) * (neighbors_in_reference ? stretch() : 1.0);
+  const double need = neighbourhood.reach(init_radius) * (neighbors_in_reference ? stretch() : 1.0);
   // Ghosts are chosen when atoms are last exchanged; pairs have come closer by up to the
   // skin since (the reneighbouring criterion), so an occasional list is complete only to
   // the ghost cutoff minus the skin (as compute rdf requires cutoff + skin <= ghost cutoff).
@@ -463,8 +483,8 @@ void ComputeNonaffineAtom::init()
                "Compute nonaffine/atom: the neighbourhood needs a neighbor search to {:.6g}{} but ghost atoms will "
                "reach only {:.6g} (the largest pair cutoff + neighbor skin, or comm_modify cutoff) and a search is "
                "complete to that minus the skin {:.6g}; set comm_modify cutoff {:.6g} or more",
-               need, neighbors_in_reference ? fmt::format(" (reach {:.6g} stretched by the box by {:.6g})", reach(init_radius),
-                                                          stretch())
+               need, neighbors_in_reference ? fmt::format(" (reach {:.6g} stretched by the box by {:.6g})",
+                                                          neighbourhood.reach(init_radius), stretch())
                                             : "",
                ghost + neighbor->skin, neighbor->skin, need + neighbor->skin);
   list_cutoff = std::max(std::min(need, ghost), std::min(ghost, kImageSafety * half));
@@ -494,9 +514,9 @@ void ComputeNonaffineAtom::compute_peratom()
   // may have grown since: atoms inserted (fix pour) or grown, or the box stretched.
   const double radius_now = largest_radius();
   const double box_factor = neighbors_in_reference ? stretch() : 1.0;
-  const double need = reach(radius_now) * box_factor;
+  const double need = neighbourhood.reach(radius_now) * box_factor;
   if (need > built_cutoff * (1.0 + 1e-12)) {
-    const std::string cause = region != Region::Cutoff && radius_now > built_radius
+    const std::string cause = neighbourhood.uses_radii() && radius_now > built_radius
         ? fmt::format("the largest radius is {:.6g} now, {:.6g} when the run began (atoms inserted or grown)",
                       radius_now, built_radius)
         : fmt::format("the box has stretched by {:.6g} relative to the reference", box_factor);
@@ -530,7 +550,8 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension(double radius_ma
   const double *box = reference_box();
   int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
   if (Dim == 2) periodic[2] = 0;
-  std::fill(totals, totals + NTOTALS, 0.0);
+  totals = core::NonaffineTotals{};
+  lost_atoms = 0.0;
 
   core::NonaffineFitter<Dim> fitter;
   const int columns = size_peratom_cols;
@@ -559,16 +580,15 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension(double radius_ma
       if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > search_squared) continue;
       const double *chosen = neighbors_in_reference ? r : d;
       const double distance_squared = chosen[0] * chosen[0] + chosen[1] * chosen[1] + chosen[2] * chosen[2];
-      const double limit = region == Region::Cutoff ? region_value : pair_limit(atom->radius[i], atom->radius[j]);
-      if (distance_squared >= limit * limit) continue;
+      if (!neighbourhood.is_neighbour(distance_squared, radius_of(i), radius_of(j))) continue;
       fitter.add(Eigen::Map<const Eigen::Matrix<double, Dim, 1>>(r), Eigen::Map<const Eigen::Matrix<double, Dim, 1>>(d));
     }
     const core::NonaffineFit<Dim> fit = fitter.fit();
     row[tail + NEIGHBORS] = fit.neighbors;
     if (!fit.valid || fit.neighbors < min_neighbors) continue;
-    row[0] = normalize ? fit.chi / fit.neighbors : fit.chi;
+    row[CHI] = normalize ? fit.chi / fit.neighbors : fit.chi;
     for (int a = 0; a < Dim; a++)
-      for (int b = 0; b < Dim; b++) row[1 + a * Dim + b] = fit.gradient(a, b);
+      for (int b = 0; b < Dim; b++) row[GRADIENT + a * Dim + b] = fit.gradient(a, b);
     row[tail + VOLUMETRIC] = fit.volumetric();
     row[tail + DEVIATORIC] = fit.deviatoric();
     row[tail + VALID] = 1.0;
@@ -581,18 +601,13 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension(double radius_ma
     if (row[tail + LOST] > 0.0) {    // a neighbourhood with members missing: no χ at all
       std::fill(row, row + tail + NEIGHBORS, 0.0);
       row[tail + VALID] = 0.0;
-      totals[LOST_ATOMS] += 1;
+      lost_atoms += 1;
     }
     if (row[tail + VALID] == 0.0) {
-      totals[INVALID_ATOMS] += 1;
+      totals.add_invalid();
       continue;
     }
-    const double chi = row[0];
-    const int species_of = species.of(i);
-    totals[SUM_X] += chi;
-    if (species_of == core::kLarge) totals[SUM_X_LARGE] += chi;
-    if (species_of == core::kSmall) totals[SUM_X_SMALL] += chi;
-    totals[VALID_ATOMS] += 1;
+    totals.add_valid(species.of(i), row[CHI]);
   }
 }
 
@@ -639,7 +654,7 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search, double r
   std::vector<int> at_risk;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit) || std::isnan(reference[i][0])) continue;
-    const double limit = region == Region::Cutoff ? region_value : pair_limit(atom->radius[i], radius_max);
+    const double limit = neighbourhood.limit(radius_of(i), radius_max);
     if (norm * limit + drift[i] + drift_max + allowance >= search) at_risk.push_back(i);
   }
   int risky = at_risk.empty() ? 0 : 1, any = 0;
@@ -647,14 +662,13 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search, double r
   if (!any) return;
 
   // The group's reference positions, radii and current positions on every rank.
-  const int stride = 7;    // X (3), radius, x (3)
   std::vector<double> mine;
   std::vector<int> table_index(nlocal, -1);
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit) || std::isnan(reference[i][0])) continue;    // not in anyone's reference neighbourhood
-    table_index[i] = static_cast<int>(mine.size() / stride);
+    table_index[i] = static_cast<int>(mine.size() / TABLE_STRIDE);
     for (int d = 0; d < 3; d++) mine.push_back(reference[i][d]);
-    mine.push_back(atom->radius_flag ? atom->radius[i] : 0.0);
+    mine.push_back(radius_of(i));
     for (int d = 0; d < 3; d++) mine.push_back(x[i][d]);
   }
   int count = static_cast<int>(mine.size());
@@ -663,29 +677,31 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search, double r
   for (int p = 1; p < comm->nprocs; p++) offsets[p] = offsets[p - 1] + counts[p - 1];
   std::vector<double> table(offsets.back() + counts.back());
   MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, table.data(), counts.data(), offsets.data(), MPI_DOUBLE, world);
-  const std::size_t n = table.size() / stride, first = offsets[comm->me] / stride;
+  const std::size_t n = table.size() / TABLE_STRIDE, first = offsets[comm->me] / TABLE_STRIDE;
 
-  const bool triclinic = box[3] != 0.0 || box[4] != 0.0 || box[5] != 0.0;
+  const bool triclinic = box[YZ] != 0.0 || box[XZ] != 0.0 || box[XY] != 0.0;
   std::vector<core::Vector<Dim>> positions(n);
   for (std::size_t k = 0; k < n; k++)
-    for (int d = 0; d < Dim; d++) positions[k][d] = table[stride * k + d];
+    for (int d = 0; d < Dim; d++) positions[k][d] = table[TABLE_STRIDE * k + TABLE_X + d];
   core::Box<Dim> cell_box;
   for (int d = 0; d < Dim; d++) {
     cell_box.lo[d] = lo_ref[d];
     cell_box.length[d] = box[d];
     cell_box.periodic[d] = periodic[d] != 0;
   }
-  const double limit_max = reach(radius_max);
+  const double limit_max = neighbourhood.reach(radius_max);
   double farthest = 0.0;
   const auto visit = [&](std::size_t self, std::size_t j, int &expected) {
     double r[3] = {0.0, 0.0, 0.0}, d[3] = {0.0, 0.0, 0.0};
+    const double *mine_row = &table[TABLE_STRIDE * self], *their_row = &table[TABLE_STRIDE * j];
     for (int k = 0; k < Dim; k++) {
-      r[k] = table[stride * j + k] - table[stride * self + k];
-      d[k] = table[stride * j + 4 + k] - table[stride * self + 4 + k];
+      r[k] = their_row[TABLE_X + k] - mine_row[TABLE_X + k];
+      d[k] = their_row[TABLE_NOW + k] - mine_row[TABLE_NOW + k];
     }
     minimum_image(box, periodic, r);
-    const double limit = pair_limit(table[stride * self + 3], table[stride * j + 3]);
-    if (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] >= limit * limit) return;
+    if (!neighbourhood.is_neighbour(r[0] * r[0] + r[1] * r[1] + r[2] * r[2], mine_row[TABLE_RADIUS],
+                                    their_row[TABLE_RADIUS]))
+      return;
     expected++;
     minimum_image(domain->h, periodic, d);
     const double distance = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
@@ -722,9 +738,9 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search, double r
       error->warning(FLERR,
                      "Compute nonaffine/atom {}: at step {}, {} atoms have reference neighbours that moved beyond the "
                      "neighbor search of {:.6g} (up to {:.6g} away now); they are marked invalid (per-atom column {}, "
-                     "vector entry 6); {}. Reported once per run",
-                     id, update->ntimestep, static_cast<bigint>(lost_total), search, farthest_all, size_peratom_cols,
-                     remedy);
+                     "vector entry {}); {}. Reported once per run",
+                     id, update->ntimestep, static_cast<bigint>(lost_total), search, farthest_all, tail + LOST + 1,
+                     LOST_ATOMS + 1, remedy);
   }
 }
 
@@ -733,14 +749,22 @@ void ComputeNonaffineAtom::compute_vector()
 {
   invoked_vector = update->ntimestep;
   if (invoked_peratom != update->ntimestep) compute_peratom();
-  double global[NTOTALS];
-  MPI_Allreduce(totals, global, NTOTALS, MPI_DOUBLE, MPI_SUM, world);
-  vector[0] = global[SUM_X];
-  vector[1] = global[SUM_X_LARGE];
-  vector[2] = global[SUM_X_SMALL];
-  vector[3] = global[VALID_ATOMS] > 0 ? global[SUM_X] / global[VALID_ATOMS] : 0.0;
-  vector[4] = global[INVALID_ATOMS];
-  vector[5] = global[LOST_ATOMS];
+  // The core's totals and the lost count in one reduction.
+  constexpr std::size_t kTotals = core::NonaffineTotals::kSize;
+  std::array<double, kTotals + 1> local{}, global{};
+  const std::array<double, kTotals> packed = totals.packed();
+  std::copy(packed.begin(), packed.end(), local.begin());
+  local[kTotals] = lost_atoms;
+  MPI_Allreduce(local.data(), global.data(), static_cast<int>(global.size()), MPI_DOUBLE, MPI_SUM, world);
+  std::array<double, kTotals> summed{};
+  std::copy(global.begin(), global.begin() + kTotals, summed.begin());
+  const core::NonaffineTotals all = core::NonaffineTotals::unpacked(summed);
+  vector[X_TOTAL] = all.chi;
+  vector[X_LARGE] = all.chi_species[core::kLarge];
+  vector[X_SMALL] = all.chi_species[core::kSmall];
+  vector[CHI_MEAN] = all.mean();
+  vector[INVALID_ATOMS] = all.invalid;
+  vector[LOST_ATOMS] = global[kTotals];
 }
 
 int ComputeNonaffineAtom::pack_forward_comm(int n, int *indices, double *buf, int, int *)

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "jamvib/core/nonaffine.hpp"
+
 namespace LAMMPS_NS {
 
 class ComputeNonaffineAtom : public Compute {
@@ -28,10 +30,8 @@ class ComputeNonaffineAtom : public Compute {
   double memory_usage() override;
 
  private:
-  enum class Region { Cutoff, Radius, Contacts };
   enum class Reference { Now, Update, File };
-  Region region;
-  double region_value;            // cutoff length, or the factor F of F (r_i + r_j)
+  jamvib::core::NeighbourRule neighbourhood;
   Reference reference_mode;
   bigint update_every, next_update;
   bool neighbors_in_reference;
@@ -39,13 +39,16 @@ class ComputeNonaffineAtom : public Compute {
   int min_neighbors;
   SpeciesSelector species;
 
-  // Per-atom columns after χ and the d×d gradient F (1 + d² of them).
+  // Per-atom columns: χ, the d×d gradient J row by row (J_ab at GRADIENT + a d + b), then
+  // the Tail columns.
+  enum Head { CHI = 0, GRADIENT };
   enum Tail { VOLUMETRIC = 0, DEVIATORIC, NEIGHBORS, VALID, LOST, NTAIL };
-  int tail;                       // index of the first Tail column: 1 + d²
+  int tail;                       // index of the first Tail column: GRADIENT + d²
+  // Global vector entries (the doc's Output info).
+  enum Entry { X_TOTAL = 0, X_LARGE, X_SMALL, CHI_MEAN, INVALID_ATOMS, LOST_ATOMS, NENTRIES };
 
   // now/update: the reference lives in two internal fixes, looked up by id whenever it is
-  // used (a user may unfix them). Box slots: [0] set, [1..6] h, [7] next update, [8..10] boxlo,
-  // [11] number of atoms.
+  // used (a user may unfix them); their slots are AtomSlot and BoxSlot in the .cpp.
   std::string id_store;           // per-atom reference positions and ids
   std::string id_box;             // reference box
   class FixStoreAtom *store;
@@ -63,9 +66,9 @@ class ComputeNonaffineAtom : public Compute {
   int nmax;
   double **output;
   double **reference;             // reference positions of local + ghost atoms
-  // Sums over local atoms of the last pass (names apart from Tail's: both are class scope).
-  enum Total { SUM_X = 0, SUM_X_LARGE, SUM_X_SMALL, VALID_ATOMS, INVALID_ATOMS, LOST_ATOMS, NTOTALS };
-  double totals[NTOTALS];
+  // Sums over local atoms of the last pass.
+  jamvib::core::NonaffineTotals totals;
+  double lost_atoms;              // atoms invalid because reference neighbours were lost (also in totals.invalid)
   bigint warned_run;              // update->firststep of the run lost neighbours were reported in
   bigint warned_unreferenced;     // ... atoms without a reference (reference update) were
 
@@ -75,8 +78,7 @@ class ComputeNonaffineAtom : public Compute {
   void store_reference();
   void load_reference();
   double largest_radius() const;
-  double pair_limit(double radius_i, double radius_j) const;
-  double reach(double radius_max) const;
+  double radius_of(int i) const;
   double stretch() const;
   template <int Dim> void compute_dimension(double radius_max);
   template <int Dim> void count_lost(double search, double radius_max);

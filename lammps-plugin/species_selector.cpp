@@ -7,7 +7,7 @@
 
 #include <algorithm>
 
-#include "jamvib/core/contact_order.hpp"
+#include "jamvib/core/species.hpp"
 
 using namespace LAMMPS_NS;
 

@@ -32,7 +32,8 @@ function(jamvib_mpi_test name target)
   endforeach()
 endfunction()
 
-add_executable(test_core core/test_cosine_profile.cpp core/test_contact_order.cpp core/test_nonaffine.cpp core/test_dump_frame.cpp core/test_structure_factor.cpp core/test_hessian.cpp)
+add_executable(test_core core/test_cosine_profile.cpp core/test_contact_order.cpp core/test_nonaffine.cpp core/test_dump_frame.cpp core/test_structure_factor.cpp core/test_hessian.cpp
+                         core/test_contact_law.cpp)
 target_link_libraries(test_core PRIVATE jamvib::core GTest::gtest_main)
 gtest_discover_tests(test_core PROPERTIES LABELS core)
 

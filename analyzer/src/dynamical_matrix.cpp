@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/core/contact_law.hpp"
 #include "jamvib/core/contact_order.hpp"
 #include "jamvib/core/contact_search.hpp"
 #include "jamvib/core/geometry.hpp"
@@ -76,13 +77,15 @@ void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& o
   JAMVIB_PETSC_CALL(MatXAIJSetPreallocation(*matrix, Dim, diagonal_nnz.data(), off_nnz.data(), nullptr, nullptr));
   JAMVIB_PETSC_CALL(MatSetOption(*matrix, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
 
+  const core::HookeLaw law{options.stiffness};
   for (PetscInt row = first; row < last; ++row) {
     const int i = particles[row];
     core::Block<Dim> diagonal = core::Block<Dim>::Zero();
     for (auto c = graph.begin(i); c != graph.end(i); ++c) {
       const int column = row_of[c->neighbor];
       if (column < 0) continue;
-      const core::Block<Dim> block = core::contact_block<Dim>(*c, options.stiffness, options.stressed);
+      const core::Block<Dim> block =
+          core::contact_block<Dim>(*c, law.at(c->overlap, frame.radii[i], frame.radii[c->neighbor]), options.stressed);
       diagonal -= block;
       // M^{-1/2} H M^{-1/2}: the diagonal sum rule holds for H, before the scaling.
       const core::Block<Dim> scaled = block / std::sqrt(masses[row] * masses[column]);

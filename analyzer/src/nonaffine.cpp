@@ -1,12 +1,14 @@
 #include "jamvib/analyzer/nonaffine.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "jamvib/analyzer/errors.hpp"
-#include "jamvib/core/contact_order.hpp"
 #include "jamvib/core/contact_search.hpp"
 #include "jamvib/core/nonaffine.hpp"
+#include "jamvib/core/species.hpp"
 
 namespace jamvib {
 
@@ -29,50 +31,49 @@ NonaffineResult analyse(const Frame& reference, const Frame& frame, const Nonaff
                                                                                   reference.positions_of_dimension<Dim>();
   std::vector<core::Vector<Dim>> x0(n);
   for (int i = 0; i < n; ++i) x0[i] = in_reference_order[partner[i]];
-  // Ω as a contact search with scaled radii: a cutoff C is a contact of radius C/2 discs;
-  // F (r_i + r_j) one of radius F r_i discs.
-  std::vector<double> reach(n);
-  for (int i = 0; i < n; ++i) {
-    const double r = frame.radii[i];
-    reach[i] = options.region == NonaffineOptions::Region::Cutoff ? 0.5 * options.value
-               : options.region == NonaffineOptions::Region::Radius ? options.value * r
-                                                                    : r;
-  }
-  core::ContactGraph<Dim> neighbours;
-  try {
-    core::find_contacts(options.neighbors_in_reference ? x0 : x, reach, options.neighbors_in_reference ? then : now, 0.0,
-                        neighbours);
-  } catch (const std::invalid_argument& error) {
-    throw InputError(frame.source, 0, error.what());
-  }
   NonaffineResult result;
   result.timestep = frame.timestep;
   result.chi.assign(n, 0.0);
+  if (n == 0) return result;
+  const core::NeighbourRule rule = options.neighbourhood();
+  const std::vector<core::Vector<Dim>>& searched = options.neighbors_in_reference ? x0 : x;
+  const core::Box<Dim>& searched_box = options.neighbors_in_reference ? then : now;
+  const auto radius_range = std::minmax_element(frame.radii.begin(), frame.radii.end());
+  // Ω of equal discs of radius r is the contacts of discs of radius reach(r)/2: the search
+  // and its density guard are a contact search's at that scale.
+  const core::CellList<Dim> cells = [&] {
+    try {
+      return core::pair_search_cells(searched, searched_box, rule.reach(*radius_range.second),
+                                     0.5 * rule.reach(*radius_range.first));
+    } catch (const std::invalid_argument& error) {
+      throw InputError(frame.source, 0, error.what());
+    }
+  }();
   core::NonaffineFitter<Dim> fitter;
+  core::NonaffineTotals totals;
   const int minimum = options.minimum_neighbors > 0 ? options.minimum_neighbors : Dim;
-  long valid = 0;
   for (int i = 0; i < n; ++i) {
     fitter.clear();
-    for (auto c = neighbours.begin(i); c != neighbours.end(i); ++c) {
-      const int j = c->neighbor;
+    cells.for_each_near(i, [&](std::size_t j, const core::Vector<Dim>& separation) {
+      // Coincident centres give the fit no direction: never neighbours.
+      const double distance_squared = separation.squaredNorm();
+      if (distance_squared == 0.0 || !rule.is_neighbour(distance_squared, frame.radii[i], frame.radii[j])) return;
       fitter.add(then.minimum_image(x0[j] - x0[i]), now.minimum_image(x[j] - x[i]));
-    }
+    });
     const core::NonaffineFit<Dim> fit = fitter.fit();
     if (!fit.valid || fit.neighbors < minimum) {
-      ++result.invalid;
+      totals.add_invalid();
       continue;
     }
     const double chi = options.normalize ? fit.chi / fit.neighbors : fit.chi;
     result.chi[i] = chi;
-    result.total += chi;
-    const int species = core::species_of(frame.types[i], options.large_types, options.small_types);
-    if (species == core::kLarge)
-      result.large += chi;
-    else if (species == core::kSmall)
-      result.small += chi;
-    ++valid;
+    totals.add_valid(core::species_of(frame.types[i], options.large_types, options.small_types), chi);
   }
-  result.mean = valid > 0 ? result.total / valid : 0.0;
+  result.total = totals.chi;
+  result.large = totals.chi_species[core::kLarge];
+  result.small = totals.chi_species[core::kSmall];
+  result.mean = totals.mean();
+  result.invalid = static_cast<long>(totals.invalid);
   return result;
 }
 
@@ -85,7 +86,13 @@ NonaffineResult analyse_nonaffine(const Frame& reference, const Frame& frame, co
   if (reference.dimension != frame.dimension)
     throw InputError(frame.source, 0, "frame is " + std::to_string(frame.dimension) + "d, the reference " +
                                           std::to_string(reference.dimension) + "d");
-  if (!(options.value > 0.0)) throw UsageError("the neighbourhood size must be positive");
+  if (!(options.value > 0.0)) {
+    char message[160];
+    std::snprintf(message, sizeof message,
+                  "the neighbourhood size (the cutoff C, or F of F (r_i + r_j)) must be positive, got %.17g",
+                  options.value);
+    throw UsageError(message);
+  }
   return frame.dimension == 2 ? analyse<2>(reference, frame, options) : analyse<3>(reference, frame, options);
 }
 

@@ -1,13 +1,32 @@
 #include "jamvib/analyzer/structure.hpp"
 
-#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
 
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/core/contact_law.hpp"
 #include "jamvib/core/contact_search.hpp"
+#include "jamvib/core/species.hpp"
 
 namespace jamvib {
 
 namespace {
+
+// Full precision; NaN prints as "nan".
+std::string number_text(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+std::string optional_number(double value) {  // empty when undefined (NaN)
+  return std::isnan(value) ? std::string() : number_text(value);
+}
+// Empty when undefined: no velocities, or no elastic energy to compare with.
+std::string ratio_text(double kinetic, double elastic) {
+  return std::isfinite(kinetic) && elastic > 0.0 ? optional_number(kinetic / elastic) : std::string();
+}
 
 template <int Dim>
 StructureResult analyse(const Frame& frame, const StructureOptions& options, StructurePerAtom* per_atom) {
@@ -28,16 +47,18 @@ StructureResult analyse(const Frame& frame, const StructureOptions& options, Str
 
   core::ContactOrderKernel<Dim> kernel(options.degree);
   core::ContactTotals totals;
+  const core::HookeLaw law{options.stiffness};
+  // The graph holds each contact from both sides: virial = 2 Σ_contacts f r, energy = Σ_contacts U.
   double virial = 0.0, energy = 0.0;
   if (per_atom) *per_atom = StructurePerAtom{};
   for (int i = 0; i < n; ++i) {
     const core::ParticleOrder order = kernel.particle(graph, species, i);
     totals.add_particle(species[i], order, rattler[i] != 0, core::live_contacts(graph, rattler, i));
-    for (auto c = graph.begin(i); c != graph.end(i); ++c)
-      if (c->overlap > 0.0) {  // each pair twice
-        virial += options.stiffness * c->overlap * c->distance;
-        energy += 0.25 * options.stiffness * c->overlap * c->overlap;
-      }
+    for (auto c = graph.begin(i); c != graph.end(i); ++c) {
+      const core::ContactResponse response = law.at(c->overlap, frame.radii[i], frame.radii[c->neighbor]);
+      virial += response.force * c->distance;
+      energy += 0.5 * response.energy;
+    }
     if (per_atom) {
       per_atom->order.push_back(order.all);
       per_atom->contacts.push_back(order.contacts);
@@ -69,32 +90,17 @@ StructureResult analyse(const Frame& frame, const StructureOptions& options, Str
 }  // namespace
 
 StructureResult analyse_structure(const Frame& frame, const StructureOptions& options, StructurePerAtom* per_atom) {
-  if (options.degree < 1 || options.degree > 32) throw UsageError("--degree must be in 1..32");
-  if (options.minimum_contacts < 0) throw UsageError("--zmin must be >= 0");
-  if (!(options.stiffness > 0.0)) throw UsageError("--kn must be positive");
+  if (options.degree < 1 || options.degree > 32)
+    throw OptionError("degree", "the degree L of the orientational order Q_L",
+                      "must be in 1..32, got " + std::to_string(options.degree));
+  if (options.minimum_contacts < 0)
+    throw OptionError("minimum_contacts", "the rattler threshold (fewest contacts of a rigid particle)",
+                      "must be >= 0, got " + std::to_string(options.minimum_contacts));
+  if (!(options.stiffness > 0.0))
+    throw OptionError("stiffness", "the normal stiffness k_n",
+                      "must be positive, got " + number_text(options.stiffness));
   return frame.dimension == 2 ? analyse<2>(frame, options, per_atom) : analyse<3>(frame, options, per_atom);
 }
-
-}  // namespace jamvib
-
-#include <cmath>
-#include <cstdio>
-#include <string>
-
-namespace jamvib {
-
-namespace {
-std::string optional_number(double value) {  // empty when undefined (NaN)
-  if (std::isnan(value)) return "";
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", value);
-  return text;
-}
-// Empty when undefined: no velocities, or no elastic energy to compare with.
-std::string ratio_text(double kinetic, double elastic) {
-  return std::isfinite(kinetic) && elastic > 0.0 ? optional_number(kinetic / elastic) : std::string();
-}
-}  // namespace
 
 std::string structure_csv(const std::vector<StructureResult>& rows) {
   std::string csv =

@@ -128,9 +128,10 @@ TEST_F(SlepcChain, DynamicalMatrixMatchesDenseAssembly) {
   ASSERT_EQ(static_cast<int>(dynamical.particles().size()), rows);
   ASSERT_GT(rows, 20);
   Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(2 * rows, 2 * rows);
-  jamvib::core::for_each_block(graph, 1.0, false, rattler, [&](int i, int j, const jamvib::core::Block<2>& b) {
-    dense.block<2, 2>(2 * row[i], 2 * row[j]) += b;
-  });
+  jamvib::core::for_each_block(graph, jamvib::core::HookeLaw{1.0}, frame.radii, false, rattler,
+                               [&](int i, int j, const jamvib::core::Block<2>& b) {
+                                 dense.block<2, 2>(2 * row[i], 2 * row[j]) += b;
+                               });
   PetscReal frobenius = 0.0;
   JAMVIB_PETSC_CALL(MatNorm(dynamical.matrix(), NORM_FROBENIUS, &frobenius));
   EXPECT_NEAR(frobenius, dense.norm(), 1e-12 * dense.norm());

@@ -58,7 +58,8 @@ Eigen::MatrixXd assembled(const Packing& p, double k, bool stressed) {
   find_contacts(p.x, p.r, p.box, 0.0, graph);
   const int n = static_cast<int>(p.r.size());
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(D * n, D * n);
-  for_each_block(graph, k, stressed, {}, [&](int i, int j, const Block<D>& b) { h.block<D, D>(D * i, D * j) += b; });
+  for_each_block(graph, HookeLaw{k}, p.r, stressed, {},
+                 [&](int i, int j, const Block<D>& b) { h.block<D, D>(D * i, D * j) += b; });
   return h;
 }
 }  // namespace
@@ -99,4 +100,16 @@ TEST(Hessian, SumRuleSymmetryAndUnstressedLimit) {
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(plain);
   EXPECT_GT(eigen.eigenvalues().minCoeff(), -1e-12 * norm);
   EXPECT_GT((h - plain).norm(), 0.0);
+}
+
+// The block depends on the law only through its response: −k n⊗n along the normal and the
+// tension f/r across it, whatever law produced f and k.
+TEST(Hessian, BlockFromTheLawsForceAndStiffness) {
+  ContactGraph<D>::Contact contact{1, Vector<D>(0.6, 0.8), 2.0, 0.01};
+  const ContactResponse response{3.0, 5.0, 0.0};
+  const Block<D> nn = contact.normal * contact.normal.transpose();
+  const Block<D> expected = -5.0 * nn + 1.5 * (Block<D>::Identity() - nn);
+  EXPECT_LT((contact_block<D>(contact, response, true) - expected).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT((contact_block<D>(contact, response, false) + 5.0 * nn).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_EQ(contact_block<D>(contact, ContactResponse{}, true), Block<D>::Zero());
 }

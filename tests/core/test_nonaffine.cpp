@@ -100,3 +100,38 @@ TEST(Nonaffine, DegenerateNeighbourhoodsAreFlagged) {
   EXPECT_FALSE(coplanar.fit().valid);
   EXPECT_FALSE(NonaffineFitter<3>().fit().valid);
 }
+
+// Ω_i for radii 0.5 and 0.73 (sum 1.23): strictly closer than C, F (r_i + r_j) or r_i + r_j.
+TEST(NeighbourRule, EachRegionsLimit) {
+  const NeighbourRule cutoff{NeighbourRegion::Cutoff, 2.5}, radius{NeighbourRegion::Radius, 1.2},
+      contacts{NeighbourRegion::Contacts, 0.0};
+  EXPECT_EQ(cutoff.limit(0.5, 0.73), 2.5);
+  EXPECT_EQ(radius.limit(0.5, 0.73), 1.2 * (0.5 + 0.73));
+  EXPECT_EQ(contacts.limit(0.5, 0.73), 0.5 + 0.73);
+  EXPECT_FALSE(cutoff.uses_radii());
+  EXPECT_TRUE(radius.uses_radii() && contacts.uses_radii());
+  for (const NeighbourRule* rule : {&cutoff, &radius, &contacts}) {
+    const double limit = rule->limit(0.5, 0.73);
+    EXPECT_TRUE(rule->is_neighbour(std::pow(0.999 * limit, 2), 0.5, 0.73));
+    EXPECT_FALSE(rule->is_neighbour(limit * limit, 0.5, 0.73));  // touching the limit is outside
+    EXPECT_EQ(rule->reach(0.73), rule->limit(0.73, 0.73));
+  }
+}
+
+// X sums every valid particle, X_L and X_S their species; the mean is over the valid ones.
+TEST(NonaffineTotals, SumsPerSpeciesAndMean) {
+  NonaffineTotals totals;
+  EXPECT_EQ(totals.mean(), 0.0);
+  totals.add_valid(kLarge, 1.0);
+  totals.add_valid(kSmall, 2.0);
+  totals.add_valid(-1, 4.0);
+  totals.add_invalid();
+  EXPECT_EQ(totals.chi, 7.0);
+  EXPECT_EQ(totals.chi_species[kLarge], 1.0);
+  EXPECT_EQ(totals.chi_species[kSmall], 2.0);
+  EXPECT_EQ(totals.valid, 3.0);
+  EXPECT_EQ(totals.invalid, 1.0);
+  EXPECT_EQ(totals.mean(), 7.0 / 3.0);
+  const NonaffineTotals copy = NonaffineTotals::unpacked(totals.packed());
+  EXPECT_EQ(copy.packed(), totals.packed());
+}

@@ -6,16 +6,20 @@
 #include <vector>
 
 #include "jamvib/analyzer/frames.hpp"
+#include "jamvib/core/nonaffine.hpp"
 
 namespace jamvib {
 
 struct NonaffineOptions {
-  enum class Region { Cutoff, Radius, Contacts } region = Region::Radius;
+  using Region = core::NeighbourRegion;
+  Region region = Region::Radius;
   double value = 1.2;              // cutoff length, or F of F (r_i + r_j)
   bool neighbors_in_reference = true;
   bool normalize = false;
   int minimum_neighbors = 0;       // 0: d
   std::vector<int> large_types{1}, small_types{2};
+
+  core::NeighbourRule neighbourhood() const { return {region, value}; }
 };
 
 struct NonaffineResult {

@@ -1,8 +1,12 @@
 #pragma once
 // [PGS]'s Fig. 1 quantities of one frame, from the same core kernels as the
 // plugin's compute contactorder/atom: contacts, rattlers, n_q, ⟨Z_q⟩, Q_L with species
-// partials, the isostatic excess, and the pressure and elastic energy of the linear contact law f = k_n δ.
+// partials, the isostatic excess, and the pressure and elastic energy of the contact law
+// (core/contact_law.hpp: [PGS]'s linear f = k_n δ).
 
+#include <cstddef>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "jamvib/analyzer/frames.hpp"
@@ -27,8 +31,8 @@ struct StructureResult {
   double phi = 0.0;
   core::ContactSummary summary;
   double isostatic_excess = 0.0;     // ⟨Z⟩ of the rigid network − 2d (frictionless isostaticity)
-  double pressure = 0.0;             // (1/(d V)) Σ_contacts k_n δ r
-  double energy = 0.0;               // elastic energy per particle (1/N) Σ_contacts ½ k_n δ²
+  double pressure = 0.0;             // (1/(d V)) Σ_contacts f r  (f = k_n δ)
+  double energy = 0.0;               // elastic energy per particle (1/N) Σ_contacts U  (U = ½ k_n δ²)
   // Kinetic energy per particle (1/N) Σ ½ m v², from the dump's velocities and masses
   // (NaN without them): KE/PE says how far a dynamic frame is from mechanical equilibrium
   // ([PGS] keeps it ~1e-4 near the transitions).
@@ -42,10 +46,6 @@ struct StructurePerAtom {
 
 StructureResult analyse_structure(const Frame& frame, const StructureOptions& options,
                                   StructurePerAtom* per_atom = nullptr);
-
-}  // namespace jamvib
-
-namespace jamvib {
 
 // The per-frame table: one row per frame with φ̂ and the branch, splitting the sequence at
 // its densest frame (compression φ̂ = φ − φ_max ≤ 0 up to it, decompression φ̂ = φ_max − φ

@@ -1,11 +1,8 @@
 #pragma once
 // Contact-network statistics of [PGS] (Fig. 1; Supplemental Sec. V): contact
 // numbers Z, rattlers, contact orientational order Q_L and its species partials, all from
-// one ContactGraph.
-//
-// Species: 0 = large (L), 1 = small (S), -1 = in neither set.
+// one ContactGraph. Species are indexed as species.hpp defines them.
 
-#include <algorithm>
 #include <array>
 #include <complex>
 #include <cstddef>
@@ -13,18 +10,9 @@
 
 #include "jamvib/core/bond_order.hpp"
 #include "jamvib/core/contact_graph.hpp"
+#include "jamvib/core/species.hpp"
 
 namespace jamvib::core {
-
-inline constexpr int kLarge = 0;
-inline constexpr int kSmall = 1;
-
-// Species of an atom type from the lists of large and small types: kLarge, kSmall, or -1.
-inline int species_of(int type, const std::vector<int>& large_types, const std::vector<int>& small_types) {
-  if (std::find(large_types.begin(), large_types.end(), type) != large_types.end()) return kLarge;
-  if (std::find(small_types.begin(), small_types.end(), type) != small_types.end()) return kSmall;
-  return -1;
-}
 
 // Contacts of owned particle i with non-rattlers.
 template <int Dim>

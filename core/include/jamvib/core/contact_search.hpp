@@ -133,6 +133,29 @@ class CellList {
   mutable std::vector<std::size_t> visited_;
 };
 
+// The cell list of a search for pairs closer than `reach` among particles whose radius is
+// at least `smallest_radius`, after refusing what it cannot search soundly: a periodic box
+// shorter than twice the reach, where a pair would meet through two images, and a pile of
+// centres (below).
+template <int Dim>
+CellList<Dim> pair_search_cells(const std::vector<Vector<Dim>>& positions, const Box<Dim>& box, double reach,
+                                double smallest_radius) {
+  for (int d = 0; d < Dim; ++d)
+    if (box.periodic[d] && box.length[d] < 2.0 * reach)
+      throw std::invalid_argument("contact search: the periodic box length " + std::to_string(box.length[d]) +
+                                  " is less than twice the contact reach " + std::to_string(reach));
+  CellList<Dim> cells(positions, box, reach);
+  // Soft particles overlap, but a cell holding many more centres than discs of the
+  // smallest radius would tile it eight times over is no packing (atoms at one point):
+  // refused, rather than searched in O(N^2).
+  const double allowed = 64.0 + 8.0 * cells.cell_measure() / particle_measure(Dim, smallest_radius);
+  if (static_cast<double>(cells.most_in_a_cell()) > allowed)
+    throw std::invalid_argument("contact search: " + std::to_string(cells.most_in_a_cell()) +
+                                " particle centres share one cell of the contact reach " + std::to_string(reach) +
+                                ", far denser than any packing (coincident atoms?)");
+  return cells;
+}
+
 template <int Dim>
 void find_contacts(const std::vector<Vector<Dim>>& positions, const std::vector<double>& radii, const Box<Dim>& box,
                    double skin, ContactGraph<Dim>& graph) {
@@ -144,20 +167,8 @@ void find_contacts(const std::vector<Vector<Dim>>& positions, const std::vector<
     return;
   }
   const double reach = 2.0 * *std::max_element(radii.begin(), radii.end()) + skin;
-  for (int d = 0; d < Dim; ++d)
-    if (box.periodic[d] && box.length[d] < 2.0 * reach)
-      throw std::invalid_argument("contact search: the periodic box length " + std::to_string(box.length[d]) +
-                                  " is less than twice the contact reach " + std::to_string(reach));
-  const CellList<Dim> cells(positions, box, reach);
-  // Soft particles overlap, but a cell holding many more centres than discs of the
-  // smallest radius would tile it eight times over is no packing (atoms at one point):
-  // refused, rather than searched in O(N^2).
-  const double smallest = *std::min_element(radii.begin(), radii.end());
-  const double allowed = 64.0 + 8.0 * cells.cell_measure() / particle_measure(Dim, smallest);
-  if (static_cast<double>(cells.most_in_a_cell()) > allowed)
-    throw std::invalid_argument("contact search: " + std::to_string(cells.most_in_a_cell()) +
-                                " particle centres share one cell of the contact reach " + std::to_string(reach) +
-                                ", far denser than any packing (coincident atoms?)");
+  const CellList<Dim> cells =
+      pair_search_cells(positions, box, reach, *std::min_element(radii.begin(), radii.end()));
   for (int i = 0; i < n; ++i)
     cells.for_each_near(i, [&](std::size_t j, const Vector<Dim>& separation) {
       double distance = 0.0, overlap = 0.0;

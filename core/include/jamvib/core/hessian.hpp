@@ -1,16 +1,19 @@
 #pragma once
-// Blocks of the dynamical matrix (Hessian of the harmonic contact energy
-// U = Σ_contacts ½ k δ², δ = r_i + r_j − r_ij > 0) from the contact graph ([PGS],
-// Supplemental Sec. IV, Eq. for D_ij):
+// Blocks of the dynamical matrix (Hessian of the contact energy U = Σ_contacts U(δ),
+// δ = r_i + r_j − r_ij) from the contact graph ([PGS], Supplemental Sec. IV, Eq. for D_ij):
 //
-//   D_ij = −k n⊗n + (f_ij / r_ij)(I − n⊗n),   f_ij = k δ_ij,   D_ii = −Σ_j D_ij,
+//   D_ij = −k_ij n⊗n + (f_ij / r_ij)(I − n⊗n),   D_ii = −Σ_j D_ij,
 //
-// n the unit vector between the centres. The second ("stress") term is dropped for the
-// unstressed matrix. Contacts within a skin (δ ≤ 0) carry no force and no stiffness.
+// n the unit vector between the centres, f_ij and k_ij = df/dδ the force and stiffness the
+// contact law gives at δ_ij (contact_law.hpp; [PGS]'s linear law: f = k_n δ, k = k_n). The
+// second ("stress") term is dropped for the unstressed matrix.
 
 #include <Eigen/Core>
 
+#include <vector>
+
 #include "jamvib/core/contact_graph.hpp"
+#include "jamvib/core/contact_law.hpp"
 
 namespace jamvib::core {
 
@@ -18,26 +21,28 @@ template <int Dim>
 using Block = Eigen::Matrix<double, Dim, Dim>;
 
 template <int Dim>
-Block<Dim> contact_block(const typename ContactGraph<Dim>::Contact& contact, double stiffness, bool stressed) {
-  if (!(contact.overlap > 0.0)) return Block<Dim>::Zero();
+Block<Dim> contact_block(const typename ContactGraph<Dim>::Contact& contact, const ContactResponse& response,
+                         bool stressed) {
+  if (response.force == 0.0 && response.stiffness == 0.0) return Block<Dim>::Zero();  // no load, no spring
   const Block<Dim> nn = contact.normal * contact.normal.transpose();
-  Block<Dim> block = -stiffness * nn;
-  if (stressed) block += (stiffness * contact.overlap / contact.distance) * (Block<Dim>::Identity() - nn);
+  Block<Dim> block = -response.stiffness * nn;
+  if (stressed) block += (response.force / contact.distance) * (Block<Dim>::Identity() - nn);
   return block;
 }
 
 // Calls visit(i, j, D_ij) for every off-diagonal block of owned particle i (one per contact;
 // a neighbour touching through two periodic images gives two calls to be added) and
-// visit(i, i, D_ii) once, skipping particles and neighbours flagged in `excluded`.
-template <int Dim, typename Visit>
-void for_each_block(const ContactGraph<Dim>& graph, double stiffness, bool stressed,
+// visit(i, i, D_ii) once, skipping particles and neighbours flagged in `excluded`. `radii`
+// covers every index the graph refers to, for the law.
+template <int Dim, typename Law, typename Visit>
+void for_each_block(const ContactGraph<Dim>& graph, const Law& law, const std::vector<double>& radii, bool stressed,
                     const std::vector<char>& excluded, Visit&& visit) {
   for (int i = 0; i < graph.owned_count(); ++i) {
     if (!excluded.empty() && excluded[i]) continue;
     Block<Dim> diagonal = Block<Dim>::Zero();
     for (auto c = graph.begin(i); c != graph.end(i); ++c) {
       if (!excluded.empty() && excluded[c->neighbor]) continue;
-      const Block<Dim> block = contact_block<Dim>(*c, stiffness, stressed);
+      const Block<Dim> block = contact_block<Dim>(*c, law.at(c->overlap, radii[i], radii[c->neighbor]), stressed);
       diagonal -= block;
       visit(i, c->neighbor, block);
     }

@@ -12,13 +12,82 @@
 //
 // χ is summed from the residuals, not as Σ|Δ|² − tr(Y X⁻¹ Yᵀ): the difference form loses
 // all digits to cancellation when the motion is nearly affine.
+//
+// The neighbourhood Ω_i (NeighbourRule) and the per-species totals X, X_L, X_S
+// (NonaffineTotals) are defined here once for the plugin's compute nonaffine/atom and the
+// analyzer's chi.
 
 #include <Eigen/Dense>
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
+#include "jamvib/core/species.hpp"
+
 namespace jamvib::core {
+
+// The coarse-graining neighbourhood Ω_i ([PGS], Supplemental Sec. VI, leaves its choice to
+// the user): j ∈ Ω_i when r_ij < C (Cutoff), when r_ij < F (r_i + r_j) (Radius), or when i and j
+// overlap, r_ij < r_i + r_j (Contacts).
+enum class NeighbourRegion { Cutoff, Radius, Contacts };
+
+struct NeighbourRule {
+  NeighbourRegion region = NeighbourRegion::Radius;
+  double value = 1.2;  // C for Cutoff, F for Radius; unused for Contacts
+
+  bool uses_radii() const { return region != NeighbourRegion::Cutoff; }
+
+  // j is a neighbour of i closer than this; the cutoff ignores the radii. Every search range
+  // and bound of a caller comes from here, and the expression is the same on every rank and
+  // in run and rerun, so that neighbour counts agree exactly.
+  double limit(double radius_i, double radius_j) const {
+    if (region == NeighbourRegion::Cutoff) return value;
+    const double sum = radius_i + radius_j;
+    return region == NeighbourRegion::Radius ? value * sum : sum;
+  }
+
+  // The rule on the squared separation r_ij² (in the reference or the current
+  // configuration, as the caller chooses).
+  bool is_neighbour(double distance_squared, double radius_i, double radius_j) const {
+    const double reach_ij = limit(radius_i, radius_j);
+    return distance_squared < reach_ij * reach_ij;
+  }
+
+  // The farthest a neighbour can be when no radius exceeds radius_max.
+  double reach(double radius_max) const { return limit(radius_max, radius_max); }
+};
+
+// Sums of χ over the particles with a valid fit, whole and per species (X, X_L, X_S of
+// [PGS], Supplemental Sec. VI), and the particle counts. Ranks add up packed() (MPI_SUM)
+// before reading them; a particle of neither species counts in X only.
+struct NonaffineTotals {
+  static constexpr std::size_t kSize = 5;
+  double chi = 0.0;                     // X = Σ_i χ_i
+  std::array<double, 2> chi_species{};  // X_L, X_S
+  double valid = 0.0;                   // particles with a χ
+  double invalid = 0.0;                 // particles without one (degenerate or too small a neighbourhood)
+
+  void add_valid(int species, double chi_i) {
+    chi += chi_i;
+    if (species >= 0) chi_species[species] += chi_i;
+    valid += 1;
+  }
+  void add_invalid() { invalid += 1; }
+  // Mean χ over the valid particles; 0, never NaN, when there are none.
+  double mean() const { return valid > 0.0 ? chi / valid : 0.0; }
+
+  std::array<double, kSize> packed() const { return {chi, chi_species[kLarge], chi_species[kSmall], valid, invalid}; }
+  static NonaffineTotals unpacked(const std::array<double, kSize>& v) {
+    NonaffineTotals t;
+    t.chi = v[0];
+    t.chi_species = {v[1], v[2]};
+    t.valid = v[3];
+    t.invalid = v[4];
+    return t;
+  }
+};
 
 template <int Dim>
 struct NonaffineFit {

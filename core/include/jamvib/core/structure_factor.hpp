@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
@@ -19,8 +20,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "jamvib/core/contact_order.hpp"
 #include "jamvib/core/geometry.hpp"
+#include "jamvib/core/species.hpp"
 
 namespace jamvib::core {
 
