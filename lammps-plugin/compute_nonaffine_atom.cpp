@@ -1,6 +1,13 @@
 /* ----------------------------------------------------------------------
    jamvib: compute nonaffine/atom. See compute_nonaffine_atom.h and
    doc/compute_nonaffine_atom.rst.
+
+   One LAMMPS style, one file (as LAMMPS keeps fix_deform.cpp or
+   fix_nonaffine_displacement.cpp whole): the reference store (stored,
+   updated or read from a file, migrating with the atoms and surviving
+   restarts), the per-atom fit and the exact count of lost reference
+   neighbours share this style's members and lifecycle. The physics is not
+   here: the neighbourhood rule, the fit and the totals are core/nonaffine.hpp.
 ------------------------------------------------------------------------- */
 
 #include "compute_nonaffine_atom.h"
