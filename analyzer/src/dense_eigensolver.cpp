@@ -30,7 +30,6 @@ double physical_memory_bytes() {
   return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
 }
 
-
 }  // namespace
 
 double dense_memory_bytes(std::int64_t n, bool vectors) {
@@ -101,9 +100,11 @@ EigenSolution solve_dense(Mat matrix, const DenseRequest& request) {
   MPI_Allreduce(MPI_IN_PLACE, &limit, 1, MPI_DOUBLE, MPI_MIN, communicator(matrix));
   const double needed = dense_memory_bytes(n, request.vectors);
   if (limit > 0.0 && needed > limit)
-    throw UsageError("dense eigenvalues: " + std::to_string(n) + " degrees of freedom need " +
-                     std::to_string(needed / (1 << 30)) + " GiB, above the limit of " + std::to_string(limit / (1 << 30)) +
-                     " GiB (count by inertia, solve only the lowest modes or a window, or raise the memory limit)");
+    throw OptionError("memory_limit", "the dense solver's memory limit",
+                      std::to_string(limit / (1 << 30)) + " GiB is below the " + std::to_string(needed / (1 << 30)) +
+                          " GiB that the dense eigenvalues of " + std::to_string(n) +
+                          " degrees of freedom need (count by inertia, solve only the lowest modes or a window, or "
+                          "raise the limit)");
   if (n > std::numeric_limits<int>::max()) throw UsageError("dense eigenvalues: the matrix is too large for LAPACK");
   const MPI_Comm comm = communicator(matrix);
   int rank = 0;
@@ -169,6 +170,5 @@ EigenSolution solve_dense(Mat matrix, const DenseRequest& request) {
   solution.seconds = started.seconds();
   return solution;
 }
-
 
 }  // namespace jamvib

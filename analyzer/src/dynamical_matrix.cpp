@@ -79,19 +79,13 @@ void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& o
 
   const core::HookeLaw law{options.stiffness};
   for (PetscInt row = first; row < last; ++row) {
-    const int i = particles[row];
-    core::Block<Dim> diagonal = core::Block<Dim>::Zero();
-    for (auto c = graph.begin(i); c != graph.end(i); ++c) {
-      const int column = row_of[c->neighbor];
-      if (column < 0) continue;
-      const core::Block<Dim> block =
-          core::contact_block<Dim>(*c, law.at(c->overlap, frame.radii[i], frame.radii[c->neighbor]), options.stressed);
-      diagonal -= block;
-      // M^{-1/2} H M^{-1/2}: the diagonal sum rule holds for H, before the scaling.
-      const core::Block<Dim> scaled = block / std::sqrt(masses[row] * masses[column]);
-      const PetscInt block_column = column;
-      JAMVIB_PETSC_CALL(MatSetValuesBlocked(*matrix, 1, &row, 1, &block_column, scaled.data(), ADD_VALUES));
-    }
+    // M^{-1/2} H M^{-1/2}: the diagonal sum rule holds for H, before the scaling.
+    core::Block<Dim> diagonal = core::row_blocks<Dim>(
+        graph, law, frame.radii, options.stressed, excluded, particles[row], [&](int j, const core::Block<Dim>& block) {
+          const PetscInt column = row_of[j];
+          const core::Block<Dim> scaled = block / std::sqrt(masses[row] * masses[column]);
+          JAMVIB_PETSC_CALL(MatSetValuesBlocked(*matrix, 1, &row, 1, &column, scaled.data(), ADD_VALUES));
+        });
     diagonal /= masses[row];
     JAMVIB_PETSC_CALL(MatSetValuesBlocked(*matrix, 1, &row, 1, &row, diagonal.data(), ADD_VALUES));
   }

@@ -23,7 +23,6 @@ using detail::square_size;
 
 namespace {
 
-
 // ‖A v − λ v‖ / (‖A‖_∞ ‖v‖).
 double relative_residual(Mat matrix, Vec vector, double value, double norm) {
   VecHandle product;

@@ -19,8 +19,8 @@ std::uint64_t splitmix64(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
-// A sign from ([PGS], probe, global index): the same probe vector on any number of ranks;
-// ([PGS], probe) is hashed first, so no two probes share a vector.
+// A sign from (seed, probe, global index): the same probe vector on any number of ranks;
+// (seed, probe) is hashed first, so no two probes share a vector.
 double rademacher(unsigned seed, int probe, PetscInt index) {
   const std::uint64_t stream = splitmix64((static_cast<std::uint64_t>(seed) << 32) | static_cast<std::uint32_t>(probe));
   return (splitmix64(stream + static_cast<std::uint64_t>(index)) & 1u) ? 1.0 : -1.0;

@@ -30,8 +30,13 @@ void report(const std::exception& error, int rank) {
                           dynamic_cast<const jamvib::InputError*>(&error) ||
                           dynamic_cast<const jamvib::UsageError*>(&error);
   if (rank != 0 && everywhere) return;
-  if (const auto* option = dynamic_cast<const jamvib::OptionError*>(&error))
+  const auto* option = dynamic_cast<const jamvib::OptionError*>(&error);
+  const auto* agreed = dynamic_cast<const jamvib::CollectiveError*>(&error);
+  if (option)
     std::cerr << "jamvib: " << jamvib::cli::flag_of(option->option()) << ' ' << option->problem() << '\n';
+  else if (agreed && !agreed->option().empty())
+    std::cerr << "jamvib: " << agreed->prefix() << jamvib::cli::flag_of(agreed->option()) << ' ' << agreed->problem()
+              << '\n';
   else
     std::cerr << "jamvib: " << error.what() << '\n';
 }

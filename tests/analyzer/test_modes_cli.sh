@@ -100,7 +100,7 @@ expect_error "method" modes "$work/a.dump" -o "$work/bad6" --method qr
 expect_error "kpm-moments must be even" modes "$work/a.dump" -o "$work/bad7" --method kpm --kpm-moments 101
 expect_error "kpm-moments must be even, from 2 to 1048576" modes "$work/a.dump" -o "$work/bad8" --method kpm --kpm-moments 4000000
 expect_error "kpm-probes" modes "$work/a.dump" -o "$work/bad9" --method kpm --kpm-probes 0
-expect_error "keep-rattlers cannot count the rattlers" modes "$work/a.dump" -o "$work/bad10" --method kpm --keep-rattlers
+expect_error "drop --keep-rattlers" modes "$work/a.dump" -o "$work/bad10" --method kpm --keep-rattlers
 # (grep without -q reads all of ls's output: no SIGPIPE for pipefail to hide a match behind)
 leftover=$(ls "$work" | grep '^bad' || true)
 [ -z "$leftover" ] || fail "a failed run left output: $leftover"

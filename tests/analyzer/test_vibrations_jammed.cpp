@@ -193,6 +193,7 @@ TEST_P(JammedAlpha, DoesNotDependOnTheMethod) {
   const jamvib::ModesResult other = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, options);
   const std::string name = jamvib::method_name(options.method);
   ASSERT_TRUE(dense.alpha.valid) << dense.alpha.note;
+  ASSERT_TRUE(dense.alpha_shifted_down.valid && dense.alpha_shifted_up.valid);
   ASSERT_TRUE(other.alpha.valid) << name << ": " << other.alpha.note;
   EXPECT_EQ(other.alpha.counts, dense.alpha.counts) << name;
   EXPECT_NEAR(other.alpha.alpha, dense.alpha.alpha, 1e-10) << name;

@@ -1,7 +1,6 @@
 // jamvib chi: the cumulative nonaffine parameter per frame against one reference frame
 // ([PGS], Supplemental Sec. VI), frames spread over the ranks.
 
-#include <array>
 #include <cstdio>
 #include <memory>
 
@@ -24,11 +23,11 @@ struct ChiCommand {
   NonaffineOptions options;
 };
 
-// One row of the table; the numbers travel between ranks in this order.
+// One row of the table.
 struct ChiRow {
   long long step = 0;
-  double phi = 0.0, total = 0.0, large = 0.0, small = 0.0, mean = 0.0, invalid = 0.0;
-  std::array<double*, 6> numbers() { return {&phi, &total, &large, &small, &mean, &invalid}; }
+  double phi = 0.0, total = 0.0, large = 0.0, small = 0.0, mean = 0.0;
+  long long invalid = 0;
 };
 
 std::string per_atom_csv(const Frame& frame, const NonaffineResult& result) {
@@ -47,26 +46,6 @@ std::string per_atom_csv(const Frame& frame, const NonaffineResult& result) {
   return table;
 }
 
-// Each rank contributes its own frames' rows and zeros for the others: a sum gathers them.
-void gather_rows(const FrameDistribution& distribution, std::vector<ChiRow>& rows) {
-  std::vector<double> numbers;
-  std::vector<long long> steps;
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    const bool mine = distribution.mine(k);
-    for (double* value : rows[k].numbers()) numbers.push_back(mine ? *value : 0.0);
-    steps.push_back(mine ? rows[k].step : 0);
-  }
-  MPI_Allreduce(MPI_IN_PLACE, numbers.data(), static_cast<int>(numbers.size()), MPI_DOUBLE, MPI_SUM,
-                distribution.comm());
-  MPI_Allreduce(MPI_IN_PLACE, steps.data(), static_cast<int>(steps.size()), MPI_LONG_LONG, MPI_SUM,
-                distribution.comm());
-  std::size_t next = 0;
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    for (double* value : rows[k].numbers()) *value = numbers[next++];
-    rows[k].step = steps[k];
-  }
-}
-
 int run_chi(const PetscSession& session, ChiCommand& command) {
   check_species(command.options.large_types, command.options.small_types);
   if (command.cutoff > 0.0) {
@@ -79,10 +58,13 @@ int run_chi(const PetscSession& session, ChiCommand& command) {
     command.options.value = command.radius_factor;
   }
   command.options.neighbors_in_reference = !command.current;
-  FrameStream reference_stream({command.reference}, ReadOptions{command.dimension});
-  const Frame reference = require_frame(reference_stream, command.reference_step, "reference frame");
+  std::vector<std::string> inputs;
+  const Frame reference = [&] {
+    FrameStream reference_stream({command.reference}, ReadOptions{command.dimension});
+    inputs = reference_stream.files();
+    return require_frame(reference_stream, command.reference_step, "reference frame");
+  }();
   FrameStream stream(command.dumps, ReadOptions{command.dimension});
-  std::vector<std::string> inputs = reference_stream.files();
   inputs.insert(inputs.end(), stream.files().begin(), stream.files().end());
   check_output_paths({command.output}, inputs);
   std::vector<ChiRow> rows;
@@ -92,16 +74,19 @@ int run_chi(const PetscSession& session, ChiCommand& command) {
     if (!command.per_atom.empty())
       write_file_atomically(command.per_atom + "." + std::to_string(frame.timestep) + ".csv", per_atom_csv(frame, r));
     rows.resize(index + 1);
-    rows[index] = {r.timestep, frame.packing_fraction(), r.total, r.large, r.small, r.mean, static_cast<double>(r.invalid)};
+    rows[index] = {r.timestep, frame.packing_fraction(), r.total, r.large, r.small, r.mean, r.invalid};
   });
   rows.resize(frames);
-  gather_rows(distribution, rows);
+  gather_frame_rows(distribution, rows, [](ChiRow& row, auto&& visit) {
+    for (long long* integer : {&row.step, &row.invalid}) visit(*integer);
+    for (double* real : {&row.phi, &row.total, &row.large, &row.small, &row.mean}) visit(*real);
+  });
   if (session.rank() != 0) return 0;
   std::string csv = "step,phi,X,X_L,X_S,mean_chi,invalid\n";
   char line[512];
   for (const ChiRow& r : rows) {
     std::snprintf(line, sizeof line, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%lld\n", r.step, r.phi, r.total, r.large,
-                  r.small, r.mean, static_cast<long long>(r.invalid));
+                  r.small, r.mean, r.invalid);
     csv += line;
   }
   write_file_atomically(command.output, csv);

@@ -57,9 +57,9 @@ std::string flag_of(const std::string& option) {
       {"alpha_window", "--alpha-window"},   {"bin_width", "--bin-width"},
       {"bins_per_decade", "--bins-per-decade"}, {"dimension", "--dim"},
       {"kpm_moments", "--kpm-moments"},     {"kpm_probes", "--kpm-probes"},
+      {"memory_limit", "--memory-limit"},
       {"minimum_contacts", "--zmin"},       {"omega_min", "--omega-min"},
       {"omega_range", "the DOS range (--omega-min, --omega-max)"},
-      {"remove_rattlers", "--method kpm with --keep-rattlers"},
       {"stiffness", "--kn"},                {"target_omega", "--target-omega"},
       {"zero_tolerance", "--zero-tol"}};
   const auto found = spelled.find(option);

@@ -3,6 +3,7 @@
 // distributed solve) or one frame per rank.
 
 #include <algorithm>
+#include <cstdint>
 #include <iostream>
 #include <memory>
 
@@ -10,6 +11,7 @@
 #include "jamvib/analyzer/frames_over_ranks.hpp"
 #include "jamvib/analyzer/mpi_gather.hpp"
 #include "jamvib/analyzer/output.hpp"
+#include "jamvib/analyzer/petsc_handles.hpp"
 #include "jamvib/analyzer/vibrations.hpp"
 #include "subcommands.hpp"
 
@@ -64,6 +66,10 @@ ModesOptions resolve_options(ModesCommand& command) {
   }
   o.alpha_estimator = parse_alpha_estimator(command.alpha_estimator);
   if (o.method == ModesMethod::Auto && command.nev_given && command.nev_given->count() > 0) o.auto_lowest = o.count;
+  // The library refuses this pair too (OptionError "remove_rattlers"); said here in flags.
+  if (o.method == ModesMethod::Kpm && command.keep_rattlers)
+    throw UsageError("--method kpm cannot count the rattlers' zero modes (a smoothed density does not separate "
+                     "them from the lowest bins): drop --keep-rattlers, or use inertia or dense");
   if ((o.method == ModesMethod::Lowest || o.method == ModesMethod::Target) && o.count < 1)
     throw UsageError("--method " + command.method + " needs --nev >= 1");
   check_modes_options(o);

@@ -7,6 +7,7 @@
 
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/output.hpp"
+#include "jamvib/analyzer/petsc_handles.hpp"
 #include "jamvib/core/species.hpp"
 #include "jamvib/core/structure_factor.hpp"
 #include "subcommands.hpp"

@@ -5,6 +5,7 @@
 
 #include "jamvib/analyzer/frames_over_ranks.hpp"
 #include "jamvib/analyzer/output.hpp"
+#include "jamvib/analyzer/petsc_handles.hpp"
 #include "jamvib/analyzer/structure.hpp"
 #include "subcommands.hpp"
 
@@ -22,40 +23,21 @@ struct StructureCommand {
 };
 
 // Every number of a row, in one order, for the exchange between ranks.
-template <typename Row, typename Visit>
-void for_each_number(Row& row, Visit&& visit) {
+template <typename Visit>
+void row_fields(StructureResult& row, Visit&& visit) {
+  visit(row.timestep);
   visit(row.time);
   visit(row.dimension);
   visit(row.particles);
   visit(row.phi);
   auto& s = row.summary;
-  for (auto* field : {&s.q, &s.q_ll, &s.q_ss, &s.q_ls, &s.q_sl, &s.z_mean, &s.z_large, &s.z_small, &s.n_large,
-                      &s.n_small, &s.rigid_large, &s.rigid_small, &s.z_rigid, &s.contacts})
+  for (double* field : {&s.q, &s.q_ll, &s.q_ss, &s.q_ls, &s.q_sl, &s.z_mean, &s.z_large, &s.z_small, &s.n_large,
+                        &s.n_small, &s.rigid_large, &s.rigid_small, &s.z_rigid, &s.contacts})
     visit(*field);
   visit(row.isostatic_excess);
   visit(row.pressure);
   visit(row.energy);
   visit(row.kinetic_energy);
-}
-
-// Each rank contributes the rows of its own frames and zeros for the others, so a sum over
-// the ranks gathers them. Timesteps travel as integers: 2^53 + 1 survives.
-void gather_rows(const FrameDistribution& distribution, std::vector<StructureResult>& rows) {
-  std::vector<double> numbers;
-  std::vector<long long> steps;
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    const bool mine = distribution.mine(k);
-    for_each_number(rows[k], [&](const auto& value) { numbers.push_back(mine ? static_cast<double>(value) : 0.0); });
-    steps.push_back(mine ? rows[k].timestep : 0);
-  }
-  const MPI_Comm comm = distribution.comm();
-  MPI_Allreduce(MPI_IN_PLACE, numbers.data(), static_cast<int>(numbers.size()), MPI_DOUBLE, MPI_SUM, comm);
-  MPI_Allreduce(MPI_IN_PLACE, steps.data(), static_cast<int>(steps.size()), MPI_LONG_LONG, MPI_SUM, comm);
-  std::size_t next = 0;
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    for_each_number(rows[k], [&](auto& value) { value = static_cast<std::decay_t<decltype(value)>>(numbers[next++]); });
-    rows[k].timestep = steps[k];
-  }
 }
 
 int run_structure(const PetscSession& session, StructureCommand& command) {
@@ -77,11 +59,11 @@ int run_structure(const PetscSession& session, StructureCommand& command) {
         analysis_seconds += analysis.seconds();
       },
       [&](std::size_t index, const Frame&) {
-        if (progress) std::cerr << "\rstructure: frame " << index + 1 << std::flush;
+        if (progress && distribution.mine(index)) std::cerr << "\rstructure: frame " << index + 1 << std::flush;
       });
   if (progress) std::cerr << "\rstructure: " << frames << " frames\n";
   rows.resize(frames);
-  gather_rows(distribution, rows);
+  gather_frame_rows(distribution, rows, [](StructureResult& row, auto&& visit) { row_fields(row, visit); });
   if (session.rank() != 0) return 0;
   print_stream_warning(stream);
   write_file_atomically(command.output, structure_csv(rows));

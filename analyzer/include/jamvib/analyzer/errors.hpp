@@ -60,9 +60,22 @@ class OutputError : public std::runtime_error {
 };
 
 // An error that every MPI rank throws together, after agreeing on it (RankFailure): main()
-// prints it once, on rank 0.
+// prints it once, on rank 0. `prefix` names the rank it arose on ("rank 1: ", or empty);
+// when it was an OptionError there, `option()` and `problem()` keep its parts, so the
+// command line can still name its flag.
 class CollectiveError : public std::runtime_error {
-  using std::runtime_error::runtime_error;
+ public:
+  explicit CollectiveError(const std::string& message, std::string prefix = std::string(),
+                           std::string option = std::string(), std::string problem = std::string())
+      : std::runtime_error(prefix + message), message_(message), prefix_(std::move(prefix)),
+        option_(std::move(option)), problem_(std::move(problem)) {}
+  const std::string& message() const { return message_; }
+  const std::string& prefix() const { return prefix_; }
+  const std::string& option() const { return option_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string message_, prefix_, option_, problem_;
 };
 
 // PETSc or SLEPc reported an error; carries PETSc's own message and the failing call.

@@ -10,6 +10,8 @@
 #include <mpi.h>
 
 #include <cstddef>
+#include <type_traits>
+#include <vector>
 
 #include "jamvib/analyzer/frames.hpp"
 #include "jamvib/analyzer/mpi_gather.hpp"
@@ -58,6 +60,37 @@ std::size_t frames_over_ranks(FrameStream& stream, const FrameDistribution& dist
   }
   failure.agree(distribution.comm());
   return count;
+}
+
+// The rows of frames analysed one per rank, made whole on every rank: each rank contributes
+// its own rows and zeros for the others, so one sum over the ranks gathers them.
+// `fields(row, f)` calls f on every number of a row, in one order; integers travel as long
+// long (a timestep of 2^53 + 1 survives), the rest as double.
+template <typename Row, typename Fields>
+void gather_frame_rows(const FrameDistribution& distribution, std::vector<Row>& rows, Fields&& fields) {
+  std::vector<double> reals;
+  std::vector<long long> integers;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const bool mine = distribution.mine(k);
+    fields(rows[k], [&](auto& value) {
+      if constexpr (std::is_integral_v<std::decay_t<decltype(value)>>)
+        integers.push_back(mine ? static_cast<long long>(value) : 0);
+      else
+        reals.push_back(mine ? static_cast<double>(value) : 0.0);
+    });
+  }
+  MPI_Allreduce(MPI_IN_PLACE, reals.data(), static_cast<int>(reals.size()), MPI_DOUBLE, MPI_SUM, distribution.comm());
+  MPI_Allreduce(MPI_IN_PLACE, integers.data(), static_cast<int>(integers.size()), MPI_LONG_LONG, MPI_SUM,
+                distribution.comm());
+  std::size_t next_real = 0, next_integer = 0;
+  for (Row& row : rows)
+    fields(row, [&](auto& value) {
+      using Value = std::decay_t<decltype(value)>;
+      if constexpr (std::is_integral_v<Value>)
+        value = static_cast<Value>(integers[next_integer++]);
+      else
+        value = static_cast<Value>(reals[next_real++]);
+    });
 }
 
 template <typename Analyse>

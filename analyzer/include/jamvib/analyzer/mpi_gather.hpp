@@ -44,19 +44,6 @@ std::vector<T> gather_on_zero(MPI_Comm comm, const std::vector<T>& mine, std::ve
   return all;
 }
 
-// One string per rank, on rank 0, in rank order (empty elsewhere).
-inline std::vector<std::string> gather_strings_on_zero(MPI_Comm comm, const std::string& mine) {
-  std::vector<int> lengths;
-  const std::vector<char> all = gather_on_zero(comm, std::vector<char>(mine.begin(), mine.end()), &lengths);
-  std::vector<std::string> parts;
-  std::size_t offset = 0;
-  for (int length : lengths) {
-    parts.emplace_back(all.begin() + offset, all.begin() + offset + length);
-    offset += length;
-  }
-  return parts;
-}
-
 // Work that one rank does alone (its share of the frames) may fail there only; were that
 // rank to leave, the others would wait in their next collective call for ever. run()
 // keeps the first error of this rank and skips later work; agree(), called by every rank
@@ -69,6 +56,17 @@ class RankFailure {
     if (failed_) return;
     try {
       work();
+    } catch (const CollectiveError& error) {  // agreed by a nested group: keep where it arose
+      failed_ = true;
+      message_ = error.message();
+      prefix_ = error.prefix();
+      option_ = error.option();
+      problem_ = error.problem();
+    } catch (const OptionError& error) {
+      failed_ = true;
+      message_ = error.what();
+      option_ = error.option();
+      problem_ = error.problem();
     } catch (const std::exception& error) {
       failed_ = true;
       message_ = error.what();
@@ -84,16 +82,22 @@ class RankFailure {
     int first = ranks;
     MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
     if (first == ranks) return;
-    int length = rank == first ? static_cast<int>(message_.size()) : 0;
-    MPI_Bcast(&length, 1, MPI_INT, first, comm);
-    std::string message = rank == first ? message_ : std::string(static_cast<std::size_t>(length), ' ');
-    MPI_Bcast(message.data(), length, MPI_CHAR, first, comm);
-    throw CollectiveError(ranks > 1 ? "rank " + std::to_string(first) + ": " + message : message);
+    std::string message = message_, prefix = prefix_, option = option_, problem = problem_;
+    for (std::string* text : {&message, &prefix, &option, &problem}) broadcast(comm, first, *text);
+    if (prefix.empty() && ranks > 1) prefix = "rank " + std::to_string(first) + ": ";
+    throw CollectiveError(message, prefix, option, problem);
   }
 
  private:
+  static void broadcast(MPI_Comm comm, int root, std::string& text) {
+    int length = static_cast<int>(text.size());
+    MPI_Bcast(&length, 1, MPI_INT, root, comm);
+    text.resize(static_cast<std::size_t>(length));
+    MPI_Bcast(text.data(), length, MPI_CHAR, root, comm);
+  }
+
   bool failed_ = false;
-  std::string message_;
+  std::string message_, prefix_, option_, problem_;
 };
 
 }  // namespace jamvib

@@ -30,22 +30,32 @@ Block<Dim> contact_block(const typename ContactGraph<Dim>::Contact& contact, con
   return block;
 }
 
-// Calls visit(i, j, D_ij) for every off-diagonal block of owned particle i (one per contact;
-// a neighbour touching through two periodic images gives two calls to be added) and
-// visit(i, i, D_ii) once, skipping particles and neighbours flagged in `excluded`. `radii`
-// covers every index the graph refers to, for the law.
+// The blocks of particle i's row: visit(j, D_ij) for every contact (a neighbour touching
+// through two periodic images gives two calls, to be added), skipping neighbours flagged in
+// `excluded` (empty: none); returns D_ii = −Σ_j D_ij. `radii` covers every index the graph
+// refers to, for the law.
+template <int Dim, typename Law, typename Visit>
+Block<Dim> row_blocks(const ContactGraph<Dim>& graph, const Law& law, const std::vector<double>& radii, bool stressed,
+                      const std::vector<char>& excluded, int i, Visit&& visit) {
+  Block<Dim> diagonal = Block<Dim>::Zero();
+  for (auto c = graph.begin(i); c != graph.end(i); ++c) {
+    if (!excluded.empty() && excluded[c->neighbor]) continue;
+    const Block<Dim> block = contact_block<Dim>(*c, law.at(c->overlap, radii[i], radii[c->neighbor]), stressed);
+    diagonal -= block;
+    visit(c->neighbor, block);
+  }
+  return diagonal;
+}
+
+// Calls visit(i, j, D_ij) for every off-diagonal block of every owned particle i not
+// flagged in `excluded` (row_blocks), and visit(i, i, D_ii) once per such i.
 template <int Dim, typename Law, typename Visit>
 void for_each_block(const ContactGraph<Dim>& graph, const Law& law, const std::vector<double>& radii, bool stressed,
                     const std::vector<char>& excluded, Visit&& visit) {
   for (int i = 0; i < graph.owned_count(); ++i) {
     if (!excluded.empty() && excluded[i]) continue;
-    Block<Dim> diagonal = Block<Dim>::Zero();
-    for (auto c = graph.begin(i); c != graph.end(i); ++c) {
-      if (!excluded.empty() && excluded[c->neighbor]) continue;
-      const Block<Dim> block = contact_block<Dim>(*c, law.at(c->overlap, radii[i], radii[c->neighbor]), stressed);
-      diagonal -= block;
-      visit(i, c->neighbor, block);
-    }
+    const Block<Dim> diagonal =
+        row_blocks(graph, law, radii, stressed, excluded, i, [&](int j, const Block<Dim>& block) { visit(i, j, block); });
     visit(i, i, diagonal);
   }
 }
