@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <limits>
 
 using namespace LAMMPS_NS;
 namespace core = jamvib::core;
@@ -27,11 +28,12 @@ namespace core = jamvib::core;
 /* ----------------------------------------------------------------------
    compute ID group contactorder/atom [degree L] [zmin Z] [contact/skin EPS]
                                       [species types LTYPES STYPES | species radius R]
+                                      [rattlers yes|no] [partials yes|no]
 ------------------------------------------------------------------------- */
 
 ComputeContactOrderAtom::ComputeContactOrderAtom(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), degree(6), minimum_contacts(domain->dimension + 1), contact_skin(0.0),
-    species(lmp), list(nullptr), nmax(0), output(nullptr)
+    find_rattlers(true), species_partials(true), species(lmp), list(nullptr), nmax(0), output(nullptr)
 {
   if (!atom->radius_flag)
     error->all(FLERR, "Compute contactorder/atom needs per-atom radii (atom_style sphere)");
@@ -59,9 +61,18 @@ ComputeContactOrderAtom::ComputeContactOrderAtom(LAMMPS *lmp, int narg, char **a
       iarg += 2;
     } else if (word == "species") {
       iarg += species.parse("Compute contactorder/atom", iarg, narg, arg);
+    } else if (word == "rattlers" || word == "partials") {
+      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute contactorder/atom " + word, error);
+      const std::string value = arg[iarg + 1];
+      if (value != "yes" && value != "no")
+        error->all(FLERR, "Compute contactorder/atom: {} must be yes or no, got '{}'", word, value);
+      (word == "rattlers" ? find_rattlers : species_partials) = value == "yes";
+      iarg += 2;
     } else {
       error->all(FLERR,
-                 "Compute contactorder/atom: unknown keyword '{}' (expected degree, zmin, contact/skin, species)", word);
+                 "Compute contactorder/atom: unknown keyword '{}' (expected degree, zmin, contact/skin, species, "
+                 "rattlers, partials)",
+                 word);
     }
   }
 
@@ -141,16 +152,46 @@ void ComputeContactOrderAtom::compute_peratom()
     compute_dimension(graph3);
 }
 
-template <int Dim> void ComputeContactOrderAtom::compute_dimension(core::ContactGraph<Dim> &graph)
+// Without rattlers no graph is kept: each contact goes straight from the neighbour list
+// into the order of its owner (the same additions, in the same order, as a pass over
+// the graph, so the same bits).
+template <int Dim> void ComputeContactOrderAtom::orders_from_neighbors(core::ContactOrderKernel<Dim> &kernel)
 {
-  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   double **x = atom->x;
   const double *radius = atom->radius;
   const int *mask = atom->mask;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    double *row = output[i];
+    if (!(mask[i] & groupbit)) {
+      write_row(row, core::ParticleOrder{});
+      continue;
+    }
+    kernel.start(species_index[i]);
+    const int *neighbors = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = neighbors[jj] & NEIGHMASK;
+      if (!(mask[j] & groupbit)) continue;
+      core::Vector<Dim> separation;
+      for (int d = 0; d < Dim; d++) separation[d] = x[j][d] - x[i][d];
+      double distance = 0.0, overlap = 0.0;
+      if (!core::in_contact<Dim>(separation, radius[i], radius[j], contact_skin, &distance, &overlap)) continue;
+      const core::Vector<Dim> normal = separation / distance;
+      kernel.add(normal, species_partials ? species_index[j] : -1);
+    }
+    write_row(row, kernel.finish());
+  }
+}
 
-  species_index.resize(nall);
-  for (int i = 0; i < nall; i++) species_index[i] = species.of(i);
-
+// With rattlers: the contact graph the peel needs, then the orders from it; the peel
+// follows in compute_dimension().
+template <int Dim>
+void ComputeContactOrderAtom::orders_from_graph(core::ContactGraph<Dim> &graph, core::ContactOrderKernel<Dim> &kernel)
+{
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
   graph.reset(nlocal);
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
@@ -167,33 +208,63 @@ template <int Dim> void ComputeContactOrderAtom::compute_dimension(core::Contact
     }
   }
   graph.finalize();
+  for (int i = 0; i < nlocal; i++)
+    write_row(output[i], (mask[i] & groupbit) ? kernel.particle(graph, species_index, i) : core::ParticleOrder{});
+}
 
-  // Rattler removal: peel locally, let ghosts learn their owners' flags, repeat until no
-  // rank flags anything (cascades that cross rank boundaries take one round per crossing).
-  rattler.assign(nall, 0);
-  for (int i = 0; i < nall; i++)
-    if (!(mask[i] & groupbit)) rattler[i] = 1;
-  for (int round = 0;; round++) {
-    const int flagged = round == 0 ? peel(graph, rattler, minimum_contacts) : peel.resume(graph, rattler, minimum_contacts);
-    int any = 0;
-    MPI_Allreduce(&flagged, &any, 1, MPI_INT, MPI_SUM, world);
-    if (any == 0) break;
-    comm->forward_comm(this);
+// Q, Z and the partials of one atom (zeros outside the group); the left-out columns NaN.
+void ComputeContactOrderAtom::write_row(double *row, const core::ParticleOrder &order) const
+{
+  const double undefined = std::numeric_limits<double>::quiet_NaN();
+  row[ORDER] = order.all;
+  row[CONTACTS] = order.contacts;
+  row[ORDER_SAME] = species_partials ? order.same : undefined;
+  row[ORDER_OTHER] = species_partials ? order.other : undefined;
+  row[RATTLER] = find_rattlers ? 0.0 : undefined;
+}
+
+template <int Dim> void ComputeContactOrderAtom::compute_dimension(core::ContactGraph<Dim> &graph)
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  const int *mask = atom->mask;
+
+  // Owned atoms' species feed the species entries of the vector; ghosts' only the partials.
+  const int species_count = species_partials ? nall : nlocal;
+  species_index.resize(species_count);
+  for (int i = 0; i < species_count; i++) species_index[i] = species.of(i);
+
+  if (list->inum < nlocal)
+    for (int i = 0; i < nlocal; i++) std::fill(output[i], output[i] + NCOLUMNS, 0.0);
+  core::ContactOrderKernel<Dim> kernel(degree, species_partials);
+  if (find_rattlers)
+    orders_from_graph(graph, kernel);
+  else
+    orders_from_neighbors(kernel);
+
+  if (find_rattlers) {
+    // Rattler removal: peel locally, let ghosts learn their owners' flags, repeat until no
+    // rank flags anything (cascades that cross rank boundaries take one round per crossing).
+    rattler.assign(nall, 0);
+    for (int i = 0; i < nall; i++)
+      if (!(mask[i] & groupbit)) rattler[i] = 1;
+    for (int round = 0;; round++) {
+      const int flagged =
+          round == 0 ? peel(graph, rattler, minimum_contacts) : peel.resume(graph, rattler, minimum_contacts);
+      int any = 0;
+      MPI_Allreduce(&flagged, &any, 1, MPI_INT, MPI_SUM, world);
+      if (any == 0) break;
+      comm->forward_comm(this);
+    }
   }
 
-  core::ContactOrderKernel<Dim> kernel(degree);
   core::ContactTotals sums;
   for (int i = 0; i < nlocal; i++) {
-    double *row = output[i];
-    std::fill(row, row + NCOLUMNS, 0.0);
     if (!(mask[i] & groupbit)) continue;
-    const core::ParticleOrder order = kernel.particle(graph, species_index, i);
-    row[ORDER] = order.all;
-    row[CONTACTS] = order.contacts;
-    row[ORDER_SAME] = order.same;
-    row[ORDER_OTHER] = order.other;
-    row[RATTLER] = rattler[i] ? 1.0 : 0.0;
-    sums.add_particle(species_index[i], order, rattler[i] != 0, core::live_contacts(graph, rattler, i));
+    double *row = output[i];
+    const bool is_rattler = find_rattlers && rattler[i] != 0;
+    if (is_rattler) row[RATTLER] = 1.0;
+    const core::ParticleOrder order{row[ORDER], row[ORDER_SAME], row[ORDER_OTHER], static_cast<int>(row[CONTACTS])};
+    sums.add_particle(species_index[i], order, is_rattler, find_rattlers ? core::live_contacts(graph, rattler, i) : 0);
   }
   const auto packed = sums.packed();
   totals.assign(packed.begin(), packed.end());
@@ -205,8 +276,13 @@ void ComputeContactOrderAtom::compute_vector()
   if (invoked_peratom != update->ntimestep) compute_peratom();
   std::array<double, core::ContactTotals::kSize> global{};
   MPI_Allreduce(totals.data(), global.data(), static_cast<int>(global.size()), MPI_DOUBLE, MPI_SUM, world);
-  const auto summary = core::summarize(core::ContactTotals::unpacked(global)).as_array();
-  std::copy(summary.begin(), summary.end(), vector);
+  auto summary = core::summarize(core::ContactTotals::unpacked(global));
+  // Entries whose inputs were not computed are undefined, not 0 (which would look like data).
+  const double undefined = std::numeric_limits<double>::quiet_NaN();
+  if (!species_partials) summary.q_ll = summary.q_ss = summary.q_ls = summary.q_sl = undefined;
+  if (!find_rattlers) summary.rigid_large = summary.rigid_small = summary.z_rigid = undefined;
+  const auto values = summary.as_array();
+  std::copy(values.begin(), values.end(), vector);
 }
 
 int ComputeContactOrderAtom::pack_forward_comm(int n, int *indices, double *buf, int, int *)
@@ -222,6 +298,6 @@ void ComputeContactOrderAtom::unpack_forward_comm(int n, int first, double *buf)
 
 double ComputeContactOrderAtom::memory_usage()
 {
-  return static_cast<double>(nmax) * NCOLUMNS * sizeof(double) +
-         static_cast<double>(rattler.capacity()) * (sizeof(char) + sizeof(int));
+  return static_cast<double>(nmax) * NCOLUMNS * sizeof(double) + static_cast<double>(rattler.capacity()) * sizeof(char) +
+         static_cast<double>(species_index.capacity()) * sizeof(int);
 }

@@ -35,6 +35,11 @@ class ComputeContactOrderAtom : public Compute {
   int degree;
   int minimum_contacts;
   double contact_skin;
+  // What the script asked for (keywords rattlers, partials): without rattlers there is no
+  // contact graph, no k-core peel and no MPI rounds; without partials no species lookups
+  // for ghosts and no same/other-species sums. Skipped outputs are NaN.
+  bool find_rattlers;
+  bool species_partials;
   SpeciesSelector species;
   class NeighList *list;
   int nmax;
@@ -42,12 +47,17 @@ class ComputeContactOrderAtom : public Compute {
   std::vector<char> rattler;           // local + ghost
   std::vector<int> species_index;      // local + ghost: 0 = L, 1 = S, -1 = neither
   std::vector<double> totals;          // ContactTotals of the last per-atom pass (local sums)
-  // Rebuilt at every invocation; kept as members so their buffers are reused.
+  // Rebuilt at every invocation (the graph only for rattlers); kept as members so their
+  // buffers are reused.
   jamvib::core::ContactGraph<2> graph2;
   jamvib::core::ContactGraph<3> graph3;
   jamvib::core::RattlerPeeler peel;
 
   template <int Dim> void compute_dimension(jamvib::core::ContactGraph<Dim> &graph);
+  template <int Dim> void orders_from_neighbors(jamvib::core::ContactOrderKernel<Dim> &kernel);
+  template <int Dim>
+  void orders_from_graph(jamvib::core::ContactGraph<Dim> &graph, jamvib::core::ContactOrderKernel<Dim> &kernel);
+  void write_row(double *row, const jamvib::core::ParticleOrder &order) const;
   void check_reach();
 };
 

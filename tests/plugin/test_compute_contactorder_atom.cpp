@@ -248,6 +248,91 @@ TEST(ComputeContactOrder, RandomBidisperseMatchesBruteForce) {
   }
 }
 
+// rattlers no / partials no leave out the rattler peel and the species partials: what is
+// still computed has the same bits as in the default mode (on 1 and 2 ranks, newton on
+// and off), and what is left out is NaN, never a 0 that looks like data.
+TEST(ComputeContactOrder, OptionalPartsOffKeepTheOtherValuesAndLeaveNaN) {
+  for (const std::string newton : {"on", "off"}) {
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    const double area = M_PI * (180 + 180 * 0.73 * 0.73), length = std::sqrt(area / 0.86);
+    const std::string side = std::to_string(length);
+    lammps.commands({"units lj", "dimension 2", "atom_style sphere", "atom_modify map array", "newton " + newton,
+                     "boundary p p p", "comm_modify vel yes", "region box block 0 " + side + " 0 " + side + " -0.5 0.5",
+                     "create_box 2 box", "create_atoms 1 random 180 4821 NULL", "create_atoms 2 random 180 9137 NULL",
+                     "set type 1 diameter 2.0", "set type 2 diameter 1.46", "set group all density 1.0",
+                     "pair_style gran/hooke 1.0 NULL 0.5 NULL 0.0 0", "pair_coeff * *", "neighbor 0.3 bin",
+                     "fix integrate all nve/sphere", "fix damp all viscous 1.0", "fix flat all enforce2d",
+                     "timestep 0.02", "run 200", "group some id <= 300",
+                     "compute full all contactorder/atom", "compute norattlers all contactorder/atom rattlers no",
+                     "compute nopartials all contactorder/atom partials no",
+                     "compute qz all contactorder/atom rattlers no partials no",
+                     "compute explicit all contactorder/atom rattlers yes partials yes",
+                     "compute fullsome some contactorder/atom", "compute qzsome some contactorder/atom rattlers no partials no",
+                     "run 0"});
+    const std::vector<double> full = lammps.per_atom("c_full", NCOLUMNS);
+    const std::vector<double> norattlers = lammps.per_atom("c_norattlers", NCOLUMNS);
+    const std::vector<double> nopartials = lammps.per_atom("c_nopartials", NCOLUMNS);
+    const std::vector<double> qz = lammps.per_atom("c_qz", NCOLUMNS);
+    const std::vector<double> fullsome = lammps.per_atom("c_fullsome", NCOLUMNS);
+    const std::vector<double> qzsome = lammps.per_atom("c_qzsome", NCOLUMNS);
+    EXPECT_EQ(lammps.per_atom("c_explicit", NCOLUMNS), full);  // yes yes is the default
+    const size_t n = full.size() / NCOLUMNS;
+    ASSERT_EQ(n, 360u);
+    int rattlers = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const double* f = &full[i * NCOLUMNS];
+      for (const std::vector<double>* other : {&norattlers, &nopartials, &qz}) {
+        EXPECT_EQ((*other)[i * NCOLUMNS + ORDER], f[ORDER]) << newton << " atom " << i + 1;
+        EXPECT_EQ((*other)[i * NCOLUMNS + CONTACTS], f[CONTACTS]) << newton << " atom " << i + 1;
+      }
+      EXPECT_EQ(norattlers[i * NCOLUMNS + ORDER_SAME], f[ORDER_SAME]);
+      EXPECT_EQ(norattlers[i * NCOLUMNS + ORDER_OTHER], f[ORDER_OTHER]);
+      EXPECT_EQ(nopartials[i * NCOLUMNS + RATTLER], f[RATTLER]);
+      for (const std::vector<double>* off : {&norattlers, &qz}) EXPECT_TRUE(std::isnan((*off)[i * NCOLUMNS + RATTLER]));
+      for (const std::vector<double>* off : {&nopartials, &qz}) {
+        EXPECT_TRUE(std::isnan((*off)[i * NCOLUMNS + ORDER_SAME]));
+        EXPECT_TRUE(std::isnan((*off)[i * NCOLUMNS + ORDER_OTHER]));
+      }
+      // A group: outside it Q and Z are 0 and the left-out columns NaN; inside, the same bits.
+      const bool inside = i < 300;
+      EXPECT_EQ(qzsome[i * NCOLUMNS + ORDER], fullsome[i * NCOLUMNS + ORDER]);
+      EXPECT_EQ(qzsome[i * NCOLUMNS + CONTACTS], fullsome[i * NCOLUMNS + CONTACTS]);
+      if (!inside) {
+        EXPECT_EQ(qzsome[i * NCOLUMNS + CONTACTS], 0.0);
+      }
+      EXPECT_TRUE(std::isnan(qzsome[i * NCOLUMNS + RATTLER]));
+      rattlers += f[RATTLER] != 0.0;
+    }
+    EXPECT_GT(rattlers, 0);  // the default mode's rattler column carries information here
+    const std::vector<int> partial_entries = {Q_LL, Q_SS, Q_LS, Q_SL}, rattler_entries = {RIGID_L, RIGID_S, Z_RIGID};
+    for (int entry = 0; entry <= CONTACT_COUNT; ++entry) {
+      const double reference = lammps.compute_vector("full", entry);
+      const bool partial = std::count(partial_entries.begin(), partial_entries.end(), entry) > 0;
+      const bool rattler = std::count(rattler_entries.begin(), rattler_entries.end(), entry) > 0;
+      const double without_rattlers = lammps.compute_vector("norattlers", entry);
+      const double without_partials = lammps.compute_vector("nopartials", entry);
+      const double only_qz = lammps.compute_vector("qz", entry);
+      if (rattler) {
+        EXPECT_TRUE(std::isnan(without_rattlers)) << "entry " << entry;
+        EXPECT_TRUE(std::isnan(only_qz)) << "entry " << entry;
+      } else {
+        EXPECT_EQ(without_rattlers, reference) << "entry " << entry;
+      }
+      if (partial) {
+        EXPECT_TRUE(std::isnan(without_partials)) << "entry " << entry;
+        EXPECT_TRUE(std::isnan(only_qz)) << "entry " << entry;
+      } else {
+        EXPECT_EQ(without_partials, reference) << "entry " << entry;
+        if (!rattler) {
+          EXPECT_EQ(only_qz, reference) << "entry " << entry;
+        }
+      }
+      EXPECT_FALSE(std::isnan(reference)) << "entry " << entry;
+    }
+  }
+}
+
 TEST(ComputeContactOrder, SpeciesByRadiusEqualsSpeciesByType) {
   LammpsInstance lammps;
   lammps.load_plugin();
@@ -274,6 +359,10 @@ TEST(ComputeContactOrder, BadInputIsALammpsErrorNamingTheArgument) {
     EXPECT_NE(error_of(lammps, "compute c all contactorder/atom species bananas 1").find("species"),
               std::string::npos);
     EXPECT_NE(error_of(lammps, "compute c all contactorder/atom wobble 2").find("wobble"), std::string::npos);
+    EXPECT_NE(error_of(lammps, "compute c all contactorder/atom rattlers maybe").find("rattlers"), std::string::npos);
+    EXPECT_NE(error_of(lammps, "compute c all contactorder/atom partials 0").find("partials"), std::string::npos);
+    EXPECT_NE(error_of(lammps, "compute c all contactorder/atom partials no rattlers").find("rattlers"),
+              std::string::npos);
     lammps.command("compute c all contactorder/atom contact/skin 0.5");
     EXPECT_NE(error_of(lammps, "run 0").find("contact/skin"), std::string::npos);
   }

@@ -6,6 +6,7 @@
 #include <array>
 #include <complex>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "jamvib/core/bond_order.hpp"
@@ -115,27 +116,56 @@ struct ParticleOrder {
 template <int Dim>
 class ContactOrderKernel {
  public:
-  explicit ContactOrderKernel(int degree) : all_(degree), same_(degree), other_(degree) {}
+  // partials = false: the same- and other-species orders are neither accumulated nor
+  // defined; particle() and finish() return them as NaN, never as a 0 that looks like data.
+  explicit ContactOrderKernel(int degree, bool partials = true)
+      : all_(degree), same_(degree), other_(degree), partials_(partials) {}
 
-  // `species` covers every index the graph refers to.
+  // `species` covers every index the graph refers to (only index i when partials is off).
   ParticleOrder particle(const ContactGraph<Dim>& graph, const std::vector<int>& species, int i) {
+    start(species[i]);
+    for (auto c = graph.begin(i); c != graph.end(i); ++c) add(c->normal, partials_ ? species[c->neighbor] : -1);
+    return finish();
+  }
+
+  // The same evaluation one contact at a time, for callers that find contacts in a
+  // neighbour loop and need no graph: start(), add() for each contact, finish(). Contacts
+  // added in the same order give the same bits as particle().
+  void start(int own_species) {
     all_.clear();
-    same_.clear();
-    other_.clear();
-    const int own = species[i];
-    std::complex<double> terms[33];
-    for (auto c = graph.begin(i); c != graph.end(i); ++c) {
-      all_.harmonics(c->normal, terms);
-      all_.accumulate(terms);
-      const int theirs = species[c->neighbor];
-      if (own < 0 || theirs < 0) continue;
-      (theirs == own ? same_ : other_).accumulate(terms);
+    if (partials_) {
+      same_.clear();
+      other_.clear();
     }
-    return {all_.value(), same_.value(), other_.value(), graph.degree(i)};
+    own_ = own_species;
+  }
+  // `normal`: unit vector towards the contact; species as in species.hpp, -1 for neither.
+  void add(const Vector<Dim>& normal, int their_species) {
+    if constexpr (Dim == 2) {
+      std::complex<double> term;  // a local, kept in registers
+      accumulate(normal, their_species, &term);
+    } else {
+      accumulate(normal, their_species, terms_.data());
+    }
+  }
+  ParticleOrder finish() const {
+    const double undefined = std::numeric_limits<double>::quiet_NaN();
+    return {all_.value(), partials_ ? same_.value() : undefined, partials_ ? other_.value() : undefined,
+            all_.count()};
   }
 
  private:
   BondOrder<Dim> all_, same_, other_;
+  bool partials_;
+  int own_ = -1;
+  std::array<std::complex<double>, Dim == 2 ? 1 : 33> terms_{};  // harmonics of one normal (3d)
+
+  void accumulate(const Vector<Dim>& normal, int their_species, std::complex<double>* terms) {
+    all_.harmonics(normal, terms);
+    all_.accumulate(terms);
+    if (!partials_ || own_ < 0 || their_species < 0) return;
+    (their_species == own_ ? same_ : other_).accumulate(terms);
+  }
 };
 
 // Sums over particles that ranks add up (MPI_SUM over packed()) before summarize().
