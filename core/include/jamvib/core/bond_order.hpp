@@ -117,14 +117,21 @@ class BondOrder {
   static std::complex<double> times(std::complex<double> a, std::complex<double> b) {
     return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
   }
+  // Square-and-multiply without its two idle steps, a product with the initial 1 and a
+  // squaring after the last bit: for L = 6 two products, e² · (e² e²), instead of five. The
+  // bits are those of the full loop (the product with 1 is exact, up to the sign of a zero).
   static std::complex<double> power(std::complex<double> base, int exponent) {
     std::complex<double> result(1.0, 0.0);
-    while (exponent > 0) {
-      if (exponent & 1) result = times(result, base);
-      base = times(base, base);
+    bool first = true;
+    for (;;) {
+      if (exponent & 1) {
+        result = first ? base : times(result, base);
+        first = false;
+      }
       exponent >>= 1;
+      if (exponent == 0) return result;
+      base = times(base, base);
     }
-    return result;
   }
 
   int degree_;
