@@ -157,8 +157,6 @@ void ComputeContactOrderAtom::compute_peratom()
 // the graph, so the same bits).
 template <int Dim> void ComputeContactOrderAtom::orders_from_neighbors(core::ContactOrderKernel<Dim> &kernel)
 {
-  double **x = atom->x;
-  const double *radius = atom->radius;
   const int *mask = atom->mask;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
@@ -168,44 +166,46 @@ template <int Dim> void ComputeContactOrderAtom::orders_from_neighbors(core::Con
       continue;
     }
     kernel.start(species_index[i]);
-    const int *neighbors = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = neighbors[jj] & NEIGHMASK;
-      if (!(mask[j] & groupbit)) continue;
-      core::Vector<Dim> separation;
-      for (int d = 0; d < Dim; d++) separation[d] = x[j][d] - x[i][d];
-      double distance = 0.0, overlap = 0.0;
-      if (!core::in_contact<Dim>(separation, radius[i], radius[j], contact_skin, &distance, &overlap)) continue;
-      const core::Vector<Dim> normal = separation / distance;
-      kernel.add(normal, species_partials ? species_index[j] : -1);
-    }
+    for_each_contact<Dim>(i, [&](int j, const core::Vector<Dim> &separation, double distance, double) {
+      kernel.add(separation / distance, species_partials ? species_index[j] : -1);
+    });
     write_row(row, kernel.finish());
   }
 }
 
 // With rattlers: the contact graph the peel needs, then the orders from it; the peel
 // follows in compute_dimension().
-template <int Dim>
-void ComputeContactOrderAtom::orders_from_graph(core::ContactGraph<Dim> &graph, core::ContactOrderKernel<Dim> &kernel)
+// Calls visit(j, separation, distance, overlap) for every contact of owned atom i with an
+// atom of the group, in neighbour-list order: the one contact test of this style.
+template <int Dim, typename Visit> void ComputeContactOrderAtom::for_each_contact(int i, Visit &&visit)
 {
   double **x = atom->x;
   const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const int *neighbors = list->firstneigh[i];
+  for (int jj = 0; jj < list->numneigh[i]; jj++) {
+    const int j = neighbors[jj] & NEIGHMASK;
+    if (!(mask[j] & groupbit)) continue;
+    core::Vector<Dim> separation;
+    for (int d = 0; d < Dim; d++) separation[d] = x[j][d] - x[i][d];
+    double distance = 0.0, overlap = 0.0;
+    if (core::in_contact<Dim>(separation, radius[i], radius[j], contact_skin, &distance, &overlap))
+      visit(j, separation, distance, overlap);
+  }
+}
+
+template <int Dim>
+void ComputeContactOrderAtom::orders_from_graph(core::ContactGraph<Dim> &graph, core::ContactOrderKernel<Dim> &kernel)
+{
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
   graph.reset(nlocal);
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     if (!(mask[i] & groupbit)) continue;
-    const int *neighbors = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = neighbors[jj] & NEIGHMASK;
-      if (!(mask[j] & groupbit)) continue;
-      core::Vector<Dim> separation;
-      for (int d = 0; d < Dim; d++) separation[d] = x[j][d] - x[i][d];
-      double distance = 0.0, overlap = 0.0;
-      if (core::in_contact<Dim>(separation, radius[i], radius[j], contact_skin, &distance, &overlap))
-        graph.add(i, j, separation, distance, overlap);
-    }
+    for_each_contact<Dim>(i, [&](int j, const core::Vector<Dim> &separation, double distance, double overlap) {
+      graph.add(i, j, separation, distance, overlap);
+    });
   }
   graph.finalize();
   for (int i = 0; i < nlocal; i++)

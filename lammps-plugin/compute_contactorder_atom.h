@@ -54,6 +54,7 @@ class ComputeContactOrderAtom : public Compute {
   jamvib::core::RattlerPeeler peel;
 
   template <int Dim> void compute_dimension(jamvib::core::ContactGraph<Dim> &graph);
+  template <int Dim, typename Visit> void for_each_contact(int i, Visit &&visit);
   template <int Dim> void orders_from_neighbors(jamvib::core::ContactOrderKernel<Dim> &kernel);
   template <int Dim>
   void orders_from_graph(jamvib::core::ContactGraph<Dim> &graph, jamvib::core::ContactOrderKernel<Dim> &kernel);
