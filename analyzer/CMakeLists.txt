@@ -9,6 +9,7 @@ add_library(jamvib_analyzer
   src/petsc_session.cpp
   src/alpha_law.cpp
   src/alpha_estimator.cpp
+  src/contact_network.cpp
   src/dense_eigensolver.cpp
   src/eigensolver.cpp
   src/dynamical_matrix.cpp

@@ -10,8 +10,10 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix.h"
 #include "force.h"
 #include "memory.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "pair.h"
@@ -29,7 +31,18 @@ namespace core = jamvib::core;
    compute ID group contactorder/atom [degree L] [zmin Z] [contact/skin EPS]
                                       [species types LTYPES STYPES | species radius R]
                                       [rattlers yes|no] [partials yes|no]
+                                      [walls FIX-ID [FIX-ID ...]]
 ------------------------------------------------------------------------- */
+
+namespace {
+// The keywords; a walls list of fix IDs runs until the next of them or the end.
+bool is_keyword(const std::string &word)
+{
+  for (const char *keyword : {"degree", "zmin", "contact/skin", "species", "rattlers", "partials", "walls"})
+    if (word == keyword) return true;
+  return false;
+}
+}    // namespace
 
 ComputeContactOrderAtom::ComputeContactOrderAtom(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), degree(6), minimum_contacts(domain->dimension + 1), contact_skin(0.0),
@@ -68,10 +81,19 @@ ComputeContactOrderAtom::ComputeContactOrderAtom(LAMMPS *lmp, int narg, char **a
         error->all(FLERR, "Compute contactorder/atom: {} must be yes or no, got '{}'", word, value);
       (word == "rattlers" ? find_rattlers : species_partials) = value == "yes";
       iarg += 2;
+    } else if (word == "walls") {
+      const int first = ++iarg;
+      for (; iarg < narg && !is_keyword(arg[iarg]); iarg++) {
+        if (std::find(wall_ids.begin(), wall_ids.end(), arg[iarg]) != wall_ids.end())
+          error->all(FLERR, "Compute contactorder/atom: walls lists fix {} twice (its contacts would count twice)",
+                     arg[iarg]);
+        wall_ids.emplace_back(arg[iarg]);
+      }
+      if (iarg == first) utils::missing_cmd_args(FLERR, "compute contactorder/atom walls (one or more fix IDs)", error);
     } else {
       error->all(FLERR,
                  "Compute contactorder/atom: unknown keyword '{}' (expected degree, zmin, contact/skin, species, "
-                 "rattlers, partials)",
+                 "rattlers, partials, walls)",
                  word);
     }
   }
@@ -80,12 +102,14 @@ ComputeContactOrderAtom::ComputeContactOrderAtom(LAMMPS *lmp, int narg, char **a
   size_peratom_cols = NCOLUMNS;
   vector_flag = 1;
   size_vector = core::ContactSummary::kSize;
-  // Entries 1-13 are means and fractions (intensive); entry 14, the number of contacts,
-  // is extensive: thermo_modify norm yes divides it by the number of atoms.
+  // Entries 1-13 are means and fractions (intensive); entries 14 and 15, the numbers of
+  // contacts and of wall contacts, are extensive: thermo_modify norm yes divides them by
+  // the number of atoms.
+  static_assert(core::ContactSummary::kSize == 15, "the extensive entries below are the last two");
   extvector = -1;
   extlist = new int[size_vector];
   std::fill(extlist, extlist + size_vector, 0);
-  extlist[size_vector - 1] = 1;
+  extlist[13] = extlist[14] = 1;
   comm_forward = 1;
   vector = new double[size_vector];
   std::fill(vector, vector + size_vector, 0.0);
@@ -105,6 +129,7 @@ void ComputeContactOrderAtom::init()
   if (contact_skin > neighbor->skin)
     error->all(FLERR, "Compute contactorder/atom: contact/skin {} exceeds the neighbor skin {}", contact_skin,
                neighbor->skin);
+  for (const std::string &id : wall_ids) wall_fix(id);    // exists, right style, has contacts
   // A full list holding every pair closer than r_i + r_j + neighbor skin.
   neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_SIZE | NeighConst::REQ_OCCASIONAL);
 }
@@ -112,6 +137,41 @@ void ComputeContactOrderAtom::init()
 void ComputeContactOrderAtom::init_list(int, NeighList *ptr)
 {
   list = ptr;
+}
+
+// The walls fix of that ID, checked: a wall/gran style with per-atom contacts (column 1 =
+// 1 for an atom touching the wall at the fix's last post_force).
+Fix *ComputeContactOrderAtom::wall_fix(const std::string &id) const
+{
+  Fix *fix = modify->get_fix_by_id(id);
+  if (fix == nullptr) error->all(FLERR, "Compute contactorder/atom: walls fix ID {} does not exist", id);
+  if (!utils::strmatch(fix->style, "^wall/gran"))
+    error->all(FLERR, "Compute contactorder/atom: walls fix {} has style {}, not wall/gran or wall/gran/region", id,
+               fix->style);
+  if (!fix->peratom_flag || fix->size_peratom_cols < 8)
+    error->all(FLERR,
+               "Compute contactorder/atom: fix {} has no per-atom contacts: add the 'contacts' keyword to fix "
+               "wall/gran",
+               id);
+  return fix;
+}
+
+// wall_contacts[i] = number of the listed walls owned atom i of the group touches now.
+void ComputeContactOrderAtom::count_wall_contacts()
+{
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask;
+  wall_contacts.assign(nlocal, 0);
+  for (const std::string &id : wall_ids) {
+    Fix *fix = wall_fix(id);
+    if (update->ntimestep % fix->peratom_freq)
+      error->all(FLERR,
+                 "Compute contactorder/atom: fix {} has per-atom contacts only every {} steps, not at step {}", id,
+                 fix->peratom_freq, update->ntimestep);
+    double **flags = fix->array_atom;
+    for (int i = 0; i < nlocal; i++)
+      if ((mask[i] & groupbit) && flags[i][0] != 0.0) wall_contacts[i]++;
+  }
 }
 
 // Contacts reach 2 r_max + skin: neighbor lists and ghost atoms must reach that far, or
@@ -146,6 +206,7 @@ void ComputeContactOrderAtom::compute_peratom()
   jamvib_support::refresh_ghosts_if_box_changes(lmp);
   check_reach();
   neighbor->build_one(list);
+  if (!wall_ids.empty()) count_wall_contacts();
   if (domain->dimension == 2)
     compute_dimension(graph2);
   else
@@ -244,12 +305,14 @@ template <int Dim> void ComputeContactOrderAtom::compute_dimension(core::Contact
   if (find_rattlers) {
     // Rattler removal: peel locally, let ghosts learn their owners' flags, repeat until no
     // rank flags anything (cascades that cross rank boundaries take one round per crossing).
+    // Wall contacts count in every round and are never lost.
+    const std::vector<int> *fixed = wall_ids.empty() ? nullptr : &wall_contacts;
     rattler.assign(nall, 0);
     for (int i = 0; i < nall; i++)
       if (!(mask[i] & groupbit)) rattler[i] = 1;
     for (int round = 0;; round++) {
       const int flagged =
-          round == 0 ? peel(graph, rattler, minimum_contacts) : peel.resume(graph, rattler, minimum_contacts);
+          round == 0 ? peel(graph, rattler, minimum_contacts, fixed) : peel.resume(graph, rattler, minimum_contacts);
       int any = 0;
       MPI_Allreduce(&flagged, &any, 1, MPI_INT, MPI_SUM, world);
       if (any == 0) break;
@@ -263,8 +326,12 @@ template <int Dim> void ComputeContactOrderAtom::compute_dimension(core::Contact
     double *row = output[i];
     const bool is_rattler = find_rattlers && rattler[i] != 0;
     if (is_rattler) row[RATTLER] = 1.0;
+    // The order's contacts are the particle contacts (as Q); Z adds the walls.
     const core::ParticleOrder order{row[ORDER], row[ORDER_SAME], row[ORDER_OTHER], static_cast<int>(row[CONTACTS])};
-    sums.add_particle(species_index[i], order, is_rattler, find_rattlers ? core::live_contacts(graph, rattler, i) : 0);
+    const int walls = wall_ids.empty() ? 0 : wall_contacts[i];
+    sums.add_particle(species_index[i], order, is_rattler, find_rattlers ? core::live_contacts(graph, rattler, i) : 0,
+                      walls);
+    if (walls != 0) row[CONTACTS] += walls;
   }
   const auto packed = sums.packed();
   totals.assign(packed.begin(), packed.end());
@@ -299,5 +366,6 @@ void ComputeContactOrderAtom::unpack_forward_comm(int n, int first, double *buf)
 double ComputeContactOrderAtom::memory_usage()
 {
   return static_cast<double>(nmax) * NCOLUMNS * sizeof(double) + static_cast<double>(rattler.capacity()) * sizeof(char) +
-         static_cast<double>(species_index.capacity()) * sizeof(int);
+         static_cast<double>(species_index.capacity()) * sizeof(int) +
+         static_cast<double>(wall_contacts.capacity()) * sizeof(int);
 }

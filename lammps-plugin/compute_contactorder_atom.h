@@ -10,6 +10,7 @@
 #include "compute.h"
 #include "species_selector.h"
 
+#include <string>
 #include <vector>
 
 #include "jamvib/core/contact_graph.hpp"
@@ -41,6 +42,12 @@ class ComputeContactOrderAtom : public Compute {
   bool find_rattlers;
   bool species_partials;
   SpeciesSelector species;
+  // Keyword walls: IDs of fix wall/gran or wall/gran/region (with their contacts keyword)
+  // whose per-atom contact flags add to Z and hold atoms in the rigid network. Looked up
+  // by ID at init and at every invocation (a fix may be defined after the compute, or
+  // deleted and redefined between runs); never a stored pointer.
+  std::vector<std::string> wall_ids;
+  std::vector<int> wall_contacts;      // local: contacts of each owned atom with the walls
   class NeighList *list;
   int nmax;
   double **output;
@@ -60,6 +67,8 @@ class ComputeContactOrderAtom : public Compute {
   void orders_from_graph(jamvib::core::ContactGraph<Dim> &graph, jamvib::core::ContactOrderKernel<Dim> &kernel);
   void write_row(double *row, const jamvib::core::ParticleOrder &order) const;
   void check_reach();
+  class Fix *wall_fix(const std::string &id) const;
+  void count_wall_contacts();
 };
 
 }    // namespace LAMMPS_NS

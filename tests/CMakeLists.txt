@@ -60,6 +60,14 @@ if(JAMVIB_BUILD_ANALYZER)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_frames_over_ranks.sh ${LAMMPS_BINARY}
                      $<TARGET_FILE:jamvib> ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.frames_over_ranks PROPERTIES PROCESSORS 2 LABELS "analyzer;mpi")
+
+    # Dynamical matrix, pressure tensor, stress/atom and Z against LAMMPS's own for every
+    # contact law, with fix wall/gran walls (LAMMPS through its library API).
+    if(LAMMPS_LIBRARY)
+      add_executable(test_contact_laws_vs_lammps analyzer/test_contact_laws_vs_lammps.cpp)
+      target_link_libraries(test_contact_laws_vs_lammps PRIVATE jamvib::analyzer jamvib_lammps jamvib_mpi_gtest_main)
+      jamvib_mpi_test(analyzer.contact_laws_vs_lammps test_contact_laws_vs_lammps RANKS 1 2 LABELS analyzer)
+    endif()
   endif()
 
   add_executable(test_analyzer_mpi analyzer/test_slepc_chain.cpp)
@@ -137,6 +145,11 @@ if(JAMVIB_BUILD_PLUGIN AND JAMVIB_BUILD_ANALYZER AND LAMMPS_BINARY)
   add_test(NAME e2e.main_job COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_main_job.sh ${PROJECT_SOURCE_DIR}
                                      ${PROJECT_BINARY_DIR})
   set_tests_properties(e2e.main_job PROPERTIES LABELS e2e PROCESSORS 2)
+  # LAMMPS's examples/pour/in.pour.2d analysed as the README's "Analyse your own granular run".
+  add_test(NAME e2e.pour_analysis
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_pour_analysis.sh ${LAMMPS_BINARY} $<TARGET_FILE:jamvib>
+                   ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
+  set_tests_properties(e2e.pour_analysis PROPERTIES LABELS "e2e;mpi" PROCESSORS 2)
 endif()
 
 add_test(NAME toolchain.build_lammps_errors

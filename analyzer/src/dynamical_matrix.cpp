@@ -4,9 +4,7 @@
 #include <cmath>
 
 #include "jamvib/analyzer/errors.hpp"
-#include "jamvib/core/contact_law.hpp"
 #include "jamvib/core/contact_order.hpp"
-#include "jamvib/core/contact_search.hpp"
 #include "jamvib/core/geometry.hpp"
 #include "jamvib/core/hessian.hpp"
 
@@ -14,23 +12,48 @@ namespace jamvib {
 
 namespace {
 
+// What assembly learns about the network besides the matrix.
+struct Assembled {
+  std::vector<int> particles;
+  std::vector<double> masses;
+  std::size_t contacts = 0;
+  double mean_stiffness = 0.0;
+  std::vector<int> free_axes;
+};
+
 template <int Dim>
-void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& options, Mat* matrix,
-              std::vector<int>& particles, std::vector<double>& masses, std::size_t& contacts) {
+void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& options, Mat* matrix, Assembled& out) {
   const int n = static_cast<int>(frame.size());
-  const core::Box<Dim> box = frame.box_of_dimension<Dim>();
-  const std::vector<core::Vector<Dim>> x = frame.positions_of_dimension<Dim>();
-  // Every rank builds the whole contact graph (O(N), cheap next to the solve) and sets
+  // Every rank builds the whole contact network (O(N), cheap next to the solve) and sets
   // only its own block rows.
-  core::ContactGraph<Dim> graph;
-  try {
-    core::find_contacts(x, frame.radii, box, 0.0, graph);
-  } catch (const std::invalid_argument& error) {
-    throw InputError(frame.source, 0, error.what());
-  }
-  contacts = graph.contact_count() / 2;
+  const ContactNetwork<Dim> network = contact_network<Dim>(frame, options.contacts, 0.0);
+  const core::ContactGraph<Dim>& graph = network.pairs;
+  const core::ContactLaw& law = options.contacts.law;
+  out.contacts = graph.contact_count() / 2 + network.walls.contact_count();
   std::vector<char> excluded(n, 0);
-  if (options.remove_rattlers) core::remove_rattlers(graph, excluded, options.minimum_contacts > 0 ? options.minimum_contacts : Dim + 1);
+  if (options.remove_rattlers)
+    core::remove_rattlers(graph, excluded, options.minimum_contacts > 0 ? options.minimum_contacts : Dim + 1,
+                          &network.wall_counts);
+  const std::array<bool, Dim> free = core::free_translations(&network.walls, law, frame.radii, excluded);
+  for (int d = 0; d < Dim; ++d)
+    if (free[d]) out.free_axes.push_back(d);
+  double stiffness_sum = 0.0, loaded = 0.0;
+  for (int i = 0; i < n; ++i) {
+    if (excluded[i]) continue;
+    auto add = [&](const core::ContactResponse& response, double weight) {
+      if (response.stiffness > 0.0) {
+        stiffness_sum += weight * response.stiffness;
+        loaded += weight;
+      }
+    };
+    for (auto c = graph.begin(i); c != graph.end(i); ++c)  // each pair from both sides
+      if (!excluded[c->neighbor]) add(law.at(c->overlap, frame.radii[i], frame.radii[c->neighbor]), 0.5);
+    for (auto c = network.walls.begin(i); c != network.walls.end(i); ++c)
+      add(law.at(c->overlap, frame.radii[i], core::kWallRadius), 1.0);
+  }
+  out.mean_stiffness = loaded > 0.0 ? stiffness_sum / loaded : 0.0;
+  std::vector<int>& particles = out.particles;
+  std::vector<double>& masses = out.masses;
   std::vector<int> row_of(n, -1);
   particles.clear();
   for (int i = 0; i < n; ++i)
@@ -77,11 +100,11 @@ void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& o
   JAMVIB_PETSC_CALL(MatXAIJSetPreallocation(*matrix, Dim, diagonal_nnz.data(), off_nnz.data(), nullptr, nullptr));
   JAMVIB_PETSC_CALL(MatSetOption(*matrix, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE));
 
-  const core::HookeLaw law{options.stiffness};
   for (PetscInt row = first; row < last; ++row) {
     // M^{-1/2} H M^{-1/2}: the diagonal sum rule holds for H, before the scaling.
     core::Block<Dim> diagonal = core::row_blocks<Dim>(
-        graph, law, frame.radii, options.stressed, excluded, particles[row], [&](int j, const core::Block<Dim>& block) {
+        graph, &network.walls, law, frame.radii, options.stressed, excluded, particles[row],
+        [&](int j, const core::Block<Dim>& block) {
           const PetscInt column = row_of[j];
           const core::Block<Dim> scaled = block / std::sqrt(masses[row] * masses[column]);
           JAMVIB_PETSC_CALL(MatSetValuesBlocked(*matrix, 1, &row, 1, &column, scaled.data(), ADD_VALUES));
@@ -98,17 +121,21 @@ void assemble(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& o
 
 DynamicalMatrix::DynamicalMatrix(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& options)
     : dimension_(frame.dimension) {
-  if (!(options.stiffness > 0.0) || !std::isfinite(options.stiffness))
-    throw OptionError("stiffness", "the normal stiffness k_n", "must be positive and finite");
   if (options.masses == DynamicalMatrixOptions::Masses::Dump && frame.masses.size() != frame.size())
     throw InputError(frame.source, 0, "masses from the dump were asked for, but the frame at timestep " +
                                           std::to_string(frame.timestep) + " has no 'mass' column");
   if (options.masses == DynamicalMatrixOptions::Masses::Density && !(options.density > 0.0 && std::isfinite(options.density)))
     throw OptionError("density", "the mass density", "must be positive and finite");
+  Assembled assembled;
   if (frame.dimension == 2)
-    assemble<2>(comm, frame, options, matrix_.out(), particles_, masses_, contacts_);
+    assemble<2>(comm, frame, options, matrix_.out(), assembled);
   else
-    assemble<3>(comm, frame, options, matrix_.out(), particles_, masses_, contacts_);
+    assemble<3>(comm, frame, options, matrix_.out(), assembled);
+  particles_ = std::move(assembled.particles);
+  masses_ = std::move(assembled.masses);
+  contacts_ = assembled.contacts;
+  mean_stiffness_ = assembled.mean_stiffness;
+  free_axes_ = std::move(assembled.free_axes);
 }
 
 const std::vector<Vec>& DynamicalMatrix::translations() const {
@@ -117,7 +144,7 @@ const std::vector<Vec>& DynamicalMatrix::translations() const {
   JAMVIB_PETSC_CALL(MatGetOwnershipRange(matrix_, &first, &last));
   double total_mass = 0.0;
   for (double m : masses_) total_mass += m;
-  for (int axis = 0; axis < dimension_; ++axis) {
+  for (int axis : free_axes_) {
     owned_translations_.emplace_back();
     JAMVIB_PETSC_CALL(MatCreateVecs(matrix_, owned_translations_.back().out(), nullptr));
     const Vec v = owned_translations_.back();

@@ -130,7 +130,8 @@ std::int64_t first_timestep(const std::string& path) {
 }  // namespace
 
 struct FrameStream::Open {
-  explicit Open(const std::string& path) : buffer(path), in(&buffer), reader(in) {}
+  Open(const std::string& path, const std::vector<std::string>& columns)
+      : buffer(path), in(&buffer), reader(in, columns) {}
   GzipBuffer buffer;
   std::istream in;
   core::DumpFrameReader reader;
@@ -155,7 +156,7 @@ bool FrameStream::next(Frame& frame) {
   while (true) {
     if (!open_) {
       if (current_ >= files_.size()) return false;
-      open_ = std::make_unique<Open>(files_[current_]);
+      open_ = std::make_unique<Open>(files_[current_], options_.columns);
       if (!open_->buffer.ok()) throw InputError(files_[current_], 0, "cannot open");
     }
     if (next_frame(open_->reader, open_->buffer, files_[current_], "", raw)) break;
@@ -165,9 +166,6 @@ bool FrameStream::next(Frame& frame) {
   const std::string& file = files_[current_];
   if (raw.ids.empty()) throw InputError(file, 0, "frame at timestep " + std::to_string(raw.timestep) + " has no atoms");
   if (raw.radii.empty()) throw InputError(file, 0, "no 'radius' or 'diameter' column: contacts need radii");
-  for (int d = 0; d < 3; ++d)
-    if (!raw.periodic[d] && (d < 2 || options_.dimension == 3))
-      throw InputError(file, 0, "non-periodic boundary along " + std::string(1, "xyz"[d]) + ": the analyses need a periodic box");
   frame.source = file;
   frame.timestep = raw.timestep;
   frame.time = raw.time;
@@ -177,6 +175,7 @@ bool FrameStream::next(Frame& frame) {
   frame.radii = std::move(raw.radii);
   frame.masses = std::move(raw.masses);
   frame.velocities = std::move(raw.velocities);
+  frame.columns = std::move(raw.requested);
   frame.least_digits = raw.least_digits;
   for (int d = 0; d < 3; ++d) {
     frame.box.lo[d] = raw.lo[d];
@@ -212,6 +211,14 @@ bool FrameStream::next(Frame& frame) {
     precision_warning_ = file + ": coordinates carry only " + std::to_string(frame.least_digits) +
                          " significant digits; overlaps of 1e-4 are then noise (use dump_modify format float %.17g)";
   return true;
+}
+
+void require_periodic(const Frame& frame, const std::string& analysis) {
+  for (int d = 0; d < frame.dimension; ++d)
+    if (!frame.box.periodic[d])
+      throw InputError(frame.source, 0, "timestep " + std::to_string(frame.timestep) + ": the box is not periodic along " +
+                                            std::string(1, "xyz"[d]) + " (boundary f, s or m), but " + analysis +
+                                            " is defined for periodic boxes only");
 }
 
 bool find_frame(FrameStream& stream, long long step, Frame& frame) {

@@ -181,7 +181,9 @@ CheckedNear solve_near_checked(Mat matrix, NearRequest request, double threshold
   return out;
 }
 
-std::int64_t ModesWork::deflatable() const { return std::max<std::int64_t>(0, result.dofs - frame.dimension); }
+std::int64_t ModesWork::deflatable() const {
+  return std::max<std::int64_t>(0, result.dofs - static_cast<std::int64_t>(dynamical.translations().size()));
+}
 
 void ModesWork::near_modes(InertiaCounter& counter, int count, double target, const char* name) {
   NearRequest request;
@@ -189,7 +191,7 @@ void ModesWork::near_modes(InertiaCounter& counter, int count, double target, co
   request.count = static_cast<int>(std::min<std::int64_t>(count, deflatable()));
   request.target = target;
   request.deflation = dynamical.translations();
-  if (request.count < 1) throw UsageError(std::string(name) + ": the matrix has only the d translation modes");
+  if (request.count < 1) throw UsageError(std::string(name) + ": the matrix has only its rigid translation modes");
   CheckedNear near =
       solve_near_checked(matrix, request, threshold, norm, counter, result.negative_modes, result.zero_modes);
   result.solution = std::move(near.solution);

@@ -120,7 +120,7 @@ struct ModesWork {
   Classified modes;  // the computed nonzero frequencies, for the counts
   Stopwatch solve_clock;
 
-  // The modes a K-pair solve may return: all but the d translations.
+  // The modes a K-pair solve may return: all but the deflated rigid translations.
   std::int64_t deflatable() const;
   // The K modes nearest σ (translations deflated, never the modes asked for), checked,
   // into the result.

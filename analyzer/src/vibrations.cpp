@@ -52,9 +52,11 @@ ModesMethod resolve_method(const ModesOptions& options, bool add_lowest, ModesRe
   return ModesMethod::Inertia;
 }
 
-// The α grid, in units of ω_0 = √(k_n/m_L): the same bins for every frame and method.
-// m_L is the median mass of the largest particles in the matrix (1 for unit masses), so
-// that one odd mass cannot move the grid.
+// The α grid, in units of ω_0 = √(k̄/m_L): the same bins for every method. k̄ is the mean
+// stiffness of the loaded contacts: k_n for the linear law, so that the grid is the same
+// for every frame; for the Hertzian law, whose k = (3/2) k_n √(R_eff δ) grows with the
+// compression, the frame's own scale. m_L is the median mass of the largest particles in
+// the matrix (1 for unit masses), so that one odd mass cannot move the grid.
 AlphaGrid alpha_grid(const Frame& frame, const DynamicalMatrix& dynamical, const ModesOptions& options) {
   double largest_radius = 0.0;
   for (int p : dynamical.particles()) largest_radius = std::max(largest_radius, frame.radii[p]);
@@ -64,7 +66,11 @@ AlphaGrid alpha_grid(const Frame& frame, const DynamicalMatrix& dynamical, const
       large_masses.push_back(dynamical.masses()[row]);
   std::nth_element(large_masses.begin(), large_masses.begin() + large_masses.size() / 2, large_masses.end());
   const double mass_large = large_masses[large_masses.size() / 2];
-  return AlphaGrid{std::sqrt(options.matrix.stiffness / mass_large), options.bins_per_decade};
+  const core::ContactLaw& law = options.matrix.contacts.law;
+  const double stiffness = law.kind() == core::ContactLaw::Kind::Hooke || !(dynamical.mean_stiffness() > 0.0)
+                               ? law.normal_stiffness()
+                               : dynamical.mean_stiffness();
+  return AlphaGrid{std::sqrt(stiffness / mass_large), options.bins_per_decade};
 }
 
 // The DOS bin edges: by default the α grid's log bins over [ω_min, ω_max].
@@ -85,13 +91,17 @@ std::vector<double> dos_edges(const ModesOptions& options, const AlphaGrid& grid
 }
 
 // What the counts and residuals say about the packing and the solve.
-void add_spectrum_warnings(const ModesOptions& options, ModesMethod method, int dimension, ModesResult& result) {
-  if (options.matrix.remove_rattlers && result.zero_modes >= 0 && result.zero_modes != dimension)
+void add_spectrum_warnings(const ModesOptions& options, ModesMethod method, std::size_t translations,
+                           ModesResult& result) {
+  if (options.matrix.remove_rattlers && result.zero_modes >= 0 && result.zero_modes != static_cast<std::int64_t>(translations))
     result.warnings.push_back(std::to_string(result.zero_modes) + " zero modes after rattler removal, expected " +
-                              std::to_string(dimension) + " (the rigid translations): the contact network is floppy");
+                              std::to_string(translations) +
+                              " (the rigid translations no wall pins): the contact network is floppy (or, in an "
+                              "open box without walls, free to rotate)");
   if (result.negative_modes > 0)
     result.warnings.push_back(std::to_string(result.negative_modes) +
-                              " negative eigenvalues: the packing is not at force balance (or not at an energy minimum)");
+                              " negative eigenvalues: the packing is not at force balance under the normal contact law (or not at an "
+                              "energy minimum; a frictional packing is held by tangential forces the matrix leaves out)");
   const double tolerance =
       method == ModesMethod::Dense ? 1e3 * result.solution.error_bound : 100.0 * options.settings.tolerance;
   if (result.solution.max_relative_residual() > tolerance)
@@ -160,7 +170,7 @@ void check_modes_options(const ModesOptions& options) {
   if (options.bins_per_decade < 1 || options.bins_per_decade > 1000)
     throw OptionError("bins_per_decade", "the alpha grid's bins per decade", "must lie in [1, 1000]");
   if (!(options.alpha_lower > 0.0 && options.alpha_upper > options.alpha_lower && std::isfinite(options.alpha_upper)))
-    throw OptionError("alpha_window", "the alpha window", "needs 0 < omega_a < omega_b (in units of omega_0 = sqrt(k_n/m_L))");
+    throw OptionError("alpha_window", "the alpha window", "needs 0 < omega_a < omega_b (in units of omega_0 = sqrt(k/m_L), k the mean contact stiffness: k_n for hooke)");
   if (options.bootstrap < 0)
     throw OptionError("bootstrap", "the number of bootstrap replicates", "must be >= 0");
   const AlphaGrid unit_grid{1.0, options.bins_per_decade};
@@ -246,7 +256,7 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
   modes::ModesWork work{frame,  options, dynamical, result, matrix, norm, threshold, grid, window,
                         octave, add_lowest, modes::ModeCounts(threshold), {}, Stopwatch()};
   entry_of(method).run(work);
-  add_spectrum_warnings(options, method, frame.dimension, result);
+  add_spectrum_warnings(options, method, dynamical.translations().size(), result);
   return result;
 }
 

@@ -214,6 +214,22 @@ std::string bad_dump(const std::string& stem, const std::string& text) {
   std::ofstream(path) << text;
   return path;
 }
+// The message of analysing the file's first frame's structure under `model`, "" if none.
+std::string error_reading_with(const std::string& path, const jamvib::ContactModel& model) {
+  std::string message;
+  try {
+    jamvib::StructureOptions options;
+    options.contacts = model;
+    jamvib::FrameStream stream({path}, jamvib::ReadOptions{0, model.columns()});
+    jamvib::Frame frame;
+    stream.next(frame);
+    jamvib::analyse_structure(frame, options);
+  } catch (const std::exception& error) {
+    message = error.what();
+  }
+  std::remove(path.c_str());
+  return message;
+}
 std::string error_reading(const std::string& path) {
   try {
     read_all(path);
@@ -242,9 +258,6 @@ TEST(FrameStream, BadInputNamesFileLineAndExpectation) {
   expect("nan", std::string(kHead) + atoms + "1 1 nan 1 0.5\n2 1 2 2 0.5\n", "non-finite");
   expect("outside", std::string(kHead) + atoms + "1 1 35 1 0.5\n2 1 2 2 0.5\n", "outside the box");
   expect("zeroradius", std::string(kHead) + atoms + "1 1 1 1 0\n2 1 2 2 0.5\n", "radius must be positive");
-  expect("walls", "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS ff pp pp\n0 10\n0 10\n-0.5 0.5\n" +
-                      atoms + "1 1 1 1 0.5\n2 1 2 2 0.5\n",
-         "non-periodic");
   expect("empty", "", "not a LAMMPS text dump");
   expect("dimensions",
          std::string(kHead) + atoms.substr(0, atoms.size() - 1) + "\n1 1 1 1 0.5\n2 1 2 2 0.5\n" +
@@ -253,4 +266,78 @@ TEST(FrameStream, BadInputNamesFileLineAndExpectation) {
          "earlier frames are 2d");
   expect("garbage", std::string(kHead) + atoms + "1 1 one 1 0.5\n2 1 2 2 0.5\n", "expected numbers");
   EXPECT_THROW(jamvib::FrameStream({scratch("does-not-exist-*.dump")}), jamvib::InputError);
+}
+
+namespace {
+// Three equal discs of radius 1/2 on a floor y = 0 (x periodic, y fixed: boundary p f p):
+// A and B rest on the floor overlapping each other by 1/20, C sits on both. Written with
+// the columns fix wall/gran ... contacts gives (flag, wall point) for the floor fix `floor`.
+const char* kOnTheFloor =
+    "ITEM: TIMESTEP\n7\nITEM: NUMBER OF ATOMS\n3\nITEM: BOX BOUNDS pp ff pp\n0 10\n0 10\n-0.5 0.5\n"
+    "ITEM: ATOMS id type x y radius f_floor[1] f_floor[5] f_floor[6] f_floor[7]\n"
+    "1 1 2 0.45 0.5 1 2 0 0\n2 1 2.95 0.45 0.5 1 2.95 0 0\n3 1 2.475 1.3 0.5 0 0 0 0\n";
+
+jamvib::Frame only_frame(const std::string& path, const jamvib::ContactModel& model) {
+  jamvib::FrameStream stream({path}, jamvib::ReadOptions{0, model.columns()});
+  jamvib::Frame frame;
+  EXPECT_TRUE(stream.next(frame));
+  return frame;
+}
+}  // namespace
+
+// An open box is read; walls from the command line (a plane at the box's lower y bound)
+// and from a wall fix's dump columns give the same contacts: Z counts the two floor
+// contacts (A: B, C, floor; B: A, C, floor; C: A, B), the contact count is 3 pairs + 2
+// wall contacts, and the rattler peel keeps no disc (C has 2 < 3 contacts, then A and B
+// are left with 2) either way.
+TEST(WalledFrame, FloorContactsCountInZFromAPlaneAndFromAWallFix) {
+  const std::string path = bad_dump("floor.dump", kOnTheFloor);
+  jamvib::ContactModel plane;
+  plane.walls.push_back(jamvib::WallPlane::parse("ylo"));
+  jamvib::ContactModel fix;
+  fix.wall_fixes.push_back("floor");
+  for (const jamvib::ContactModel* model : {&plane, &fix}) {
+    const jamvib::Frame frame = only_frame(path, *model);
+    EXPECT_FALSE(frame.box.periodic[1]);
+    jamvib::StructureOptions options;
+    options.contacts = *model;
+    jamvib::StructurePerAtom per_atom;
+    const jamvib::StructureResult result = jamvib::analyse_structure(frame, options, &per_atom);
+    EXPECT_EQ(result.summary.wall_contacts, 2.0);
+    EXPECT_EQ(result.summary.contacts, 5.0);
+    EXPECT_DOUBLE_EQ(result.summary.z_mean, 8.0 / 3.0);
+    EXPECT_EQ(per_atom.contacts, (std::vector<double>{3, 3, 2}));
+    EXPECT_EQ(per_atom.rattler, (std::vector<double>{1, 1, 1}));
+    // zmin 2: nothing peels, and the rigid network's Z counts the floor.
+    options.minimum_contacts = 2;
+    const jamvib::StructureResult rigid = jamvib::analyse_structure(frame, options, &per_atom);
+    EXPECT_EQ(per_atom.rattler, (std::vector<double>{0, 0, 0}));
+    EXPECT_DOUBLE_EQ(rigid.summary.z_rigid, 8.0 / 3.0);
+  }
+  // Without walls the floor contacts are not there.
+  const jamvib::StructureResult bare = jamvib::analyse_structure(only_frame(path, {}), jamvib::StructureOptions{});
+  EXPECT_EQ(bare.summary.wall_contacts, 0.0);
+  EXPECT_EQ(bare.summary.contacts, 3.0);
+  std::remove(path.c_str());
+}
+
+// A wall fix whose columns are absent, a flag that is not 0/1, a wall point beyond the
+// diameter, and a plane across a periodic axis are refused with what was expected.
+TEST(WalledFrame, BadWallInputIsRefusedWithItsReason) {
+  jamvib::ContactModel fix;
+  fix.wall_fixes.push_back("floor");
+  const std::string missing = bad_dump("nofix.dump", std::string(kHead) + "ITEM: ATOMS id type x y radius\n1 1 1 1 0.5\n2 1 2 2 0.5\n");
+  EXPECT_NE(error_reading_with(missing, fix).find("no 'f_floor[1]' column"), std::string::npos);
+  std::string text = kOnTheFloor;
+  const std::string flag = bad_dump("flag.dump", text.replace(text.find("1 1 2 0.45 0.5 1"), 16, "1 1 2 0.45 0.5 2"));
+  EXPECT_NE(error_reading_with(flag, fix).find("expected 0 or 1"), std::string::npos);
+  text = kOnTheFloor;
+  const std::string far = bad_dump("far.dump", text.replace(text.find("1 2 0 0\n2"), 7, "1 2 5 0"));
+  EXPECT_NE(error_reading_with(far, fix).find("from the centre"), std::string::npos);
+  jamvib::ContactModel across;
+  across.walls.push_back(jamvib::WallPlane::parse("xlo"));
+  const std::string floor = bad_dump("across.dump", kOnTheFloor);
+  EXPECT_NE(error_reading_with(floor, across).find("periodic axis"), std::string::npos);
+  for (const char* wrong : {"wlo", "x", "x=", "x=1e999", "ymid", "z=1 "})
+    EXPECT_THROW(jamvib::WallPlane::parse(wrong), jamvib::OptionError) << wrong;
 }

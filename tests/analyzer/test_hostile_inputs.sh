@@ -35,6 +35,7 @@ w("onepoint.dump", frame(0, n=20000).split("ITEM: ATOMS")[0] + "ITEM: ATOMS id t
 w("sq.dump", frame(0, n=400, L=1e4))
 w("onebad.dump", frame(0) + frame(100, n=2, L=1.5) + frame(200))  # frame 2: box below twice the reach
 w("big.dump", frame(0, n=2000, L=60.0))
+w("walled.dump", frame(0).replace("BOX BOUNDS pp pp pp", "BOX BOUNDS pp ff pp"))
 data = zlib.compress(good.encode(), 6, wbits=31) if sys.version_info >= (3, 11) else None
 if data is None:
     c = zlib.compressobj(6, zlib.DEFLATED, 31); data = c.compress(good.encode()) + c.flush()
@@ -107,6 +108,19 @@ expect_error "a type in both species" "both --large-types" -- "$jamvib" structur
 expect_error "-options_file missing" "cannot open the PETSc options file" -- "$jamvib" structure good.dump -o s.csv -options_file /nonexistent
 out=$("$jamvib" modes good.dump -o m --kn -1 2>&1)
 [ ${#out} -lt 200 ] || fail "--kn -1: a message of ${#out} characters: $out"
+# Contact laws and walls: parameters given together or not at all, walls that exist.
+expect_error "hertz/material without E" "needs --youngs-modulus" -- "$jamvib" structure good.dump -o s.csv --law hertz/material
+expect_error "hertz/material with --kn" "not --kn" -- "$jamvib" modes good.dump -o m --law hertz/material --youngs-modulus 1 --poisson-ratio 0.3 --kn 2
+expect_error "hooke with a modulus" "apply to --law hertz/material" -- "$jamvib" structure good.dump -o s.csv --youngs-modulus 1
+expect_error "Poisson ratio 0.5" "Poisson's ratio" -- "$jamvib" structure good.dump -o s.csv --law hertz/material --youngs-modulus 1 --poisson-ratio 0.5
+expect_error "unknown law" "hertz/material" -- "$jamvib" structure good.dump -o s.csv --law jkr
+expect_error "--wall q=1" "AXIS=POSITION" -- "$jamvib" structure walled.dump -o s.csv --wall q=1
+expect_error "--wall across a periodic axis" "periodic axis" -- "$jamvib" structure walled.dump -o s.csv --wall xlo
+expect_error "--wall z in 2d" "2d" -- "$jamvib" modes walled.dump -o m --wall zlo
+expect_error "--wall-fix without its columns" "f_floor.1.' column in the ATOMS header" -- "$jamvib" structure walled.dump -o s.csv --wall-fix floor
+expect_error "sq on an open box" "periodic boxes only" -- "$jamvib" sq walled.dump -o q.csv
+expect_ok "structure with a floor" -- "$jamvib" structure walled.dump -o walled.csv --wall ylo --wall yhi --law hertz --quiet
+expect_ok "modes with a floor, 2 ranks" -- "$mpiexec" -n 2 "${mpi_flags[@]}" "$jamvib" modes walled.dump -o walled --wall ylo --law hertz --method inertia --quiet
 expect_ok "chi --quiet" -- "$jamvib" chi good.dump --reference good.dump -o c.csv --quiet
 expect_ok "sq --quiet" -- "$jamvib" sq good.dump -o q.csv --quiet
 

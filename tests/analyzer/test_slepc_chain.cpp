@@ -128,7 +128,7 @@ TEST_F(SlepcChain, DynamicalMatrixMatchesDenseAssembly) {
   ASSERT_EQ(static_cast<int>(dynamical.particles().size()), rows);
   ASSERT_GT(rows, 20);
   Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(2 * rows, 2 * rows);
-  jamvib::core::for_each_block(graph, jamvib::core::HookeLaw{1.0}, frame.radii, false, rattler,
+  jamvib::core::for_each_block(graph, static_cast<const jamvib::core::ContactGraph<2>*>(nullptr), jamvib::core::ContactLaw::hooke(1.0), frame.radii, false, rattler,
                                [&](int i, int j, const jamvib::core::Block<2>& b) {
                                  dense.block<2, 2>(2 * row[i], 2 * row[j]) += b;
                                });

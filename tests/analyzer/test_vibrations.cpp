@@ -48,7 +48,7 @@ std::vector<double> crystal_spectrum(int cells, double spacing, double radius, d
 jamvib::ModesOptions options_for(jamvib::ModesMethod method, double stiffness) {
   jamvib::ModesOptions options;
   options.method = method;
-  options.matrix.stiffness = stiffness;
+  options.matrix.contacts.law = jamvib::core::ContactLaw::hooke(stiffness);
   options.settings.tolerance = 1e-12;
   options.bootstrap = 0;
   return options;
@@ -167,7 +167,7 @@ TEST_P(EveryMethod, SpectrumScalesWithStiffness) {
   const jamvib::ModesResult reference = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, unit);
   for (double k : {1e-6, 1e9}) {
     jamvib::ModesOptions scaled = unit;
-    scaled.matrix.stiffness = k;
+    scaled.matrix.contacts.law = jamvib::core::ContactLaw::hooke(k);
     scaled.omega_min = unit.omega_min * std::sqrt(k);
     scaled.omega_max = unit.omega_max * std::sqrt(k);
     const jamvib::ModesResult result = jamvib::analyse_modes(PETSC_COMM_WORLD, frame, scaled);
@@ -319,8 +319,7 @@ TEST(Vibrations, RefusesImpossibleRequests) {
   window.window_lower = 0.5;
   window.window_upper = 0.2;
   EXPECT_THROW(jamvib::analyse_modes(PETSC_COMM_WORLD, frame, window), jamvib::UsageError);
-  jamvib::ModesOptions stiffness = options_for(jamvib::ModesMethod::Dense, -1.0);
-  EXPECT_THROW(jamvib::analyse_modes(PETSC_COMM_WORLD, frame, stiffness), jamvib::UsageError);
+  EXPECT_THROW(jamvib::core::ContactLaw::hooke(-1.0), std::invalid_argument);
 }
 
 // On an exact power law N(ω) = C ω^{α+1} the cumulative fit returns α to rounding, from

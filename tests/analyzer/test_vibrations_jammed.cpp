@@ -243,7 +243,7 @@ TEST(JammedPacking, AlphaIsScaleInvariant) {
         scaled.box.length[d] *= length;
       }
       jamvib::ModesOptions options = options_for(jamvib::ModesMethod::Inertia);
-      options.matrix.stiffness = stiffness;
+      options.matrix.contacts.law = jamvib::core::ContactLaw::hooke(stiffness);
       const jamvib::ModesResult result = jamvib::analyse_modes(PETSC_COMM_WORLD, scaled, options);
       ASSERT_TRUE(result.alpha.valid) << length << " " << stiffness;
       EXPECT_EQ(result.alpha.counts, reference.alpha.counts) << length << " " << stiffness;

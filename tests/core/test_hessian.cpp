@@ -58,7 +58,7 @@ Eigen::MatrixXd assembled(const Packing& p, double k, bool stressed) {
   find_contacts(p.x, p.r, p.box, 0.0, graph);
   const int n = static_cast<int>(p.r.size());
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(D * n, D * n);
-  for_each_block(graph, HookeLaw{k}, p.r, stressed, {},
+  for_each_block(graph, static_cast<const ContactGraph<D>*>(nullptr), ContactLaw::hooke(k), p.r, stressed, {},
                  [&](int i, int j, const Block<D>& b) { h.block<D, D>(D * i, D * j) += b; });
   return h;
 }
@@ -112,4 +112,87 @@ TEST(Hessian, BlockFromTheLawsForceAndStiffness) {
   EXPECT_LT((contact_block<D>(contact, response, true) - expected).cwiseAbs().maxCoeff(), 1e-14);
   EXPECT_LT((contact_block<D>(contact, response, false) + 5.0 * nn).cwiseAbs().maxCoeff(), 1e-14);
   EXPECT_EQ(contact_block<D>(contact, ContactResponse{}, true), Block<D>::Zero());
+}
+
+namespace {
+// The energy of a Hertzian packing in a channel with flat walls y = 0 and y = L (x
+// periodic): U = Σ_pairs U(δ_ij) + Σ_{i, walls} U(r_i − |y_i − y_w|), each U from the law's
+// closed form 0.4 k_n √(R_eff δ) δ², with R_eff = r_i at a wall, computed here pair by pair.
+double channel_energy(const Packing& p, const Eigen::VectorXd& flat, const ContactLaw& law, double height) {
+  const int n = static_cast<int>(p.r.size());
+  double energy = 0.0;
+  auto hertz = [&](double delta, double reduced) {
+    return delta > 0 ? 0.4 * law.normal_stiffness() * std::sqrt(reduced * delta) * delta * delta : 0.0;
+  };
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const Vector<D> s = p.box.minimum_image(flat.segment<D>(D * j) - flat.segment<D>(D * i));
+      energy += hertz(p.r[i] + p.r[j] - s.norm(), p.r[i] * p.r[j] / (p.r[i] + p.r[j]));
+    }
+    energy += hertz(p.r[i] - std::abs(flat[D * i + 1]), p.r[i]) + hertz(p.r[i] - std::abs(height - flat[D * i + 1]), p.r[i]);
+  }
+  return energy;
+}
+}  // namespace
+
+// With walls and the Hertzian law the assembled Hessian equals a central second difference
+// of the energy above (an independent evaluation: no contact graph, no law object's
+// derivatives). Truncation (h²/12) U'''' is (h/δ)²/48 of a contact's own stiffness
+// k(δ) ∝ √δ for U ∝ δ^{5/2}; with h = 1e-4 and every gap or overlap kept ≥ 5e-3 = 50 h
+// (discs nearer touching are moved) that is ≤ 1.3e-5 k(5e-3) ≤ 2e-6 ‖H‖, since k(5e-3)
+// ≤ 0.13 of the stiffest contact's (δ ≳ 0.3 here); rounding ε U / h² ≈ 1e-8 ‖H‖.
+// Tolerance 1e-5 ‖H‖. The wall-free axis x keeps its translation as a null vector; y has
+// none.
+TEST(Hessian, HertzianChannelWithWallsEqualsTheSecondDifferenceOfItsEnergy) {
+  Packing p = random_packing(40, 0.85, 11);
+  const double height = p.box.length[1];
+  p.box.periodic = {true, false};
+  const ContactLaw law = ContactLaw::hertz(2.0);
+  // Keep every pair and wall contact well inside or well outside contact.
+  auto near_touching = [&](double gap) { return std::abs(gap) < 5e-3; };
+  for (int pass = 0; pass < 50; ++pass) {
+    bool moved = false;
+    for (std::size_t i = 0; i < p.x.size(); ++i) {
+      bool bad = near_touching(p.r[i] - p.x[i][1]) || near_touching(p.r[i] - (height - p.x[i][1]));
+      for (std::size_t j = 0; j < p.x.size() && !bad; ++j)
+        if (j != i) bad = near_touching(p.r[i] + p.r[j] - p.box.minimum_image(p.x[j] - p.x[i]).norm());
+      if (bad) {
+        p.x[i][0] += 0.0371;
+        moved = true;
+      }
+    }
+    if (!moved) break;
+  }
+  ContactGraph<D> graph, walls;
+  find_contacts(p.x, p.r, p.box, 0.0, graph);
+  find_wall_contacts(p.x, p.r, {FlatWall{1, 0.0}, FlatWall{1, height}}, 0.0, walls);
+  ASSERT_GT(walls.contact_count(), 3u);
+  const int n = static_cast<int>(p.r.size());
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(D * n, D * n);
+  for_each_block(graph, &walls, law, p.r, true, {},
+                 [&](int i, int j, const Block<D>& b) { h.block<D, D>(D * i, D * j) += b; });
+  Eigen::VectorXd flat(D * n);
+  for (int i = 0; i < n; ++i) flat.segment<D>(D * i) = p.x[i];
+  const double step = 1e-4;
+  Eigen::MatrixXd fd(D * n, D * n);
+  for (int a = 0; a < D * n; ++a)
+    for (int b = a; b < D * n; ++b) {
+      auto at = [&](double da, double db) {
+        Eigen::VectorXd y = flat;
+        y[a] += da;
+        y[b] += db;
+        return channel_energy(p, y, law, height);
+      };
+      fd(a, b) = fd(b, a) =
+          (at(step, step) - at(step, -step) - at(-step, step) + at(-step, -step)) / (4 * step * step);
+    }
+  const double scale = h.cwiseAbs().maxCoeff();
+  EXPECT_LT((h - fd).cwiseAbs().maxCoeff(), 1e-5 * scale);
+  Eigen::VectorXd along_x = Eigen::VectorXd::Zero(D * n), along_y = Eigen::VectorXd::Zero(D * n);
+  for (int i = 0; i < n; ++i) along_x[D * i] = along_y[D * i + 1] = 1.0;
+  EXPECT_LT((h * along_x).cwiseAbs().maxCoeff(), 1e-12 * scale);
+  EXPECT_GT((h * along_y).cwiseAbs().maxCoeff(), 1e-3 * scale);
+  const std::array<bool, D> free = free_translations(&walls, law, p.r, {});
+  EXPECT_TRUE(free[0]);
+  EXPECT_FALSE(free[1]);
 }

@@ -1,9 +1,13 @@
 // compute contactorder/atom against lattices with known answers, stock
 // orientorder/atom on the contacts, and an independent O(N²) evaluation in the test;
-// on 1 and 2 MPI ranks, newton on and off.
+// on 1 and 2 MPI ranks, newton on and off. Wall contacts (keyword walls) on a pile whose
+// contact numbers are known by hand.
 #include <gtest/gtest.h>
 
+#include "compute.h"
+#include "lammps.h"
 #include "library.h"
+#include "modify.h"
 
 #include <algorithm>
 #include <cmath>
@@ -20,7 +24,10 @@ using jamvib_test::LammpsInstance;
 namespace {
 
 enum Column { ORDER = 0, CONTACTS, ORDER_SAME, ORDER_OTHER, RATTLER, NCOLUMNS };
-enum Entry { Q = 0, Q_LL, Q_SS, Q_LS, Q_SL, Z_MEAN, Z_L, Z_S, N_L, N_S, RIGID_L, RIGID_S, Z_RIGID, CONTACT_COUNT };
+enum Entry {
+  Q = 0, Q_LL, Q_SS, Q_LS, Q_SL, Z_MEAN, Z_L, Z_S, N_L, N_S, RIGID_L, RIGID_S, Z_RIGID, CONTACT_COUNT, WALL_CONTACT_COUNT,
+  NENTRIES
+};
 
 
 // A lattice of discs (2d) or spheres (3d) of radius 1 with nearest-neighbour distance a.
@@ -306,7 +313,7 @@ TEST(ComputeContactOrder, OptionalPartsOffKeepTheOtherValuesAndLeaveNaN) {
     }
     EXPECT_GT(rattlers, 0);  // the default mode's rattler column carries information here
     const std::vector<int> partial_entries = {Q_LL, Q_SS, Q_LS, Q_SL}, rattler_entries = {RIGID_L, RIGID_S, Z_RIGID};
-    for (int entry = 0; entry <= CONTACT_COUNT; ++entry) {
+    for (int entry = 0; entry < NENTRIES; ++entry) {
       const double reference = lammps.compute_vector("full", entry);
       const bool partial = std::count(partial_entries.begin(), partial_entries.end(), entry) > 0;
       const bool rattler = std::count(rattler_entries.begin(), rattler_entries.end(), entry) > 0;
@@ -342,7 +349,7 @@ TEST(ComputeContactOrder, SpeciesByRadiusEqualsSpeciesByType) {
                    "compute byradius all contactorder/atom species radius 0.9", "run 0"});
   const std::vector<double> a = lammps.per_atom("c_bytype", NCOLUMNS), b = lammps.per_atom("c_byradius", NCOLUMNS);
   for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]);
-  for (int entry = 0; entry <= CONTACT_COUNT; ++entry)
+  for (int entry = 0; entry < NENTRIES; ++entry)
     EXPECT_EQ(lammps.compute_vector("bytype", entry), lammps.compute_vector("byradius", entry)) << "entry " << entry;
 }
 
@@ -412,4 +419,146 @@ TEST(ComputeContactOrder, RerunReproducesTheLiveValues) {
   replay.command("rerun " + dump + " dump x y box yes");
   EXPECT_EQ(replay.per_atom("c_co", NCOLUMNS), live);
   jamvib_test::remove_scratch(dump);
+}
+
+namespace {
+// A pile of five discs (radius 1, contact distance 1.98: all contact angles multiples of
+// 60°) resting on a floor, in a box 20 × 20 with y bounded (boundary p f p), plus three
+// loners: G floating, H lying on the floor, I touching the ceiling. Ids in order:
+//
+//          D(4)   E(5)                 I(8) at the ceiling
+//      A(1)   B(2)   C(3)      G(6)    H(7) on the floor
+//     ===================== floor (y = 0) =====================
+//
+// Pair contacts: A–B, B–C, A–D, B–D, D–E, B–E, C–E (7); wall contacts: A, B, C, H with the
+// floor, I with the ceiling (5). Split over x (processors * 1 1), two ranks cut the pile
+// at x = 10 between A, D and B, C, E, so the peel crosses ranks.
+void pile_on_a_floor(LammpsInstance& lammps, const std::vector<std::string>& computes) {
+  const double top = 0.99 + 1.98 * std::sqrt(3.0) / 2.0;
+  auto single = [](double x, double y) { return "create_atoms 1 single " + std::to_string(x) + " " + std::to_string(y) + " 0"; };
+  lammps.load_plugin();
+  lammps.commands({"units lj", "dimension 2", "atom_style sphere", "atom_modify map array", "boundary p f p",
+                   "processors * 1 1", "comm_modify vel yes", "region box block 0 20 0 20 -0.5 0.5", "create_box 1 box",
+                   single(8.03, 0.99), single(10.01, 0.99), single(11.99, 0.99), single(9.02, top), single(11.0, top),
+                   single(3.0, 10.0), single(16.0, 0.5), single(16.0, 19.2), "set type 1 diameter 2.0",
+                   "set group all density 1.0", "pair_style gran/hooke 1.0 NULL 0.5 NULL 0.0 0", "pair_coeff * *",
+                   "neighbor 0.3 bin"});
+  // The computes come first: the walls fixes are looked up at init, not when the compute is defined.
+  lammps.commands(computes);
+  lammps.commands({"fix floor all wall/gran hooke 1.0 NULL 0.5 NULL 0.0 0 yplane 0 NULL contacts",
+                   "fix ceiling all wall/gran hooke 1.0 NULL 0.5 NULL 0.0 0 yplane NULL 20 contacts", "run 0"});
+}
+}  // namespace
+
+// Z counts the walls, a disc resting on the floor with two neighbours is held (zmin 3 in
+// 2d), Q6 stays over the pair contacts; without the keyword the walls do not count. On 1
+// and 2 ranks (the ctest entries).
+TEST(ComputeContactOrder, WallContactsCountInZAndHoldAtomsInTheRigidNetwork) {
+  LammpsInstance lammps;
+  pile_on_a_floor(lammps, {"group some id <= 6", "compute co all contactorder/atom",
+                           "compute cow all contactorder/atom walls floor ceiling zmin 3",
+                           "compute qzw all contactorder/atom walls floor ceiling rattlers no partials no",
+                           "compute cowsome some contactorder/atom walls ceiling floor"});
+  const std::vector<double> co = lammps.per_atom("c_co", NCOLUMNS), cow = lammps.per_atom("c_cow", NCOLUMNS);
+  const std::vector<double> qzw = lammps.per_atom("c_qzw", NCOLUMNS), some = lammps.per_atom("c_cowsome", NCOLUMNS);
+  const std::vector<double> floor = lammps.per_atom("f_floor", 8), ceiling = lammps.per_atom("f_ceiling", 8);
+  ASSERT_EQ(co.size(), 8u * NCOLUMNS);
+  const double z_without[8] = {2, 4, 2, 3, 3, 0, 0, 0}, z_with[8] = {3, 5, 3, 3, 3, 0, 1, 1};
+  const double rattler_without[8] = {1, 1, 1, 1, 1, 1, 1, 1}, rattler_with[8] = {0, 0, 0, 0, 0, 1, 1, 1};
+  const double on_floor[8] = {1, 1, 1, 0, 0, 0, 1, 0}, on_ceiling[8] = {0, 0, 0, 0, 0, 0, 0, 1};
+  for (size_t i = 0; i < 8; ++i) {
+    const double* plain = &co[i * NCOLUMNS];
+    const double* walls = &cow[i * NCOLUMNS];
+    EXPECT_EQ(floor[i * 8], on_floor[i]) << "atom " << i + 1;  // the fixes see what the sketch shows
+    EXPECT_EQ(ceiling[i * 8], on_ceiling[i]) << "atom " << i + 1;
+    EXPECT_EQ(plain[CONTACTS], z_without[i]) << "atom " << i + 1;
+    EXPECT_EQ(plain[RATTLER], rattler_without[i]) << "atom " << i + 1;
+    EXPECT_EQ(walls[CONTACTS], z_with[i]) << "atom " << i + 1;
+    EXPECT_EQ(walls[RATTLER], rattler_with[i]) << "atom " << i + 1;
+    EXPECT_EQ(qzw[i * NCOLUMNS + CONTACTS], z_with[i]) << "atom " << i + 1;  // the graph-free path counts walls too
+    EXPECT_TRUE(std::isnan(qzw[i * NCOLUMNS + RATTLER]));
+    // A wall is not a bond of the packing: the orders are those over pair contacts only.
+    for (const int column : {ORDER, ORDER_SAME, ORDER_OTHER}) {
+      EXPECT_EQ(walls[column], plain[column]) << "atom " << i + 1 << " column " << column;
+    }
+    EXPECT_EQ(qzw[i * NCOLUMNS + ORDER], plain[ORDER]);
+    EXPECT_NEAR(plain[ORDER], i < 5 ? 1.0 : 0.0, 1e-12) << "atom " << i + 1;  // contacts at multiples of 60°
+    // Group "some" (ids 1-6): H and I are outside it, and so are their walls.
+    EXPECT_EQ(some[i * NCOLUMNS + CONTACTS], i < 6 ? z_with[i] : 0.0) << "atom " << i + 1;
+  }
+  // Global vector: N = 8; pair contacts 7, wall contacts 5.
+  EXPECT_EQ(lammps.compute_vector("cow", Z_MEAN), 19.0 / 8.0);
+  EXPECT_EQ(lammps.compute_vector("cow", N_L), 7.0 / 8.0);  // all but G touch something
+  EXPECT_EQ(lammps.compute_vector("cow", RIGID_L), 5.0 / 8.0);
+  EXPECT_DOUBLE_EQ(lammps.compute_vector("cow", Z_RIGID), 17.0 / 5.0);  // A..E: 3 + 5 + 3 + 3 + 3
+  EXPECT_EQ(lammps.compute_vector("cow", CONTACT_COUNT), 12.0);
+  EXPECT_EQ(lammps.compute_vector("cow", WALL_CONTACT_COUNT), 5.0);
+  EXPECT_EQ(lammps.compute_vector("qzw", CONTACT_COUNT), 12.0);
+  EXPECT_EQ(lammps.compute_vector("qzw", WALL_CONTACT_COUNT), 5.0);
+  EXPECT_EQ(lammps.compute_vector("co", Z_MEAN), 14.0 / 8.0);
+  EXPECT_EQ(lammps.compute_vector("co", N_L), 5.0 / 8.0);
+  EXPECT_EQ(lammps.compute_vector("co", RIGID_L), 0.0);
+  EXPECT_EQ(lammps.compute_vector("co", Z_RIGID), 0.0);
+  EXPECT_EQ(lammps.compute_vector("co", CONTACT_COUNT), 7.0);
+  EXPECT_EQ(lammps.compute_vector("co", WALL_CONTACT_COUNT), 0.0);
+  EXPECT_EQ(lammps.compute_vector("cowsome", WALL_CONTACT_COUNT), 3.0);
+  EXPECT_EQ(lammps.compute_vector("cowsome", CONTACT_COUNT), 10.0);
+  EXPECT_EQ(lammps.compute_vector("cow", Q), lammps.compute_vector("co", Q));
+}
+
+// The two counts of contacts (entries 14 and 15) are extensive, every other entry intensive.
+TEST(ComputeContactOrder, OnlyTheContactCountsAreExtensive) {
+  LammpsInstance lammps;
+  lattice(lammps, "hex", 1.98);
+  lammps.load_plugin();
+  lammps.command("compute co all contactorder/atom");
+  const LAMMPS_NS::Compute* compute = lammps.lmp()->modify->get_compute_by_id("co");
+  ASSERT_NE(compute, nullptr);
+  ASSERT_EQ(compute->size_vector, NENTRIES);
+  EXPECT_EQ(compute->extvector, -1);
+  for (int entry = 0; entry < NENTRIES; ++entry)
+    EXPECT_EQ(compute->extlist[entry], entry == CONTACT_COUNT || entry == WALL_CONTACT_COUNT ? 1 : 0)
+        << "entry " << entry + 1;
+}
+
+TEST(ComputeContactOrder, WallsThatAreNoWallContactsAreALammpsErrorNamingTheFix) {
+  auto setup = [](LammpsInstance& lammps) {
+    lattice(lammps, "hex", 1.98);
+    lammps.load_plugin();
+  };
+  {  // the keyword without IDs, or with one twice
+    LammpsInstance lammps;
+    setup(lammps);
+    EXPECT_NE(error_of(lammps, "compute c all contactorder/atom walls").find("walls"), std::string::npos);
+    EXPECT_NE(error_of(lammps, "compute c all contactorder/atom walls zmin 3").find("walls"), std::string::npos);
+    EXPECT_NE(error_of(lammps, "compute c all contactorder/atom walls w w").find("twice"), std::string::npos);
+  }
+  {  // no fix of that ID (at init: the compute itself may come before its fixes)
+    LammpsInstance lammps;
+    setup(lammps);
+    EXPECT_EQ(error_of(lammps, "compute c all contactorder/atom walls nowhere"), "");
+    const std::string message = error_of(lammps, "run 0");
+    EXPECT_NE(message.find("nowhere"), std::string::npos) << message;
+    EXPECT_NE(message.find("does not exist"), std::string::npos) << message;
+  }
+  {  // a fix of another style
+    LammpsInstance lammps;
+    setup(lammps);
+    lammps.commands({"fix move all nve/sphere", "compute c all contactorder/atom walls move"});
+    const std::string message = error_of(lammps, "run 0");
+    EXPECT_NE(message.find("fix move has style nve/sphere"), std::string::npos) << message;
+    EXPECT_NE(message.find("wall/gran"), std::string::npos) << message;
+  }
+  {  // a wall/gran fix without its contacts keyword
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    lammps.commands({"units lj", "dimension 2", "atom_style sphere", "boundary p f p", "comm_modify vel yes",
+                     "region box block 0 10 0 10 -0.5 0.5", "create_box 1 box", "create_atoms 1 single 5 0.9 0",
+                     "pair_style gran/hooke 1.0 NULL 0.5 NULL 0.0 0", "pair_coeff * *",
+                     "fix floor all wall/gran hooke 1.0 NULL 0.5 NULL 0.0 0 yplane 0 NULL",
+                     "compute c all contactorder/atom walls floor"});
+    const std::string message = error_of(lammps, "run 0");
+    EXPECT_NE(message.find("fix floor has no per-atom contacts"), std::string::npos) << message;
+    EXPECT_NE(message.find("'contacts' keyword"), std::string::npos) << message;
+  }
 }

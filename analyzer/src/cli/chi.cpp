@@ -60,11 +60,11 @@ int run_chi(const PetscSession& session, ChiCommand& command) {
   command.options.neighbors_in_reference = !command.current;
   std::vector<std::string> inputs;
   const Frame reference = [&] {
-    FrameStream reference_stream({command.reference}, ReadOptions{command.dimension});
+    FrameStream reference_stream({command.reference}, ReadOptions{command.dimension, {}});
     inputs = reference_stream.files();
     return require_frame(reference_stream, command.reference_step, "reference frame");
   }();
-  FrameStream stream(command.dumps, ReadOptions{command.dimension});
+  FrameStream stream(command.dumps, ReadOptions{command.dimension, {}});
   inputs.insert(inputs.end(), stream.files().begin(), stream.files().end());
   check_output_paths({command.output}, inputs);
   std::vector<ChiRow> rows;

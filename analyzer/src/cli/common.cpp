@@ -44,6 +44,65 @@ void check_species(const std::vector<int>& large, const std::vector<int>& small)
                        " is in both --large-types and --small-types; a type belongs to one species");
 }
 
+void add_contact_options(CLI::App& app, ContactOptions& options) {
+  app.add_option("--law", options.law,
+                 "contact law: hooke (f = kn delta, default), hertz (f = kn sqrt(R_eff delta) delta: pair "
+                 "gran/hertz/history kn, pair granular hertz k) or hertz/material (pair granular hertz/material E nu: "
+                 "kn = 4/3 E / (2 (1 - nu^2)))")
+      ->check(CLI::IsMember({"hooke", "hertz", "hertz/material"}));
+  options.kn_given = app.add_option("--kn", options.kn, "normal stiffness kn of hooke or hertz (default 1)")
+                         ->check(kPositive);
+  options.youngs_given =
+      app.add_option("--youngs-modulus", options.youngs_modulus, "hertz/material: Young's modulus E")->check(kPositive);
+  options.poisson_given = app.add_option("--poisson-ratio", options.poisson_ratio, "hertz/material: Poisson's ratio nu");
+  app.add_option("--wall", options.walls,
+                 "a flat wall at a box bound (xlo, xhi, ylo, yhi, zlo, zhi) or at AXIS=POSITION (e.g. z=0), along a "
+                 "non-periodic axis; repeatable");
+  app.add_option("--wall-fix", options.wall_fixes,
+                 "ID of a fix wall/gran[/region] ... contacts whose columns f_ID[1] f_ID[5] f_ID[6] f_ID[7] the dump "
+                 "holds: its wall contacts; repeatable");
+}
+
+ContactModel contact_model(const ContactOptions& options) {
+  ContactModel model;
+  const bool material = options.law == "hertz/material";
+  const bool kn_given = options.kn_given && options.kn_given->count() > 0;
+  const bool youngs_given = options.youngs_given && options.youngs_given->count() > 0;
+  const bool poisson_given = options.poisson_given && options.poisson_given->count() > 0;
+  if (material && kn_given)
+    throw UsageError("--law hertz/material takes --youngs-modulus and --poisson-ratio, not --kn");
+  if (material && !(youngs_given && poisson_given))
+    throw UsageError("--law hertz/material needs --youngs-modulus E and --poisson-ratio nu");
+  if (!material && (youngs_given || poisson_given))
+    throw UsageError("--youngs-modulus and --poisson-ratio apply to --law hertz/material only (the law is " +
+                     options.law + ")");
+  try {
+    model.law = material           ? core::ContactLaw::hertz_material(options.youngs_modulus, options.poisson_ratio)
+                : options.law == "hertz" ? core::ContactLaw::hertz(options.kn)
+                                         : core::ContactLaw::hooke(options.kn);
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(std::string(error.what()) + " (--law " + options.law + ")");
+  }
+  for (const std::string& wall : options.walls) model.walls.push_back(WallPlane::parse(wall));
+  model.wall_fixes = options.wall_fixes;
+  for (const std::string& fix : options.wall_fixes)
+    if (fix.empty() || fix.find_first_of(" \t[]") != std::string::npos)
+      throw UsageError("--wall-fix '" + fix + "' is not a LAMMPS fix ID");
+  return model;
+}
+
+nlohmann::json contact_model_json(const ContactOptions& options) {
+  const ContactModel model = contact_model(options);
+  nlohmann::json law = {{"name", options.law}, {"kn", model.law.normal_stiffness()}, {"exponent", model.law.exponent()}};
+  if (options.law == "hertz/material") {
+    law["youngs_modulus"] = options.youngs_modulus;
+    law["poisson_ratio"] = options.poisson_ratio;
+  }
+  nlohmann::json walls = nlohmann::json::array();
+  for (const WallPlane& wall : model.walls) walls.push_back(wall.text());
+  return {{"law", law}, {"walls", walls}, {"wall_fixes", options.wall_fixes}};
+}
+
 Frame require_frame(FrameStream& stream, long long step, const std::string& what) {
   Frame frame;
   if (!find_frame(stream, step, frame))
@@ -60,7 +119,7 @@ std::string flag_of(const std::string& option) {
       {"memory_limit", "--memory-limit"},
       {"minimum_contacts", "--zmin"},       {"omega_min", "--omega-min"},
       {"omega_range", "the DOS range (--omega-min, --omega-max)"},
-      {"stiffness", "--kn"},                {"target_omega", "--target-omega"},
+      {"target_omega", "--target-omega"},   {"wall", "--wall"},
       {"zero_tolerance", "--zero-tol"}};
   const auto found = spelled.find(option);
   return found != spelled.end() ? found->second : "--" + option;

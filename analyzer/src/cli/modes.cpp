@@ -32,6 +32,7 @@ struct ModesCommand {
   std::string distribute = "matrix";
   std::string export_matrix;
   int dimension = 0;
+  ContactOptions contacts;
   CLI::Option* nev_given = nullptr;
   CLI::Option* target_given = nullptr;
   ModesOptions options;
@@ -44,6 +45,7 @@ ModesOptions resolve_options(ModesCommand& command) {
   o.method = parse_modes_method(command.method);
   o.log_bins = !command.linear;
   o.matrix.stressed = !command.unstressed;
+  o.matrix.contacts = contact_model(command.contacts);
   o.matrix.remove_rattlers = !command.keep_rattlers;
   o.matrix.masses = command.masses == "dump"      ? DynamicalMatrixOptions::Masses::Dump
                     : command.masses == "density" ? DynamicalMatrixOptions::Masses::Density
@@ -138,7 +140,7 @@ nlohmann::json options_json(const ModesCommand& command, const ModesOptions& o, 
           {"alpha_estimator", command.alpha_estimator},
           {"alpha_window_in_omega_0", {o.alpha_lower, o.alpha_upper}},
           {"tolerance", o.settings.tolerance},
-          {"kn", o.matrix.stiffness},
+          {"contacts", contact_model_json(command.contacts)},
           {"stressed", o.matrix.stressed},
           {"rattlers_removed", o.matrix.remove_rattlers},
           {"masses", command.masses},
@@ -155,7 +157,7 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
       session.comm(), by_frames ? FrameDistribution::Mode::OneRankPerFrame : FrameDistribution::Mode::AllRanksPerFrame);
   const MPI_Comm solve_comm = by_frames ? PETSC_COMM_SELF : session.comm();
   const bool writer = by_frames || session.rank() == 0;
-  FrameStream stream(command.dumps, ReadOptions{command.dimension});
+  FrameStream stream(command.dumps, ReadOptions{command.dimension, o.matrix.contacts.columns()});
   check_output_paths({command.output + ".csv", command.output + ".json"}, stream.files());
   std::vector<FrameRecord> mine;
   auto selected = [&](const Frame& frame) {
@@ -234,7 +236,7 @@ Subcommand register_modes(CLI::App& parent) {
   sub->add_option("--omega-max", o.omega_max, "highest DOS edge (default sqrt(||D||_inf): above every mode)");
   sub->add_option("--zero-tol", o.zero_tolerance, "|lambda| <= tol ||D||_inf is a zero mode (default 1e-10)");
   sub->add_option("--alpha-window", command->alpha_window,
-                  "alpha's window in units of omega_0 = sqrt(k_n/m_L), snapped to the grid (default 0.02 1)")
+                  "alpha's window in units of omega_0 = sqrt(k/m_L) (k: k_n for hooke, the mean contact stiffness for hertz), snapped to the grid (default 0.02 1)")
       ->expected(2);
   sub->add_option("--alpha-estimator", command->alpha_estimator,
                   "bins (Poisson likelihood on the grid's bin counts, default), cumulative (log N against log omega "
@@ -246,7 +248,7 @@ Subcommand register_modes(CLI::App& parent) {
   sub->add_option("--max-it", o.settings.max_iterations, "eigensolver iteration limit (default SLEPc's)")
       ->check(kNonNegative);
   sub->add_flag("--vectors", command->vectors, "write eigenvectors per atom (the --nev modes nearest --target-omega)");
-  sub->add_option("--kn", o.matrix.stiffness, "normal stiffness k_n (default 1)")->check(kPositive);
+  add_contact_options(*sub, command->contacts);
   sub->add_flag("--unstressed", command->unstressed, "drop the (f/r)(I - nn) stress term");
   sub->add_flag("--keep-rattlers", command->keep_rattlers, "keep rattlers in the matrix (their zero modes included)");
   sub->add_option("--zmin", o.matrix.minimum_contacts, "rattlers have fewer contacts (default d + 1)")

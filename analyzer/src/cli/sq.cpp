@@ -59,9 +59,10 @@ std::string structure_factor_csv(const core::StructureFactor& s) {
 int run_sq(const PetscSession& session, const SqCommand& command) {
   check_species(command.large_types, command.small_types);
   const Stopwatch started;
-  FrameStream stream(command.dumps, ReadOptions{command.dimension});
+  FrameStream stream(command.dumps, ReadOptions{command.dimension, {}});
   check_output_paths({command.output, with_extension(command.output, ".json")}, stream.files());
   const Frame frame = require_frame(stream, command.step, "frame");
+  require_periodic(frame, "S(q) on the reciprocal lattice of the box");
   if (session.rank() != 0) return 0;
   // Defaults in units of the large radius, so that S(q) of a rescaled packing is the same
   // function of q r_L.

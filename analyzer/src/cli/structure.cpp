@@ -17,7 +17,9 @@ struct StructureCommand {
   std::vector<std::string> dumps;
   std::string output;
   std::string summary;
+  std::string per_atom;
   int dimension = 0;
+  ContactOptions contacts;
   bool quiet = false;
   StructureOptions options;
 };
@@ -32,20 +34,23 @@ void row_fields(StructureResult& row, Visit&& visit) {
   visit(row.phi);
   auto& s = row.summary;
   for (double* field : {&s.q, &s.q_ll, &s.q_ss, &s.q_ls, &s.q_sl, &s.z_mean, &s.z_large, &s.z_small, &s.n_large,
-                        &s.n_small, &s.rigid_large, &s.rigid_small, &s.z_rigid, &s.contacts})
+                        &s.n_small, &s.rigid_large, &s.rigid_small, &s.z_rigid, &s.contacts, &s.wall_contacts})
     visit(*field);
   visit(row.isostatic_excess);
   visit(row.pressure);
+  for (double& component : row.pressure_tensor) visit(component);
   visit(row.energy);
   visit(row.kinetic_energy);
 }
 
 int run_structure(const PetscSession& session, StructureCommand& command) {
   check_species(command.options.large_types, command.options.small_types);
+  command.options.contacts = contact_model(command.contacts);
   const Stopwatch started;
-  FrameStream stream(command.dumps, ReadOptions{command.dimension});
+  FrameStream stream(command.dumps, ReadOptions{command.dimension, command.options.contacts.columns()});
   const std::string summary_path = command.summary.empty() ? with_extension(command.output, ".json") : command.summary;
   check_output_paths({command.output, summary_path}, stream.files());
+  if (!command.per_atom.empty()) check_output_paths({command.per_atom + ".0.csv"}, stream.files());
   std::vector<StructureResult> rows;
   double analysis_seconds = 0.0;
   const FrameDistribution distribution(session.comm(), FrameDistribution::Mode::OneRankPerFrame);
@@ -55,7 +60,11 @@ int run_structure(const PetscSession& session, StructureCommand& command) {
       [&](std::size_t index, const Frame& frame) {
         const Stopwatch analysis;
         rows.resize(index + 1);
-        rows[index] = analyse_structure(frame, command.options);
+        StructurePerAtom per_atom;
+        rows[index] = analyse_structure(frame, command.options, command.per_atom.empty() ? nullptr : &per_atom);
+        if (!command.per_atom.empty())
+          write_file_atomically(command.per_atom + "." + std::to_string(frame.timestep) + ".csv",
+                                structure_per_atom_csv(frame, per_atom));
         analysis_seconds += analysis.seconds();
       },
       [&](std::size_t index, const Frame&) {
@@ -75,7 +84,7 @@ int run_structure(const PetscSession& session, StructureCommand& command) {
        {{"degree", command.options.degree},
         {"zmin", command.options.minimum_contacts},
         {"contact_skin", command.options.contact_skin},
-        {"kn", command.options.stiffness},
+        {"contacts", contact_model_json(command.contacts)},
         {"large_types", command.options.large_types},
         {"small_types", command.options.small_types},
         {"dim", command.dimension}}},
@@ -104,7 +113,9 @@ Subcommand register_structure(CLI::App& parent) {
       ->check(kNonNegative);
   app->add_option("--contact-skin", command->options.contact_skin, "extra distance counted as contact")
       ->check(kNonNegative);
-  app->add_option("--kn", command->options.stiffness, "normal stiffness k_n of f = k_n delta")->check(kPositive);
+  add_contact_options(*app, command->contacts);
+  app->add_option("--per-atom", command->per_atom,
+                  "also write per atom: PREFIX.<step>.csv (id, type, Z, Q, rattler, LAMMPS's stress/atom components)");
   add_species_options(*app, command->options.large_types, command->options.small_types);
   app->add_flag("--quiet", command->quiet, "no progress on stderr");
   return {app, [command](const PetscSession& session) { return run_structure(session, *command); }};

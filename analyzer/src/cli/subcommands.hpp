@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "jamvib/analyzer/contact_network.hpp"
 #include "jamvib/analyzer/frames.hpp"
 #include "jamvib/analyzer/petsc_session.hpp"
 
@@ -37,6 +38,19 @@ extern const CLI::Validator kNonNegative;
 // --dim, --large-types and --small-types, as every frame-reading subcommand has them.
 void add_dimension_option(CLI::App& app, int& dimension);
 void add_species_options(CLI::App& app, std::vector<int>& large_types, std::vector<int>& small_types);
+// The contact law and the walls (--law, --kn, --youngs-modulus, --poisson-ratio, --wall,
+// --wall-fix), as structure and modes take them: contact_model() checks them together.
+struct ContactOptions {
+  std::string law = "hooke";
+  double kn = 1.0, youngs_modulus = 0.0, poisson_ratio = 0.0;
+  std::vector<std::string> walls, wall_fixes;
+  CLI::Option *kn_given = nullptr, *youngs_given = nullptr, *poisson_given = nullptr;
+};
+void add_contact_options(CLI::App& app, ContactOptions& options);
+ContactModel contact_model(const ContactOptions& options);
+// The law with its parameters as given, and the walls, for a JSON summary.
+nlohmann::json contact_model_json(const ContactOptions& options);
+
 // A type in both species lists would count its atoms twice.
 void check_species(const std::vector<int>& large, const std::vector<int>& small);
 

@@ -26,6 +26,7 @@ struct Frame {
   std::vector<double> radii;
   std::vector<double> masses;  // empty unless the dump has a mass column
   std::vector<std::array<double, 3>> velocities;  // empty unless the dump has vx, vy
+  std::vector<std::vector<double>> columns;  // ReadOptions::columns, in that order
   int least_digits = 99;
 
   std::size_t size() const { return ids.size(); }
@@ -53,7 +54,12 @@ struct Frame {
 
 struct ReadOptions {
   int dimension = 0;         // 0: detect (2 when all z are equal), else 2 or 3
+  std::vector<std::string> columns;  // further per-atom columns every frame must have, by header name
 };
+
+// Refuses a frame whose box is not periodic along each of its d axes, for an analysis
+// (named in the message) defined only there.
+void require_periodic(const Frame& frame, const std::string& analysis);
 
 class FrameStream {
  public:

@@ -1,14 +1,17 @@
 #pragma once
 // [PGS]'s Fig. 1 quantities of one frame, from the same core kernels as the
 // plugin's compute contactorder/atom: contacts, rattlers, n_q, ⟨Z_q⟩, Q_L with species
-// partials, the isostatic excess, and the pressure and elastic energy of the contact law
-// (core/contact_law.hpp: [PGS]'s linear f = k_n δ).
+// partials, the isostatic excess, and the pressure tensor and elastic energy of the contact
+// law (core/contact_law.hpp, core/stress.hpp; [PGS]'s is the linear f = k_n δ). Walls
+// (contact_network.hpp) add their contacts to Z and the rattler peel.
 
 #include <cstddef>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "jamvib/analyzer/contact_network.hpp"
 #include "jamvib/analyzer/frames.hpp"
 #include "jamvib/core/contact_order.hpp"
 
@@ -18,7 +21,7 @@ struct StructureOptions {
   int degree = 6;
   int minimum_contacts = 0;          // rattler threshold; 0: d + 1
   double contact_skin = 0.0;
-  double stiffness = 1.0;            // k_n of f = k_n δ
+  ContactModel contacts;             // the law and the walls
   std::vector<int> large_types{1};
   std::vector<int> small_types{2};
 };
@@ -31,18 +34,27 @@ struct StructureResult {
   double phi = 0.0;
   core::ContactSummary summary;
   double isostatic_excess = 0.0;     // ⟨Z⟩ of the rigid network − 2d (frictionless isostaticity)
-  double pressure = 0.0;             // (1/(d V)) Σ_contacts f r  (f = k_n δ)
-  double energy = 0.0;               // elastic energy per particle (1/N) Σ_contacts U  (U = ½ k_n δ²)
+  double pressure = 0.0;             // tr P / d
+  // The contact pressure tensor P = (1/V) Σ_contacts f r n⊗n (core/stress.hpp) in LAMMPS's
+  // order xx yy zz xy xz yz (zz, xz, yz are 0 in 2d); particle contacts only, as LAMMPS's.
+  std::array<double, 6> pressure_tensor{};
+  double energy = 0.0;               // elastic energy per particle (1/N) Σ_contacts U, walls included
   // Kinetic energy per particle (1/N) Σ ½ m v², from the dump's velocities and masses
   // (NaN without them): KE/PE says how far a dynamic frame is from mechanical equilibrium
   // ([PGS] keeps it ~1e-4 near the transitions).
   double kinetic_energy = 0.0;
 };
 
-// Per-atom values in frame order, as the plugin compute's per-atom array.
+// Per-atom values in frame order, as the plugin compute's per-atom array; `stress` is
+// LAMMPS's compute stress/atom (pair part, stress × volume: −W_i of core/stress.hpp) in
+// its order xx yy zz xy xz yz.
 struct StructurePerAtom {
   std::vector<double> order, contacts, order_same, order_other, rattler;
+  std::vector<std::array<double, 6>> stress;
 };
+
+// The per-atom table of one frame: id, type, Z, Q_L, rattler and the stress/atom components.
+std::string structure_per_atom_csv(const Frame& frame, const StructurePerAtom& per_atom);
 
 StructureResult analyse_structure(const Frame& frame, const StructureOptions& options,
                                   StructurePerAtom* per_atom = nullptr);

@@ -96,7 +96,7 @@ struct ModesResult {
   std::int64_t negative_modes = 0;
   EigenSolution solution;              // empty for inertia
   DosHistogram dos;
-  double omega_0 = 0.0;                // √(k_n/m_L): the unit of the α grid
+  double omega_0 = 0.0;                // √(k̄/m_L): the unit of the α grid (k̄ = k_n for hooke)
   AlphaFit alpha;                      // over the window
   // The same estimator over the window shifted down and up by a factor 2 (to the grid):
   // how much α owes to where the window sits.

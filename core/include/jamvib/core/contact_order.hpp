@@ -31,12 +31,17 @@ int live_contacts(const ContactGraph<Dim>& graph, const std::vector<char>& rattl
 // minimum_contacts), which is unique: neither the order of removal nor the split of the
 // particles over MPI ranks changes it. With ghosts, repeat rounds — peel, then refresh
 // the ghosts' flags from their owners — until no rank flags anything.
+//
+// Contacts with fixed bodies (walls), `fixed[i]` for owned particle i (null: none), count
+// towards every round's live contacts and are never lost: a wall does not rattle.
 class RattlerPeeler {
  public:
   // First round: counts every owned particle's unflagged contacts, then peels.
   template <int Dim>
-  int operator()(const ContactGraph<Dim>& graph, std::vector<char>& rattler, int minimum_contacts) {
+  int operator()(const ContactGraph<Dim>& graph, std::vector<char>& rattler, int minimum_contacts,
+                 const std::vector<int>* fixed = nullptr) {
     const int owned = graph.owned_count();
+    fixed_ = fixed;
     live_.assign(static_cast<std::size_t>(owned), 0);
     boundary_.clear();
     queue_.clear();
@@ -46,7 +51,7 @@ class RattlerPeeler {
       bool touches_ghost = false;
       for (auto c = graph.begin(i); c != graph.end(i); ++c) touches_ghost |= c->neighbor >= owned;
       if (touches_ghost) boundary_.push_back(i);
-      if (!rattler[i]) live_[i] = live_contacts(graph, rattler, i);
+      if (!rattler[i]) live_[i] = live_contacts(graph, rattler, i) + fixed_count(i);
     }
     for (int i = 0; i < owned; ++i) flag_if_underconnected(i, rattler, minimum_contacts);
     return propagate(graph, rattler, minimum_contacts);
@@ -58,12 +63,13 @@ class RattlerPeeler {
   int resume(const ContactGraph<Dim>& graph, std::vector<char>& rattler, int minimum_contacts) {
     queue_.clear();
     for (int i : boundary_)
-      if (!rattler[i]) live_[i] = live_contacts(graph, rattler, i);
+      if (!rattler[i]) live_[i] = live_contacts(graph, rattler, i) + fixed_count(i);
     for (int i : boundary_) flag_if_underconnected(i, rattler, minimum_contacts);
     return propagate(graph, rattler, minimum_contacts);
   }
 
  private:
+  int fixed_count(int i) const { return fixed_ ? (*fixed_)[static_cast<std::size_t>(i)] : 0; }
   void flag_if_underconnected(int i, std::vector<char>& rattler, int minimum_contacts) {
     if (!rattler[i] && live_[i] < minimum_contacts) {
       rattler[i] = 1;
@@ -89,18 +95,21 @@ class RattlerPeeler {
 
   // Kept between calls: no allocation per invocation.
   std::vector<int> live_, queue_, boundary_;
+  const std::vector<int>* fixed_ = nullptr;
 };
 
 template <int Dim>
-int remove_rattlers(const ContactGraph<Dim>& graph, std::vector<char>& rattler, int minimum_contacts) {
-  return RattlerPeeler{}(graph, rattler, minimum_contacts);
+int remove_rattlers(const ContactGraph<Dim>& graph, std::vector<char>& rattler, int minimum_contacts,
+                    const std::vector<int>* fixed = nullptr) {
+  return RattlerPeeler{}(graph, rattler, minimum_contacts, fixed);
 }
 
 // Rattler flags of a graph whose neighbours are all owned (one process, no ghosts).
 template <int Dim>
-std::vector<char> rattler_mask(const ContactGraph<Dim>& graph, int minimum_contacts) {
+std::vector<char> rattler_mask(const ContactGraph<Dim>& graph, int minimum_contacts,
+                               const std::vector<int>* fixed = nullptr) {
   std::vector<char> rattler(static_cast<std::size_t>(graph.owned_count()), 0);
-  remove_rattlers(graph, rattler, minimum_contacts);
+  remove_rattlers(graph, rattler, minimum_contacts, fixed);
   return rattler;
 }
 
@@ -169,8 +178,11 @@ class ContactOrderKernel {
 };
 
 // Sums over particles that ranks add up (MPI_SUM over packed()) before summarize().
+//
+// Z counts contacts with fixed bodies (walls) as well: `wall_contacts` of a particle add to
+// its Z, to its species' Z, to "touching", and (for a non-rattler) to the rigid network's Z.
 struct ContactTotals {
-  static constexpr std::size_t kSize = 17;
+  static constexpr std::size_t kSize = 18;
   double particles = 0;                 // N
   std::array<double, 2> species{};      // N_L, N_S
   double q_all = 0;                     // Σ_j Q_j
@@ -181,29 +193,33 @@ struct ContactTotals {
   std::array<double, 2> touching{};     // N_q^c: particles of q with at least one contact
   std::array<double, 2> nonrattler{};   // non-rattlers of q
   double nonrattler_all = 0;            // non-rattlers of any species
-  double nonrattler_z = 0;              // Σ over non-rattlers of contacts with non-rattlers
+  double nonrattler_z = 0;              // Σ over non-rattlers of contacts with non-rattlers and walls
+  double walls = 0;                     // Σ_j contacts of j with walls
 
-  void add_particle(int species_of, const ParticleOrder& order, bool is_rattler, int nonrattler_contacts) {
+  void add_particle(int species_of, const ParticleOrder& order, bool is_rattler, int nonrattler_contacts,
+                    int wall_contacts = 0) {
+    const int contacts = order.contacts + wall_contacts;
     particles += 1;
     q_all += order.all;
-    z += order.contacts;
+    z += contacts;
+    walls += wall_contacts;
     if (!is_rattler) {
       nonrattler_all += 1;
-      nonrattler_z += nonrattler_contacts;
+      nonrattler_z += nonrattler_contacts + wall_contacts;
     }
     if (species_of < 0) return;
     species[species_of] += 1;
     q_same[species_of] += order.same;
     q_other[species_of] += order.other;
-    z_species[species_of] += order.contacts;
-    touching[species_of] += order.contacts > 0 ? 1 : 0;
+    z_species[species_of] += contacts;
+    touching[species_of] += contacts > 0 ? 1 : 0;
     nonrattler[species_of] += is_rattler ? 0 : 1;
   }
 
   std::array<double, kSize> packed() const {
     return {particles, species[0], species[1], q_all, q_same[0], q_same[1], q_other[0], q_other[1], z,
             z_species[0], z_species[1], touching[0], touching[1], nonrattler[0], nonrattler[1], nonrattler_all,
-            nonrattler_z};
+            nonrattler_z, walls};
   }
   static ContactTotals unpacked(const std::array<double, kSize>& v) {
     ContactTotals t;
@@ -218,6 +234,7 @@ struct ContactTotals {
     t.nonrattler = {v[13], v[14]};
     t.nonrattler_all = v[15];
     t.nonrattler_z = v[16];
+    t.walls = v[17];
     return t;
   }
 };
@@ -226,7 +243,7 @@ struct ContactTotals {
 // (Eqs. (4.1)–(4.3)); means and fractions by the size of their own set. An empty set
 // gives 0, never NaN.
 struct ContactSummary {
-  static constexpr std::size_t kSize = 14;
+  static constexpr std::size_t kSize = 15;
   double q = 0;            // Q = (1/N) Σ_j Q_j
   double q_ll = 0;         // (1/N) Σ_{j∈L} Q_j over L contacts
   double q_ss = 0;         // (1/N) Σ_{j∈S} Q_j over S contacts
@@ -240,11 +257,12 @@ struct ContactSummary {
   double rigid_large = 0;  // non-rattler fraction of L
   double rigid_small = 0;  // non-rattler fraction of S
   double z_rigid = 0;      // mean Z of the non-rattler network
-  double contacts = 0;     // number of contacts, each pair once
+  double contacts = 0;     // number of contacts, each pair once, walls included
+  double wall_contacts = 0;  // of which with walls
 
   std::array<double, kSize> as_array() const {
     return {q, q_ll, q_ss, q_ls, q_sl, z_mean, z_large, z_small, n_large, n_small, rigid_large, rigid_small, z_rigid,
-            contacts};
+            contacts, wall_contacts};
   }
 };
 
@@ -264,7 +282,8 @@ inline ContactSummary summarize(const ContactTotals& t) {
   s.rigid_large = ratio(t.nonrattler[kLarge], t.species[kLarge]);
   s.rigid_small = ratio(t.nonrattler[kSmall], t.species[kSmall]);
   s.z_rigid = ratio(t.nonrattler_z, t.nonrattler_all);
-  s.contacts = 0.5 * t.z;
+  s.contacts = 0.5 * (t.z - t.walls) + t.walls;  // a pair is counted from both sides, a wall contact once
+  s.wall_contacts = t.walls;
   return s;
 }
 

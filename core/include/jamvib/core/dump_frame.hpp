@@ -2,8 +2,9 @@
 // One frame of a LAMMPS text dump (`dump custom` / `dump atom`), parsed from a stream the
 // caller opened: timestep, box, and per-atom id and position, the columns found by name
 // in the ITEM: ATOMS header (x y z, scaled xs ys zs, or unwrapped xu yu zu), and type,
-// radius (or diameter), mass and velocity (vx vy [vz]) where present. Errors name
-// the line and what was expected there.
+// radius (or diameter), mass and velocity (vx vy [vz]) where present, and any further
+// columns the caller names (e.g. a fix's per-atom values, f_ID[k]). Errors name the line
+// and what was expected there.
 
 #include <array>
 #include <cerrno>
@@ -17,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace jamvib::core {
@@ -45,12 +47,16 @@ struct DumpFrame {
   std::vector<double> radii;           // from radius, or diameter / 2; empty without either
   std::vector<double> masses;          // empty without a mass column
   std::vector<std::array<double, 3>> velocities;  // empty without vx and vy columns
+  std::vector<std::vector<double>> requested;     // the requested columns, in request order
   int least_digits = 99;               // fewest significant digits seen in a coordinate
 };
 
 class DumpFrameReader {
  public:
-  explicit DumpFrameReader(std::istream& in) : in_(in) {}
+  // `requested`: further columns to read by their header names (finite numbers); a frame
+  // without one of them is an error.
+  explicit DumpFrameReader(std::istream& in, std::vector<std::string> requested = {})
+      : in_(in), requested_(std::move(requested)) {}
 
   // Reads the next frame; false at a clean end of the stream.
   bool next(DumpFrame& frame) {
@@ -123,6 +129,12 @@ class DumpFrameReader {
     int velocity[3];
     for (int d = 0; d < 3; ++d) velocity[d] = find(columns, {std::string("v") + "xyz"[d]});
     const bool has_velocity = velocity[0] >= 0 && velocity[1] >= 0;
+    std::vector<int> requested(requested_.size());
+    for (std::size_t r = 0; r < requested_.size(); ++r) {
+      requested[r] = find(columns, {requested_[r]});
+      if (requested[r] < 0) throw DumpFormatError(line_, "no '" + requested_[r] + "' column in the ATOMS header");
+    }
+    frame.requested.assign(requested_.size(), {});
     // Sized as rows arrive: the count in the header is not trusted with an allocation.
     frame.ids.clear();
     frame.positions.clear();
@@ -178,8 +190,14 @@ class DumpFrameReader {
             throw DumpFormatError(line_, "non-finite velocity");
           frame.velocities.push_back(v);
         }
+        for (std::size_t r = 0; r < requested.size(); ++r) {
+          frame.requested[r].push_back(whole<double>(fields[requested[r]]));
+          if (!std::isfinite(frame.requested[r].back()))
+            throw DumpFormatError(line_, "non-finite value in column '" + requested_[r] + "'");
+        }
       } catch (const std::logic_error&) {
-        throw DumpFormatError(line_, "expected numbers in the id, type, coordinate, radius, mass and velocity columns");
+        throw DumpFormatError(line_, "expected numbers in the id, type, coordinate, radius, mass, velocity and "
+                                     "requested columns");
       }
     }
     return true;
@@ -258,6 +276,7 @@ class DumpFrameReader {
   }
 
   std::istream& in_;
+  std::vector<std::string> requested_;
   long line_ = 0;
 };
 
