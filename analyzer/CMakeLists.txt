@@ -18,7 +18,10 @@ add_library(jamvib_analyzer
   src/kpm.cpp
   src/nonaffine.cpp
   src/output.cpp
+  src/per_atom_dump.cpp
+  src/states.cpp
   src/structure.cpp
+  src/summary.cpp
   src/modes_methods.cpp
   src/modes_work.cpp
   src/vibrations.cpp
@@ -40,7 +43,9 @@ add_executable(jamvib
   src/cli/jamming.cpp
   src/cli/modes.cpp
   src/cli/sq.cpp
+  src/cli/states.cpp
   src/cli/structure.cpp
+  src/cli/summary.cpp
 )
 target_link_libraries(jamvib PRIVATE jamvib::analyzer CLI11::CLI11)
 install(TARGETS jamvib RUNTIME DESTINATION bin)

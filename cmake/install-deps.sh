@@ -2,7 +2,8 @@
 # Installs everything jamvib needs on Debian bookworm: the toolchain, Open MPI, PETSc,
 # SLEPc, Eigen, OpenBLAS (selected as the system BLAS/LAPACK), GoogleTest, the analyzer's
 # libraries, the plotting stack, GNU time (the benchmarks' peak memory), clang with libFuzzer
-# (the dump-parser fuzz target), and then the host LAMMPS (cmake/build-lammps.sh).
+# (the dump-parser fuzz target), chromium (the end-to-end test opens the results page in it,
+# headless), and then the host LAMMPS (cmake/build-lammps.sh).
 # Idempotent and quiet when everything is already present. Run as root (or with sudo).
 set -euo pipefail
 
@@ -19,6 +20,7 @@ packages=(
   python3-numpy python3-scipy python3-matplotlib
   time
   clang libclang-rt-14-dev
+  chromium
 )
 
 [ -r /etc/os-release ] || die "cannot read /etc/os-release; this installer targets Debian bookworm"

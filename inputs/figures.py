@@ -13,6 +13,7 @@ import json
 import math
 import os
 import sys
+import textwrap
 
 import matplotlib
 
@@ -43,8 +44,44 @@ def present(results):
     return systems
 
 
+def fit_titles(fig):
+    """Wraps every panel title onto as many lines as it needs to stay within its panel's
+    width (a title wider than its panel runs into the next one or off the figure)."""
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        title = ax.title
+        text = title.get_text()
+        if not text or not ax.get_visible():
+            continue
+        width = ax.get_window_extent(renderer).width
+        lines = text.split("\n")
+        limit = max(len(line) for line in lines)
+        while title.get_window_extent(renderer).width > width and limit > 12:
+            limit -= 4
+            title.set_text("\n".join(textwrap.fill(line, limit) for line in lines))
+
+
+def titles_overflowing(fig):
+    renderer = fig.canvas.get_renderer()
+    figure_box = fig.bbox
+    bad = []
+    for ax in fig.axes:
+        if not ax.title.get_text() or not ax.get_visible():
+            continue
+        box = ax.title.get_window_extent(renderer)
+        if box.width > ax.get_window_extent(renderer).width * 1.02 or box.x0 < figure_box.x0 or box.x1 > figure_box.x1 \
+                or box.y1 > figure_box.y1:
+            bad.append(ax.title.get_text())
+    return bad
+
+
 def save(fig, results, name):
     fig.tight_layout()
+    fit_titles(fig)
+    fig.tight_layout()
+    overflowing = titles_overflowing(fig)
+    if overflowing:
+        sys.exit(f"figures: {name}: titles wider than their panels: {overflowing}")
     fig.savefig(os.path.join(results, name), dpi=110)
     plt.close(fig)
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # jamvib's main job: [PGS]'s compression–decompression protocol
 # (inputs/protocol.lmp) in the host LAMMPS with jamvibplugin.so, for the monodisperse and
-# the bidisperse system, then every analysis and the figures, into RESULTS (results/).
+# the bidisperse system, then every analysis and the figures, into RESULTS (results/), with
+# one page to look at them all: RESULTS/index.html.
 #
 #   inputs/main.sh [--system bidisperse|monodisperse|both] [--paper] [--n N]
 #                  [--realisations R] [--phi0 X] [--phi-max X] [--rate X] [--gamma G]
@@ -45,7 +46,7 @@ while [ $# -gt 0 ]; do
     --out) out=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
@@ -85,7 +86,7 @@ flock -n 9 || die "another main.sh is running in $out (lock $out/.lock); wait fo
 # The LAMMPS inputs and the figures script as they are now: LAMMPS re-reads its input at
 # every `jump SELF`, so an edit during a run would otherwise change the run midway.
 mkdir -p "$out/.inputs"
-for f in protocol.lmp quench.lmp figures.py; do
+for f in protocol.lmp quench.lmp figures.py results_page.py; do
   cp "$here/$f" "$out/.inputs/$f.partial" && mv "$out/.inputs/$f.partial" "$out/.inputs/$f"
 done
 inputs="$out/.inputs"
@@ -148,38 +149,11 @@ run_system() {
   # The three states of Figs. 3 and 5 must be jammed: on each branch the least dense frame
   # at or above the density whose rattler-free network is rigid (only the d translations
   # are zero modes) and has an alpha.
-  "$py" - "$dir/structure.csv" "$dir/modes.csv" "$dir/jamming.json" "$dir/states.json" <<'PY' || die "choosing the three states failed"
-import csv, json, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
-modes = {r["step"]: r for r in csv.DictReader(open(sys.argv[2]))}
-jam = json.load(open(sys.argv[3]))
-def rigid(step):
-    m = modes.get(step)
-    return m is not None and int(m["dofs"]) > 0 and int(m["zero_modes"]) == 2 and m["alpha"] != ""
-densest = max(rows, key=lambda r: float(r["phi"]))
-chosen = {"phi_max": densest["step"]}
-why = {"phi_max": "the densest frame (phi %.4f)" % float(densest["phi"])}
-for key, branch in (("phi_J", "compression"), ("phi_uJ", "decompression")):
-    phi = jam[key]["phi"]
-    if phi is None:
-        sys.exit("main.sh: no %s was found on the %s branch" % (key, branch))
-    pool = sorted((r for r in rows if r["branch"] == branch and float(r["phi"]) >= phi), key=lambda r: float(r["phi"]))
-    jammed = [r for r in pool if rigid(r["step"])]
-    if not jammed:
-        sys.exit("main.sh: no %s frame at or above %s = %.4f has a rigid network with modes" % (branch, key, phi))
-    pick = jammed[0]
-    chosen[key] = pick["step"]
-    skipped = pool.index(pick)
-    why[key] = ("the least dense %s frame with phi >= %s = %.4f whose network is rigid (2 zero modes after rattler "
-                "removal, alpha fitted): phi %.4f, %d denser-side frame(s) before it skipped as floppy or without modes"
-                % (branch, key, phi, float(pick["phi"]), skipped))
-json.dump({**chosen, "reasons": why}, open(sys.argv[4], "w"), indent=2)
-for key in ("phi_J", "phi_max", "phi_uJ"):
-    print("main.sh: state %s: step %s, %s" % (key, chosen[key], why[key]), file=sys.stderr)
-PY
-  local densest states=() steps=()
-  densest=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1]))['phi_max'])" "$dir/states.json")
-  mapfile -t states < <("$py" -c "import json,sys; d=json.load(open(sys.argv[1])); print('\n'.join(d[k] for k in ('phi_J','phi_max','phi_uJ')))" "$dir/states.json")
+  local states_text densest states=() steps=()
+  states_text=$("$jamvib" states "$dir/structure.csv" "$dir/modes.csv" --jamming "$dir/jamming.json" \
+    -o "$dir/states.json" --print-steps) || die "choosing the three states failed"
+  mapfile -t states <<< "$states_text"  # phi_J, phi_max, phi_uJ
+  densest=${states[1]}
   for s in "${states[@]}"; do steps+=(--step "$s"); done
   say "4/$stages" "$label: X_q against the phi_max frame; modes at omega = 0.05 at the three states"
   "$jamvib" chi "$dumps" --reference "$dir/cycle.$densest.dump" -o "$dir/chi.csv" || die "jamvib chi failed"
@@ -213,70 +187,13 @@ say "6/$stages" "figures (fig1_structure, fig3_dos, fig4_alpha, fig5_modes, figS
 "$py" "$inputs/figures.py" "$out" || die "figures failed"
 say "7/$stages" "summary"
 "$jamvib" info > "$out/stack.json.partial" && mv "$out/stack.json.partial" "$out/stack.json"
-"$py" - "$out" "$n" "$realisations" "$total_md" "$total_analysis" "${systems[@]}" <<'PY' || die "summary failed"
-import csv, glob, json, math, os, re, statistics, sys
-out, n, realisations, md, analysis = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
-summary = {"N": n, "realisations": realisations, "seconds": {"md": md, "analysis": analysis}, "systems": {}}
-for name in sys.argv[6:]:
-    dirs = [os.path.join(out, name)] + sorted(glob.glob(os.path.join(out, name, "realisation*")))
-    runs = []
-    for d in dirs:
-        jam = json.load(open(os.path.join(d, "jamming.json")))
-        alpha = json.load(open(os.path.join(d, "alpha.json")))
-        phi_max = max(float(line.split(",")[2]) for line in open(os.path.join(d, "structure.csv")).readlines()[1:])
-        rows = list(csv.DictReader(open(os.path.join(d, "structure.csv"))))
-        modes = {r["step"]: r for r in csv.DictReader(open(os.path.join(d, "modes.csv")))}
-        def near(key, branch, column, table):
-            # Median over the frames 0.002 <= phi - phi_x <= 0.01 above the branch's density.
-            phi = jam[key]["phi"]
-            values = [float(table[r["step"]][column]) for r in rows
-                      if phi is not None and r["branch"] == branch and 0.002 <= float(r["phi"]) - phi <= 0.01
-                      and r["step"] in table and table[r["step"]][column] != ""]
-            return statistics.median(values) if values else None
-        by_step = {r["step"]: r for r in rows}
-        densest = max(rows, key=lambda r: float(r["phi"]))["step"]
-        extra = {"ke_pe_near_phi_J": near("phi_J", "compression", "ke_pe", by_step),
-                 "ke_pe_near_phi_uJ": near("phi_uJ", "decompression", "ke_pe", by_step),
-                 "alpha_near_phi_J": near("phi_J", "compression", "alpha", modes),
-                 "alpha_near_phi_uJ": near("phi_uJ", "decompression", "alpha", modes),
-                 "alpha_at_phi_max": float(modes[densest]["alpha"]) if modes[densest]["alpha"] else None,
-                 "nu_range": alpha.get("nu_range")}
-        quenched = os.path.join(d, "quenched")
-        if os.path.exists(os.path.join(quenched, "alpha.json")):
-            qjam = json.load(open(os.path.join(quenched, "jamming.json")))
-            qalpha = json.load(open(os.path.join(quenched, "alpha.json")))
-            qmodes = list(csv.DictReader(open(os.path.join(quenched, "modes.csv"))))
-            extra["quenched"] = {"phi_J": qjam["phi_J"]["phi"], "phi_uJ": qjam["phi_uJ"]["phi"],
-                                 "nu_compression": qalpha["compression"].get("nu"),
-                                 "nu_decompression": qalpha["decompression"].get("nu"),
-                                 "rigid_frames_with_negative_modes": sum(
-                                     1 for r in qmodes if int(r["dofs"]) > 0 and int(r["zero_modes"]) == 2
-                                     and int(r["negative_modes"]) > 0)}
-        runs.append({"folder": os.path.relpath(d, out), **extra, "phi_J": jam["phi_J"]["phi"], "phi_J_error": jam["phi_J"]["uncertainty"],
-                     "phi_uJ": jam["phi_uJ"]["phi"], "phi_uJ_error": jam["phi_uJ"]["uncertainty"], "phi_max_frame": phi_max,
-                     "phi_J_half_rise": jam["phi_J"].get("half_rise_phi"), "phi_uJ_half_rise": jam["phi_uJ"].get("half_rise_phi"),
-                     "nu_compression": alpha["compression"].get("nu"), "nu_compression_error": alpha["compression"].get("nu_error"),
-                     "nu_decompression": alpha["decompression"].get("nu"),
-                     "nu_decompression_error": alpha["decompression"].get("nu_error")})
-    entry = {"realisations": runs}
-    for key in ("phi_J", "phi_uJ", "nu_compression", "nu_decompression", "phi_J_half_rise", "phi_uJ_half_rise",
-                "ke_pe_near_phi_J", "ke_pe_near_phi_uJ", "alpha_near_phi_J", "alpha_near_phi_uJ", "alpha_at_phi_max"):
-        values = [r[key] for r in runs if r[key] is not None]
-        if values:
-            entry[key] = {"mean": statistics.mean(values),
-                          "spread": statistics.stdev(values) if len(values) > 1 else runs[0].get(key + "_error", 0.0)}
-    summary["systems"][name] = entry
-with open(os.path.join(out, "summary.json.partial"), "w") as f:
-    json.dump(summary, f, indent=2)
-os.replace(os.path.join(out, "summary.json.partial"), os.path.join(out, "summary.json"))
-for name, entry in summary["systems"].items():
-    def show(key):
-        e = entry.get(key)
-        return f"{e['mean']:.4g} +- {e['spread']:.2g}" if e else "n/a"
-    print(f"main.sh: {name}: phi_J {show('phi_J')}, phi_uJ {show('phi_uJ')}, nu {show('nu_compression')} / "
-          f"{show('nu_decompression')}; alpha near phi_J {show('alpha_near_phi_J')}, at phi_max {show('alpha_at_phi_max')}; "
-          f"KE/PE near phi_J {show('ke_pe_near_phi_J')}, near phi_uJ {show('ke_pe_near_phi_uJ')}", file=sys.stderr)
-PY
-echo "main.sh: done: $out (MD $total_md s, analysis $total_analysis s)" >&2
+system_dirs=()
+for name in "${systems[@]}"; do system_dirs+=("$out/$name"); done
+"$jamvib" summary "${system_dirs[@]}" --realisations "$realisations" --n "$n" --md-seconds "$total_md" \
+  --analysis-seconds "$total_analysis" -o "$out/summary.json" || die "summary failed"
+"$py" "$inputs/results_page.py" "$out" "system=$system" "N=$n" "realisations=$realisations" "phi0=$phi0" \
+  "phi_max=$phi_max" "rate=$rate" "gamma=$gamma" "quench=$quench" "extra LAMMPS variables=${extra[*]:-none}" \
+  || die "the results page failed"
+echo "main.sh: done: $out/index.html (MD $total_md s, analysis $total_analysis s)" >&2
 exit
 }

@@ -39,7 +39,7 @@ gtest_discover_tests(test_core PROPERTIES LABELS core)
 
 if(JAMVIB_BUILD_ANALYZER)
   add_executable(test_analyzer_serial analyzer/test_stack.cpp analyzer/test_command_line.cpp analyzer/test_jamming.cpp
-                                      analyzer/test_alpha_law.cpp)
+                                      analyzer/test_alpha_law.cpp analyzer/test_states.cpp)
   target_link_libraries(test_analyzer_serial PRIVATE jamvib::analyzer GTest::gtest_main)
   gtest_discover_tests(test_analyzer_serial PROPERTIES LABELS analyzer)
 
@@ -60,6 +60,13 @@ if(JAMVIB_BUILD_ANALYZER)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_frames_over_ranks.sh ${LAMMPS_BINARY}
                      $<TARGET_FILE:jamvib> ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.frames_over_ranks PROPERTIES PROCESSORS 2 LABELS "analyzer;mpi")
+
+    # Per-atom results as LAMMPS dumps (structure, chi, modes --dump): read back by LAMMPS
+    # (rerun) and by jamvib bit for bit, the same on 1 and 2 ranks, refused paths.
+    add_test(NAME analyzer.per_atom_dump
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_per_atom_dump.sh ${LAMMPS_BINARY}
+                     $<TARGET_FILE:jamvib> ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
+    set_tests_properties(analyzer.per_atom_dump PROPERTIES PROCESSORS 2 LABELS "analyzer;mpi")
 
     # Dynamical matrix, pressure tensor, stress/atom and Z against LAMMPS's own for every
     # contact law, with fix wall/gran walls (LAMMPS through its library API).
@@ -106,6 +113,12 @@ if(JAMVIB_BUILD_ANALYZER)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_dynmat_vs_lammps.sh ${LAMMPS_BINARY} $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/dynmat_lammps.lmp)
     set_tests_properties(analyzer.dynmat_vs_lammps PROPERTIES FIXTURES_REQUIRED packings LABELS analyzer)
+    # Every table loads in numpy (no empty field: undefined is nan), its JSON gives the unit of
+    # every column, and progress goes to a file only with --progress, without \r.
+    add_test(NAME analyzer.tables_load
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_tables_load.sh $<TARGET_FILE:jamvib>
+                     ${_packings}/jammed.dump ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
+    set_tests_properties(analyzer.tables_load PROPERTIES FIXTURES_REQUIRED packings PROCESSORS 2 LABELS "analyzer;mpi")
   endif()
 endif()
 

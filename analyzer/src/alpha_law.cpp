@@ -155,6 +155,15 @@ AlphaBranches fit_alpha_branches(const std::string& modes_csv, double phi_jammin
   return fit_alpha_branches(read_modes_table(modes_csv), phi_jamming, phi_unjamming, law, column);
 }
 
+TableColumns alpha_branch_columns() {
+  return {{"step", "LAMMPS timestep"},
+          {"phi", "1 (packing fraction)"},
+          {"branch", "text: compression or decompression"},
+          {"dphi", "1 (φ − φ_J on compression, φ − φ_uJ on decompression)"},
+          {"alpha", "1 (exponent of g(ω) ~ ω^α)"},
+          {"alpha_error", "1 (0 when the modes table gives none)"}};
+}
+
 AlphaBranches fit_alpha_branches(const CsvTable& table, double phi_jamming, double phi_unjamming, AlphaLaw law,
                                  const std::string& column) {
   const std::string error_column = column + "_error";
@@ -180,9 +189,9 @@ AlphaBranches fit_alpha_branches(const CsvTable& table, double phi_jamming, doub
   const std::size_t densest =
       std::max_element(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.phi < b.phi; }) - rows.begin();
   AlphaBranches out;
-  out.csv = "step,phi,branch,dphi,alpha,alpha_error\n";
+  const TableColumns columns = alpha_branch_columns();
+  out.csv = csv_header(columns);
   std::vector<double> x[2], y[2], s[2];
-  char text[256];
   for (std::size_t k = 0; k < rows.size(); ++k) {
     if (!rows[k].valid) continue;
     const int branch = k <= densest ? 0 : 1;
@@ -190,9 +199,8 @@ AlphaBranches fit_alpha_branches(const CsvTable& table, double phi_jamming, doub
     x[branch].push_back(dphi);
     y[branch].push_back(rows[k].alpha);
     s[branch].push_back(rows[k].error);
-    std::snprintf(text, sizeof text, "%s,%.17g,%s,%.17g,%.17g,%.17g\n", rows[k].step.c_str(), rows[k].phi,
-                  branch == 0 ? "compression" : "decompression", dphi, rows[k].alpha, rows[k].error);
-    out.csv += text;
+    out.csv += csv_row(columns, {rows[k].step, csv_number(rows[k].phi), branch == 0 ? "compression" : "decompression",
+                                 csv_number(dphi), csv_number(rows[k].alpha), csv_number(rows[k].error)});
   }
   out.compression = fit_alpha_law(x[0], y[0], s[0], law);
   out.decompression = fit_alpha_law(x[1], y[1], s[1], law);

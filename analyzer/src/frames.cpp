@@ -180,7 +180,9 @@ bool FrameStream::next(Frame& frame) {
   for (int d = 0; d < 3; ++d) {
     frame.box.lo[d] = raw.lo[d];
     frame.box.length[d] = raw.hi[d] - raw.lo[d];
+    frame.box_hi[d] = raw.hi[d];
     frame.box.periodic[d] = raw.periodic[d];
+    frame.boundary[d] = raw.boundary[d];
   }
   int dimension = options_.dimension;
   if (dimension == 0) {

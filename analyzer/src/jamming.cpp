@@ -204,17 +204,6 @@ BranchDensity pressure_onset(const std::vector<double>& phi, const std::vector<d
   return density;
 }
 
-namespace {
-// A density or fraction of a `jamvib structure` row: always a finite number there.
-double finite(const CsvTable& table, std::size_t row, const std::string& column) {
-  const double value = table.number(row, column);
-  if (!std::isfinite(value))
-    throw InputError(table.path, table.lines[row], "'" + column + "' must be a finite number, found '" +
-                                                        table.at(row, column) + "'");
-  return value;
-}
-}  // namespace
-
 JammingReport jamming_from_table(const std::string& csv_path, const std::string& on, double bin_width) {
   if (on != "rigid" && on != "contact" && on != "pressure")
     throw OptionError("on", "the fraction to detect on", "must be 'rigid', 'contact' or 'pressure', got '" + on + "'");
@@ -229,8 +218,9 @@ JammingReport jamming_from_table(const std::string& csv_path, const std::string&
   std::vector<std::array<std::vector<double>, 2>> values(required.size() - 1);
   for (std::size_t row = 0; row < table.rows.size(); ++row) {
     const int branch = table.at(row, "branch") == "compression" ? 0 : 1;
-    values[0][branch].push_back(finite(table, row, "phi"));
-    for (std::size_t c = 0; c < columns.size(); ++c) values[c + 1][branch].push_back(finite(table, row, columns[c]));
+    // A density or fraction of a `jamvib structure` row: always a finite number there.
+    values[0][branch].push_back(table.finite(row, "phi"));
+    for (std::size_t c = 0; c < columns.size(); ++c) values[c + 1][branch].push_back(table.finite(row, columns[c]));
   }
   JammingReport report;
   report.on = on;

@@ -25,11 +25,13 @@ bool petsc_options_files_readable(const std::vector<std::string>& petsc) {
 // One line for an error. A library option out of range is said with the command line's
 // flag; agreed errors and errors of the input or the options arise on every rank alike
 // (every rank reads every frame): said once, by rank 0. Anything else is said where it arose.
+bool arises_everywhere(const std::exception& error) {
+  return dynamic_cast<const jamvib::CollectiveError*>(&error) || dynamic_cast<const jamvib::InputError*>(&error) ||
+         dynamic_cast<const jamvib::UsageError*>(&error);
+}
+
 void report(const std::exception& error, int rank) {
-  const bool everywhere = dynamic_cast<const jamvib::CollectiveError*>(&error) ||
-                          dynamic_cast<const jamvib::InputError*>(&error) ||
-                          dynamic_cast<const jamvib::UsageError*>(&error);
-  if (rank != 0 && everywhere) return;
+  if (rank != 0 && arises_everywhere(error)) return;
   const auto* option = dynamic_cast<const jamvib::OptionError*>(&error);
   const auto* agreed = dynamic_cast<const jamvib::CollectiveError*>(&error);
   if (option)
@@ -54,7 +56,7 @@ int main(int argc, char** argv) {
   const std::vector<jamvib::cli::Subcommand> subcommands{
       jamvib::cli::register_info(app), jamvib::cli::register_structure(app), jamvib::cli::register_chi(app),
       jamvib::cli::register_sq(app),   jamvib::cli::register_modes(app),     jamvib::cli::register_alpha(app),
-      jamvib::cli::register_jamming(app)};
+      jamvib::cli::register_jamming(app), jamvib::cli::register_states(app), jamvib::cli::register_summary(app)};
 
   std::vector<std::string> own_args(split.own.rbegin(), split.own.rend() - 1);
   try {
@@ -74,8 +76,19 @@ int main(int argc, char** argv) {
   try {
     jamvib::PetscSession session(&petsc_argc, &petsc_argv_data);
     rank = session.rank();
-    for (const auto& subcommand : subcommands)
-      if (subcommand.app->parsed()) return subcommand.run(session);
+    try {
+      for (const auto& subcommand : subcommands)
+        if (subcommand.app->parsed()) return subcommand.run(session);
+    } catch (const std::exception& error) {
+      // An error every rank has is said by rank 0 before any rank exits: a rank leaving
+      // first with status 1 makes mpiexec kill the others, rank 0's line unwritten.
+      report(error, rank);
+      if (arises_everywhere(error)) {
+        std::cerr.flush();
+        MPI_Barrier(session.comm());
+      }
+      return 1;
+    }
   } catch (const std::exception& error) {
     report(error, rank);
     return 1;

@@ -105,7 +105,7 @@ std::string with_extension(const std::string& path, const std::string& extension
 
 double CsvTable::number(std::size_t row, const std::string& name) const {
   const std::string& field = at(row, name);
-  if (field.empty()) return std::nan("");
+  if (field.empty() || field == "nan") return std::nan("");
   std::size_t used = 0;
   double value = 0.0;
   try {
@@ -115,6 +115,23 @@ double CsvTable::number(std::size_t row, const std::string& name) const {
   }
   if (used != field.size()) throw InputError(path, lines[row], "expected a number in column '" + name + "', found '" + field + "'");
   return value;
+}
+
+double CsvTable::finite(std::size_t row, const std::string& name) const {
+  const double value = number(row, name);
+  if (!std::isfinite(value))
+    throw InputError(path, lines[row], "'" + name + "' must be a finite number, found '" + at(row, name) + "'");
+  return value;
+}
+
+nlohmann::json read_json(const std::string& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open " + what);
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError(path, 0, "not JSON (expected " + what + "): " + error.what());
+  }
 }
 
 CsvTable read_csv(const std::string& path, const std::vector<std::string>& required, const std::string& what) {
@@ -144,6 +161,34 @@ CsvTable read_csv(const std::string& path, const std::vector<std::string>& requi
     table.lines.push_back(number);
   }
   return table;
+}
+
+std::string csv_header(const TableColumns& columns) {
+  std::string header;
+  for (const TableColumn& column : columns) header += (header.empty() ? "" : ",") + column.name;
+  return header + "\n";
+}
+
+nlohmann::json csv_units(const TableColumns& columns) {
+  nlohmann::json units = nlohmann::json::object();
+  for (const TableColumn& column : columns) units[column.name] = column.unit;
+  return units;
+}
+
+std::string csv_row(const TableColumns& columns, const std::vector<std::string>& fields) {
+  if (fields.size() != columns.size())
+    throw std::logic_error("a table row of " + std::to_string(fields.size()) + " fields under a header of " +
+                           std::to_string(columns.size()) + " columns");
+  std::string row;
+  for (std::size_t k = 0; k < fields.size(); ++k) row += (k ? "," : "") + fields[k];
+  return row + "\n";
+}
+
+std::string csv_number(double value) {
+  if (std::isnan(value)) return "nan";  // printf writes "-nan" for a NaN with its sign bit set
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
 }
 
 }  // namespace jamvib

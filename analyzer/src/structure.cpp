@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/output.hpp"
 #include "jamvib/core/species.hpp"
 #include "jamvib/core/stress.hpp"
 
@@ -15,18 +16,9 @@ namespace jamvib {
 
 namespace {
 
-// Full precision; NaN prints as "nan".
-std::string number_text(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", value);
-  return text;
-}
-std::string optional_number(double value) {  // empty when undefined (NaN)
-  return std::isnan(value) ? std::string() : number_text(value);
-}
-// Empty when undefined: no velocities, or no elastic energy to compare with.
-std::string ratio_text(double kinetic, double elastic) {
-  return std::isfinite(kinetic) && elastic > 0.0 ? optional_number(kinetic / elastic) : std::string();
+// nan when undefined: no velocities, or no elastic energy to compare with.
+double kinetic_over_elastic(double kinetic, double elastic) {
+  return std::isfinite(kinetic) && elastic > 0.0 ? kinetic / elastic : std::nan("");
 }
 
 // LAMMPS's order of symmetric tensor components: xx yy zz xy xz yz.
@@ -80,7 +72,11 @@ StructureResult analyse(const Frame& frame, const StructureOptions& options, Str
   result.particles = frame.size();
   result.phi = frame.packing_fraction();
   result.summary = core::summarize(totals);
-  result.isostatic_excess = result.summary.z_rigid - 2.0 * Dim;
+  // Isostatic: as many constraints as degrees of freedom, N_pairs + N_walls = d N. A pair
+  // is two particles' contact and a wall contact one's, so ⟨Z⟩ = (2 N_pairs + N_walls)/N
+  // needs the wall contacts once more: ⟨Z⟩ + N_walls/N = 2d.
+  const double rigid_walls = totals.nonrattler_all > 0 ? totals.nonrattler_walls / totals.nonrattler_all : 0.0;
+  result.isostatic_excess = result.summary.z_rigid + rigid_walls - 2.0 * Dim;
   const double volume = frame.box_of_dimension<Dim>().measure();
   result.pressure_tensor = lammps_components<Dim>(virial, 1.0 / volume);
   result.pressure = virial.trace() / (Dim * volume);
@@ -113,50 +109,114 @@ static std::vector<int> tensor_components(int dimension) {
 }
 static const char* const kComponentNames[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
 
+TableColumns structure_columns(int dimension) {
+  const std::string per_particle = "contacts per particle";
+  TableColumns columns{{"step", "LAMMPS timestep"},
+                       {"time", "LAMMPS time (the dump's TIME header; undefined without it)"},
+                       {"phi", "1 (packing fraction)"},
+                       {"phi_hat", "1 (φ − φ_max on compression, φ_max − φ on decompression)"},
+                       {"branch", "text: compression or decompression"},
+                       {"n_L", "1 (fraction of the species' particles with a contact)"},
+                       {"n_S", "1 (fraction of the species' particles with a contact)"},
+                       {"Z", per_particle},
+                       {"Z_L", per_particle},
+                       {"Z_S", per_particle},
+                       {"rigid_L", "1 (fraction of the species' particles that are not rattlers)"},
+                       {"rigid_S", "1 (fraction of the species' particles that are not rattlers)"},
+                       {"Z_rigid", "contacts per non-rattler particle"},
+                       {"Z_minus_Ziso", per_particle},
+                       {"Q6", "1"},
+                       {"Q6_LL", "1"},
+                       {"Q6_SS", "1"},
+                       {"Q6_LS", "1"},
+                       {"Q6_SL", "1"},
+                       {"contacts", "count"},
+                       {"wall_contacts", "count"},
+                       {"pressure", "pressure (LAMMPS units)"}};
+  for (int c : tensor_components(dimension))
+    columns.push_back({std::string("p") + kComponentNames[c], "pressure (LAMMPS units)"});
+  columns.push_back({"energy", "LAMMPS energy per particle (elastic)"});
+  columns.push_back({"kinetic_energy", "LAMMPS energy per particle (undefined without velocities and masses)"});
+  columns.push_back({"ke_pe", "1 (kinetic over elastic energy)"});
+  return columns;
+}
+
 std::string structure_csv(const std::vector<StructureResult>& rows) {
-  const std::vector<int> components = tensor_components(rows.empty() ? 2 : rows.front().dimension);
-  std::string csv =
-      "step,time,phi,phi_hat,branch,n_L,n_S,Z,Z_L,Z_S,rigid_L,rigid_S,Z_rigid,Z_minus_Ziso,Q6,Q6_LL,Q6_SS,Q6_LS,Q6_SL,"
-      "contacts,wall_contacts,pressure,";
-  for (int c : components) csv += std::string("p") + kComponentNames[c] + ",";
-  csv += "energy,kinetic_energy,ke_pe\n";
+  const int dimension = rows.empty() ? 2 : rows.front().dimension;
+  const TableColumns columns = structure_columns(dimension);
+  std::string csv = csv_header(columns);
   std::size_t densest = 0;
   for (std::size_t k = 0; k < rows.size(); ++k)
     if (rows[k].phi > rows[densest].phi) densest = k;
   const double phi_max = rows.empty() ? 0.0 : rows[densest].phi;
-  char line[1024];
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const StructureResult& r = rows[k];
     const bool compression = k <= densest;
     const core::ContactSummary& s = r.summary;
-    std::snprintf(line, sizeof line,
-                  "%lld,%s,%.17g,%.17g,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
-                  "%.17g,%.17g,%.17g,%.17g,",
-                  static_cast<long long>(r.timestep), optional_number(r.time).c_str(), r.phi, compression ? r.phi - phi_max : phi_max - r.phi,
-                  compression ? "compression" : "decompression", s.n_large, s.n_small, s.z_mean, s.z_large, s.z_small,
-                  s.rigid_large, s.rigid_small, s.z_rigid, r.isostatic_excess, s.q, s.q_ll, s.q_ss, s.q_ls, s.q_sl,
-                  s.contacts, s.wall_contacts, r.pressure);
-    csv += line;
-    for (int c : components) csv += number_text(r.pressure_tensor[c]) + ",";
-    std::snprintf(line, sizeof line, "%.17g,%s,%s\n", r.energy, optional_number(r.kinetic_energy).c_str(),
-                  ratio_text(r.kinetic_energy, r.energy).c_str());
-    csv += line;
+    std::vector<std::string> fields{std::to_string(static_cast<long long>(r.timestep)), csv_number(r.time),
+                                    csv_number(r.phi), csv_number(compression ? r.phi - phi_max : phi_max - r.phi),
+                                    compression ? "compression" : "decompression"};
+    for (double value : {s.n_large, s.n_small, s.z_mean, s.z_large, s.z_small, s.rigid_large, s.rigid_small, s.z_rigid,
+                         r.isostatic_excess, s.q, s.q_ll, s.q_ss, s.q_ls, s.q_sl, s.contacts, s.wall_contacts, r.pressure})
+      fields.push_back(csv_number(value));
+    for (int c : tensor_components(dimension)) fields.push_back(csv_number(r.pressure_tensor[c]));
+    for (double value : {r.energy, r.kinetic_energy, kinetic_over_elastic(r.kinetic_energy, r.energy)})
+      fields.push_back(csv_number(value));
+    csv += csv_row(columns, fields);
   }
   return csv;
 }
 
+TableColumns structure_dump_layout(int dimension, int degree) {
+  const std::string order = "Q" + std::to_string(degree);
+  TableColumns columns{{"Coordination", "contacts (walls included)"},
+                       {"rattler", "flag: 1 for a rattler, else 0"},
+                       {order, "1"},
+                       {order + "_same", "1 (over the contacts with the particle's own species)"},
+                       {order + "_other", "1 (over the contacts with the other species)"}};
+  for (int c : tensor_components(dimension))
+    columns.push_back({"c_stress[" + std::to_string(c + 1) + "]",
+                       std::string("pressure*volume (LAMMPS's compute stress/atom units), ") + kComponentNames[c]});
+  return columns;
+}
+
+std::vector<DumpColumn> structure_dump_columns(const Frame& frame, const StructurePerAtom& per_atom, int degree) {
+  const TableColumns layout = structure_dump_layout(frame.dimension, degree);
+  std::vector<DumpColumn> columns{{layout[0].name, per_atom.contacts},
+                                  {layout[1].name, per_atom.rattler},
+                                  {layout[2].name, per_atom.order},
+                                  {layout[3].name, per_atom.order_same},
+                                  {layout[4].name, per_atom.order_other}};
+  std::size_t next = columns.size();
+  for (int c : tensor_components(frame.dimension)) {
+    DumpColumn column{layout[next++].name, {}};
+    column.values.reserve(per_atom.stress.size());
+    for (const auto& stress : per_atom.stress) column.values.push_back(stress[c]);
+    columns.push_back(std::move(column));
+  }
+  return columns;
+}
+
+TableColumns structure_per_atom_columns(int dimension) {
+  TableColumns columns{{"id", "LAMMPS atom ID"},
+                       {"type", "LAMMPS atom type"},
+                       {"Z", "contacts (walls included)"},
+                       {"Q", "1"},
+                       {"rattler", "flag: 1 for a rattler, else 0"}};
+  for (int c : tensor_components(dimension))
+    columns.push_back({std::string("s") + kComponentNames[c], "pressure × volume (LAMMPS's compute stress/atom units)"});
+  return columns;
+}
+
 std::string structure_per_atom_csv(const Frame& frame, const StructurePerAtom& per_atom) {
-  const std::vector<int> components = tensor_components(frame.dimension);
-  std::string table = "id,type,Z,Q,rattler";
-  for (int c : components) table += std::string(",s") + kComponentNames[c];
-  table += "\n";
-  char line[256];
+  const TableColumns columns = structure_per_atom_columns(frame.dimension);
+  std::string table = csv_header(columns);
   for (std::size_t i = 0; i < frame.size(); ++i) {
-    std::snprintf(line, sizeof line, "%lld,%d,%.17g,%.17g,%.17g", static_cast<long long>(frame.ids[i]), frame.types[i],
-                  per_atom.contacts[i], per_atom.order[i], per_atom.rattler[i]);
-    table += line;
-    for (int c : components) table += "," + number_text(per_atom.stress[i][c]);
-    table += "\n";
+    std::vector<std::string> fields{std::to_string(static_cast<long long>(frame.ids[i])), std::to_string(frame.types[i]),
+                                    csv_number(per_atom.contacts[i]), csv_number(per_atom.order[i]),
+                                    csv_number(per_atom.rattler[i])};
+    for (int c : tensor_components(frame.dimension)) fields.push_back(csv_number(per_atom.stress[i][c]));
+    table += csv_row(columns, fields);
   }
   return table;
 }

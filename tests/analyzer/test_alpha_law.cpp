@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "jamvib/analyzer/alpha_law.hpp"
@@ -86,7 +87,8 @@ TEST(AlphaLaw, BranchesFromAModesTable) {
       const double dphi = phis[k] - (compression ? 0.83 : 0.84);
       out << k << "," << phis[k] << "," << 1.5 * std::pow(dphi, compression ? 0.5 : 0.7) << ",0.01,x\n";
     }
-    out << "99,0.80,,,x\n";  // no α below jamming
+    out << "99,0.80,,,x\n";        // no α below jamming, as older tables say it
+    out << "98,0.79,nan,nan,x\n";  // and as jamvib writes it
   }
   const jamvib::AlphaBranches b = jamvib::fit_alpha_branches(path, 0.83, 0.84, jamvib::AlphaLaw::Power);
   ASSERT_TRUE(b.compression.valid);
@@ -132,18 +134,20 @@ TEST(AlphaLaw, SensitivityCoversWindowsAndDensities) {
 }
 
 // The tables jamvib reads back: a missing column, a short row or a word where a number
-// belongs is an InputError naming the file and line; an empty field is NaN.
+// belongs is an InputError naming the file and line; "nan" (how jamvib writes an undefined
+// value) and an empty field (how older versions did) are NaN.
 TEST(CsvTable, BadTablesAreClearErrors) {
   const char* path = "csv_table_test.csv";
   auto write = [&](const char* text) {
     std::ofstream out(path);
     out << text;
   };
-  write("step,phi,alpha\n1,0.8,\n2,0.9,0.5\n");
+  write("step,phi,alpha\n1,0.8,\n2,0.9,0.5\n3,0.95,nan\n");
   const jamvib::CsvTable table = jamvib::read_csv(path, {"phi", "alpha"}, "a test table");
-  ASSERT_EQ(table.rows.size(), 2u);
+  ASSERT_EQ(table.rows.size(), 3u);
   EXPECT_TRUE(std::isnan(table.number(0, "alpha")));
   EXPECT_EQ(table.number(1, "alpha"), 0.5);
+  EXPECT_TRUE(std::isnan(table.number(2, "alpha")));
   write("step,phi\n1,0.8\n");
   EXPECT_THROW(jamvib::read_csv(path, {"phi", "alpha"}, "a test table"), jamvib::InputError);
   write("step,phi,alpha\n1,0.8\n");
@@ -157,4 +161,19 @@ TEST(CsvTable, BadTablesAreClearErrors) {
   const jamvib::CsvTable bad = jamvib::read_csv(path, {"phi"}, "a test table");
   EXPECT_THROW(bad.number(0, "phi"), jamvib::InputError);
   std::remove(path);
+}
+
+// A table's header and the units in its JSON come from one list of columns; rows have as
+// many fields; an undefined value is "nan" whatever its sign bit, never an empty field.
+TEST(CsvTable, ColumnsGiveHeaderUnitsAndRows) {
+  const jamvib::TableColumns columns{{"phi", "1"}, {"pressure", "pressure (LAMMPS units)"}};
+  EXPECT_EQ(jamvib::csv_header(columns), "phi,pressure\n");
+  const nlohmann::json units = jamvib::csv_units(columns);
+  EXPECT_EQ(units.size(), 2u);
+  EXPECT_EQ(units.at("pressure"), "pressure (LAMMPS units)");
+  EXPECT_EQ(jamvib::csv_row(columns, {"0.5", jamvib::csv_number(std::nan(""))}), "0.5,nan\n");
+  EXPECT_THROW(jamvib::csv_row(columns, {"0.5"}), std::logic_error);
+  EXPECT_EQ(jamvib::csv_number(-std::nan("")), "nan");
+  EXPECT_EQ(jamvib::csv_number(0.1), "0.10000000000000001");
+  EXPECT_EQ(jamvib::csv_number(HUGE_VAL), "inf");
 }

@@ -266,6 +266,23 @@ TEST_P(ContactLawVersusLammps, MatrixStressAndContactsEqualLammps) {
     EXPECT_GT(last, first) << "PETSc gives rank " << rank() << " no rows";
   }
   const std::vector<double> D = gather_dense(matrix.matrix(), dofs);
+  // The same walls as planes at the box bounds (--wall ylo [yhi]) give the same matrix: the
+  // separations differ from the fix's wall points only by the rounding of x − dx.
+  {
+    const std::string axis(1, dim == 2 ? 'y' : 'z');
+    jamvib::DynamicalMatrixOptions planes = matrix_options;
+    planes.contacts.wall_fixes.clear();
+    planes.contacts.walls.push_back(jamvib::WallPlane::parse(axis + "lo"));
+    if (c.ceiling) planes.contacts.walls.push_back(jamvib::WallPlane::parse(axis + "hi"));
+    const std::vector<double> from_planes =
+        gather_dense(jamvib::DynamicalMatrix(PETSC_COMM_WORLD, frame, planes).matrix(), dofs);
+    double largest = 0.0, difference = 0.0;
+    for (std::size_t e = 0; e < D.size(); ++e) {
+      largest = std::max(largest, std::fabs(D[e]));
+      difference = std::max(difference, std::fabs(D[e] - from_planes[e]));
+    }
+    EXPECT_LE(difference, 1e-12 * largest) << "walls as planes against the fix's contacts";
+  }
   jamvib::StructureOptions structure_options;
   structure_options.contacts = model;
   jamvib::StructurePerAtom per_atom;

@@ -11,8 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "jamvib/analyzer/contact_network.hpp"
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/frames.hpp"
+#include "jamvib/core/hessian.hpp"
 #include "jamvib/analyzer/nonaffine.hpp"
 #include "jamvib/analyzer/structure.hpp"
 
@@ -277,6 +279,12 @@ const char* kOnTheFloor =
     "ITEM: ATOMS id type x y radius f_floor[1] f_floor[5] f_floor[6] f_floor[7]\n"
     "1 1 2 0.45 0.5 1 2 0 0\n2 1 2.95 0.45 0.5 1 2.95 0 0\n3 1 2.475 1.3 0.5 0 0 0 0\n";
 
+jamvib::ContactModel plane_at(const std::string& wall) {
+  jamvib::ContactModel model;
+  model.walls.push_back(jamvib::WallPlane::parse(wall));
+  return model;
+}
+
 jamvib::Frame only_frame(const std::string& path, const jamvib::ContactModel& model) {
   jamvib::FrameStream stream({path}, jamvib::ReadOptions{0, model.columns()});
   jamvib::Frame frame;
@@ -313,6 +321,10 @@ TEST(WalledFrame, FloorContactsCountInZFromAPlaneAndFromAWallFix) {
     const jamvib::StructureResult rigid = jamvib::analyse_structure(frame, options, &per_atom);
     EXPECT_EQ(per_atom.rattler, (std::vector<double>{0, 0, 0}));
     EXPECT_DOUBLE_EQ(rigid.summary.z_rigid, 8.0 / 3.0);
+    // 5 constraints (3 pairs, 2 floor contacts) on 6 degrees of freedom, one of them the
+    // free x translation: isostatic, and Z − Z_iso = 8/3 + 2/3 − 4 = −2/3 is −2f/N with f = 1
+    // free translation, the O(1/N) left out as in a periodic box.
+    EXPECT_NEAR(rigid.isostatic_excess, -2.0 / 3.0, 1e-15);
   }
   // Without walls the floor contacts are not there.
   const jamvib::StructureResult bare = jamvib::analyse_structure(only_frame(path, {}), jamvib::StructureOptions{});
@@ -340,4 +352,41 @@ TEST(WalledFrame, BadWallInputIsRefusedWithItsReason) {
   EXPECT_NE(error_reading_with(floor, across).find("periodic axis"), std::string::npos);
   for (const char* wrong : {"wlo", "x", "x=", "x=1e999", "ymid", "z=1 "})
     EXPECT_THROW(jamvib::WallPlane::parse(wrong), jamvib::OptionError) << wrong;
+  // The same plane twice; a box bound that is shrink-wrapped; a centre on the plane; a
+  // wall fix whose contact normal is not along an axis.
+  jamvib::ContactModel twice;
+  twice.walls = {jamvib::WallPlane::parse("ylo"), jamvib::WallPlane::parse("y=0")};
+  const std::string again = bad_dump("twice.dump", kOnTheFloor);
+  EXPECT_NE(error_reading_with(again, twice).find("given twice"), std::string::npos);
+  text = kOnTheFloor;
+  const std::string shrink = bad_dump("shrink.dump", text.replace(text.find("pp ff pp"), 8, "pp sm pp"));
+  EXPECT_NE(error_reading_with(shrink, plane_at("ylo")).find("shrink-wrapped"), std::string::npos);
+  const std::string centre = bad_dump("centre.dump", kOnTheFloor);
+  EXPECT_NE(error_reading_with(centre, plane_at("y=0.45")).find("lies on the wall"), std::string::npos);
+  text = kOnTheFloor;
+  const std::string tilted = bad_dump("tilted.dump", text.replace(text.find("1 2 0 0\n2"), 7, "1 2.1 0 0"));
+  EXPECT_NE(error_reading_with(tilted, fix).find("not a plane normal to an axis"), std::string::npos);
+}
+
+// A dump with unwrapped coordinates (xu: atom 1 one box length to the right) and the wall
+// point LAMMPS computed from the wrapped one: the floor contact's normal is exactly
+// vertical, so the floor pins y only and x stays a free translation.
+TEST(WalledFrame, WallFixNormalsStayOnTheirAxisWithUnwrappedCoordinates) {
+  std::string text = kOnTheFloor;
+  text.replace(text.find("id type x y"), 11, "id type xu y");
+  text.replace(text.find("1 1 2 0.45"), 10, "1 1 12.000000000000002 0.45");
+  const std::string path = bad_dump("unwrapped.dump", text);
+  jamvib::ContactModel fix;
+  fix.wall_fixes.push_back("floor");
+  const jamvib::Frame frame = only_frame(path, fix);
+  const jamvib::ContactNetwork<2> network = jamvib::contact_network<2>(frame, fix, 0.0);
+  ASSERT_EQ(network.walls.contact_count(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(network.walls.begin(i)->normal[0], 0.0) << i;
+    EXPECT_EQ(network.walls.begin(i)->normal[1], -1.0) << i;
+  }
+  const auto free = jamvib::core::free_translations(&network.walls, jamvib::core::ContactLaw::hooke(1.0), frame.radii, {});
+  EXPECT_TRUE(free[0]);
+  EXPECT_FALSE(free[1]);
+  std::remove(path.c_str());
 }

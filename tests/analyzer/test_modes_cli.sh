@@ -60,8 +60,9 @@ for name in a[0]:
     if name.startswith("seconds"):
         continue
     try:
-        x = [float(r[name]) if r[name] else 0.0 for r in a]
-        y = [float(r[name]) if r[name] else 0.0 for r in b]
+        # an undefined value (nan) in both tables is the same value
+        x = [float(r[name]) if r[name] not in ("", "nan") else 0.0 for r in a]
+        y = [float(r[name]) if r[name] not in ("", "nan") else 0.0 for r in b]
     except ValueError:
         assert [r[name] for r in a] == [r[name] for r in b], name
         continue

@@ -37,6 +37,27 @@ for name, s in (("tiny", 1e-6), ("huge", 1e6)):
     write(name, [(lo * s, hi * s) for lo, hi in box[:2]] + [box[2]], [(t, x * s, y * s, r * s) for t, x, y, r in atoms])
 PY
 
+# A table: every field present and finite, except nan (jamvib's undefined value) in the
+# columns a value can be undefined in by definition: no TIME header or velocities in these
+# dumps, no eigenvectors for a residual, no mode or no fit for alpha and its window.
+undefined_columns="time kinetic_energy ke_pe relative_residual omega_lowest alpha alpha_error alpha_lower alpha_upper"
+undefined_columns+=" alpha_down alpha_down_error alpha_up alpha_up_error"
+undefined_only_where_allowed() {
+  awk -F, -v allowed="$undefined_columns" '
+    BEGIN { n = split(allowed, names, " "); for (k = 1; k <= n; k++) ok[names[k]] = 1 }
+    NR == 1 { columns = NF; for (k = 1; k <= NF; k++) header[k] = $k; next }
+    {
+      if (NF != columns) { print FILENAME ":" NR ": " NF " fields under " columns " columns"; bad = 1 }
+      for (k = 1; k <= NF; k++)
+        if ($k == "") { print FILENAME ":" NR ": empty " header[k]; bad = 1 }
+        else if (tolower($k) ~ /^-?(nan|inf)/ && !($k == "nan" && (header[k] in ok))) {
+          print FILENAME ":" NR ": " header[k] " = " $k; bad = 1
+        }
+    }
+    END { exit bad }' "$1" | head -3
+  return "${PIPESTATUS[0]}"
+}
+
 # run NAME LABEL SUBCOMMAND ARGS...: outputs under $work/out/NAME.LABEL*; stderr kept.
 run() {
   local name=$1 label=$2 sub=$3
@@ -55,7 +76,12 @@ run() {
   fi
   for f in "$out"*; do
     [[ $f == *.stderr ]] && continue
-    grep -qiE '(^|[,: ])-?(nan|inf)' "$f" && fail "$name $sub: non-finite value in $f"
+    if [[ $f == *.json ]]; then
+      grep -qiE '(^|[,: ])-?(nan|inf)' "$f" && fail "$name $sub: non-finite value in $f"
+    else
+      local bad
+      bad=$(undefined_only_where_allowed "$f") || fail "$name $sub: $bad"
+    fi
   done
   echo "$name $sub: ok"
 }

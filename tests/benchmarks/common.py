@@ -32,8 +32,9 @@ def eigenvalues(path):
 
 
 def number(text):
-    """A CSV field as a float; jamvib leaves a non-finite value empty."""
-    return float(text) if text else float("nan")
+    """A CSV field as a float; jamvib writes an undefined value as nan (versions before
+    it left the field empty)."""
+    return float(text) if text not in ("", "nan") else float("nan")
 
 
 def append_point(sweep, columns, values):

@@ -37,6 +37,8 @@ bash "$main" --build "$build" --out "$work/results" --system bidisperse --n 200 
 import csv, json, sys
 import matplotlib.image
 results = sys.argv[1]
+def defined(field):  # jamvib writes an undefined value as nan
+    return field not in ("", "nan")
 d = f"{results}/bidisperse"
 rows = list(csv.DictReader(open(f"{d}/structure.csv")))
 phi = [float(r["phi"]) for r in rows]
@@ -56,7 +58,7 @@ for branch, density in (("compression", phi_j), ("decompression", phi_uj)):
     assert above and min(above) > 0.9, (branch, above[:5])
     # Quasi-static: [PGS]'s KE/PE ~ 1e-4 near the transition (median over the frames
     # 0.002-0.01 above it), within a factor 10.
-    ratios = sorted(float(r["ke_pe"]) for r in part if r["ke_pe"] and 0.002 <= float(r["phi"]) - density <= 0.01)
+    ratios = sorted(float(r["ke_pe"]) for r in part if defined(r["ke_pe"]) and 0.002 <= float(r["phi"]) - density <= 0.01)
     assert ratios, (branch, "no frame near the transition has a KE/PE")
     median = ratios[len(ratios) // 2]
     assert 1e-5 <= median <= 1e-3, (branch, median)
@@ -68,7 +70,7 @@ assert int(top["zero_modes"]) == 2, top
 import glob
 for key in ("phi_J", "phi_max", "phi_uJ"):
     row = modes[states[key]]
-    assert int(row["dofs"]) > 0 and int(row["zero_modes"]) == 2 and row["alpha"], (key, row)
+    assert int(row["dofs"]) > 0 and int(row["zero_modes"]) == 2 and defined(row["alpha"]), (key, row)
     vectors = list(csv.DictReader(open(f"{d}/modes_w005.{states[key]}.modes.csv")))
     assert any(float(v["omega"]) > 1e-6 for v in vectors), (key, "no vibrating mode near 0.05")
     assert key in states["reasons"], states
@@ -91,9 +93,9 @@ assert alpha["nu_range"]["compression"][0] <= alpha["compression"]["nu"] <= alph
 # phi_J the rigid network may be too small for a fit); their mean lies below alpha at phi_max.
 order = [r["step"] for r in rows]
 densest = order.index(states["phi_max"])
-near_rows = sorted((modes[s] for s in order[:densest] if modes[s]["alpha"] and float(modes[s]["phi"]) > phi_j),
+near_rows = sorted((modes[s] for s in order[:densest] if defined(modes[s]["alpha"]) and float(modes[s]["phi"]) > phi_j),
                    key=lambda r: float(r["phi"]))[:5]
-assert len(near_rows) >= 3 and top["alpha"], (len(near_rows), top["alpha"])
+assert len(near_rows) >= 3 and defined(top["alpha"]), (len(near_rows), top["alpha"])
 near_alpha = sum(float(r["alpha"]) for r in near_rows) / len(near_rows)
 assert float(top["alpha"]) > near_alpha, (top["alpha"], near_alpha)
 for png in ("fig1_structure", "fig3_dos", "fig4_alpha", "fig5_modes", "figS_sq"):
@@ -108,6 +110,8 @@ assert summary["systems"]["bidisperse"]["phi_J"]["mean"] == phi_j
 print("main job: phi_J %.4f, phi_uJ %.4f, alpha %.2f near phi_J, %.2f at phi_max" %
       (phi_j, phi_uj, near_alpha, float(top["alpha"])))
 PY
+# The results page: every figure shown and no broken link in headless chromium.
+/usr/bin/python3 "$root/tests/e2e/check_results_page.py" "$work/results" || fail "the results page"
 # A rerun with nothing changed skips every stage.
 bash "$main" --build "$build" --out "$work/results" --system bidisperse --n 200 --quench 2> "$work/log2"
 grep -q "protocol up to date, skipped" "$work/log2" || fail "the rerun repeated the MD"

@@ -44,13 +44,13 @@ LAMMPS
 pour "$work/frictional" 0.5
 pour "$work/frictionless" 0.0
 f="$work/frictional"
-"$jamvib" structure "$f/pour.dump" -o "$f/walls.csv" "${walls[@]}" --per-atom "$f/atoms" --quiet
+"$jamvib" structure "$f/pour.dump" -o "$f/walls.csv" "${walls[@]}" --dump "$f/atoms.dump" --quiet
 "$jamvib" structure "$f/pour.dump" -o "$f/bare.csv" --law hertz --kn 4000 --quiet
 for ranks in 1 2; do
   "$mpiexec" -n "$ranks" "${mpi_flags[@]}" "$jamvib" modes "$f/pour.dump" -o "$f/modes.np$ranks" "${walls[@]}" --quiet
 done
 g="$work/frictionless"
-"$jamvib" structure "$g/pour.dump" -o "$g/walls.csv" "${walls[@]}" --per-atom "$g/atoms" --quiet
+"$jamvib" structure "$g/pour.dump" -o "$g/walls.csv" "${walls[@]}" --dump "$g/atoms.dump" --quiet
 
 /usr/bin/python3 - "$f" "$g" <<'PY'
 import csv, json, sys
@@ -65,8 +65,8 @@ def rows(path):
     return list(csv.DictReader(open(path)))
 # 1. Z with walls, rattlers, the spectrum on 1 and 2 ranks.
 dump = atoms(f"{frictional}/pour.dump")
-ours = {int(r["id"]): r for r in rows(f"{frictional}/atoms.25000.csv")}
-mismatched = sum(float(ours[i]["Z"]) != a["c_stock"] + a["f_xwalls[1]"] + a["f_ywalls[1]"] for i, a in dump.items())
+ours = atoms(f"{frictional}/atoms.dump")  # jamvib structure --dump: Z is its Coordination column
+mismatched = sum(ours[i]["Coordination"] != a["c_stock"] + a["f_xwalls[1]"] + a["f_ywalls[1]"] for i, a in dump.items())
 on_walls = sum(a["f_xwalls[1]"] + a["f_ywalls[1]"] for a in dump.values())
 walled, bare = rows(f"{frictional}/walls.csv")[0], rows(f"{frictional}/bare.csv")[0]
 print(f"pour: {len(dump)} discs, {on_walls:.0f} wall contacts; Z = contact/atom + wall flags: {mismatched} mismatches; "
@@ -91,10 +91,10 @@ if not values or spread > 1e-10:
     failures.append("eigenvalues differ between rank counts")
 # 2. Stress and pressure of the frictionless pour at rest against LAMMPS.
 dump = atoms(f"{frictionless}/pour.dump")
-ours = {int(r["id"]): r for r in rows(f"{frictionless}/atoms.25000.csv")}
-pairs = (("sxx", "c_sa[1]"), ("syy", "c_sa[2]"), ("sxy", "c_sa[4]"))
+ours = atoms(f"{frictionless}/atoms.dump")
+pairs = (("c_stress[1]", "c_sa[1]"), ("c_stress[2]", "c_sa[2]"), ("c_stress[4]", "c_sa[4]"))
 scale = max(abs(a[c]) for a in dump.values() for _, c in pairs)
-worst = max(abs(float(ours[i][k]) - a[c]) for i, a in dump.items() for k, c in pairs) / scale
+worst = max(abs(ours[i][k] - a[c]) for i, a in dump.items() for k, c in pairs) / scale
 lammps = [float(v) for v in open(f"{frictionless}/pressure.txt").read().split()]
 table = rows(f"{frictionless}/walls.csv")[0]
 mine = [float(table[k]) for k in ("pxx", "pyy", "pxy")]

@@ -108,7 +108,8 @@ int run_alpha(const PetscSession& session, const AlphaCommand& command) {
                               {"compression", law_json(fits.compression)},
                               {"decompression", law_json(fits.decompression)},
                               {"nu_range", nu_range(sensitivity)},
-                              {"sensitivity", rows}};
+                              {"sensitivity", rows},
+                              {"units", csv_units(alpha_branch_columns())}};
   write_file_atomically(with_extension(command.output, ".csv"), fits.csv);
   write_file_atomically(command.output, out.dump(2) + "\n");
   std::cout << out.dump(2) << '\n';

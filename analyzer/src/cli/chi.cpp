@@ -7,6 +7,8 @@
 #include "jamvib/analyzer/frames_over_ranks.hpp"
 #include "jamvib/analyzer/nonaffine.hpp"
 #include "jamvib/analyzer/output.hpp"
+#include "jamvib/analyzer/per_atom_dump.hpp"
+#include "jamvib/analyzer/petsc_handles.hpp"
 #include "subcommands.hpp"
 
 namespace jamvib::cli {
@@ -15,10 +17,10 @@ namespace {
 
 struct ChiCommand {
   std::vector<std::string> dumps;
-  std::string reference, output, per_atom;
+  std::string reference, output, per_atom, dump;
   long long reference_step = -1;
   double cutoff = 0.0, radius_factor = 1.2;
-  bool contacts = false, current = false, quiet = false;
+  bool contacts = false, current = false, quiet = false, progress = false;
   int dimension = 0;
   NonaffineOptions options;
 };
@@ -30,18 +32,37 @@ struct ChiRow {
   long long invalid = 0;
 };
 
+// χ is Σ_j |Δ_j − J r_j|² (core/nonaffine.hpp), a squared length, with --normalize too
+// (then per neighbour).
+const char* const kChiUnit = "LAMMPS length²";
+
+// The columns of the tables: their headers, and the units in the JSON summary.
+TableColumns chi_columns() {
+  return {{"step", "LAMMPS timestep"},
+          {"phi", "1 (packing fraction)"},
+          {"X", std::string(kChiUnit) + " (Σ_i χ_i)"},
+          {"X_L", std::string(kChiUnit) + " (Σ χ_i over the large species)"},
+          {"X_S", std::string(kChiUnit) + " (Σ χ_i over the small species)"},
+          {"mean_chi", std::string(kChiUnit) + " (mean χ_i over the valid atoms)"},
+          {"invalid", "count (atoms with too few neighbours for a fit)"}};
+}
+TableColumns per_atom_columns(int dimension) {
+  TableColumns columns{{"id", "LAMMPS atom ID"}, {"type", "LAMMPS atom type"}, {"x", "LAMMPS length"},
+                       {"y", "LAMMPS length"}};
+  if (dimension == 3) columns.push_back({"z", "LAMMPS length"});
+  columns.push_back({"chi", std::string(kChiUnit) + " (0 when invalid)"});
+  return columns;
+}
+
 std::string per_atom_csv(const Frame& frame, const NonaffineResult& result) {
-  std::string table = frame.dimension == 2 ? "id,type,x,y,chi\n" : "id,type,x,y,z,chi\n";
-  char line[256];
+  const TableColumns columns = per_atom_columns(frame.dimension);
+  std::string table = csv_header(columns);
   for (std::size_t i = 0; i < frame.size(); ++i) {
     const auto& x = frame.positions[i];
-    const long long id = static_cast<long long>(frame.ids[i]);
-    if (frame.dimension == 2)
-      std::snprintf(line, sizeof line, "%lld,%d,%.17g,%.17g,%.17g\n", id, frame.types[i], x[0], x[1], result.chi[i]);
-    else
-      std::snprintf(line, sizeof line, "%lld,%d,%.17g,%.17g,%.17g,%.17g\n", id, frame.types[i], x[0], x[1], x[2],
-                    result.chi[i]);
-    table += line;
+    std::vector<std::string> fields{std::to_string(static_cast<long long>(frame.ids[i])), std::to_string(frame.types[i])};
+    for (int d = 0; d < frame.dimension; ++d) fields.push_back(csv_number(x[d]));
+    fields.push_back(csv_number(result.chi[i]));
+    table += csv_row(columns, fields);
   }
   return table;
 }
@@ -66,30 +87,75 @@ int run_chi(const PetscSession& session, ChiCommand& command) {
   }();
   FrameStream stream(command.dumps, ReadOptions{command.dimension, {}});
   inputs.insert(inputs.end(), stream.files().begin(), stream.files().end());
-  check_output_paths({command.output}, inputs);
+  const Stopwatch started;
+  const std::string summary_path = with_extension(command.output, ".json");
+  check_output_paths({command.output, summary_path}, inputs);
+  std::unique_ptr<PerAtomDumpWriter> dump;
+  if (!command.dump.empty())
+    dump = std::make_unique<PerAtomDumpWriter>(session.comm(), command.dump, inputs,
+                                               std::vector<std::string>{command.output, summary_path});
   std::vector<ChiRow> rows;
   const FrameDistribution distribution(session.comm(), FrameDistribution::Mode::OneRankPerFrame);
-  const std::size_t frames = frames_over_ranks(stream, distribution, [&](std::size_t index, const Frame& frame) {
-    const NonaffineResult r = analyse_nonaffine(reference, frame, command.options);
-    if (!command.per_atom.empty())
-      write_file_atomically(command.per_atom + "." + std::to_string(frame.timestep) + ".csv", per_atom_csv(frame, r));
-    rows.resize(index + 1);
-    rows[index] = {r.timestep, frame.packing_fraction(), r.total, r.large, r.small, r.mean, r.invalid};
-  });
+  Progress progress(command.quiet, command.progress, session.rank() == 0);
+  const std::size_t frames = frames_over_ranks(
+      stream, distribution, [](const Frame&) { return true; },
+      [&](std::size_t index, const Frame& frame) {
+        const NonaffineResult r = analyse_nonaffine(reference, frame, command.options);
+        if (!command.per_atom.empty())
+          write_file_atomically(command.per_atom + "." + std::to_string(frame.timestep) + ".csv",
+                                per_atom_csv(frame, r));
+        if (dump) dump->write(index, frame, {{"chi", r.chi}});
+        rows.resize(index + 1);
+        rows[index] = {r.timestep, frame.packing_fraction(), r.total, r.large, r.small, r.mean, r.invalid};
+      },
+      [&](std::size_t index, const Frame&) {
+        if (distribution.mine(index)) progress.update("chi: frame " + std::to_string(index + 1));
+      });
+  progress.line("chi: " + std::to_string(frames) + " frames");
+  if (dump) dump->finish(frames);
   rows.resize(frames);
   gather_frame_rows(distribution, rows, [](ChiRow& row, auto&& visit) {
     for (long long* integer : {&row.step, &row.invalid}) visit(*integer);
     for (double* real : {&row.phi, &row.total, &row.large, &row.small, &row.mean}) visit(*real);
   });
   if (session.rank() != 0) return 0;
-  std::string csv = "step,phi,X,X_L,X_S,mean_chi,invalid\n";
-  char line[512];
-  for (const ChiRow& r : rows) {
-    std::snprintf(line, sizeof line, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%lld\n", r.step, r.phi, r.total, r.large,
-                  r.small, r.mean, r.invalid);
-    csv += line;
-  }
+  const TableColumns columns = chi_columns();
+  std::string csv = csv_header(columns);
+  for (const ChiRow& r : rows)
+    csv += csv_row(columns, {std::to_string(r.step), csv_number(r.phi), csv_number(r.total), csv_number(r.large),
+                             csv_number(r.small), csv_number(r.mean), std::to_string(r.invalid)});
   write_file_atomically(command.output, csv);
+  const char* const region = command.options.region == NonaffineOptions::Region::Cutoff     ? "cutoff"
+                             : command.options.region == NonaffineOptions::Region::Contacts ? "contacts"
+                                                                                            : "radius";
+  nlohmann::json summary = {
+      {"command", "chi"},
+      {"inputs", inputs},
+      {"reference", {{"file", command.reference}, {"timestep", reference.timestep}}},
+      {"frames", rows.size()},
+      {"options",
+       {{"neighbourhood", region},
+        {"cutoff", command.options.region == NonaffineOptions::Region::Cutoff ? nlohmann::json(command.options.value)
+                                                                               : nlohmann::json(nullptr)},
+        {"radius_factor", command.options.region == NonaffineOptions::Region::Radius
+                              ? nlohmann::json(command.options.value)
+                              : nlohmann::json(nullptr)},
+        {"neighbours_in", command.current ? "current frame" : "reference frame"},
+        {"normalize", command.options.normalize},
+        {"large_types", command.options.large_types},
+        {"small_types", command.options.small_types},
+        {"dim", command.dimension}}},
+      {"versions", versions_json()},
+      {"mpi_ranks", session.size()},
+      {"seconds", {{"total", started.seconds()}}},
+      {"units", csv_units(columns)}};
+  if (!command.per_atom.empty())
+    summary["tables"]["per_atom"] = {{"files", command.per_atom + ".<step>.csv"},
+                                     {"units", csv_units(per_atom_columns(reference.dimension))}};
+  if (dump)
+    summary["tables"]["per_atom_dump"] = {
+        {"files", command.dump}, {"units", {{"chi", std::string(kChiUnit) + " (0 when invalid)"}}}};
+  write_file_atomically(summary_path, summary.dump(2) + "\n");
   return 0;
 }
 
@@ -102,7 +168,8 @@ Subcommand register_chi(CLI::App& parent) {
   app->add_option("dumps", command->dumps, "frames to analyse (plain or .gz, globs allowed)")->required();
   app->add_option("--reference", command->reference, "dump holding the reference frame (e.g. phi_max)")->required();
   app->add_option("--reference-step", command->reference_step, "timestep of the reference frame (default: its first)");
-  app->add_option("-o,--output", command->output, "CSV table to write")->required();
+  app->add_option("-o,--output", command->output, "CSV table to write; its JSON summary goes beside it (.json)")
+      ->required();
   CLI::Option* cutoff =
       app->add_option("--cutoff", command->cutoff, "neighbourhood: closer than this distance")->check(kPositive);
   CLI::Option* radius =
@@ -111,8 +178,11 @@ Subcommand register_chi(CLI::App& parent) {
   CLI::Option* contacts = app->add_flag("--contacts", command->contacts, "neighbourhood: the contacts");
   cutoff->excludes(radius)->excludes(contacts);
   radius->excludes(contacts);
-  app->add_flag("--quiet", command->quiet, "no progress on stderr (chi prints none; accepted as by every subcommand)");
+  add_progress_options(*app, command->quiet, command->progress);
   app->add_option("--per-atom", command->per_atom, "also write chi per atom: PREFIX.<step>.csv (id, type, x, y, chi)");
+  app->add_option("--dump", command->dump,
+                  "also write chi per atom as a LAMMPS text dump (OVITO, read_dump, rerun): id type x y z radius chi; "
+                  "PATH with * for one file per frame (* = timestep), else every frame in one file; .gz compresses");
   app->add_flag("--current", command->current, "choose neighbours in the current frame, not the reference");
   app->add_flag("--normalize", command->options.normalize, "divide chi by the number of neighbours");
   add_dimension_option(*app, command->dimension);

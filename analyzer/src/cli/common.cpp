@@ -1,5 +1,8 @@
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <map>
 
@@ -85,14 +88,17 @@ ContactModel contact_model(const ContactOptions& options) {
   }
   for (const std::string& wall : options.walls) model.walls.push_back(WallPlane::parse(wall));
   model.wall_fixes = options.wall_fixes;
-  for (const std::string& fix : options.wall_fixes)
+  for (std::size_t f = 0; f < options.wall_fixes.size(); ++f) {
+    const std::string& fix = options.wall_fixes[f];
     if (fix.empty() || fix.find_first_of(" \t[]") != std::string::npos)
       throw UsageError("--wall-fix '" + fix + "' is not a LAMMPS fix ID");
+    if (std::find(options.wall_fixes.begin(), options.wall_fixes.begin() + f, fix) != options.wall_fixes.begin() + f)
+      throw UsageError("--wall-fix " + fix + " is given twice (its contacts would count twice)");
+  }
   return model;
 }
 
-nlohmann::json contact_model_json(const ContactOptions& options) {
-  const ContactModel model = contact_model(options);
+nlohmann::json contact_model_json(const ContactOptions& options, const ContactModel& model) {
   nlohmann::json law = {{"name", options.law}, {"kn", model.law.normal_stiffness()}, {"exponent", model.law.exponent()}};
   if (options.law == "hertz/material") {
     law["youngs_modulus"] = options.youngs_modulus;
@@ -139,6 +145,37 @@ nlohmann::json warnings_json(const FrameStream& stream) {
 
 void print_stream_warning(const FrameStream& stream) {
   if (!stream.precision_warning().empty()) std::cerr << "jamvib: warning: " << stream.precision_warning() << '\n';
+}
+
+Progress::Progress(bool quiet, bool asked, bool active)
+    : terminal_(isatty(fileno(stderr)) != 0) {
+  enabled_ = active && !quiet && (asked || terminal_);
+}
+
+void Progress::update(const std::string& text) {
+  if (!enabled_) return;
+  if (!terminal_) {
+    std::cerr << text << '\n';
+    return;
+  }
+  // Blanks over what a longer previous state left on the line.
+  std::cerr << '\r' << text << std::string(open_ > text.size() ? open_ - text.size() : 0, ' ') << std::flush;
+  open_ = std::max<std::size_t>(text.size(), 1);
+}
+
+void Progress::line(const std::string& text) {
+  if (!enabled_) return;
+  if (open_ > 0) std::cerr << '\r' << std::string(open_, ' ') << '\r';
+  open_ = 0;
+  std::cerr << text << '\n';
+}
+
+void add_progress_options(CLI::App& app, bool& quiet, bool& progress, bool none) {
+  const std::string prints = none ? " (" + app.get_name() + " prints none; accepted as by every subcommand)" : "";
+  app.add_flag("--quiet", quiet, "no progress on stderr" + prints);
+  app.add_flag("--progress", progress,
+               "progress on stderr even when it is not a terminal, as whole lines (default: only on a terminal)" +
+                   prints);
 }
 
 }  // namespace jamvib::cli

@@ -6,11 +6,13 @@
 #include <cstdint>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/frames_over_ranks.hpp"
 #include "jamvib/analyzer/mpi_gather.hpp"
 #include "jamvib/analyzer/output.hpp"
+#include "jamvib/analyzer/per_atom_dump.hpp"
 #include "jamvib/analyzer/petsc_handles.hpp"
 #include "jamvib/analyzer/vibrations.hpp"
 #include "subcommands.hpp"
@@ -28,9 +30,10 @@ struct ModesCommand {
   std::vector<long long> steps;
   std::vector<double> window, alpha_window;
   double memory_limit_gib = 0.0;
-  bool linear = false, unstressed = false, keep_rattlers = false, quiet = false, vectors = false;
+  bool linear = false, unstressed = false, keep_rattlers = false, quiet = false, progress = false, vectors = false;
   std::string distribute = "matrix";
   std::string export_matrix;
+  std::string dump;  // eigenvectors per atom as a LAMMPS dump (per_atom_dump.hpp)
   int dimension = 0;
   ContactOptions contacts;
   CLI::Option* nev_given = nullptr;
@@ -62,6 +65,8 @@ ModesOptions resolve_options(ModesCommand& command) {
   }
   if (command.target_given && command.target_given->count() > 0 && !o.settings.vectors)  // target implies vectors
     throw UsageError("--target-omega applies to --method target (or --vectors) only");
+  if (!command.dump.empty() && !o.settings.vectors)
+    throw UsageError("--dump writes eigenvectors per atom: give --vectors (or --method target)");
   if (!command.alpha_window.empty()) {
     o.alpha_lower = command.alpha_window[0];
     o.alpha_upper = command.alpha_window[1];
@@ -116,11 +121,14 @@ void write_frame_files(const ModesCommand& command, const ModesOptions& o, const
                           mode_vectors_csv(result, frame, modes_near(result, o.target_omega, o.count)));
 }
 
-void report_frame(const Frame& frame, const ModesResult& result, double seconds) {
-  std::cerr << "modes: step " << frame.timestep << ": " << result.method << ", " << result.dofs << " dofs, "
-            << result.zero_modes << " zero modes";
-  if (result.alpha.valid) std::cerr << ", alpha = " << result.alpha.alpha << " +- " << result.alpha.error;
-  std::cerr << " (" << seconds << " s)\n";
+// The frame's progress line (when shown: Progress), then its warnings (unless --quiet).
+void report_frame(Progress& progress, const Frame& frame, const ModesResult& result, double seconds) {
+  std::ostringstream line;
+  line << "modes: step " << frame.timestep << ": " << result.method << ", " << result.dofs << " dofs, "
+       << result.zero_modes << " zero modes";
+  if (result.alpha.valid) line << ", alpha = " << result.alpha.alpha << " +- " << result.alpha.error;
+  line << " (" << seconds << " s)";
+  progress.line(line.str());
   for (const std::string& warning : result.warnings)
     std::cerr << "jamvib: warning: step " << frame.timestep << ": " << warning << '\n';
   if (!result.message.empty()) std::cerr << "jamvib: step " << frame.timestep << ": " << result.message << '\n';
@@ -140,11 +148,30 @@ nlohmann::json options_json(const ModesCommand& command, const ModesOptions& o, 
           {"alpha_estimator", command.alpha_estimator},
           {"alpha_window_in_omega_0", {o.alpha_lower, o.alpha_upper}},
           {"tolerance", o.settings.tolerance},
-          {"contacts", contact_model_json(command.contacts)},
+          {"contacts", contact_model_json(command.contacts, o.matrix.contacts)},
           {"stressed", o.matrix.stressed},
           {"rattlers_removed", o.matrix.remove_rattlers},
           {"masses", command.masses},
           {"distribute", by_frames ? "frames" : "matrix"}};
+}
+
+// The frames' own tables that this run wrote (write_frame_files), with their units.
+nlohmann::json frame_tables_json(const ModesCommand& command, const ModesOptions& o, const nlohmann::json& frames) {
+  bool dos = false, eigenvalues = false;
+  int dimension = 2;
+  for (const nlohmann::json& frame : frames) {
+    dos = dos || frame.contains("dos");
+    eigenvalues = eigenvalues || frame["accuracy"]["eigenvalues"].get<std::size_t>() > 0;
+    dimension = frame["dimension"].get<int>();
+  }
+  auto table = [&](const std::string& kind, const TableColumns& columns) {
+    return nlohmann::json{{"files", command.output + ".<step>." + kind + ".csv"}, {"units", csv_units(columns)}};
+  };
+  nlohmann::json tables = nlohmann::json::object();
+  if (dos) tables["dos"] = table("dos", dos_columns());
+  if (eigenvalues) tables["eigenvalues"] = table("eigenvalues", eigenvalues_columns());
+  if (eigenvalues && o.settings.vectors) tables["modes"] = table("modes", mode_vectors_columns(dimension));
+  return tables;
 }
 
 int run_modes(const PetscSession& session, ModesCommand& command) {
@@ -159,7 +186,12 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
   const bool writer = by_frames || session.rank() == 0;
   FrameStream stream(command.dumps, ReadOptions{command.dimension, o.matrix.contacts.columns()});
   check_output_paths({command.output + ".csv", command.output + ".json"}, stream.files());
+  std::unique_ptr<PerAtomDumpWriter> dump;
+  if (!command.dump.empty())
+    dump = std::make_unique<PerAtomDumpWriter>(session.comm(), command.dump, stream.files(),
+                                               std::vector<std::string>{command.output + ".csv", command.output + ".json"});
   std::vector<FrameRecord> mine;
+  Progress progress(command.quiet, command.progress, writer);
   auto selected = [&](const Frame& frame) {
     return command.steps.empty() ||
            std::find(command.steps.begin(), command.steps.end(), static_cast<long long>(frame.timestep)) !=
@@ -173,12 +205,15 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
     const ModesResult result = analyse_modes(solve_comm, frame, frame_options);
     if (!writer) return;
     write_frame_files(command, o, frame, result);
+    // The modes of PREFIX.<step>.modes.csv; a frame without vectors still gets its frame.
+    if (dump) dump->write(index, frame, mode_vector_columns(result, frame, modes_near(result, o.target_omega, o.count)));
     mine.push_back({index, modes_table_row(result), modes_json(result)});
-    if (!command.quiet) report_frame(frame, result, frame_clock.seconds());
+    if (!command.quiet) report_frame(progress, frame, result, frame_clock.seconds());
   };
   const std::size_t frames =
       frames_over_ranks(stream, distribution, selected, analyse, [](std::size_t, const Frame&) {});
   if (frames == 0) throw UsageError("no frame to analyse (check the dumps and --step)");
+  if (dump) dump->finish(frames);
   const std::vector<FrameRecord> records = gather_records(session.comm(), mine);
   if (session.rank() != 0) return 0;
   std::string table = modes_table_header();
@@ -188,7 +223,7 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
     frames_json.push_back(record.summary);
   }
   write_file_atomically(command.output + ".csv", table);
-  const nlohmann::json summary = {{"command", "modes"},
+  nlohmann::json summary = {{"command", "modes"},
                                   {"inputs", stream.files()},
                                   {"options", options_json(command, o, by_frames)},
                                   {"versions", versions_json(true)},
@@ -196,6 +231,14 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
                                   {"frames", frames_json},
                                   {"seconds_total", started.seconds()},
                                   {"warnings", warnings_json(stream)}};
+  summary["units"] = csv_units(modes_table_columns());
+  summary["tables"] = frame_tables_json(command, o, frames_json);
+  if (dump)
+    summary["tables"]["per_atom_dump"] = {
+        {"files", command.dump},
+        {"columns", "per mode k (the mode column of PREFIX.<step>.modes.csv): e<k>_x e<k>_y [e<k>_z] (1: the eigenvector's "
+                    "components on the atom, as in modes.csv) and e<k>_2 = |e|^2 (1); then rattler (flag: 1 for a rattler, "
+                    "whose e = 0)"}};
   write_file_atomically(command.output + ".json", summary.dump(2) + "\n");
   print_stream_warning(stream);
   return 0;
@@ -248,6 +291,10 @@ Subcommand register_modes(CLI::App& parent) {
   sub->add_option("--max-it", o.settings.max_iterations, "eigensolver iteration limit (default SLEPc's)")
       ->check(kNonNegative);
   sub->add_flag("--vectors", command->vectors, "write eigenvectors per atom (the --nev modes nearest --target-omega)");
+  sub->add_option("--dump", command->dump,
+                  "with --vectors or --method target: also write those eigenvectors as a LAMMPS text dump (OVITO, "
+                  "read_dump, rerun): id type x y z radius, per mode k e<k>_x e<k>_y [e<k>_z] e<k>_2, rattler; PATH "
+                  "with * for one file per frame (* = timestep), else every frame in one file; .gz compresses");
   add_contact_options(*sub, command->contacts);
   sub->add_flag("--unstressed", command->unstressed, "drop the (f/r)(I - nn) stress term");
   sub->add_flag("--keep-rattlers", command->keep_rattlers, "keep rattlers in the matrix (their zero modes included)");
@@ -268,7 +315,7 @@ Subcommand register_modes(CLI::App& parent) {
                   "matrix: every frame over all ranks (default); frames: one frame per rank at a time")
       ->check(CLI::IsMember({"matrix", "frames"}));
   add_dimension_option(*sub, command->dimension);
-  sub->add_flag("--quiet", command->quiet, "no progress on stderr");
+  add_progress_options(*sub, command->quiet, command->progress);
   return {sub, [command](const PetscSession& session) { return run_modes(session, *command); }};
 }
 

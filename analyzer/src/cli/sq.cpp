@@ -24,7 +24,7 @@ struct SqCommand {
   double bin_width = 0.0;  // 1/length; 0: 0.05 / r_L
   int dimension = 0;
   std::vector<int> large_types{1}, small_types{2};
-  bool quiet = false;
+  bool quiet = false, progress = false;
 };
 
 template <int Dim>
@@ -44,14 +44,23 @@ core::StructureFactor frame_structure_factor(const Frame& frame, const SqCommand
   }
 }
 
+// The table's columns: its header and the units in the JSON summary.
+TableColumns structure_factor_columns() {
+  const char* const wavenumber = "1/LAMMPS length (|q|)";
+  const char* const normalised = "1 (normalised by 1/N)";
+  return {{"q_lo", wavenumber}, {"q_hi", wavenumber},  {"q", "1/LAMMPS length (|q|, the bin's centre)"},
+          {"wavevectors", "count (of q in the bin)"},   {"S_LL", normalised}, {"S_SS", normalised},
+          {"S_mix", normalised},                        {"S", "1 (normalised by 1/N; S_LL + S_SS + 2 S_mix)"}};
+}
+
 std::string structure_factor_csv(const core::StructureFactor& s) {
-  std::string csv = "q_lo,q_hi,q,wavevectors,S_LL,S_SS,S_mix,S\n";
-  char line[512];
+  const TableColumns columns = structure_factor_columns();
+  std::string csv = csv_header(columns);
   for (std::size_t b = 0; b < s.s_total.size(); ++b) {
     if (s.wavevectors[b] == 0) continue;
-    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%ld,%.17g,%.17g,%.17g,%.17g\n", s.q_lo[b], s.q_hi[b],
-                  0.5 * (s.q_lo[b] + s.q_hi[b]), s.wavevectors[b], s.s_ll[b], s.s_ss[b], s.s_mix[b], s.s_total[b]);
-    csv += line;
+    csv += csv_row(columns, {csv_number(s.q_lo[b]), csv_number(s.q_hi[b]), csv_number(0.5 * (s.q_lo[b] + s.q_hi[b])),
+                             std::to_string(s.wavevectors[b]), csv_number(s.s_ll[b]), csv_number(s.s_ss[b]),
+                             csv_number(s.s_mix[b]), csv_number(s.s_total[b])});
   }
   return csv;
 }
@@ -76,7 +85,8 @@ int run_sq(const PetscSession& session, const SqCommand& command) {
   const nlohmann::json summary = {
       {"command", "sq"}, {"input", frame.source}, {"timestep", frame.timestep}, {"particles", frame.size()},
       {"phi", frame.packing_fraction()}, {"q_max", resolved.q_max}, {"bin_width", resolved.bin_width},
-      {"normalisation", "1/N; S = S_LL + S_SS + 2 S_mix"}, {"seconds", started.seconds()}};
+      {"normalisation", "1/N; S = S_LL + S_SS + 2 S_mix"}, {"seconds", started.seconds()},
+      {"units", csv_units(structure_factor_columns())}};
   write_file_atomically(with_extension(command.output, ".json"), summary.dump(2) + "\n");
   return 0;
 }
@@ -95,7 +105,7 @@ Subcommand register_sq(CLI::App& parent) {
   app->add_option("--dq", command->bin_width, "width of the |q| bins (1/length; default 0.05/r_L)")->check(kPositive);
   add_dimension_option(*app, command->dimension);
   add_species_options(*app, command->large_types, command->small_types);
-  app->add_flag("--quiet", command->quiet, "no progress on stderr (sq prints none; accepted as by every subcommand)");
+  add_progress_options(*app, command->quiet, command->progress, /*none=*/true);
   return {app, [command](const PetscSession& session) { return run_sq(session, *command); }};
 }
 

@@ -5,6 +5,7 @@
 
 #include "jamvib/analyzer/frames_over_ranks.hpp"
 #include "jamvib/analyzer/output.hpp"
+#include "jamvib/analyzer/per_atom_dump.hpp"
 #include "jamvib/analyzer/petsc_handles.hpp"
 #include "jamvib/analyzer/structure.hpp"
 #include "subcommands.hpp"
@@ -17,10 +18,10 @@ struct StructureCommand {
   std::vector<std::string> dumps;
   std::string output;
   std::string summary;
-  std::string per_atom;
+  std::string dump;  // per-atom results as a LAMMPS dump (per_atom_dump.hpp)
   int dimension = 0;
   ContactOptions contacts;
-  bool quiet = false;
+  bool quiet = false, progress = false;
   StructureOptions options;
 };
 
@@ -50,33 +51,35 @@ int run_structure(const PetscSession& session, StructureCommand& command) {
   FrameStream stream(command.dumps, ReadOptions{command.dimension, command.options.contacts.columns()});
   const std::string summary_path = command.summary.empty() ? with_extension(command.output, ".json") : command.summary;
   check_output_paths({command.output, summary_path}, stream.files());
-  if (!command.per_atom.empty()) check_output_paths({command.per_atom + ".0.csv"}, stream.files());
+  std::unique_ptr<PerAtomDumpWriter> dump;
+  if (!command.dump.empty())
+    dump = std::make_unique<PerAtomDumpWriter>(session.comm(), command.dump, stream.files(),
+                                               std::vector<std::string>{command.output, summary_path});
   std::vector<StructureResult> rows;
   double analysis_seconds = 0.0;
   const FrameDistribution distribution(session.comm(), FrameDistribution::Mode::OneRankPerFrame);
-  const bool progress = !command.quiet && session.rank() == 0;
+  Progress progress(command.quiet, command.progress, session.rank() == 0);
   const std::size_t frames = frames_over_ranks(
       stream, distribution, [](const Frame&) { return true; },
       [&](std::size_t index, const Frame& frame) {
         const Stopwatch analysis;
         rows.resize(index + 1);
         StructurePerAtom per_atom;
-        rows[index] = analyse_structure(frame, command.options, command.per_atom.empty() ? nullptr : &per_atom);
-        if (!command.per_atom.empty())
-          write_file_atomically(command.per_atom + "." + std::to_string(frame.timestep) + ".csv",
-                                structure_per_atom_csv(frame, per_atom));
+        rows[index] = analyse_structure(frame, command.options, dump ? &per_atom : nullptr);
+        if (dump) dump->write(index, frame, structure_dump_columns(frame, per_atom, command.options.degree));
         analysis_seconds += analysis.seconds();
       },
       [&](std::size_t index, const Frame&) {
-        if (progress && distribution.mine(index)) std::cerr << "\rstructure: frame " << index + 1 << std::flush;
+        if (distribution.mine(index)) progress.update("structure: frame " + std::to_string(index + 1));
       });
-  if (progress) std::cerr << "\rstructure: " << frames << " frames\n";
+  progress.line("structure: " + std::to_string(frames) + " frames");
+  if (dump) dump->finish(frames);
   rows.resize(frames);
   gather_frame_rows(distribution, rows, [](StructureResult& row, auto&& visit) { row_fields(row, visit); });
   if (session.rank() != 0) return 0;
   print_stream_warning(stream);
   write_file_atomically(command.output, structure_csv(rows));
-  const nlohmann::json summary = {
+  nlohmann::json summary = {
       {"command", "structure"},
       {"inputs", stream.files()},
       {"frames", rows.size()},
@@ -84,7 +87,7 @@ int run_structure(const PetscSession& session, StructureCommand& command) {
        {{"degree", command.options.degree},
         {"zmin", command.options.minimum_contacts},
         {"contact_skin", command.options.contact_skin},
-        {"contacts", contact_model_json(command.contacts)},
+        {"contacts", contact_model_json(command.contacts, command.options.contacts)},
         {"large_types", command.options.large_types},
         {"small_types", command.options.small_types},
         {"dim", command.dimension}}},
@@ -92,6 +95,12 @@ int run_structure(const PetscSession& session, StructureCommand& command) {
       {"mpi_ranks", session.size()},
       {"seconds", {{"total", started.seconds()}, {"analysis_rank0", analysis_seconds}}},
       {"warnings", warnings_json(stream)}};
+  // Units of every column, from the lists the tables' headers are made of.
+  const int dimension = rows.empty() ? 2 : rows.front().dimension;
+  summary["units"] = csv_units(structure_columns(dimension));
+  if (dump)
+    summary["tables"]["per_atom_dump"] = {{"files", command.dump},
+                                          {"units", csv_units(structure_dump_layout(dimension, command.options.degree))}};
   write_file_atomically(summary_path, summary.dump(2) + "\n");
   return 0;
 }
@@ -114,10 +123,13 @@ Subcommand register_structure(CLI::App& parent) {
   app->add_option("--contact-skin", command->options.contact_skin, "extra distance counted as contact")
       ->check(kNonNegative);
   add_contact_options(*app, command->contacts);
-  app->add_option("--per-atom", command->per_atom,
-                  "also write per atom: PREFIX.<step>.csv (id, type, Z, Q, rattler, LAMMPS's stress/atom components)");
+  app->add_option("--dump", command->dump,
+                  "also write per atom, as a LAMMPS text dump (OVITO, read_dump, rerun): id type x y z radius "
+                  "Coordination rattler Q<L> Q<L>_same Q<L>_other c_stress[k] (LAMMPS's stress/atom: 1 2 4 in 2d, "
+                  "1-6 in 3d); PATH with * for one file per frame (* = timestep), else every frame in one file; .gz "
+                  "compresses");
   add_species_options(*app, command->options.large_types, command->options.small_types);
-  app->add_flag("--quiet", command->quiet, "no progress on stderr");
+  add_progress_options(*app, command->quiet, command->progress);
   return {app, [command](const PetscSession& session) { return run_structure(session, *command); }};
 }
 

@@ -29,6 +29,8 @@ Subcommand register_sq(CLI::App& parent);
 Subcommand register_modes(CLI::App& parent);
 Subcommand register_alpha(CLI::App& parent);
 Subcommand register_jamming(CLI::App& parent);
+Subcommand register_states(CLI::App& parent);
+Subcommand register_summary(CLI::App& parent);
 
 // Validators with plain messages (CLI11's PositiveNumber prints its range up to DBL_MAX
 // in 310 digits).
@@ -49,7 +51,7 @@ struct ContactOptions {
 void add_contact_options(CLI::App& app, ContactOptions& options);
 ContactModel contact_model(const ContactOptions& options);
 // The law with its parameters as given, and the walls, for a JSON summary.
-nlohmann::json contact_model_json(const ContactOptions& options);
+nlohmann::json contact_model_json(const ContactOptions& options, const ContactModel& model);
 
 // A type in both species lists would count its atoms twice.
 void check_species(const std::vector<int>& large, const std::vector<int>& small);
@@ -66,5 +68,23 @@ nlohmann::json versions_json(bool with_blas = false);
 nlohmann::json warnings_json(const FrameStream& stream);
 // Prints the stream's precision warning on stderr, if any.
 void print_stream_warning(const FrameStream& stream);
+
+// Progress on stderr ("structure: frame 12"). Shown when stderr is a terminal or when
+// --progress is given, never with --quiet (which wins), and only where `active` (rank 0).
+// On a terminal an update redraws its line in place (\r); anywhere else (a log file, a
+// pipe) every update is a whole line ending in \n, so that a log holds no \r.
+class Progress {
+ public:
+  Progress(bool quiet, bool asked, bool active = true);
+  bool enabled() const { return enabled_; }
+  void update(const std::string& text);  // a passing state: redrawn in place on a terminal
+  void line(const std::string& text);    // a line to keep (one frame's result)
+ private:
+  bool enabled_ = false, terminal_ = false;
+  std::size_t open_ = 0;  // length of the line a terminal update left open (0: none)
+};
+// --quiet and --progress, as every subcommand that reads frames has them; `none` says
+// that the subcommand prints no progress (the flags are accepted all the same).
+void add_progress_options(CLI::App& app, bool& quiet, bool& progress, bool none = false);
 
 }  // namespace jamvib::cli

@@ -3,8 +3,9 @@
 //
 // α is a property of the spectrum, so it is defined on what every method can give exactly:
 // the number of nonzero modes below a frequency, N(ω). The default estimator ("bins") reads
-// N at the edges of logarithmic bins fixed in units of ω_0 = √(k_n/m_L) — the same edges
-// for every frame, every method and every scale — and fits g ∝ ω^α to the bin counts
+// N at the edges of logarithmic bins fixed in units of ω_0 = √(k̄/m_L) (k̄ = k_n for the
+// linear law: the same edges for every frame, every method and every scale; for the
+// Hertzian law the frame's mean contact stiffness) — and fits g ∝ ω^α to the bin counts
 // inside a fixed window [ω_lo, ω_hi] by Poisson maximum likelihood:
 //
 //   n_b ~ Poisson(μ_b),  μ_b = A ∫_{e_b}^{e_{b+1}} ω^α dω,
@@ -38,7 +39,7 @@ const char* alpha_estimator_name(AlphaEstimator estimator);
 // The bin grid ω_0 10^{(k+½)/B}: one function, so that every edge a caller asks for is
 // the same double wherever it is computed.
 struct AlphaGrid {
-  double omega_0 = 1.0;       // √(k_n/m_L)
+  double omega_0 = 1.0;       // √(k̄/m_L)
   int per_decade = 10;        // B
   double edge(int k) const;   // ω_0 10^{(k+½)/B}
   int index_below(double omega) const;  // largest k with edge(k) <= omega (to rounding)

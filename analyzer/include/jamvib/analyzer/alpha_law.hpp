@@ -36,6 +36,8 @@ struct AlphaBranches {
   AlphaLawFit compression, decompression;
   std::string csv;  // step, phi, branch, dphi, alpha, alpha_error per frame with a valid α
 };
+// The columns (names and units) of AlphaBranches::csv.
+TableColumns alpha_branch_columns();
 // From a `jamvib modes` table (frames in cycle order; the densest frame splits the branches)
 // and the densities of `jamvib jamming`: Δφ = φ − φ_J on compression, φ − φ_uJ on
 // decompression. `column` names the α column (and column + "_error" its error).

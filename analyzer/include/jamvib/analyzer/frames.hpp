@@ -3,6 +3,8 @@
 // frames each, streamed in timestep order (memory O(N) whatever the file size), checked
 // for what the analysis relies on.
 
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -20,6 +22,11 @@ struct Frame {
   double time = 0.0;         // NaN unless the dump carries ITEM: TIME
   int dimension = 2;
   core::Box<3> box;          // lo, length, periodic (z unused in 2d)
+  // The upper bounds as the dump wrote them: lo + length need not round back to them, and
+  // a dump written from this frame (per_atom_dump.hpp) must give them bit for bit. NaN
+  // when the frame was not read from a dump.
+  std::array<double, 3> box_hi{std::nan(""), std::nan(""), std::nan("")};
+  std::array<std::string, 3> boundary{"pp", "pp", "pp"};  // LAMMPS's letters (core::DumpFrame)
   std::vector<std::int64_t> ids;
   std::vector<int> types;
   std::vector<std::array<double, 3>> positions;

@@ -13,6 +13,8 @@
 
 #include "jamvib/analyzer/contact_network.hpp"
 #include "jamvib/analyzer/frames.hpp"
+#include "jamvib/analyzer/output.hpp"
+#include "jamvib/analyzer/per_atom_dump.hpp"
 #include "jamvib/core/contact_order.hpp"
 
 namespace jamvib {
@@ -33,7 +35,10 @@ struct StructureResult {
   std::size_t particles = 0;
   double phi = 0.0;
   core::ContactSummary summary;
-  double isostatic_excess = 0.0;     // ⟨Z⟩ of the rigid network − 2d (frictionless isostaticity)
+  // ⟨Z⟩ of the rigid network + its wall contacts per particle − 2d (frictionless
+  // isostaticity: constraints = degrees of freedom, a wall contact one constraint of one
+  // particle); the O(1/N) of the free translations is left out, as for a periodic box.
+  double isostatic_excess = 0.0;
   double pressure = 0.0;             // tr P / d
   // The contact pressure tensor P = (1/V) Σ_contacts f r n⊗n (core/stress.hpp) in LAMMPS's
   // order xx yy zz xy xz yz (zz, xz, yz are 0 in 2d); particle contacts only, as LAMMPS's.
@@ -53,8 +58,20 @@ struct StructurePerAtom {
   std::vector<std::array<double, 6>> stress;
 };
 
-// The per-atom table of one frame: id, type, Z, Q_L, rattler and the stress/atom components.
+// The per-atom table of one frame: id, type, Z, Q_L, rattler and the stress/atom
+// components; its columns (names and units) for a frame of this dimension.
 std::string structure_per_atom_csv(const Frame& frame, const StructurePerAtom& per_atom);
+TableColumns structure_per_atom_columns(int dimension);
+
+// The same per-atom values as dump columns (per_atom_dump.hpp), named for OVITO:
+// Coordination (Z, walls included: OVITO's Coordination property; a column "Z" would be
+// read as the z coordinate), rattler (1 or 0), Q<L>, Q<L>_same, Q<L>_other (L = degree,
+// e.g. Q6), and the stress/atom components as LAMMPS names `compute stress stress/atom`'s
+// (OVITO's Stress Tensor): c_stress[1] c_stress[2] c_stress[4] (xx yy xy) in 2d,
+// c_stress[1..6] (xx yy zz xy xz yz) in 3d.
+std::vector<DumpColumn> structure_dump_columns(const Frame& frame, const StructurePerAtom& per_atom, int degree);
+// Their names and units, for a JSON summary.
+TableColumns structure_dump_layout(int dimension, int degree);
 
 StructureResult analyse_structure(const Frame& frame, const StructureOptions& options,
                                   StructurePerAtom* per_atom = nullptr);
@@ -63,5 +80,7 @@ StructureResult analyse_structure(const Frame& frame, const StructureOptions& op
 // its densest frame (compression φ̂ = φ − φ_max ≤ 0 up to it, decompression φ̂ = φ_max − φ
 // > 0 after it, as [PGS]'s Fig. 1).
 std::string structure_csv(const std::vector<StructureResult>& rows);
+// Its columns (names and units; the pressure tensor's components depend on the dimension).
+TableColumns structure_columns(int dimension);
 
 }  // namespace jamvib

@@ -19,6 +19,8 @@
 #include "jamvib/analyzer/dynamical_matrix.hpp"
 #include "jamvib/analyzer/eigensolver.hpp"
 #include "jamvib/analyzer/frames.hpp"
+#include "jamvib/analyzer/per_atom_dump.hpp"
+#include "jamvib/analyzer/output.hpp"
 
 namespace jamvib {
 
@@ -45,7 +47,7 @@ struct ModesOptions {
   double omega_min = 0.0;              // 0: 1e-3 ω_max for log bins, 0 for linear
   double omega_max = 0.0;              // 0: √‖D‖_∞ (Gershgorin: no mode above)
   double zero_tolerance = 1e-10;
-  // α (alpha_estimator.hpp): the estimator and its window in units of ω_0 = √(k_n/m_L),
+  // α (alpha_estimator.hpp): the estimator and its window in units of ω_0 = √(k̄/m_L),
   // m_L the median mass of the largest particles. The window's ends are snapped to the grid.
   AlphaEstimator alpha_estimator = AlphaEstimator::Bins;
   double alpha_lower = 0.02;
@@ -128,14 +130,25 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
 // window on the grid of ω_0: what analyse_modes computes from a dense spectrum.
 AlphaFit alpha_of_modes(std::vector<double> omega, double omega_0, const ModesOptions& options);
 
-// Writers (tidy CSV, JSON text) of a result; `jamvib modes` puts them in files.
+// Writers (tidy CSV, JSON text) of a result; `jamvib modes` puts them in files. Each
+// table's columns (names and units) come from one list, *_columns(), which gives both
+// the CSV header and the units in the JSON summary; an undefined value is "nan".
+TableColumns modes_table_columns();
 std::string modes_table_header();
 std::string modes_table_row(const ModesResult& result);     // one line per frame
+TableColumns eigenvalues_columns();
 std::string eigenvalues_csv(const ModesResult& result);     // index, lambda, omega, relative_residual
+TableColumns dos_columns();
 std::string dos_csv(const ModesResult& result);             // bins: edges, centre, count, g, complete
 // Per-atom eigenvectors of the chosen modes (indices into result.solution) over the
 // frame's particles; rattlers, which are not in the matrix, have e = 0 and rattler = 1.
+TableColumns mode_vectors_columns(int dimension);
 std::string mode_vectors_csv(const ModesResult& result, const Frame& frame, const std::vector<std::size_t>& modes);
+// The same eigenvectors as per-atom dump columns (per_atom_dump.hpp): for each mode k
+// (its index, the `mode` column of mode_vectors_csv) e<k>_x e<k>_y [e<k>_z] and
+// e<k>_2 = |e|², then rattler (1 or 0; rattlers have e = 0).
+std::vector<DumpColumn> mode_vector_columns(const ModesResult& result, const Frame& frame,
+                                            const std::vector<std::size_t>& modes);
 // The modes to write: the `count` computed ones nearest the frequency `omega`.
 std::vector<std::size_t> modes_near(const ModesResult& result, double omega, int count);
 nlohmann::json modes_json(const ModesResult& result);       // counts, α, accuracy, timings, warnings

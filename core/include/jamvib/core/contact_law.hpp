@@ -48,7 +48,6 @@ class ContactLaw {
   }
 
   Kind kind() const { return kind_; }
-  const char* name() const { return kind_ == Kind::Hooke ? "hooke" : "hertz"; }
   // k_n of the table above (for hertz/material the (4/3) E_eff it stands for).
   double normal_stiffness() const { return normal_stiffness_; }
   // f ∝ δ^exponent.

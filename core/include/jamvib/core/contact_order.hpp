@@ -182,7 +182,7 @@ class ContactOrderKernel {
 // Z counts contacts with fixed bodies (walls) as well: `wall_contacts` of a particle add to
 // its Z, to its species' Z, to "touching", and (for a non-rattler) to the rigid network's Z.
 struct ContactTotals {
-  static constexpr std::size_t kSize = 18;
+  static constexpr std::size_t kSize = 19;
   double particles = 0;                 // N
   std::array<double, 2> species{};      // N_L, N_S
   double q_all = 0;                     // Σ_j Q_j
@@ -195,6 +195,7 @@ struct ContactTotals {
   double nonrattler_all = 0;            // non-rattlers of any species
   double nonrattler_z = 0;              // Σ over non-rattlers of contacts with non-rattlers and walls
   double walls = 0;                     // Σ_j contacts of j with walls
+  double nonrattler_walls = 0;          // of which of non-rattlers
 
   void add_particle(int species_of, const ParticleOrder& order, bool is_rattler, int nonrattler_contacts,
                     int wall_contacts = 0) {
@@ -206,6 +207,7 @@ struct ContactTotals {
     if (!is_rattler) {
       nonrattler_all += 1;
       nonrattler_z += nonrattler_contacts + wall_contacts;
+      nonrattler_walls += wall_contacts;
     }
     if (species_of < 0) return;
     species[species_of] += 1;
@@ -219,7 +221,7 @@ struct ContactTotals {
   std::array<double, kSize> packed() const {
     return {particles, species[0], species[1], q_all, q_same[0], q_same[1], q_other[0], q_other[1], z,
             z_species[0], z_species[1], touching[0], touching[1], nonrattler[0], nonrattler[1], nonrattler_all,
-            nonrattler_z, walls};
+            nonrattler_z, walls, nonrattler_walls};
   }
   static ContactTotals unpacked(const std::array<double, kSize>& v) {
     ContactTotals t;
@@ -235,6 +237,7 @@ struct ContactTotals {
     t.nonrattler_all = v[15];
     t.nonrattler_z = v[16];
     t.walls = v[17];
+    t.nonrattler_walls = v[18];
     return t;
   }
 };

@@ -40,6 +40,9 @@ struct DumpFrame {
   double time = std::nan("");          // from ITEM: TIME (dump_modify time yes), else NaN
   std::array<double, 3> lo{}, hi{};
   std::array<bool, 3> periodic{};
+  // LAMMPS's boundary letters per axis, lower and upper: p (periodic), f (fixed), s (shrink-
+  // wrapped), m (shrink-wrapped with a minimum); "pp" when the header has none.
+  std::array<std::string, 3> boundary{"pp", "pp", "pp"};
   bool has_z = false;                  // a z (zs, zu) column was present
   std::vector<std::int64_t> ids;
   std::vector<std::array<double, 3>> positions;  // box coordinates (scaled ones converted)
@@ -85,7 +88,14 @@ class DumpFrameReader {
     for (std::string w; bounds >> w;) words.push_back(w);
     if (words.size() >= 3 && words[0] == "xy")
       throw DumpFormatError(line_, "triclinic boxes are not supported (orthogonal boxes only)");
-    for (int d = 0; d < 3; ++d) frame.periodic[d] = words.size() == 3 ? words[d] == "pp" : true;
+    for (int d = 0; d < 3; ++d) {
+      frame.boundary[d] = words.size() == 3 ? words[d] : "pp";
+      const std::string& letters = frame.boundary[d];
+      if (letters.size() != 2 || letters.find_first_not_of("pfsm") != std::string::npos ||
+          (letters[0] == 'p') != (letters[1] == 'p'))
+        throw DumpFormatError(line_, "box boundary '" + letters + "' is not LAMMPS's (two of p, f, s, m; p on both sides or neither)");
+      frame.periodic[d] = letters == "pp";
+    }
     for (int d = 0; d < 3; ++d) {
       read_line(line);
       std::istringstream values(line);

@@ -40,21 +40,39 @@ bool add_wall_contact(ContactGraph<Dim>& walls, int owner, int wall, const Vecto
   return true;
 }
 
-// The contacts of every particle with the flat walls (the wall index is its place in `flat`).
+// Records owned particle `owner`'s contacts (within r + skin) with the flat walls, the wall
+// index being its place in `flat`. A centre on a wall plane has no side to be pushed to:
+// refused.
 template <int Dim>
-void find_wall_contacts(const std::vector<Vector<Dim>>& positions, const std::vector<double>& radii,
-                        const std::vector<FlatWall>& flat, double skin, ContactGraph<Dim>& walls) {
+void add_flat_wall_contacts(ContactGraph<Dim>& walls, int owner, const Vector<Dim>& position, double radius,
+                            const std::vector<FlatWall>& flat, double skin) {
+  for (std::size_t w = 0; w < flat.size(); ++w) {
+    Vector<Dim> separation = Vector<Dim>::Zero();
+    separation[flat[w].axis] = flat[w].position - position[flat[w].axis];
+    if (separation[flat[w].axis] == 0.0)
+      throw std::invalid_argument("wall: a particle centre lies on the wall " + std::string(1, "xyz"[flat[w].axis]) +
+                                  " = " + std::to_string(flat[w].position));
+    add_wall_contact(walls, owner, static_cast<int>(w), separation, radius, skin);
+  }
+}
+
+// Checks the walls against the dimension.
+template <int Dim>
+void check_flat_walls(const std::vector<FlatWall>& flat) {
   for (const FlatWall& wall : flat)
     if (wall.axis < 0 || wall.axis >= Dim || !std::isfinite(wall.position))
       throw std::invalid_argument("wall: axis " + std::to_string(wall.axis) + " at " + std::to_string(wall.position) +
                                   " is not a finite plane of a " + std::to_string(Dim) + "d box");
+}
+
+// The contacts of every particle with the flat walls.
+template <int Dim>
+void find_wall_contacts(const std::vector<Vector<Dim>>& positions, const std::vector<double>& radii,
+                        const std::vector<FlatWall>& flat, double skin, ContactGraph<Dim>& walls) {
+  check_flat_walls<Dim>(flat);
   walls.reset(static_cast<int>(positions.size()));
   for (std::size_t i = 0; i < positions.size(); ++i)
-    for (std::size_t w = 0; w < flat.size(); ++w) {
-      Vector<Dim> separation = Vector<Dim>::Zero();
-      separation[flat[w].axis] = flat[w].position - positions[i][flat[w].axis];
-      add_wall_contact(walls, static_cast<int>(i), static_cast<int>(w), separation, radii[i], skin);
-    }
+    add_flat_wall_contacts(walls, static_cast<int>(i), positions[i], radii[i], flat, skin);
   walls.finalize();
 }
 
