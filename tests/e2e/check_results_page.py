@@ -64,11 +64,15 @@ def main():
     if not chromium or not os.access(chromium, os.X_OK):
         failures.append("no chromium (cmake/install-deps.sh installs Debian's)")
     else:
+        # The browser is not ours: the sanitizer build's LD_PRELOAD of the ASan runtime (for
+        # processes that load the instrumented plugin) is not passed to it.
+        environment = {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
         with tempfile.TemporaryDirectory() as profile:
             common = [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
                       f"--user-data-dir={profile}", "--virtual-time-budget=10000", "--window-size=1400,3000"]
             url = "file://" + os.path.abspath(page)
-            dom = subprocess.run(common + ["--dump-dom", url], capture_output=True, text=True, timeout=120)
+            dom = subprocess.run(common + ["--dump-dom", url], capture_output=True, text=True, timeout=120,
+                                 env=environment)
             loaded = parse(dom.stdout)
             shown = loaded.body.get("data-figures-shown")
             broken = loaded.body.get("data-figures-broken")
@@ -76,7 +80,7 @@ def main():
             if shown != str(len(pngs)) or broken != "0":
                 failures.append(f"chromium: figures shown {shown}, broken {broken} (stderr: {dom.stderr[-400:]})")
             shot = os.path.join(profile, "page.png")
-            subprocess.run(common + [f"--screenshot={shot}", url], capture_output=True, timeout=120)
+            subprocess.run(common + [f"--screenshot={shot}", url], capture_output=True, timeout=120, env=environment)
             if not os.path.exists(shot):
                 failures.append("chromium wrote no screenshot")
             else:
