@@ -32,7 +32,7 @@ function(jamvib_mpi_test name target)
   endforeach()
 endfunction()
 
-add_executable(test_core core/test_cosine_profile.cpp core/test_contact_order.cpp core/test_nonaffine.cpp core/test_dump_frame.cpp core/test_structure_factor.cpp core/test_hessian.cpp
+add_executable(test_core core/test_cosine_profile.cpp core/test_contact_order.cpp core/test_nonaffine.cpp core/test_dump_frame.cpp core/test_dump_fast_parse.cpp core/test_structure_factor.cpp core/test_hessian.cpp
                          core/test_contact_law.cpp)
 target_link_libraries(test_core PRIVATE jamvib::core GTest::gtest_main)
 gtest_discover_tests(test_core PROPERTIES LABELS core)
@@ -60,6 +60,13 @@ if(JAMVIB_BUILD_ANALYZER)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_frames_over_ranks.sh ${LAMMPS_BINARY}
                      $<TARGET_FILE:jamvib> ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.frames_over_ranks PROPERTIES PROCESSORS 2 LABELS "analyzer;mpi")
+
+    # LAMMPS binary dumps read directly: the same tables as from the text dumps of the same
+    # frames; truncated and corrupted binary files are clear errors.
+    add_test(NAME analyzer.binary_dumps
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_binary_dumps.sh ${LAMMPS_BINARY}
+                     $<TARGET_FILE:jamvib> ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
+    set_tests_properties(analyzer.binary_dumps PROPERTIES PROCESSORS 2 LABELS "analyzer;mpi")
 
     # Per-atom results as LAMMPS dumps (structure, chi, modes --dump): read back by LAMMPS
     # (rerun) and by jamvib bit for bit, the same on 1 and 2 ranks, refused paths.

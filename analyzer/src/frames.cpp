@@ -5,11 +5,13 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cstring>
 #include <istream>
 #include <streambuf>
 #include <unordered_set>
 
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/core/binary_dump.hpp"
 #include "jamvib/core/geometry.hpp"
 
 namespace jamvib {
@@ -100,11 +102,29 @@ std::vector<std::string> expand(const std::vector<std::string>& patterns) {
   return files;
 }
 
+// The first bytes of a file (through zlib, so a gzipped file is looked at inside); fewer
+// when it is shorter.
+std::string head_of(const std::string& path, std::size_t size) {
+  GzipBuffer buffer(path);
+  if (!buffer.ok()) throw InputError(path, 0, "cannot open");
+  std::string head(size, '\0');
+  head.resize(static_cast<std::size_t>(buffer.sgetn(head.data(), static_cast<std::streamsize>(size))));
+  return head;
+}
+
+// A LAMMPS binary dump (`dump custom ... file.bin`) is told by its content, the magic
+// string at its start, whatever its name.
+bool binary_dump(const std::string& path) {
+  const std::string head = head_of(path, 18);
+  return core::is_binary_dump(head.data(), head.size());
+}
+
 // The next frame of a file read through `buffer`; false at its clean end. Broken gzip data
 // is the error whenever there is some: the text it cut off reads as malformed, and a frame
 // may end just where the data broke off. `context` prefixes format errors.
-bool next_frame(core::DumpFrameReader& reader, const GzipBuffer& buffer, const std::string& path,
-                const std::string& context, core::DumpFrame& frame) {
+template <typename Reader>
+bool next_frame(Reader& reader, const GzipBuffer& buffer, const std::string& path, const std::string& context,
+                core::DumpFrame& frame) {
   bool got = false;
   try {
     got = reader.next(frame);
@@ -116,26 +136,61 @@ bool next_frame(core::DumpFrameReader& reader, const GzipBuffer& buffer, const s
   return got;
 }
 
-std::int64_t first_timestep(const std::string& path) {
-  GzipBuffer buffer(path);
-  if (!buffer.ok()) throw InputError(path, 0, "cannot open");
-  std::istream in(&buffer);
-  core::DumpFrameReader reader(in);
-  core::DumpFrame frame;
-  if (!next_frame(reader, buffer, path, "not a LAMMPS text dump: ", frame))
-    throw InputError(path, 1, "not a LAMMPS text dump: the file is empty");
-  return frame.timestep;
-}
-
 }  // namespace
 
 struct FrameStream::Open {
-  Open(const std::string& path, const std::vector<std::string>& columns)
-      : buffer(path), in(&buffer), reader(in, columns) {}
+  Open(const std::string& path, const std::vector<std::string>& columns) : buffer(path), in(&buffer) {
+    if (!buffer.ok()) throw InputError(path, 0, "cannot open");
+    if (binary_dump(path))
+      binary = std::make_unique<core::BinaryDumpReader>(in, columns);
+    else
+      text = std::make_unique<core::DumpFrameReader>(in, columns);
+  }
+  bool next(const std::string& path, core::DumpFrame& frame) {
+    if (has_pending) {
+      has_pending = false;
+      frame = std::move(pending);
+      return true;
+    }
+    return binary ? next_frame(*binary, buffer, path, "", frame) : next_frame(*text, buffer, path, "", frame);
+  }
   GzipBuffer buffer;
   std::istream in;
-  core::DumpFrameReader reader;
+  std::unique_ptr<core::DumpFrameReader> text;
+  std::unique_ptr<core::BinaryDumpReader> binary;
+  // The first frame, read to order the files, kept for next() when nothing differs
+  // between that read and next()'s: a 10^6-atom text frame is then parsed once, not twice.
+  core::DumpFrame pending;
+  bool has_pending = false;
 };
+
+namespace {
+
+// The first timestep of a file, for the order of the files. A text file's first frame is
+// read whole (a file that is no dump fails here, with that said); `kept` then holds the
+// open file with that frame pending. A binary file's timestep sits at byte 26 (after the
+// marker, magic, endian and revision): its frame is read, and checked, when its turn
+// comes; a file too short for it is read now, for the reader's message.
+std::int64_t first_timestep(const std::string& path, std::unique_ptr<FrameStream::Open>& kept) {
+  kept = std::make_unique<FrameStream::Open>(path, std::vector<std::string>{});
+  if (kept->binary) {
+    const std::string head = head_of(path, 34);
+    if (head.size() == 34) {
+      std::int64_t timestep = 0;
+      std::memcpy(&timestep, head.data() + 26, sizeof timestep);
+      kept.reset();
+      return timestep;
+    }
+    next_frame(*kept->binary, kept->buffer, path, "not a LAMMPS binary dump: ", kept->pending);
+    throw InputError(path, 0, "not a LAMMPS binary dump: truncated header");
+  }
+  if (!next_frame(*kept->text, kept->buffer, path, "not a LAMMPS text dump: ", kept->pending))
+    throw InputError(path, 1, "not a LAMMPS text dump: the file is empty");
+  kept->has_pending = true;
+  return kept->pending.timestep;
+}
+
+}  // namespace
 
 FrameStream::FrameStream(const std::vector<std::string>& patterns, ReadOptions options) : options_(options) {
   if (options.dimension != 0 && options.dimension != 2 && options.dimension != 3)
@@ -143,10 +198,22 @@ FrameStream::FrameStream(const std::vector<std::string>& patterns, ReadOptions o
   files_ = expand(patterns);
   if (files_.empty()) throw UsageError("no dump files given");
   std::vector<std::pair<std::int64_t, std::string>> ordered;
-  for (const auto& file : files_) ordered.emplace_back(first_timestep(file), file);
+  // The open first file in order, if its first frame can be kept: read without requested
+  // columns it is next()'s frame only when none are requested.
+  std::unique_ptr<Open> first;
+  std::size_t least = 0;
+  for (const auto& file : files_) {
+    std::unique_ptr<Open> kept;
+    ordered.emplace_back(first_timestep(file, kept), file);
+    if (ordered.size() == 1 || ordered.back() < ordered[least]) {
+      least = ordered.size() - 1;
+      first = options_.columns.empty() ? std::move(kept) : nullptr;
+    }
+  }
   std::stable_sort(ordered.begin(), ordered.end());
   files_.clear();
   for (auto& [step, file] : ordered) files_.push_back(file);
+  open_ = std::move(first);
 }
 
 FrameStream::~FrameStream() = default;
@@ -157,9 +224,8 @@ bool FrameStream::next(Frame& frame) {
     if (!open_) {
       if (current_ >= files_.size()) return false;
       open_ = std::make_unique<Open>(files_[current_], options_.columns);
-      if (!open_->buffer.ok()) throw InputError(files_[current_], 0, "cannot open");
     }
-    if (next_frame(open_->reader, open_->buffer, files_[current_], "", raw)) break;
+    if (open_->next(files_[current_], raw)) break;
     open_.reset();
     ++current_;
   }

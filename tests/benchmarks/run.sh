@@ -64,6 +64,9 @@ dense_reference() {  # -> prefix of the dense solve of the 3000-disc packing, ma
   [ -f "$work/dense3000.csv" ] || run_modes "$work/dense3000" "$(packing 3000)" --method dense
   echo "$work/dense3000"
 }
+read_seconds() {  # structure JSON -> seconds outside the analysis (reading, checking, writing)
+  /usr/bin/python3 -c 'import json, sys; s = json.load(open(sys.argv[1]))["seconds"]; print(s["total"] - s["analysis_rank0"])' "$1"
+}
 stats() {  # values... -> "median min max"
   printf '%s\n' "$@" | sort -g | awk '{v[NR]=$1} END {m = NR%2 ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2; print m, v[1], v[NR]}'
 }
@@ -132,18 +135,37 @@ if [[ -z "$only" || "structure" == *"$only"* ]]; then
       sed "2s/.*/$c/" "$work/frames$n.dump" > "$work/frames$n.$c.dump"
       files+=("$work/frames$n.$c.dump")
     done
-    times=()
+    times=() reads=()
     for ((i = 0; i < repeats; i++)); do
       start=$(date +%s.%N)
       "$build/analyzer/jamvib" structure "${files[@]}" -o "$work/structure.csv" --quiet
       times+=("$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN {print b - a}')")
+      reads+=("$(read_seconds "$work/structure.json")")
     done
     read -r m mn mx < <(stats "${times[@]}")
+    read -r rm_ rmn rmx < <(stats "${reads[@]}")
     rate=$(awk -v f="$copies" -v t="$m" 'BEGIN {printf "%.3g", f / t}')
-    printf '| %s | jamvib structure (read + contacts + rattlers + Q6 partials), %s frame(s): %s frames/s; wall time of the process | `tests/benchmarks/run.sh%s --only structure` | %s | - | %s | %.4g [%.4g–%.4g] | - | - |\n' \
-      "$(date -u +%F)" "$copies" "$rate" "$flag" "$n" "$machine" "$m" "$mn" "$mx" >> "$results"
-    echo "structure N=$n: $rate frames/s (median $m s for $copies frames)" >&2
-    rm -f "$work"/frames$n*.dump
+    printf '| %s | jamvib structure (read + contacts + rattlers + Q6 partials), %s text frame(s) (%%.17g): %s frames/s; wall time of the process (reading and checking alone, total − analysis of the JSON: %.3g [%.3g–%.3g] s) | `tests/benchmarks/run.sh%s --only structure` | %s | - | %s | %.4g [%.4g–%.4g] | - | - |\n' \
+      "$(date -u +%F)" "$copies" "$rate" "$rm_" "$rmn" "$rmx" "$flag" "$n" "$machine" "$m" "$mn" "$mx" >> "$results"
+    echo "structure N=$n: $rate frames/s (median $m s for $copies frames, reading $rm_ s)" >&2
+    if [ "$n" = 1000000 ]; then
+      # The same frame as LAMMPS's binary dump (write_dump ... .bin in frames.lmp).
+      times=() reads=()
+      for ((i = 0; i < repeats; i++)); do
+        start=$(date +%s.%N)
+        "$build/analyzer/jamvib" structure "$work/frames$n.bin" -o "$work/structure.bin.csv" --quiet
+        times+=("$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN {print b - a}')")
+        reads+=("$(read_seconds "$work/structure.bin.json")")
+      done
+      cmp -s "$work/structure.csv" "$work/structure.bin.csv" ||
+        die "jamvib structure: the binary dump of the $n-disc frame gives another table than its text dump"
+      read -r m mn mx < <(stats "${times[@]}")
+      read -r rm_ rmn rmx < <(stats "${reads[@]}")
+      printf '| %s | jamvib structure, the same frame as a LAMMPS binary dump (dump custom .bin), same table as from text; wall time of the process (reading and checking alone, total − analysis of the JSON: %.3g [%.3g–%.3g] s) | `tests/benchmarks/run.sh%s --only structure` | %s | - | %s | %.4g [%.4g–%.4g] | - | - |\n' \
+        "$(date -u +%F)" "$rm_" "$rmn" "$rmx" "$flag" "$n" "$machine" "$m" "$mn" "$mx" >> "$results"
+      echo "structure N=$n binary: median $m s, reading $rm_ s" >&2
+    fi
+    rm -f "$work"/frames$n*.dump "$work"/frames$n.bin
   done
 fi
 

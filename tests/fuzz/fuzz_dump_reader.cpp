@@ -1,4 +1,5 @@
-// libFuzzer target: the LAMMPS dump parser (core::DumpFrameReader) on arbitrary bytes.
+// libFuzzer target: the LAMMPS dump parsers (core::DumpFrameReader for text,
+// core::BinaryDumpReader for input starting with the binary magic) on arbitrary bytes.
 // Any input must end in frames or a DumpFormatError; anything else (a crash, an ASan or
 // UBSan report, another exception, a frame that breaks the reader's own promises) is a
 // finding. Built with clang by the `fuzz` preset; run by tests/fuzz/run.sh.
@@ -9,11 +10,12 @@
 #include <sstream>
 #include <string>
 
+#include "jamvib/core/binary_dump.hpp"
 #include "jamvib/core/dump_frame.hpp"
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
-  jamvib::core::DumpFrameReader reader(in);
+namespace {
+template <typename Reader>
+void check(Reader& reader) {
   jamvib::core::DumpFrame frame;
   try {
     for (int frames = 0; frames < 64 && reader.next(frame); ++frames) {
@@ -32,7 +34,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (t < 1) std::abort();
     }
   } catch (const jamvib::core::DumpFormatError&) {
-    // the expected refusal of bad text
+    // the expected refusal of bad input
+  }
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const char* bytes = reinterpret_cast<const char*>(data);
+  std::istringstream in(std::string(bytes, size));
+  if (jamvib::core::is_binary_dump(bytes, size)) {
+    jamvib::core::BinaryDumpReader reader(in);
+    check(reader);
+  } else {
+    jamvib::core::DumpFrameReader reader(in);
+    check(reader);
   }
   return 0;
 }

@@ -82,8 +82,9 @@ class FrameStream {
   // One warning per stream, "" if none: coordinates with too few digits for overlaps.
   const std::string& precision_warning() const { return precision_warning_; }
 
+  struct Open;  // an open dump file and its reader (frames.cpp)
+
  private:
-  struct Open;
   std::vector<std::string> files_;
   std::size_t current_ = 0;
   std::unique_ptr<Open> open_;

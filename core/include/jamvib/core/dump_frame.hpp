@@ -17,6 +17,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -153,17 +154,26 @@ class DumpFrameReader {
     frame.masses.clear();
     frame.velocities.clear();
     frame.least_digits = 99;
-    std::vector<std::string> fields(columns.size());
+    // Fields are views into the reused line: no allocation per row or per field. Blanks
+    // are what `istream >> string` skips (isspace in the C locale); fields after the
+    // header's count are ignored, as before.
+    std::vector<std::string_view> fields(columns.size());
     for (std::int64_t k = 0; k < count; ++k) {
       if (!read_line(line, true))
         throw DumpFormatError(line_, "truncated frame at timestep " + std::to_string(frame.timestep) + ": " +
                                          std::to_string(k) + " of " + std::to_string(count) + " atoms");
-      std::istringstream row(line);
-      for (auto& field : fields)
-        if (!(row >> field)) throw DumpFormatError(line_, "expected " + std::to_string(columns.size()) + " columns");
+      const char* cursor = line.data();
+      const char* const end = cursor + line.size();
+      for (auto& field : fields) {
+        while (cursor != end && blank(*cursor)) ++cursor;
+        if (cursor == end) throw DumpFormatError(line_, "expected " + std::to_string(columns.size()) + " columns");
+        const char* start = cursor;
+        while (cursor != end && !blank(*cursor)) ++cursor;
+        field = std::string_view(start, static_cast<std::size_t>(cursor - start));
+      }
       try {
         frame.ids.push_back(whole<long long>(fields[id]));
-        if (frame.ids.back() < 0) throw DumpFormatError(line_, "negative atom id " + fields[id]);
+        if (frame.ids.back() < 0) throw DumpFormatError(line_, "negative atom id " + std::string(fields[id]));
         frame.positions.push_back({0.0, 0.0, 0.0});
         for (int d = 0; d < 3; ++d) {
           if (axis[d] < 0) continue;
@@ -178,7 +188,7 @@ class DumpFrameReader {
         if (type >= 0) {
           const long long value = whole<long long>(fields[type]);
           if (value < 1 || value > std::numeric_limits<int>::max())
-            throw DumpFormatError(line_, "atom type " + fields[type] + " is not in 1.." +
+            throw DumpFormatError(line_, "atom type " + std::string(fields[type]) + " is not in 1.." +
                                              std::to_string(std::numeric_limits<int>::max()));
           frame.types.push_back(static_cast<int>(value));
         }
@@ -238,35 +248,48 @@ class DumpFrameReader {
       throw DumpFormatError(line_, "expected " + what + ", found '" + line + "'");
     }
   }
+  static bool blank(char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f' || c == '\n';
+  }
   // The whole field must be the number: "1abc" or a type "1.5" is an error, not 1.
   // Integers are parsed as integers (std::from_chars): 2^53 + 1 keeps its last digit, and
   // anything outside long long is out of range, not wrapped.
   template <typename T>
-  static T whole(const std::string& text) {
-    std::size_t used = 0;
+  static T whole(std::string_view text) {
     T value{};
     if constexpr (std::is_integral_v<T>) {
       const char* begin = text.data() + (!text.empty() && text[0] == '+' ? 1 : 0);
       const auto [end, status] = std::from_chars(begin, text.data() + text.size(), value);
-      if (status == std::errc::result_out_of_range) throw std::out_of_range(text);
-      if (status != std::errc() || end != text.data() + text.size() || begin == end) throw std::invalid_argument(text);
+      if (status == std::errc::result_out_of_range) throw std::out_of_range(std::string(text));
+      if (status != std::errc() || end != text.data() + text.size() || begin == end)
+        throw std::invalid_argument(std::string(text));
       return value;
-    } else if constexpr (std::is_same_v<T, double>) {
-      // strtod, not stod: a subnormal such as 4.9e-324 (a velocity LAMMPS damped to
-      // nothing) is a number; stod throws on its underflow. Overflow (±inf) is refused.
-      errno = 0;
-      char* end = nullptr;
-      value = std::strtod(text.c_str(), &end);
-      used = static_cast<std::size_t>(end - text.c_str());
-      if (used == 0) throw std::invalid_argument(text);
-      if (errno == ERANGE && std::abs(value) > 1.0) throw std::out_of_range(text);
+    } else {
+      static_assert(std::is_same_v<T, double>);
+      // std::from_chars (correctly rounded, as glibc's strtod is) takes what a dump holds;
+      // whatever it does not take whole (a leading '+', hex, a subnormal or an underflow it
+      // reports as out of range, text) goes to strtod, whose rules stay the reader's.
+      const auto [end, status] = std::from_chars(text.data(), text.data() + text.size(), value);
+      if (status == std::errc() && end == text.data() + text.size()) return value;
+      return strtod_whole(text);
     }
+  }
+  // strtod, not stod: a subnormal such as 4.9e-324 (a velocity LAMMPS damped to nothing)
+  // is a number; stod throws on its underflow. Overflow (±inf) is refused.
+  static double strtod_whole(std::string_view field) {
+    const std::string text(field);
+    errno = 0;
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    const auto used = static_cast<std::size_t>(end - text.c_str());
+    if (used == 0) throw std::invalid_argument(text);
+    if (errno == ERANGE && std::abs(value) > 1.0) throw std::out_of_range(text);
     if (used != text.size()) throw std::invalid_argument(text);
     return value;
   }
   // Digits of the mantissa as written ("1.2345e-3" has 5; trailing zeros of an integer
   // part do not count), to warn about LAMMPS's default %g (6 digits).
-  static int significant_digits(const std::string& text) {
+  static int significant_digits(std::string_view text) {
     int digits = 0;
     bool leading = true;
     for (char c : text) {
