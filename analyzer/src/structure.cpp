@@ -197,28 +197,4 @@ std::vector<DumpColumn> structure_dump_columns(const Frame& frame, const Structu
   return columns;
 }
 
-TableColumns structure_per_atom_columns(int dimension) {
-  TableColumns columns{{"id", "LAMMPS atom ID"},
-                       {"type", "LAMMPS atom type"},
-                       {"Z", "contacts (walls included)"},
-                       {"Q", "1"},
-                       {"rattler", "flag: 1 for a rattler, else 0"}};
-  for (int c : tensor_components(dimension))
-    columns.push_back({std::string("s") + kComponentNames[c], "pressure × volume (LAMMPS's compute stress/atom units)"});
-  return columns;
-}
-
-std::string structure_per_atom_csv(const Frame& frame, const StructurePerAtom& per_atom) {
-  const TableColumns columns = structure_per_atom_columns(frame.dimension);
-  std::string table = csv_header(columns);
-  for (std::size_t i = 0; i < frame.size(); ++i) {
-    std::vector<std::string> fields{std::to_string(static_cast<long long>(frame.ids[i])), std::to_string(frame.types[i]),
-                                    csv_number(per_atom.contacts[i]), csv_number(per_atom.order[i]),
-                                    csv_number(per_atom.rattler[i])};
-    for (int c : tensor_components(frame.dimension)) fields.push_back(csv_number(per_atom.stress[i][c]));
-    table += csv_row(columns, fields);
-  }
-  return table;
-}
-
 }  // namespace jamvib

@@ -58,11 +58,6 @@ struct StructurePerAtom {
   std::vector<std::array<double, 6>> stress;
 };
 
-// The per-atom table of one frame: id, type, Z, Q_L, rattler and the stress/atom
-// components; its columns (names and units) for a frame of this dimension.
-std::string structure_per_atom_csv(const Frame& frame, const StructurePerAtom& per_atom);
-TableColumns structure_per_atom_columns(int dimension);
-
 // The same per-atom values as dump columns (per_atom_dump.hpp), named for OVITO:
 // Coordination (Z, walls included: OVITO's Coordination property; a column "Z" would be
 // read as the z coordinate), rattler (1 or 0), Q<L>, Q<L>_same, Q<L>_other (L = degree,
