@@ -79,14 +79,17 @@ head -c $((size - 100)) "$work/frame.350.bin" > "$work/cut.bin"
 refused "binary dump cut in the atoms" "truncated frame at timestep 350" "$work/cut.bin"
 head -c 60 "$work/frame.350.bin" > "$work/header.bin"
 refused "binary dump cut in the header" "truncated binary dump: expected" "$work/header.bin"
+# dd runs without the sanitizer build's LD_PRELOAD of the ASan runtime (it is not ours, and
+# its aligned_alloc trips ASan).
+patch_bytes() { env -u LD_PRELOAD dd "$@"; }
 cp "$work/frame.350.bin" "$work/revision.bin"
-printf '\x07' | dd of="$work/revision.bin" bs=1 seek=22 conv=notrunc status=none
+printf '\x07' | patch_bytes of="$work/revision.bin" bs=1 seek=22 conv=notrunc status=none
 refused "binary dump of another revision" "expected format revision 2, found 7" "$work/revision.bin"
 cp "$work/frame.350.bin" "$work/count.bin"
-printf '\xff\xff\xff\x7f' | dd of="$work/count.bin" bs=1 seek=34 conv=notrunc status=none
+printf '\xff\xff\xff\x7f' | patch_bytes of="$work/count.bin" bs=1 seek=34 conv=notrunc status=none
 refused "binary dump with an absurd atom count" "atoms" "$work/count.bin"
 cp "$work/frame.350.bin" "$work/columns.bin"
-printf '\x00\x00\x00\x40' | dd of="$work/columns.bin" bs=1 seek=118 conv=notrunc status=none
+printf '\x00\x00\x00\x40' | patch_bytes of="$work/columns.bin" bs=1 seek=118 conv=notrunc status=none
 refused "binary dump with an absurd column count" "columns, found 1073741824" "$work/columns.bin"
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
