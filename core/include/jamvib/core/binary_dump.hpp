@@ -125,31 +125,17 @@ class BinaryDumpReader {
     if (static_cast<std::int64_t>(columns.size()) != width)
       fail(names_at, "expected " + std::to_string(width) + " column names, found " + std::to_string(columns.size()) +
                          " ('" + text + "')");
-    const int id = find(columns, {"id"});
-    if (id < 0) fail(names_at, "no 'id' column in the column names");
-    int axis[3];
-    bool scaled[3];
-    for (int d = 0; d < 3; ++d) {
-      const std::string name(1, "xyz"[d]);
-      const int plain = find(columns, {name, name + "u"});
-      const int reduced = find(columns, {name + "s", name + "su"});
-      axis[d] = plain >= 0 ? plain : reduced;
-      scaled[d] = plain < 0 && reduced >= 0;
-    }
-    if (axis[0] < 0 || axis[1] < 0) fail(names_at, "no x/y (xs/ys, xu/yu) columns in the column names");
+    std::string missing;
+    const DumpColumnLayout layout = DumpColumnLayout::of(columns, requested_, &missing);
+    if (!missing.empty()) fail(names_at, missing + " in the column names");
+    const int id = layout.id, type = layout.type, radius = layout.radius, diameter = layout.diameter,
+              mass = layout.mass;
+    const int* axis = layout.axis;
+    const bool* scaled = layout.scaled;
+    const int* velocity = layout.velocity;
+    const bool has_velocity = layout.has_velocity;
+    const std::vector<int>& requested = layout.requested;
     frame.has_z = axis[2] >= 0;
-    const int type = find(columns, {"type"});
-    const int radius = find(columns, {"radius"});
-    const int diameter = radius < 0 ? find(columns, {"diameter"}) : -1;
-    const int mass = find(columns, {"mass"});
-    int velocity[3];
-    for (int d = 0; d < 3; ++d) velocity[d] = find(columns, {std::string("v") + "xyz"[d]});
-    const bool has_velocity = velocity[0] >= 0 && velocity[1] >= 0;
-    std::vector<int> requested(requested_.size());
-    for (std::size_t r = 0; r < requested_.size(); ++r) {
-      requested[r] = find(columns, {requested_[r]});
-      if (requested[r] < 0) fail(names_at, "no '" + requested_[r] + "' column in the column names");
-    }
     const auto chunks = value<std::int32_t>("the number of chunks");
     if (chunks < 0) fail(offset_ - 4, "negative number of chunks");
 
@@ -274,12 +260,6 @@ class BinaryDumpReader {
   // Binary files have no lines: the message names the byte offset; the line is 0.
   [[noreturn]] static void fail(std::int64_t at, const std::string& what) {
     throw DumpFormatError(0, "byte " + std::to_string(at) + ": " + what);
-  }
-  static int find(const std::vector<std::string>& columns, std::initializer_list<std::string> names) {
-    for (const auto& name : names)
-      for (std::size_t c = 0; c < columns.size(); ++c)
-        if (columns[c] == name) return static_cast<int>(c);
-    return -1;
   }
 
   std::istream& in_;

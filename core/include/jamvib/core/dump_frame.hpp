@@ -55,6 +55,63 @@ struct DumpFrame {
   int least_digits = 99;               // fewest significant digits seen in a coordinate
 };
 
+// Where each quantity sits among a dump's columns (-1: absent), found by name as the
+// text and the binary reader both need it: id; x y z, or scaled xs ys zs, or unwrapped
+// xu yu zu; type; radius, or diameter; mass; vx vy [vz]; and the requested columns.
+struct DumpColumnLayout {
+  int id = -1, type = -1, radius = -1, diameter = -1, mass = -1;
+  int axis[3] = {-1, -1, -1};
+  bool scaled[3] = {false, false, false};
+  int velocity[3] = {-1, -1, -1};
+  bool has_velocity = false;
+  std::vector<int> requested;
+
+  // The layout; `missing` says what is absent ("no 'id' column", checked in that order:
+  // id, x/y, the requested ones), "" when nothing is: the reader adds where it looked.
+  static DumpColumnLayout of(const std::vector<std::string>& columns, const std::vector<std::string>& requested_names,
+                             std::string* missing) {
+    auto find = [&](std::initializer_list<std::string> names) {
+      for (const auto& name : names)
+        for (std::size_t c = 0; c < columns.size(); ++c)
+          if (columns[c] == name) return static_cast<int>(c);
+      return -1;
+    };
+    DumpColumnLayout layout;
+    missing->clear();
+    layout.id = find({"id"});
+    if (layout.id < 0) {
+      *missing = "no 'id' column";
+      return layout;
+    }
+    for (int d = 0; d < 3; ++d) {
+      const std::string name(1, "xyz"[d]);
+      const int plain = find({name, name + "u"});
+      const int reduced = find({name + "s", name + "su"});
+      layout.axis[d] = plain >= 0 ? plain : reduced;
+      layout.scaled[d] = plain < 0 && reduced >= 0;
+    }
+    if (layout.axis[0] < 0 || layout.axis[1] < 0) {
+      *missing = "no x/y (xs/ys, xu/yu) columns";
+      return layout;
+    }
+    layout.type = find({"type"});
+    layout.radius = find({"radius"});
+    layout.diameter = layout.radius < 0 ? find({"diameter"}) : -1;
+    layout.mass = find({"mass"});
+    for (int d = 0; d < 3; ++d) layout.velocity[d] = find({std::string("v") + "xyz"[d]});
+    layout.has_velocity = layout.velocity[0] >= 0 && layout.velocity[1] >= 0;
+    layout.requested.resize(requested_names.size());
+    for (std::size_t r = 0; r < requested_names.size(); ++r) {
+      layout.requested[r] = find({requested_names[r]});
+      if (layout.requested[r] < 0) {
+        *missing = "no '" + requested_names[r] + "' column";
+        return layout;
+      }
+    }
+    return layout;
+  }
+};
+
 class DumpFrameReader {
  public:
   // `requested`: further columns to read by their header names (finite numbers); a frame
@@ -120,31 +177,17 @@ class DumpFrameReader {
     std::istringstream header(line.substr(11));
     std::vector<std::string> columns;
     for (std::string w; header >> w;) columns.push_back(w);
-    const int id = find(columns, {"id"});
-    if (id < 0) throw DumpFormatError(line_, "no 'id' column in the ATOMS header");
-    int axis[3];
-    bool scaled[3];
-    for (int d = 0; d < 3; ++d) {
-      const std::string name(1, "xyz"[d]);
-      const int plain = find(columns, {name, name + "u"});
-      const int reduced = find(columns, {name + "s", name + "su"});
-      axis[d] = plain >= 0 ? plain : reduced;
-      scaled[d] = plain < 0 && reduced >= 0;
-    }
-    if (axis[0] < 0 || axis[1] < 0) throw DumpFormatError(line_, "no x/y (xs/ys, xu/yu) columns in the ATOMS header");
+    std::string missing;
+    const DumpColumnLayout layout = DumpColumnLayout::of(columns, requested_, &missing);
+    if (!missing.empty()) throw DumpFormatError(line_, missing + " in the ATOMS header");
+    const int id = layout.id, type = layout.type, radius = layout.radius, diameter = layout.diameter,
+              mass = layout.mass;
+    const int* axis = layout.axis;
+    const bool* scaled = layout.scaled;
+    const int* velocity = layout.velocity;
+    const bool has_velocity = layout.has_velocity;
+    const std::vector<int>& requested = layout.requested;
     frame.has_z = axis[2] >= 0;
-    const int type = find(columns, {"type"});
-    const int radius = find(columns, {"radius"});
-    const int diameter = radius < 0 ? find(columns, {"diameter"}) : -1;
-    const int mass = find(columns, {"mass"});
-    int velocity[3];
-    for (int d = 0; d < 3; ++d) velocity[d] = find(columns, {std::string("v") + "xyz"[d]});
-    const bool has_velocity = velocity[0] >= 0 && velocity[1] >= 0;
-    std::vector<int> requested(requested_.size());
-    for (std::size_t r = 0; r < requested_.size(); ++r) {
-      requested[r] = find(columns, {requested_[r]});
-      if (requested[r] < 0) throw DumpFormatError(line_, "no '" + requested_[r] + "' column in the ATOMS header");
-    }
     frame.requested.assign(requested_.size(), {});
     // Sized as rows arrive: the count in the header is not trusted with an allocation.
     frame.ids.clear();
@@ -301,13 +344,6 @@ class DumpFrameReader {
     }
     return digits;
   }
-  static int find(const std::vector<std::string>& columns, std::initializer_list<std::string> names) {
-    for (const auto& name : names)
-      for (std::size_t c = 0; c < columns.size(); ++c)
-        if (columns[c] == name) return static_cast<int>(c);
-    return -1;
-  }
-
   std::istream& in_;
   std::vector<std::string> requested_;
   long line_ = 0;
