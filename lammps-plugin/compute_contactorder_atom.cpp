@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -42,11 +43,24 @@ bool is_keyword(const std::string &word)
     if (word == keyword) return true;
   return false;
 }
+
+// Q, Z and the partials of one atom (zeros outside the group) into its row of the per-atom
+// array; the columns not asked for NaN. Inline in the per-atom loops.
+inline void write_row(double *row, bool partials, bool rattlers, const core::ParticleOrder &order)
+{
+  const double undefined = std::numeric_limits<double>::quiet_NaN();
+  row[ComputeContactOrderAtom::ORDER] = order.all;
+  row[ComputeContactOrderAtom::CONTACTS] = order.contacts;
+  row[ComputeContactOrderAtom::ORDER_SAME] = partials ? order.same : undefined;
+  row[ComputeContactOrderAtom::ORDER_OTHER] = partials ? order.other : undefined;
+  row[ComputeContactOrderAtom::RATTLER] = rattlers ? 0.0 : undefined;
+}
 }    // namespace
 
 ComputeContactOrderAtom::ComputeContactOrderAtom(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), degree(6), minimum_contacts(domain->dimension + 1), contact_skin(0.0),
-    find_rattlers(true), species_partials(true), species(lmp), list(nullptr), nmax(0), output(nullptr)
+    find_rattlers(true), species_partials(true), species(lmp), list(nullptr), nmax(0), output(nullptr),
+    orders2(6, true), orders3(6, true)
 {
   if (!atom->radius_flag)
     error->all(FLERR, "Compute contactorder/atom needs per-atom radii (atom_style sphere)");
@@ -98,6 +112,8 @@ ComputeContactOrderAtom::ComputeContactOrderAtom(LAMMPS *lmp, int narg, char **a
     }
   }
 
+  orders2 = core::PairwiseContactOrders<2>(degree, species_partials);
+  orders3 = core::PairwiseContactOrders<3>(degree, species_partials);
   peratom_flag = 1;
   size_peratom_cols = NCOLUMNS;
   vector_flag = 1;
@@ -130,8 +146,10 @@ void ComputeContactOrderAtom::init()
     error->all(FLERR, "Compute contactorder/atom: contact/skin {} exceeds the neighbor skin {}", contact_skin,
                neighbor->skin);
   for (const std::string &id : wall_ids) wall_fix(id);    // exists, right style, has contacts
-  // A full list holding every pair closer than r_i + r_j + neighbor skin.
-  neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_SIZE | NeighConst::REQ_OCCASIONAL);
+  // A half list with newton off, holding every pair closer than r_i + r_j + neighbor skin
+  // once per rank that owns one of them: each contact is tested and its harmonics made
+  // once, for both of its atoms.
+  neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_OCCASIONAL | NeighConst::REQ_NEWTON_OFF);
 }
 
 void ComputeContactOrderAtom::init_list(int, NeighList *ptr)
@@ -208,100 +226,75 @@ void ComputeContactOrderAtom::compute_peratom()
   neighbor->build_one(list);
   if (!wall_ids.empty()) count_wall_contacts();
   if (domain->dimension == 2)
-    compute_dimension(graph2);
+    compute_dimension(orders2);
   else
-    compute_dimension(graph3);
+    compute_dimension(orders3);
 }
 
-// Without rattlers no graph is kept: each contact goes straight from the neighbour list
-// into the order of its owner (the same additions, in the same order, as a pass over
-// the graph, so the same bits).
-template <int Dim> void ComputeContactOrderAtom::orders_from_neighbors(core::ContactOrderKernel<Dim> &kernel)
-{
-  const int *mask = atom->mask;
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    double *row = output[i];
-    if (!(mask[i] & groupbit)) {
-      write_row(row, core::ParticleOrder{});
-      continue;
-    }
-    kernel.start(species_index[i]);
-    for_each_contact<Dim>(i, [&](int j, const core::Vector<Dim> &separation, double distance, double) {
-      kernel.add(separation / distance, species_partials ? species_index[j] : -1);
-    });
-    write_row(row, kernel.finish());
-  }
-}
-
-// With rattlers: the contact graph the peel needs, then the orders from it; the peel
-// follows in compute_dimension().
-// Calls visit(j, separation, distance, overlap) for every contact of owned atom i with an
-// atom of the group, in neighbour-list order: the one contact test of this style.
-template <int Dim, typename Visit> void ComputeContactOrderAtom::for_each_contact(int i, Visit &&visit)
+// Calls visit(i, j, separation, squared distance) once for every contact of two atoms of
+// the group, i owned, j owned or a ghost, in half-neighbour-list order: the one contact
+// test of this style. The list has newton off, so a contact of an owned
+// atom with a ghost is visited on both ranks, each adding it to its own atom.
+template <int Dim, typename Visit> void ComputeContactOrderAtom::for_each_contact(Visit &&visit)
 {
   double **x = atom->x;
   const double *radius = atom->radius;
   const int *mask = atom->mask;
-  const int *neighbors = list->firstneigh[i];
-  for (int jj = 0; jj < list->numneigh[i]; jj++) {
-    const int j = neighbors[jj] & NEIGHMASK;
-    if (!(mask[j] & groupbit)) continue;
-    core::Vector<Dim> separation;
-    for (int d = 0; d < Dim; d++) separation[d] = x[j][d] - x[i][d];
-    double distance = 0.0, overlap = 0.0;
-    if (core::in_contact<Dim>(separation, radius[i], radius[j], contact_skin, &distance, &overlap))
-      visit(j, separation, distance, overlap);
-  }
-}
-
-template <int Dim>
-void ComputeContactOrderAtom::orders_from_graph(core::ContactGraph<Dim> &graph, core::ContactOrderKernel<Dim> &kernel)
-{
-  const int *mask = atom->mask;
-  const int nlocal = atom->nlocal;
-  graph.reset(nlocal);
+  const bool every_atom = groupbit == 1;    // group all: no mask to read
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     if (!(mask[i] & groupbit)) continue;
-    for_each_contact<Dim>(i, [&](int j, const core::Vector<Dim> &separation, double distance, double overlap) {
-      graph.add(i, j, separation, distance, overlap);
-    });
+    const int *neighbors = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = neighbors[jj] & NEIGHMASK;
+      if (!every_atom && !(mask[j] & groupbit)) continue;
+      // Scalars first: the test reads no vector just written element by element (a stall
+      // of store forwarding on every pair).
+      double s[Dim], squared = 0.0;
+      for (int d = 0; d < Dim; d++) {
+        s[d] = x[j][d] - x[i][d];
+        squared += s[d] * s[d];
+      }
+      if (!core::touching(squared, radius[i], radius[j], contact_skin)) continue;
+      core::Vector<Dim> separation;
+      if constexpr (Dim == 2)
+        separation << s[0], s[1];
+      else
+        separation << s[0], s[1], s[2];
+      visit(i, j, separation, squared);
+    }
   }
-  graph.finalize();
-  for (int i = 0; i < nlocal; i++)
-    write_row(output[i], (mask[i] & groupbit) ? kernel.particle(graph, species_index, i) : core::ParticleOrder{});
 }
 
-// Q, Z and the partials of one atom (zeros outside the group); the left-out columns NaN.
-void ComputeContactOrderAtom::write_row(double *row, const core::ParticleOrder &order) const
+// Q, Z and the partials from each contact straight into the orders of its two atoms; with
+// rattlers also the contact adjacency the peel in compute_dimension() reads.
+template <int Dim>
+void ComputeContactOrderAtom::orders(core::PairwiseContactOrders<Dim> &orders, core::ContactAdjacency *adjacency)
 {
-  const double undefined = std::numeric_limits<double>::quiet_NaN();
-  row[ORDER] = order.all;
-  row[CONTACTS] = order.contacts;
-  row[ORDER_SAME] = species_partials ? order.same : undefined;
-  row[ORDER_OTHER] = species_partials ? order.other : undefined;
-  row[RATTLER] = find_rattlers ? 0.0 : undefined;
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask;
+  const auto species_of = [&](int k) { return species_partials ? species_index[k] : -1; };
+  orders.reset(nlocal);
+  if (adjacency) adjacency->reset(nlocal);
+  for_each_contact<Dim>([&](int i, int j, const core::Vector<Dim> &separation, double squared) {
+    orders.add(i, j < nlocal ? j : -1, separation, squared, species_of(i), species_of(j));
+    if (adjacency) adjacency->add(i, j);
+  });
+  if (adjacency) adjacency->finalize();
+  for (int i = 0; i < nlocal; i++)
+    write_row(output[i], species_partials, find_rattlers, (mask[i] & groupbit) ? orders.order(i) : core::ParticleOrder{});
 }
 
-template <int Dim> void ComputeContactOrderAtom::compute_dimension(core::ContactGraph<Dim> &graph)
+template <int Dim> void ComputeContactOrderAtom::compute_dimension(core::PairwiseContactOrders<Dim> &sums)
 {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   const int *mask = atom->mask;
 
-  // Owned atoms' species feed the species entries of the vector; ghosts' only the partials.
-  const int species_count = species_partials ? nall : nlocal;
-  species_index.resize(species_count);
-  for (int i = 0; i < species_count; i++) species_index[i] = species.of(i);
+  // Species only where something reads them: the partials (owned atoms and ghosts).
+  species_index.resize(species_partials ? nall : 0);
+  for (int i = 0; i < static_cast<int>(species_index.size()); i++) species_index[i] = species.of(i);
 
-  if (list->inum < nlocal)
-    for (int i = 0; i < nlocal; i++) std::fill(output[i], output[i] + NCOLUMNS, 0.0);
-  core::ContactOrderKernel<Dim> kernel(degree, species_partials);
-  if (find_rattlers)
-    orders_from_graph(graph, kernel);
-  else
-    orders_from_neighbors(kernel);
-
+  orders(sums, find_rattlers ? &adjacency : nullptr);
   if (find_rattlers) {
     // Rattler removal: peel locally, let ghosts learn their owners' flags, repeat until no
     // rank flags anything (cascades that cross rank boundaries take one round per crossing).
@@ -312,35 +305,50 @@ template <int Dim> void ComputeContactOrderAtom::compute_dimension(core::Contact
       if (!(mask[i] & groupbit)) rattler[i] = 1;
     for (int round = 0;; round++) {
       const int flagged =
-          round == 0 ? peel(graph, rattler, minimum_contacts, fixed) : peel.resume(graph, rattler, minimum_contacts);
+          round == 0 ? peel(adjacency, rattler, minimum_contacts, fixed) : peel.resume(adjacency, rattler, minimum_contacts);
       int any = 0;
       MPI_Allreduce(&flagged, &any, 1, MPI_INT, MPI_SUM, world);
       if (any == 0) break;
       comm->forward_comm(this);
     }
+    for (int i = 0; i < nlocal; i++)
+      if (rattler[i] && (mask[i] & groupbit)) output[i][RATTLER] = 1.0;
   }
+  // The order's contacts are the particle contacts (as Q); Z adds the walls.
+  if (!wall_ids.empty())
+    for (int i = 0; i < nlocal; i++)
+      if (mask[i] & groupbit) output[i][CONTACTS] += wall_contacts[i];
+  computed_local = nlocal;
+  totals_step = -1;
+}
 
+// The local sums of the vector, from what the last per-atom pass left (its rows, rattler
+// flags, adjacency and wall contacts, all indexed as they were then): only when the
+// vector is read.
+void ComputeContactOrderAtom::sum_totals()
+{
+  const int *mask = atom->mask;
   core::ContactTotals sums;
-  for (int i = 0; i < nlocal; i++) {
+  for (int i = 0; i < computed_local; i++) {
     if (!(mask[i] & groupbit)) continue;
-    double *row = output[i];
+    const double *row = output[i];
     const bool is_rattler = find_rattlers && rattler[i] != 0;
-    if (is_rattler) row[RATTLER] = 1.0;
-    // The order's contacts are the particle contacts (as Q); Z adds the walls.
-    const core::ParticleOrder order{row[ORDER], row[ORDER_SAME], row[ORDER_OTHER], static_cast<int>(row[CONTACTS])};
     const int walls = wall_ids.empty() ? 0 : wall_contacts[i];
-    sums.add_particle(species_index[i], order, is_rattler, find_rattlers ? core::live_contacts(graph, rattler, i) : 0,
+    const core::ParticleOrder order{row[ORDER], row[ORDER_SAME], row[ORDER_OTHER],
+                                    static_cast<int>(row[CONTACTS]) - walls};
+    sums.add_particle(species.of(i), order, is_rattler, find_rattlers ? core::live_contacts(adjacency, rattler, i) : 0,
                       walls);
-    if (walls != 0) row[CONTACTS] += walls;
   }
   const auto packed = sums.packed();
   totals.assign(packed.begin(), packed.end());
+  totals_step = invoked_peratom;
 }
 
 void ComputeContactOrderAtom::compute_vector()
 {
   invoked_vector = update->ntimestep;
   if (invoked_peratom != update->ntimestep) compute_peratom();
+  if (totals_step != invoked_peratom) sum_totals();
   std::array<double, core::ContactTotals::kSize> global{};
   MPI_Allreduce(totals.data(), global.data(), static_cast<int>(global.size()), MPI_DOUBLE, MPI_SUM, world);
   auto summary = core::summarize(core::ContactTotals::unpacked(global));

@@ -52,20 +52,23 @@ class ComputeContactOrderAtom : public Compute {
   int nmax;
   double **output;
   std::vector<char> rattler;           // local + ghost
-  std::vector<int> species_index;      // local + ghost: 0 = L, 1 = S, -1 = neither
-  std::vector<double> totals;          // ContactTotals of the last per-atom pass (local sums)
-  // Rebuilt at every invocation (the graph only for rattlers); kept as members so their
-  // buffers are reused.
-  jamvib::core::ContactGraph<2> graph2;
-  jamvib::core::ContactGraph<3> graph3;
+  std::vector<int> species_index;      // local + ghost, for the partials: 0 = L, 1 = S, -1 = neither
+  std::vector<double> totals;          // ContactTotals of the last per-atom pass (local sums),
+                                       // summed when the vector is first read
+  // Rebuilt at every invocation (the adjacency only for rattlers); kept as members so their
+  // buffers are reused. The orders are made for the parsed degree and partials.
+  jamvib::core::ContactAdjacency adjacency;
   jamvib::core::RattlerPeeler peel;
+  jamvib::core::PairwiseContactOrders<2> orders2;
+  jamvib::core::PairwiseContactOrders<3> orders3;
 
-  template <int Dim> void compute_dimension(jamvib::core::ContactGraph<Dim> &graph);
-  template <int Dim, typename Visit> void for_each_contact(int i, Visit &&visit);
-  template <int Dim> void orders_from_neighbors(jamvib::core::ContactOrderKernel<Dim> &kernel);
+  int computed_local = 0;               // owned atoms of the last per-atom pass
+  bigint totals_step = -1;              // step whose totals are summed (-1: not yet)
+  template <int Dim> void compute_dimension(jamvib::core::PairwiseContactOrders<Dim> &sums);
+  template <int Dim, typename Visit> void for_each_contact(Visit &&visit);
   template <int Dim>
-  void orders_from_graph(jamvib::core::ContactGraph<Dim> &graph, jamvib::core::ContactOrderKernel<Dim> &kernel);
-  void write_row(double *row, const jamvib::core::ParticleOrder &order) const;
+  void orders(jamvib::core::PairwiseContactOrders<Dim> &orders, jamvib::core::ContactAdjacency *adjacency);
+  void sum_totals();
   void check_reach();
   class Fix *wall_fix(const std::string &id) const;
   void count_wall_contacts();

@@ -7,7 +7,7 @@
 #   Without --only, every benchmark runs and RESULTS.md is written afresh (about 30 minutes
 #   on 2 cores; --quick: 3 rounds, shorter MD runs, faster timestep sweep, no 10^6 scaling
 #   point). --only WORD runs one benchmark and appends its row: deform/cosine, hexorder,
-#   contact/atom, nonaffine, sq, structure, modes, scaling, tolerance, dynmat, timestep, dos.
+#   contactorder-parts, contact/atom, nonaffine, sq, structure, modes, scaling, tolerance, dynmat, timestep, dos.
 # This script builds the inputs, runs and times; the Python side (the numpy/scipy peers,
 # the analysis of what a benchmark leaves in the work directory, the plots) is bench.py.
 set -euo pipefail
@@ -33,12 +33,16 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 die() { echo "run.sh: $*" >&2; kill -TERM $$; exit 1; }
-loop_time() {  # input style -> seconds of the input's last run loop
+loop_time() {  # input style [modify] -> seconds of the input's last run loop (or of its Modify section)
   if ! "$lmp" -nocite -screen none -log "$work/log" -in "$1" -var style "$2" -var steps "$steps" >/dev/null 2>&1 \
      || ! grep -q "^Total wall time" "$work/log"; then
     die "LAMMPS failed on $1 with style $2: $(grep -m1 ERROR "$work/log")"
   fi
-  awk '/^Loop time of/ {t=$4} END {print t}' "$work/log"
+  if [ "${3:-}" = modify ]; then
+    awk '/^Modify +\|/ {t=$3} END {print t}' "$work/log"
+  else
+    awk '/^Loop time of/ {t=$4} END {print t}' "$work/log"
+  fi
 }
 column() {  # CSV FIELD -> value of FIELD in the first data row
   awk -F, -v f="$2" 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == f) c = i} NR == 2 {print (c ? $c : "")}' "$1"
@@ -83,17 +87,19 @@ results="$here/RESULTS.md"
 [ -f "$results" ] || printf '# jamvib benchmark results\n\nWritten by `tests/benchmarks/run.sh` (all rows; `--quick` for a few-minute variant with 3 rounds, `--only WORD` appends the rows of one benchmark). Each row says what was timed and how. Peer rows: jamvib and its peer run alternately (A B A B …) in one session; median and min–max of the rounds; ratio = median(jamvib)/median(peer), below 1 when jamvib is faster. Where a baseline is named, both times have the median baseline (the MD alone) subtracted, so the ratio compares the analyses themselves. Absolute times are indicative only (shared machine, 2 cores).\n\n| date | benchmark | command | N | steps | machine | jamvib median [min–max] s | peer median [min–max] s | ratio |\n|---|---|---|---|---|---|---|---|---|\n' > "$results"
 flag=$( [ "$steps" != 10000 ] && echo ' --quick' || true)
 
-# compare WORD TITLE INPUT OURS PEER [BASELINE]: alternate OURS and PEER (and BASELINE)
-# runs; WORD is the --only word that selects this benchmark alone.
+# compare WORD TITLE INPUT OURS PEER [BASELINE [modify]]: alternate OURS and PEER (and
+# BASELINE) runs; WORD is the --only word that selects this benchmark alone. `modify`
+# times LAMMPS's Modify section instead of the whole loop: a compute invoked by fix
+# ave/time runs there, away from the pair style's noise.
 compare() {
-  local word=$1 title=$2 input=$3 a=$4 b=$5 base=${6:-}
+  local word=$1 title=$2 input=$3 a=$4 b=$5 base=${6:-} section=${7:-loop}
   [[ -z "$only" || "$word" == *"$only"* ]] || return 0
   echo "benchmark: $title ($repeats rounds, $steps steps)" >&2
   local ours=() peer=() baseline=()
   for ((i = 0; i < repeats; i++)); do
-    ours+=("$(loop_time "$input" "$a")")
-    peer+=("$(loop_time "$input" "$b")")
-    [ -n "$base" ] && baseline+=("$(loop_time "$input" "$base")")
+    ours+=("$(loop_time "$input" "$a" "$section")")
+    peer+=("$(loop_time "$input" "$b" "$section")")
+    [ -n "$base" ] && baseline+=("$(loop_time "$input" "$base" "$section")")
   done
   local shift=0
   if [ -n "$base" ]; then
@@ -106,14 +112,19 @@ compare() {
   read -r pm pmin pmax < <(stats "${peer[@]}")
   local ratio
   ratio=$(awk -v a="$om" -v b="$pm" 'BEGIN {printf "%.3f", a/b}')
-  printf '| %s | %s; LAMMPS loop times | `tests/benchmarks/run.sh%s --only %s` | 3000 | %s | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
-    "$(date -u +%F)" "$title" "$flag" "$word" "$steps" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
+  local timer="LAMMPS loop times"
+  [ "$section" = modify ] && timer="LAMMPS Modify-section times (the compute runs in fix ave/time)"
+  printf '| %s | %s; %s | `tests/benchmarks/run.sh%s --only %s` | 3000 | %s | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
+    "$(date -u +%F)" "$title" "$timer" "$flag" "$word" "$steps" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
   echo "$title: ratio $ratio (medians $om s vs $pm s)" >&2
 }
 
 compare deform/cosine "fix deform/cosine vs fix deform variable" "$here/deform_cosine.lmp" cosine stock
-compare hexorder "compute contactorder/atom vs hexorder/atom (nnn 6), every step" "$here/contactorder.lmp" contactorder hexorder none
-compare contact/atom "compute contactorder/atom vs contact/atom, every step" "$here/contactorder.lmp" contactorder contact none
+compare hexorder "compute contactorder/atom rattlers no partials no (per-atom Q6 + Z) vs hexorder/atom (nnn 6), every step" "$here/contactorder.lmp" contactorder/qz hexorder none modify
+compare hexorder "compute contactorder/atom (default: Q6, Z, rattlers, partials) vs hexorder/atom (nnn 6), every step" "$here/contactorder.lmp" contactorder hexorder none modify
+compare contactorder-parts "compute contactorder/atom partials no (Q6 + Z + rattlers) vs rattlers no partials no, every step" "$here/contactorder.lmp" contactorder/rattlers contactorder/qz none modify
+compare contactorder-parts "compute contactorder/atom rattlers no (Q6 + Z + partials) vs rattlers no partials no, every step" "$here/contactorder.lmp" contactorder/partials contactorder/qz none modify
+compare contact/atom "compute contactorder/atom vs contact/atom, every step" "$here/contactorder.lmp" contactorder contact none modify
 compare nonaffine "compute nonaffine/atom vs fix nonaffine/displacement d2min, every step" "$here/nonaffine.lmp" nonaffine stock none
 
 # S(q) of a 3000-disc frame up to q_max = 20/r_L: recurrences vs the direct cos/sin sum.

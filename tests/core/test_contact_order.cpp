@@ -5,8 +5,10 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "jamvib/core/bond_order.hpp"
@@ -327,4 +329,73 @@ TEST(ContactSearch, SparsePairsInAHugeBox) {
     ASSERT_EQ(graph.end(i) - graph.begin(i), 1) << "particle " << i;
     EXPECT_EQ(graph.begin(i)->neighbor, i ^ 1);
   }
+}
+
+namespace {
+// PairwiseContactOrders fed each contact once, both sides, against ContactOrderKernel over
+// a graph of the same contacts with explicit normals s/|s|: Q and the partials agree to
+// rounding, Z exactly. Each term is a product chain of unit-modulus factors whose
+// rounding grows at most linearly in L; Q sums Z of them: bound L·Z ulps of 1. Particle 0 is treated as owned elsewhere (its side passed as -1): its own order
+// stays empty while its contacts still count for the others.
+template <int Dim>
+void pairwise_equals_graph(int degree, double scale) {
+  std::mt19937 random(1234 + degree + Dim);
+  std::uniform_real_distribution<double> position(0.0, 6.0 * scale);
+  const int n = 60;
+  std::vector<Vector<Dim>> x(n);
+  std::vector<int> species(n);
+  for (int i = 0; i < n; ++i) {
+    for (int d = 0; d < Dim; ++d) x[i][d] = position(random);
+    species[i] = i % 3 == 2 ? -1 : i % 2;  // L, S and neither
+  }
+  const double radius = 1.1 * scale;
+  ContactGraph<Dim> graph(n);
+  PairwiseContactOrders<Dim> pairwise(degree, true);
+  pairwise.reset(n);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const Vector<Dim> s = x[j] - x[i];
+      double squared = 0.0;
+      if (!touching<Dim>(s, radius, radius, 0.0, &squared)) continue;
+      const double distance = std::sqrt(squared);
+      graph.add(i, j, s, distance, 2 * radius - distance);
+      graph.add(j, i, -s, distance, 2 * radius - distance);
+      pairwise.add(i == 0 ? -1 : i, j, s, squared, species[i], species[j]);
+    }
+  graph.finalize();
+  ASSERT_GT(graph.contact_count(), static_cast<std::size_t>(2 * n));  // a network, not a gas
+  ContactOrderKernel<Dim> kernel(degree, true);
+  for (int i = 1; i < n; ++i) {
+    const ParticleOrder expected = kernel.particle(graph, species, i), got = pairwise.order(i);
+    const double bound = degree * std::max(1, expected.contacts) * std::numeric_limits<double>::epsilon();
+    EXPECT_EQ(got.contacts, expected.contacts) << i;
+    EXPECT_NEAR(got.all, expected.all, bound) << i;
+    EXPECT_NEAR(got.same, expected.same, bound) << i;
+    EXPECT_NEAR(got.other, expected.other, bound) << i;
+  }
+  EXPECT_EQ(pairwise.order(0).contacts, 0);
+  EXPECT_EQ(pairwise.order(0).all, 0.0);
+}
+}  // namespace
+
+// Even and odd degrees (the −n side negated for odd L), 2d and 3d, at lengths from 1e-120
+// to 1e120 (2d's square-root-free terms divide s² by |s|²).
+TEST(PairwiseContactOrders, EqualOrdersOverAGraphOfTheSameContacts) {
+  for (double scale : {1.0, 1e-120, 1e120}) {
+    for (int degree : {1, 4, 5, 6, 7, 12}) {
+      SCOPED_TRACE("degree " + std::to_string(degree) + ", scale " + std::to_string(scale));
+      pairwise_equals_graph<2>(degree, scale);
+      pairwise_equals_graph<3>(degree, scale);
+    }
+  }
+}
+
+TEST(PairwiseContactOrders, WithoutPartialsTheyAreUndefined) {
+  PairwiseContactOrders<2> orders(6, false);
+  orders.reset(2);
+  orders.add(0, 1, Vector<2>(1.0, 0.0), 1.0, 0, 0);
+  EXPECT_DOUBLE_EQ(orders.order(1).all, 1.0);
+  EXPECT_EQ(orders.order(1).contacts, 1);
+  EXPECT_TRUE(std::isnan(orders.order(0).same));
+  EXPECT_TRUE(std::isnan(orders.order(0).other));
 }

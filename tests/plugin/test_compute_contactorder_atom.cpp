@@ -13,6 +13,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -417,7 +418,22 @@ TEST(ComputeContactOrder, RerunReproducesTheLiveValues) {
   LammpsInstance replay;
   setup(replay);
   replay.command("rerun " + dump + " dump x y box yes");
-  EXPECT_EQ(replay.per_atom("c_co", NCOLUMNS), live);
+  // Z and the rattler flags exactly. Q and its partials are |Σ_k e^{6iθ_k}|/Z over at most
+  // Z_max unit terms, summed in neighbour-list order, which follows the atoms' local
+  // order (sorted differently live and under rerun): they may differ by the rounding of
+  // that sum, at most Z_max ulps of 1.
+  const std::vector<double> replayed = replay.per_atom("c_co", NCOLUMNS);
+  ASSERT_EQ(replayed.size(), live.size());
+  double most_contacts = 0;
+  for (size_t i = 0; i < live.size(); i += NCOLUMNS) most_contacts = std::max(most_contacts, live[i + CONTACTS]);
+  const double rounding = most_contacts * std::numeric_limits<double>::epsilon();
+  for (size_t i = 0; i < live.size(); i++) {
+    const int column = static_cast<int>(i % NCOLUMNS);
+    if (column == CONTACTS || column == RATTLER)
+      EXPECT_EQ(replayed[i], live[i]) << "atom " << i / NCOLUMNS << " column " << column;
+    else
+      EXPECT_NEAR(replayed[i], live[i], rounding) << "atom " << i / NCOLUMNS << " column " << column;
+  }
   jamvib_test::remove_scratch(dump);
 }
 

@@ -83,6 +83,24 @@ class BondOrder {
     }
   }
 
+  // The same terms from a separation s (any length > 0) and its |s|², for callers that
+  // need no distance. 2d: z = (s_x + i s_y)²/|s|², of unit modulus to rounding, raised to
+  // L/2 (times s/|s| for odd L), which takes no square root for even L; s² neither
+  // overflows nor underflows for 1e-154 < |s| < 1e154. Equal to harmonics(s/|s|) to a
+  // few ulps, not bit for bit.
+  void harmonics_of_separation(const Eigen::Matrix<double, Dim, 1>& s, double squared_length,
+                               std::complex<double>* out) const {
+    if constexpr (Dim == 2) {
+      const std::complex<double> e(s[0], s[1]);
+      const std::complex<double> square = times(e, e);
+      const std::complex<double> z(square.real() / squared_length, square.imag() / squared_length);
+      const std::complex<double> even = degree_ >= 2 ? power(z, degree_ / 2) : std::complex<double>(1.0, 0.0);
+      out[0] = degree_ % 2 == 0 ? even : times(even, e / std::sqrt(squared_length));
+    } else {
+      harmonics(s / std::sqrt(squared_length), out);
+    }
+  }
+
   void accumulate(const std::complex<double>* terms_of_one_normal) {
     ++count_;
     if constexpr (Dim == 2) {
@@ -100,14 +118,24 @@ class BondOrder {
   }
 
   double value() const {
-    if (count_ == 0) return 0.0;
     if constexpr (Dim == 2) {
-      return std::sqrt(std::norm(sum2d_)) / count_;
+      return value_of(&sum2d_, count_, degree_);
+    } else {
+      return value_of(sums_.data(), count_, degree_);
+    }
+  }
+
+  // The order of `count` normals whose terms sum to sums[0..terms()): what value() returns
+  // for them, for callers that keep the sums of many particles themselves.
+  static double value_of(const std::complex<double>* sums, int count, int degree) {
+    if (count == 0) return 0.0;
+    if constexpr (Dim == 2) {
+      return std::sqrt(std::norm(sums[0])) / count;
     } else {
       // |q_l,-m| = |q_lm|, so Σ_m over -l..l is |q_l0|² + 2 Σ_{m>0} |q_lm|².
-      double total = std::norm(sums_[0]);
-      for (int m = 1; m <= degree_; ++m) total += 2.0 * std::norm(sums_[m]);
-      return std::sqrt(4.0 * pi / (2.0 * degree_ + 1.0) * total) / count_;
+      double total = std::norm(sums[0]);
+      for (int m = 1; m <= degree; ++m) total += 2.0 * std::norm(sums[m]);
+      return std::sqrt(4.0 * pi / (2.0 * degree + 1.0) * total) / count;
     }
   }
 
@@ -121,6 +149,13 @@ class BondOrder {
   // squaring after the last bit: for L = 6 two products, e² · (e² e²), instead of five. The
   // bits are those of the full loop (the product with 1 is exact, up to the sign of a zero).
   static std::complex<double> power(std::complex<double> base, int exponent) {
+    // The default degree's powers straight-line, with the products of the loop below:
+    // e⁶ = e² · (e² e²), and z³ = z · z² (2d's default from a separation).
+    if (exponent == 6) {
+      const std::complex<double> square = times(base, base);
+      return times(square, times(square, square));
+    }
+    if (exponent == 3) return times(base, times(base, base));
     std::complex<double> result(1.0, 0.0);
     bool first = true;
     for (;;) {

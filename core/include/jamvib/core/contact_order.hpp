@@ -15,9 +15,11 @@
 
 namespace jamvib::core {
 
-// Contacts of owned particle i with non-rattlers.
-template <int Dim>
-int live_contacts(const ContactGraph<Dim>& graph, const std::vector<char>& rattler, int i) {
+// Contacts of owned particle i with non-rattlers. Graph: a ContactGraph or a
+// ContactAdjacency (anything with owned_count(), begin(i), end(i) over entries with a
+// `neighbor`), here and in RattlerPeeler.
+template <typename Graph>
+int live_contacts(const Graph& graph, const std::vector<char>& rattler, int i) {
   int live = 0;
   for (auto c = graph.begin(i); c != graph.end(i); ++c) live += rattler[c->neighbor] ? 0 : 1;
   return live;
@@ -37,8 +39,8 @@ int live_contacts(const ContactGraph<Dim>& graph, const std::vector<char>& rattl
 class RattlerPeeler {
  public:
   // First round: counts every owned particle's unflagged contacts, then peels.
-  template <int Dim>
-  int operator()(const ContactGraph<Dim>& graph, std::vector<char>& rattler, int minimum_contacts,
+  template <typename Graph>
+  int operator()(const Graph& graph, std::vector<char>& rattler, int minimum_contacts,
                  const std::vector<int>* fixed = nullptr) {
     const int owned = graph.owned_count();
     fixed_ = fixed;
@@ -49,9 +51,13 @@ class RattlerPeeler {
     // from a count and decremented from it later.
     for (int i = 0; i < owned; ++i) {
       bool touches_ghost = false;
-      for (auto c = graph.begin(i); c != graph.end(i); ++c) touches_ghost |= c->neighbor >= owned;
+      int live = 0;
+      for (auto c = graph.begin(i); c != graph.end(i); ++c) {  // one pass for both
+        touches_ghost |= c->neighbor >= owned;
+        live += rattler[c->neighbor] ? 0 : 1;
+      }
       if (touches_ghost) boundary_.push_back(i);
-      if (!rattler[i]) live_[i] = live_contacts(graph, rattler, i) + fixed_count(i);
+      if (!rattler[i]) live_[i] = live + fixed_count(i);
     }
     for (int i = 0; i < owned; ++i) flag_if_underconnected(i, rattler, minimum_contacts);
     return propagate(graph, rattler, minimum_contacts);
@@ -59,8 +65,8 @@ class RattlerPeeler {
 
   // Later rounds, after the ghosts' flags were refreshed from their owners: only owned
   // particles touching ghosts can have lost contacts since the last round.
-  template <int Dim>
-  int resume(const ContactGraph<Dim>& graph, std::vector<char>& rattler, int minimum_contacts) {
+  template <typename Graph>
+  int resume(const Graph& graph, std::vector<char>& rattler, int minimum_contacts) {
     queue_.clear();
     for (int i : boundary_)
       if (!rattler[i]) live_[i] = live_contacts(graph, rattler, i) + fixed_count(i);
@@ -77,8 +83,8 @@ class RattlerPeeler {
     }
   }
 
-  template <int Dim>
-  int propagate(const ContactGraph<Dim>& graph, std::vector<char>& rattler, int minimum_contacts) {
+  template <typename Graph>
+  int propagate(const Graph& graph, std::vector<char>& rattler, int minimum_contacts) {
     const int owned = graph.owned_count();
     for (std::size_t head = 0; head < queue_.size(); ++head) {
       for (auto c = graph.begin(queue_[head]); c != graph.end(queue_[head]); ++c) {
@@ -126,38 +132,23 @@ template <int Dim>
 class ContactOrderKernel {
  public:
   // partials = false: the same- and other-species orders are neither accumulated nor
-  // defined; particle() and finish() return them as NaN, never as a 0 that looks like data.
+  // defined; particle() returns them as NaN, never as a 0 that looks like data.
   explicit ContactOrderKernel(int degree, bool partials = true)
       : all_(degree), same_(degree), other_(degree), partials_(partials) {}
 
   // `species` covers every index the graph refers to (only index i when partials is off).
   ParticleOrder particle(const ContactGraph<Dim>& graph, const std::vector<int>& species, int i) {
-    start(species[i]);
-    for (auto c = graph.begin(i); c != graph.end(i); ++c) add(c->normal, partials_ ? species[c->neighbor] : -1);
-    return finish();
-  }
-
-  // The same evaluation one contact at a time, for callers that find contacts in a
-  // neighbour loop and need no graph: start(), add() for each contact, finish(). Contacts
-  // added in the same order give the same bits as particle().
-  void start(int own_species) {
     all_.clear();
-    if (partials_) {
-      same_.clear();
-      other_.clear();
+    same_.clear();
+    other_.clear();
+    const int own = species[i];
+    for (auto c = graph.begin(i); c != graph.end(i); ++c) {
+      all_.harmonics(c->normal, terms_.data());
+      all_.accumulate(terms_.data());
+      if (!partials_ || own < 0) continue;
+      const int theirs = species[c->neighbor];
+      if (theirs >= 0) (theirs == own ? same_ : other_).accumulate(terms_.data());
     }
-    own_ = own_species;
-  }
-  // `normal`: unit vector towards the contact; species as in species.hpp, -1 for neither.
-  void add(const Vector<Dim>& normal, int their_species) {
-    if constexpr (Dim == 2) {
-      std::complex<double> term;  // a local, kept in registers
-      accumulate(normal, their_species, &term);
-    } else {
-      accumulate(normal, their_species, terms_.data());
-    }
-  }
-  ParticleOrder finish() const {
     const double undefined = std::numeric_limits<double>::quiet_NaN();
     return {all_.value(), partials_ ? same_.value() : undefined, partials_ ? other_.value() : undefined,
             all_.count()};
@@ -166,14 +157,71 @@ class ContactOrderKernel {
  private:
   BondOrder<Dim> all_, same_, other_;
   bool partials_;
-  int own_ = -1;
-  std::array<std::complex<double>, Dim == 2 ? 1 : 33> terms_{};  // harmonics of one normal (3d)
+  std::array<std::complex<double>, Dim == 2 ? 1 : 33> terms_{};  // harmonics of one normal
+};
 
-  void accumulate(const Vector<Dim>& normal, int their_species, std::complex<double>* terms) {
-    all_.harmonics(normal, terms);
-    all_.accumulate(terms);
-    if (!partials_ || own_ < 0 || their_species < 0) return;
-    (their_species == own_ ? same_ : other_).accumulate(terms);
+// The same orders for many particles at once, accumulated contact by contact, for callers
+// that visit each contact once (a half neighbour list) and need no graph. add(i, j, s)
+// adds the terms of the separation s (from i towards j) to i and, negated for odd L, to
+// j: the harmonics of −n are exactly (−1)^L those of n (2d: the same products of −e;
+// 3d: each step of the recurrence is odd or even in n_z as a whole), since IEEE
+// arithmetic commutes with a change of sign. Each particle's terms are summed in the order
+// of the calls. The terms come from BondOrder::harmonics_of_separation (no square root
+// in 2d), so the orders equal ContactOrderKernel's over a graph of the same contacts to a
+// few ulps.
+template <int Dim>
+class PairwiseContactOrders {
+ public:
+  // partials = false: no same- and other-species sums; order() returns them as NaN.
+  PairwiseContactOrders(int degree, bool partials)
+      : harmonics_(degree), partials_(partials), odd_(degree % 2 != 0), terms_(Dim == 2 ? 1 : harmonics_.terms()),
+        sets_(partials ? 3 : 1) {}
+
+  // Particles 0..count-1, no contacts yet. The buffers keep their capacity.
+  void reset(int count) {
+    sums_.assign(static_cast<std::size_t>(count) * sets_ * terms_, {0.0, 0.0});
+    counts_.assign(static_cast<std::size_t>(count) * sets_, 0);
+  }
+
+  // A contact of i and j at separation s = x_j − x_i, |s|² = squared_distance > 0. Either
+  // index may be −1 for a side not kept here (a ghost atom, which its owner sums). Species
+  // as in species.hpp; −1 (neither) leaves the contact out of the partials.
+  void add(int i, int j, const Vector<Dim>& separation, double squared_distance, int species_i, int species_j) {
+    std::complex<double> terms[Dim == 2 ? 1 : 33];
+    harmonics_.harmonics_of_separation(separation, squared_distance, terms);
+    if (i >= 0) accumulate(i, terms, species_i, species_j, false);
+    if (j >= 0) accumulate(j, terms, species_j, species_i, odd_);
+  }
+
+  ParticleOrder order(int i) const {
+    const std::size_t set = static_cast<std::size_t>(i) * sets_;
+    const auto value = [&](int k) {
+      return BondOrder<Dim>::value_of(sums_.data() + (set + k) * terms_, counts_[set + k], harmonics_.degree());
+    };
+    const double undefined = std::numeric_limits<double>::quiet_NaN();
+    return {value(0), partials_ ? value(1) : undefined, partials_ ? value(2) : undefined, counts_[set]};
+  }
+
+ private:
+  BondOrder<Dim> harmonics_;  // the harmonics of a normal; its own sums stay unused
+  bool partials_, odd_;
+  int terms_, sets_;
+  std::vector<std::complex<double>> sums_;  // per particle and set (all, same, other): terms_ sums
+  std::vector<int> counts_;                 // per particle and set: contacts
+
+  void accumulate(int p, const std::complex<double>* terms, int own, int theirs, bool negate) {
+    const std::size_t set = static_cast<std::size_t>(p) * sets_;
+    add_terms(set, terms, negate);
+    if (partials_ && own >= 0 && theirs >= 0) add_terms(set + (own == theirs ? 1 : 2), terms, negate);
+  }
+  void add_terms(std::size_t set, const std::complex<double>* terms, bool negate) {
+    ++counts_[set];
+    if constexpr (Dim == 2) {  // one term: no loop, no stride
+      sums_[set] += negate ? -terms[0] : terms[0];
+    } else {
+      std::complex<double>* sums = sums_.data() + set * terms_;
+      for (int m = 0; m < terms_; ++m) sums[m] += negate ? -terms[m] : terms[m];
+    }
   }
 };
 
