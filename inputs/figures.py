@@ -155,16 +155,16 @@ def fig3(results, systems):
         marked = {chosen.get("phi_J"): ("near φ_J (compression)", "tab:red", "^"),
                   chosen.get("phi_max"): ("φ_max", "black", "D"),
                   chosen.get("phi_uJ"): ("near φ_uJ (decompression)", "tab:blue", "o")}
-        # A few intermediate frames on each branch, evenly in φ.
-        densest = max(range(len(rows)), key=lambda k: number(rows[k]["phi"])) if rows else 0
-        for part, colour in ((rows[:densest], "salmon"), (rows[densest + 1:], "lightblue")):
-            for r in part[:: max(1, len(part) // 4)][:4]:
-                if r["step"] not in marked:
-                    marked[r["step"]] = (None, colour, ".")
+        # A few intermediate frames on each branch, as `jamvib states` chose them (main.sh
+        # computes the DOS of these frames only, into dos.<step>.dos.csv).
+        drawn = chosen.get("drawn", {})
+        for branch, colour in (("compression", "salmon"), ("decompression", "lightblue")):
+            for step in drawn.get(branch, []):
+                marked.setdefault(str(step), (None, colour, "."))
         debye_drawn = False
         # The quenched frames (main.sh --quench) of the three states, dashed beside the dynamic ones.
-        curves = [(step, text, colour, marker, "modes", "-") for step, (text, colour, marker) in marked.items()]
-        curves += [(step, f"{text}, quenched", colour, None, os.path.join("quenched", "modes"), "--")
+        curves = [(step, text, colour, marker, "dos", "-") for step, (text, colour, marker) in marked.items()]
+        curves += [(step, f"{text}, quenched", colour, None, os.path.join("quenched", "dos"), "--")
                    for step, (text, colour, marker) in marked.items() if text]
         for step, text, colour, marker, prefix, line in curves:
             path = os.path.join(results, name, f"{prefix}.{step}.dos.csv")

@@ -6,7 +6,8 @@
 #
 #   inputs/main.sh [--system bidisperse|monodisperse|both] [--paper] [--n N]
 #                  [--realisations R] [--phi0 X] [--phi-max X] [--rate X] [--gamma G]
-#                  [--quench] [--force] [--out DIR] [--build DIR] [-- extra lmp -var arguments]
+#                  [--quench] [--jobs J] [--force] [--out DIR] [--build DIR]
+#                  [-- extra lmp -var arguments]
 #
 # Default scene: both systems, N = 500, one realisation (a minute or two on 2 cores).
 # --paper: N = 3000, three realisations (seeds 12345, 13345, 14345), both systems.
@@ -14,6 +15,8 @@
 #          as [PGS]'s; 0.05 is the inertial cycle of earlier versions).
 # --quench: also every frame quenched to force balance (inputs/quench.lmp, FIRE), with its
 #          own structure, pressure-onset densities, DOS and alpha, in DIR/<system>/quenched.
+# --jobs: realisations (and systems) run side by side, J at a time, each on one core
+#          (default: the number of cores); 1 runs them one after the other.
 # Stages whose inputs and parameters did not change are skipped (--force reruns them).
 # Expects a build made by `cmake --workflow --preset build` (build/ by default).
 set -euo pipefail
@@ -24,12 +27,12 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
 out="$root/results"
 build="$root/build"
-system=both n=500 realisations=1 phi0=0.80 phi_max=0.95 rate=1e-4 gamma=10 quench=0 force=0
+system=both n=500 realisations=1 phi0=0.80 phi_max=0.95 rate=1e-4 gamma=10 quench=0 force=0 jobs=$(nproc)
 extra=()
 die() { echo "main.sh: $*" >&2; exit 1; }
 while [ $# -gt 0 ]; do
   case "$1" in
-    --system|--n|--realisations|--phi0|--phi-max|--rate|--gamma|--out|--build)
+    --system|--n|--realisations|--phi0|--phi-max|--rate|--gamma|--jobs|--out|--build)
       [ $# -ge 2 ] && [ -n "$2" ] || die "$1 needs a value (see --help)" ;;
   esac
   case "$1" in
@@ -42,11 +45,12 @@ while [ $# -gt 0 ]; do
     --rate) rate=${2:-}; shift 2 ;;
     --gamma) gamma=${2:-}; shift 2 ;;
     --quench) quench=1; shift ;;
+    --jobs) jobs=${2:-}; shift 2 ;;
     --force) force=1; shift ;;
     --out) out=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
@@ -64,6 +68,7 @@ for pair in "n $n" "realisations $realisations" "phi0 $phi0" "phi-max $phi_max" 
 done
 awk -v n="$n" 'BEGIN {exit !(n >= 20 && n == int(n))}' || die "--n must be an integer >= 20, got $n"
 awk -v r="$realisations" 'BEGIN {exit !(r >= 1 && r == int(r))}' || die "--realisations must be an integer >= 1"
+[[ "$jobs" =~ ^[1-9][0-9]*$ ]] || die "--jobs must be an integer >= 1, got '$jobs'"
 awk -v a="$phi0" -v b="$phi_max" 'BEGIN {exit !(a > 0.3 && b > a && b < 1)}' \
   || die "need 0.3 < phi0 < phi_max < 1 (phi0 = $phi0, phi_max = $phi_max): the cycle compresses from phi0 to phi_max"
 awk -v r="$rate" 'BEGIN {exit !(r > 0 && r < 0.1)}' || die "--rate must lie in (0, 0.1), got $rate"
@@ -94,6 +99,16 @@ total_md=0 total_analysis=0
 stages=7
 say() { echo "main.sh: [$1] $2" >&2; }
 
+# install_md PARTIAL DIR: a finished protocol run replaces DIR's own files. Realisation 0
+# lives in the system's folder, which also holds realisation1/, realisation2/, ...: those
+# are other runs (maybe running now) and stay.
+install_md() {
+  mkdir -p "$2"
+  find "$2" -mindepth 1 -maxdepth 1 ! -name 'realisation*' -exec rm -rf {} +
+  find "$1" -mindepth 1 -maxdepth 1 -exec mv -t "$2" {} +
+  rmdir "$1"
+}
+
 # run_system NAME DELTA SEED DIR: protocol and analyses of one realisation into DIR.
 run_system() {
   local name=$1 delta=$2 seed=$3 dir=$4 label
@@ -109,11 +124,10 @@ run_system() {
        "${extra[@]}" -log log.lammps -screen none) || die "LAMMPS failed; see $dir.partial/log.lammps"
     echo $((SECONDS - start)) > "$dir.partial/.md.seconds"
     echo "$params" > "$dir.partial/.md.stamp"
-    rm -rf "$dir" && mv "$dir.partial" "$dir"
+    install_md "$dir.partial" "$dir"
   else
     say "1/$stages" "$label: LAMMPS protocol up to date, skipped"
   fi
-  total_md=$((total_md + $(cat "$dir/.md.seconds")))
   local analysis="$params quench=$quench:$(md5sum < "$inputs/quench.lmp" | cut -c1-12) jamvib=$(stat -c %Y "$jamvib") figures=$(md5sum < "$inputs/figures.py" | cut -c1-12)"
   if [ "$force" = 0 ] && [ "$(cat "$dir/.analysis.stamp" 2>/dev/null)" = "$analysis" ]; then
     say "2-6/$stages" "$label: analyses up to date, skipped"
@@ -137,13 +151,16 @@ run_system() {
     "$jamvib" structure "$dir/quenched/cycle.*.dump" -o "$dir/quenched/structure.csv" --quiet || die "jamvib structure (quenched) failed"
     "$jamvib" jamming "$dir/quenched/structure.csv" --on pressure -o "$dir/quenched/jamming.json" >/dev/null \
       || die "jamvib jamming --on pressure failed"
-    "$jamvib" modes "$dir/quenched/cycle.*.dump" -o "$dir/quenched/modes" --quiet || die "jamvib modes (quenched) failed"
+    "$jamvib" modes "$dir/quenched/cycle.*.dump" -o "$dir/quenched/modes" --no-dos --quiet \
+      || die "jamvib modes (quenched) failed"
     "$jamvib" alpha "$dir/quenched/modes.csv" --jamming "$dir/quenched/jamming.json" --law "$law" \
       -o "$dir/quenched/alpha.json" >/dev/null || die "jamvib alpha (quenched) failed"
     quenched_jamming=(--quenched-jamming "$dir/quenched/jamming.json")
   fi
-  say "4/$stages" "$label: vibrations per frame (DOS by exact counts, zero/negative modes, alpha)"
-  "$jamvib" modes "$dumps" -o "$dir/modes" --quiet || die "jamvib modes failed"
+  # Per frame only what alpha and the rigidity test need (the counts in alpha's windows and
+  # the zero/negative modes); the DOS only at the frames Fig. 3 draws, below.
+  say "4/$stages" "$label: vibrations per frame (alpha and zero/negative modes by exact counts)"
+  "$jamvib" modes "$dumps" -o "$dir/modes" --no-dos --quiet || die "jamvib modes failed"
   "$jamvib" alpha "$dir/modes.csv" --jamming "$dir/jamming.json" "${quenched_jamming[@]}" --law "$law" \
     -o "$dir/alpha.json" >/dev/null || die "jamvib alpha failed"
   # The three states of Figs. 3 and 5 must be jammed: on each branch the least dense frame
@@ -155,6 +172,16 @@ run_system() {
   mapfile -t states <<< "$states_text"  # phi_J, phi_max, phi_uJ
   densest=${states[1]}
   for s in "${states[@]}"; do steps+=(--step "$s"); done
+  local dos_text dos_steps=()
+  dos_text=$("$jamvib" states "$dir/structure.csv" "$dir/modes.csv" --jamming "$dir/jamming.json" --print-dos-steps \
+    --quiet) || die "choosing the DOS frames failed"
+  for s in $dos_text; do dos_steps+=(--step "$s"); done
+  say "4/$stages" "$label: DOS by exact counts at the $((${#dos_steps[@]} / 2)) frames Fig. 3 draws"
+  "$jamvib" modes "$dumps" "${dos_steps[@]}" -o "$dir/dos" --quiet || die "jamvib modes (DOS frames) failed"
+  if [ "$quench" = 1 ]; then
+    "$jamvib" modes "$dir/quenched/cycle.*.dump" "${steps[@]}" -o "$dir/quenched/dos" --quiet \
+      || die "jamvib modes (quenched DOS frames) failed"
+  fi
   say "4/$stages" "$label: X_q against the phi_max frame; modes at omega = 0.05 at the three states"
   "$jamvib" chi "$dumps" --reference "$dir/cycle.$densest.dump" -o "$dir/chi.csv" || die "jamvib chi failed"
   local state_dumps=()
@@ -171,6 +198,24 @@ run_system() {
   echo "$analysis" > "$dir/.analysis.stamp"
 }
 
+# The realisations, --jobs at a time, each in its own process on one core (one BLAS
+# thread each when several share the machine, unless the caller chose otherwise).
+if [ "$jobs" -gt 1 ]; then
+  export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1} OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
+fi
+pids=()
+reap() {  # collects the realisations that have finished; the first that failed stops all
+  local k
+  for k in "${!pids[@]}"; do
+    kill -0 "${pids[k]}" 2>/dev/null && continue
+    if ! wait "${pids[k]}"; then
+      for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
+      die "a realisation failed (its message is above); the others were stopped"
+    fi
+    unset 'pids[k]'
+  done
+}
+dirs=()
 for name in "${systems[@]}"; do
   delta=0.73
   [ "$name" = monodisperse ] && delta=0
@@ -178,9 +223,16 @@ for name in "${systems[@]}"; do
     dir="$out/$name"
     [ "$r" -gt 0 ] && dir="$out/$name/realisation$r"
     seed=$((12345 + 1000 * r))
-    run_system "$name" "$delta" "$seed" "$dir"
-    total_analysis=$((total_analysis + $(cat "$dir/.analysis.seconds")))
+    while reap && [ "${#pids[@]}" -ge "$jobs" ]; do sleep 0.2; done
+    run_system "$name" "$delta" "$seed" "$dir" &
+    pids+=($!)
+    dirs+=("$dir")
   done
+done
+while reap && [ "${#pids[@]}" -gt 0 ]; do sleep 0.2; done
+for dir in "${dirs[@]}"; do
+  total_md=$((total_md + $(cat "$dir/.md.seconds")))
+  total_analysis=$((total_analysis + $(cat "$dir/.analysis.seconds")))
 done
 
 say "6/$stages" "figures (fig1_structure, fig3_dos, fig4_alpha, fig5_modes, figS_sq)"
@@ -190,10 +242,11 @@ say "7/$stages" "summary"
 system_dirs=()
 for name in "${systems[@]}"; do system_dirs+=("$out/$name"); done
 "$jamvib" summary "${system_dirs[@]}" --realisations "$realisations" --n "$n" --md-seconds "$total_md" \
-  --analysis-seconds "$total_analysis" -o "$out/summary.json" || die "summary failed"
+  --analysis-seconds "$total_analysis" --wall-seconds "$SECONDS" --jobs "$jobs" -o "$out/summary.json" \
+  || die "summary failed"
 "$py" "$inputs/results_page.py" "$out" "system=$system" "N=$n" "realisations=$realisations" "phi0=$phi0" \
   "phi_max=$phi_max" "rate=$rate" "gamma=$gamma" "quench=$quench" "extra LAMMPS variables=${extra[*]:-none}" \
   || die "the results page failed"
-echo "main.sh: done: $out/index.html (MD $total_md s, analysis $total_analysis s)" >&2
+echo "main.sh: done: $out/index.html in $SECONDS s ($jobs side by side; summed over the realisations: MD $total_md s, analysis $total_analysis s)" >&2
 exit
 }

@@ -105,7 +105,10 @@ def page(results, parameters):
     rows = [(k, v) for k, v in parameters]
     rows += [("N", summary.get("N")), ("realisations", summary.get("realisations"))]
     seconds = summary.get("seconds", {})
-    rows += [("MD seconds", seconds.get("md")), ("analysis seconds", seconds.get("analysis"))]
+    rows += [("wall seconds, the whole job", seconds.get("wall")),
+             ("realisations side by side (--jobs)", seconds.get("jobs")),
+             ("MD seconds, summed over the realisations", seconds.get("md")),
+             ("analysis seconds, summed over the realisations", seconds.get("analysis"))]
     for key, value in rows:
         parts.append(f'<tr><td class="name">{html.escape(str(key))}</td><td>{number(value, 6)}</td></tr>')
     parts.append("</table><h2>Versions</h2><table>")

@@ -25,6 +25,7 @@ std::int64_t count_nonpositive(ModesWork& work, InertiaCounter& counter) {
 // The timings of a method that counted with `counter`: its factorisations apart.
 void record_counting_time(ModesWork& work, const InertiaCounter& counter, bool solve_includes_counts) {
   work.result.seconds_counts = counter.seconds_symbolic() + counter.seconds_numeric();
+  work.result.factorisations = counter.factorisations();
   if (solve_includes_counts) work.result.seconds_solve = work.solve_clock.seconds() - work.result.seconds_counts;
 }
 
@@ -95,14 +96,16 @@ void by_inertia(ModesWork& work) {
   InertiaCounter counter(work.matrix);
   const std::int64_t nonpositive = count_nonpositive(work, counter);
   work.mode_counts.set_counter(&counter, nonpositive);
-  const std::size_t bins = dos.edges.size() - 1;
-  std::vector<std::int64_t> below_edge(bins + 1);
-  for (std::size_t b = 0; b <= bins; ++b) below_edge[b] = work.mode_counts.below(dos.edges[b]);
-  dos.counts.resize(bins);
-  dos.complete.assign(bins, 1);
-  for (std::size_t b = 0; b < bins; ++b) dos.counts[b] = below_edge[b + 1] - below_edge[b];
-  dos.below = below_edge[0];
-  dos.above = dos.nonzero_modes - below_edge[bins];
+  const std::size_t bins = dos.edges.empty() ? 0 : dos.edges.size() - 1;  // no DOS: α's counts only
+  if (bins > 0) {
+    std::vector<std::int64_t> below_edge(bins + 1);
+    for (std::size_t b = 0; b <= bins; ++b) below_edge[b] = work.mode_counts.below(dos.edges[b]);
+    dos.counts.resize(bins);
+    dos.complete.assign(bins, 1);
+    for (std::size_t b = 0; b < bins; ++b) dos.counts[b] = below_edge[b + 1] - below_edge[b];
+    dos.below = below_edge[0];
+    dos.above = dos.nonzero_modes - below_edge[bins];
+  }
   work.fit_alphas();
   work.mode_counts.set_counter(nullptr, 0);  // the counter ends here
   if (work.add_lowest) work.lowest_modes(counter, work.options.auto_lowest);

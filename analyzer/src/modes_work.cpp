@@ -34,6 +34,7 @@ std::vector<double> bin_edges(int bins, bool logarithmic, double lower, double u
 
 // Histogram of a sorted frequency list; bins above `covered` are incomplete.
 void histogram_of_modes(const std::vector<double>& omega, double covered_lower, double covered_upper, DosHistogram& dos) {
+  if (dos.edges.empty()) return;  // no DOS asked for
   const std::size_t bins = dos.edges.size() - 1;
   dos.counts.assign(bins, 0);
   dos.complete.assign(bins, 0);

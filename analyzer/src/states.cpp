@@ -107,7 +107,33 @@ ThreeStates choose_states(const CsvTable& structure, const CsvTable& modes, doub
                     format("%.4f", state->phi) + ", " + std::to_string(state->skipped) +
                     " denser-side frame(s) before it skipped as floppy or without modes";
   }
+  // The drawn frames: the `modes` rows with degrees of freedom, split at their densest.
+  std::vector<std::pair<long long, double>> vibrating;  // step, phi
+  for (std::size_t row = 0; row < modes.rows.size(); ++row)
+    if (modes.number(row, "dofs") > 0.0) vibrating.emplace_back(step_of(modes, row), modes.finite(row, "phi"));
+  if (!vibrating.empty()) {
+    const std::size_t top =
+        std::max_element(vibrating.begin(), vibrating.end(), [](const auto& a, const auto& b) { return a.second < b.second; }) -
+        vibrating.begin();
+    const auto draw = [&](std::size_t first, std::size_t last, std::vector<long long>& into) {
+      const std::size_t count = last - first, stride = std::max<std::size_t>(1, count / 4);
+      for (std::size_t k = 0; k < 4 && k * stride < count; ++k) {
+        const long long step = vibrating[first + k * stride].first;
+        if (step != states.phi_J.step && step != states.phi_max.step && step != states.phi_uJ.step)
+          into.push_back(step);
+      }
+    };
+    draw(0, top, states.drawn_compression);
+    draw(top + 1, vibrating.size(), states.drawn_decompression);
+  }
   return states;
+}
+
+std::vector<long long> ThreeStates::dos_steps() const {
+  std::vector<long long> steps{phi_J.step, phi_max.step, phi_uJ.step};
+  steps.insert(steps.end(), drawn_compression.begin(), drawn_compression.end());
+  steps.insert(steps.end(), drawn_decompression.begin(), drawn_decompression.end());
+  return steps;
 }
 
 ThreeStates choose_states(const std::string& structure_csv, const std::string& modes_csv,
@@ -125,7 +151,7 @@ ThreeStates choose_states(const std::string& structure_csv, const std::string& m
     density[k] = phi.is_null() ? std::nan("") : phi.get<double>();
   }
   const CsvTable structure = read_csv(structure_csv, {"step", "phi", "branch"}, "a `jamvib structure` table");
-  const CsvTable modes = read_csv(modes_csv, {"step", "dofs", "zero_modes", "alpha"}, "a `jamvib modes` table");
+  const CsvTable modes = read_csv(modes_csv, {"step", "phi", "dofs", "zero_modes", "alpha"}, "a `jamvib modes` table");
   return choose_states(structure, modes, density[0], density[1], dimension == 0 ? modes_dimension(modes_csv) : dimension);
 }
 

@@ -190,6 +190,8 @@ void check_modes_options(const ModesOptions& options) {
       (options.omega_max > 0.0 && !(options.omega_max > options.omega_min)))
     throw OptionError("omega_range", "the DOS range", "needs 0 <= omega_min < omega_max");
   if (options.method == ModesMethod::Kpm) {
+    if (!options.dos)
+      throw OptionError("dos", "the kernel polynomial method", "computes a DOS and nothing else: leave the DOS on");
     check_kpm_request(options.kpm_moments, options.kpm_probes);
     if (!options.matrix.remove_rattlers)
       throw OptionError("remove_rattlers", "the kernel polynomial method",
@@ -251,7 +253,7 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
   const int octave = std::max(1, static_cast<int>(std::lround(options.bins_per_decade * std::log10(2.0))));
   const AlphaWindow window{grid.nearest(options.alpha_lower), grid.nearest(options.alpha_upper)};
   std::vector<double> edges = dos_edges(options, grid, norm);
-  if (method != ModesMethod::Target) result.dos.edges = std::move(edges);
+  if (method != ModesMethod::Target && options.dos) result.dos.edges = std::move(edges);
 
   modes::ModesWork work{frame,  options, dynamical, result, matrix, norm, threshold, grid, window,
                         octave, add_lowest, modes::ModeCounts(threshold), {}, Stopwatch()};

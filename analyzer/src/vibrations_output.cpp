@@ -290,6 +290,7 @@ nlohmann::json modes_json(const ModesResult& r) {
         {"counted_in_returned_range", r.counted_in_range},
         {"complete", r.complete}}},
       {"seconds", {{"assembly", r.seconds_assembly}, {"counts", r.seconds_counts}, {"solve", r.seconds_solve}}},
+      {"factorisations", r.factorisations},
       {"warnings", r.warnings},
       {"message", r.message}};
   if (!r.dos.edges.empty())

@@ -78,6 +78,23 @@ same_table "$work/one.csv" "$work/frames.csv" "--distribute frames differs"
 # inertia counts the same bins as dense on 2 ranks.
 "$mpiexec" -n 2 "${mpi_flags[@]}" "$jamvib" modes "$work/b.dump" -o "$work/inertia" --method inertia --quiet
 diff <(cut -d, -f1-5 "$work/one.$step.dos.csv") <(cut -d, -f1-5 "$work/inertia.$step.dos.csv") || fail "inertia bins differ"
+# --no-dos: the same table (alpha and the counts from the same factorisations), no DOS
+# file, and only the factorisations alpha's three windows and the zero/negative counts
+# need: 2 + the distinct grid edges of the windows [k_a - o, k_b + o] (o bins an octave).
+"$mpiexec" -n 2 "${mpi_flags[@]}" "$jamvib" modes "$work/b.dump" -o "$work/nodos" --method inertia --no-dos --quiet
+same_table "$work/inertia.csv" "$work/nodos.csv" "--no-dos changes the table"
+[[ ! -e "$work/nodos.$step.dos.csv" ]] || fail "--no-dos wrote a DOS file"
+/usr/bin/python3 - "$work" <<'PY' || fail "--no-dos factorisations"
+import json, math, sys
+work = sys.argv[1]
+full = json.load(open(f"{work}/inertia.json"))["frames"][0]
+lean = json.load(open(f"{work}/nodos.json"))["frames"][0]
+assert "dos" in full and "dos" not in lean, (full.keys(), lean.keys())
+octave = round(10 * math.log10(2))  # the default grid: 10 bins per decade
+edges = len(lean["alpha"]["edges"]) + 2 * octave
+assert lean["factorisations"] <= 2 + edges, (lean["factorisations"], edges)
+assert lean["factorisations"] < full["factorisations"], (lean["factorisations"], full["factorisations"])
+PY
 # target writes eigenvectors per atom, one row per atom and mode.
 "$jamvib" modes "$work/b.dump" -o "$work/target" --method target --target-omega 0.05 --nev 3 --quiet
 atoms=$(awk 'NR == 4 {print $1}' "$dump")
@@ -102,6 +119,8 @@ expect_error "kpm-moments must be even" modes "$work/a.dump" -o "$work/bad7" --m
 expect_error "kpm-moments must be even, from 2 to 1048576" modes "$work/a.dump" -o "$work/bad8" --method kpm --kpm-moments 4000000
 expect_error "kpm-probes" modes "$work/a.dump" -o "$work/bad9" --method kpm --kpm-probes 0
 expect_error "drop --keep-rattlers" modes "$work/a.dump" -o "$work/bad10" --method kpm --keep-rattlers
+expect_error "nothing to compute" modes "$work/a.dump" -o "$work/bad11" --method kpm --no-dos
+expect_error "do not apply" modes "$work/a.dump" -o "$work/bad12" --no-dos --bins 12
 # (grep without -q reads all of ls's output: no SIGPIPE for pipefail to hide a match behind)
 leftover=$(ls "$work" | grep '^bad' || true)
 [ -z "$leftover" ] || fail "a failed run left output: $leftover"

@@ -271,3 +271,16 @@ TEST(Summary, RealisationsAndTheirMeanAndSpread) {
             "bidisperse: phi_J 0.8425 +- 0.014, phi_uJ 0.8395 +- 0.002, nu 0.6 +- 0 / n/a; alpha near phi_J n/a, "
             "at phi_max 1.5 +- 0; KE/PE near phi_J 0.0004 +- 0, near phi_uJ 0.00075 +- 0");
 }
+
+// The frames Fig. 3 draws beside the states: among the modes rows with dofs (300 has
+// none), split at the densest (600): compression 100 200 400 500, decompression 700 800
+// 1000 1100; each has 4 frames, so a stride of 1 takes all of them but the states (500,
+// 800).
+TEST(States, DrawsUpToFourFramesOfEachBranchBesideTheStates) {
+  Folder folder;
+  const auto states = jamvib::choose_states(table(folder, "structure.csv", kStructure),
+                                            table(folder, "modes.csv", kModes2d), 0.83, 0.841, 2);
+  EXPECT_EQ(states.drawn_compression, (std::vector<long long>{100, 200, 400}));
+  EXPECT_EQ(states.drawn_decompression, (std::vector<long long>{700, 1000, 1100}));
+  EXPECT_EQ(states.dos_steps(), (std::vector<long long>{500, 600, 800, 100, 200, 400, 700, 1000, 1100}));
+}

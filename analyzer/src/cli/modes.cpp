@@ -38,6 +38,7 @@ struct ModesCommand {
   ContactOptions contacts;
   CLI::Option* nev_given = nullptr;
   CLI::Option* target_given = nullptr;
+  CLI::Option* no_dos = nullptr;
   ModesOptions options;
 };
 
@@ -47,6 +48,11 @@ ModesOptions resolve_options(ModesCommand& command) {
   ModesOptions o = command.options;
   o.method = parse_modes_method(command.method);
   o.log_bins = !command.linear;
+  o.dos = !(command.no_dos && command.no_dos->count() > 0);
+  if (!o.dos && o.method == ModesMethod::Kpm)
+    throw UsageError("--no-dos leaves --method kpm nothing to compute (it estimates a DOS only)");
+  if (!o.dos && (command.linear || o.bins > 0 || o.omega_min > 0.0 || o.omega_max > 0.0))
+    throw UsageError("--no-dos computes no DOS: --bins, --linear, --omega-min and --omega-max do not apply");
   o.matrix.stressed = !command.unstressed;
   o.matrix.contacts = contact_model(command.contacts);
   o.matrix.remove_rattlers = !command.keep_rattlers;
@@ -139,6 +145,7 @@ nlohmann::json options_json(const ModesCommand& command, const ModesOptions& o, 
           {"nev", o.count},
           {"target_omega", o.target_omega},
           {"window", command.window},
+          {"dos", o.dos},
           {"bins", o.bins},
           {"log_bins", o.log_bins},
           {"omega_min", o.omega_min},
@@ -269,6 +276,9 @@ Subcommand register_modes(CLI::App& parent) {
                   "DOS bins spread evenly over [--omega-min, --omega-max] (default: log bins on the alpha grid, "
                   "--bins-per-decade per decade; 40 with --linear)")
       ->check(kPositive);
+  command->no_dos = sub->add_flag("--no-dos",
+                                  "no DOS: only what alpha and the zero/negative counts need (inertia factorises at "
+                                  "alpha's grid edges only); no per-frame .dos.csv");
   sub->add_option("--bins-per-decade", o.bins_per_decade,
                   "log bins per decade of the grid omega_0 10^((k+1/2)/B) that alpha and the default DOS use (default 10)")
       ->check(CLI::Range(1, 1000));

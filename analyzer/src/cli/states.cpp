@@ -15,7 +15,7 @@ namespace {
 struct StatesCommand {
   std::string structure, modes, jamming, output;
   int dimension = 0;
-  bool print_steps = false, quiet = false;
+  bool print_steps = false, print_dos_steps = false, quiet = false;
 };
 
 int run_states(const PetscSession& session, const StatesCommand& command) {
@@ -42,12 +42,16 @@ int run_states(const PetscSession& session, const StatesCommand& command) {
     out["frames"][state->key] = {{"step", state->step}, {"phi", state->phi}, {"skipped", state->skipped}};
     if (!state->branch.empty()) out["frames"][state->key]["branch"] = state->branch;
   }
+  out["drawn"] = {{"compression", states.drawn_compression}, {"decompression", states.drawn_decompression}};
+  out["dos_steps"] = states.dos_steps();
   if (!command.output.empty()) write_file_atomically(command.output, out.dump(2) + "\n");
   if (!command.quiet)
     for (const ChosenState* state : chosen)
       std::cerr << "states: " << state->key << ": step " << state->step << ", " << state->reason << '\n';
   if (command.print_steps)
     for (const ChosenState* state : chosen) std::cout << state->step << '\n';
+  else if (command.print_dos_steps)
+    for (long long step : states.dos_steps()) std::cout << step << '\n';
   else if (command.output.empty())
     std::cout << out.dump(2) << '\n';
   return 0;
@@ -71,6 +75,10 @@ Subcommand register_states(CLI::App& parent) {
                                         "(default: the frames' dimension in the modes JSON)");
   app->add_flag("--print-steps", command->print_steps,
                 "print the three steps on stdout, one a line: phi_J, phi_max, phi_uJ (instead of the JSON)");
+  app->add_flag("--print-dos-steps", command->print_dos_steps,
+                "print every step whose DOS Fig. 3 draws, one a line: the three states, then up to 4 frames of each "
+                "branch (instead of the JSON)")
+      ->excludes("--print-steps");
   app->add_flag("--quiet", command->quiet, "no line per state on stderr");
   return {app, [command](const PetscSession& session) { return run_states(session, *command); }};
 }

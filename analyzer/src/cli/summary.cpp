@@ -20,7 +20,8 @@ struct SummaryCommand {
   std::string output;
   int realisations = 0;
   long long particles = 0;
-  double md_seconds = std::nan(""), analysis_seconds = std::nan("");
+  double md_seconds = std::nan(""), analysis_seconds = std::nan(""), wall_seconds = std::nan("");
+  int jobs = 0;
   bool quiet = false;
 };
 
@@ -66,7 +67,11 @@ int run_summary(const PetscSession& session, const SummaryCommand& command) {
       {"inputs", command.systems},
       {"N", command.particles > 0 ? nlohmann::json(command.particles) : nlohmann::json(nullptr)},
       {"realisations", command.realisations > 0 ? static_cast<std::size_t>(command.realisations) : most},
-      {"seconds", {{"md", seconds_json(command.md_seconds)}, {"analysis", seconds_json(command.analysis_seconds)}}},
+      {"seconds",
+       {{"md", seconds_json(command.md_seconds)},
+        {"analysis", seconds_json(command.analysis_seconds)},
+        {"wall", seconds_json(command.wall_seconds)},
+        {"jobs", command.jobs > 0 ? nlohmann::json(command.jobs) : nlohmann::json(nullptr)}}},
       {"systems", systems},
       {"versions", versions_json()}};
   if (!command.output.empty()) write_file_atomically(command.output, out.dump(2) + "\n");
@@ -97,6 +102,12 @@ Subcommand register_summary(CLI::App& parent) {
   app->add_option("--md-seconds", command->md_seconds, "seconds of MD, recorded in the JSON")->check(kNonNegative);
   app->add_option("--analysis-seconds", command->analysis_seconds, "seconds of analysis, recorded in the JSON")
       ->check(kNonNegative);
+  app->add_option("--wall-seconds", command->wall_seconds,
+                  "elapsed seconds of the whole job (MD and analysis of realisations running side by side), recorded "
+                  "in the JSON")
+      ->check(kNonNegative);
+  app->add_option("--jobs", command->jobs, "how many realisations ran side by side, recorded in the JSON")
+      ->check(kPositive);
   app->add_option("-o,--output", command->output, "JSON to write (default: stdout)");
   app->add_flag("--quiet", command->quiet, "no line per system on stderr");
   return {app, [command](const PetscSession& session) { return run_summary(session, *command); }};

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "jamvib/analyzer/output.hpp"
 
@@ -33,6 +34,12 @@ struct ThreeStates {
   int dimension = 2;
   double phi_jamming = 0.0, phi_unjamming = 0.0;
   ChosenState phi_J, phi_max, phi_uJ;
+  // Frames whose DOS Fig. 3 draws beside the three states: on each branch (before and
+  // after the densest of the `modes` frames with degrees of freedom, in table order) up to
+  // 4 frames evenly spaced in that order, none of them a state.
+  std::vector<long long> drawn_compression, drawn_decompression;
+  // The three states, then the drawn frames: every frame that needs a DOS.
+  std::vector<long long> dos_steps() const;
 };
 
 // The rule: φ_max is the densest frame (the first of equal ones). On each branch the pool is

@@ -42,6 +42,9 @@ struct ModesOptions {
   // omega_min to omega_max, the same bins for every frame; N: N bins spread evenly
   // (in log, or linearly with log_bins false; 40 when 0) over [omega_min, omega_max].
   int bins = 0;
+  // false: no DOS histogram, only what α and the zero/negative counts need (for inertia:
+  // the factorisations at α's grid edges and at ±τ‖D‖, none at the other DOS edges).
+  bool dos = true;
   int bins_per_decade = 10;            // B: the α grid, and the default DOS bins
   bool log_bins = true;
   double omega_min = 0.0;              // 0: 1e-3 ω_max for log bins, 0 for linear
@@ -118,6 +121,7 @@ struct ModesResult {
   double kpm_omega_resolution = 0.0;   // √(π (b − a) / 2M): no ω below it is resolved
   std::vector<int> rows_particle;      // frame index of the particle of each block row
   double seconds_assembly = 0.0, seconds_counts = 0.0, seconds_solve = 0.0;
+  int factorisations = 0;              // numeric LDLᵀ factorisations the eigenvalue counts took
   std::string message;                 // e.g. "no vibrational modes"
 };
 
