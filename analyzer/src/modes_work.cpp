@@ -113,7 +113,7 @@ void keep_pairs(EigenSolution& solution, const std::vector<std::size_t>& indices
 // `counter` holds the factorisation the caller counted `negative` and `zero` with; the
 // range check reuses it.
 CheckedNear solve_near_checked(Mat matrix, NearRequest request, double threshold, double norm, InertiaCounter& counter,
-                               std::int64_t negative, std::int64_t zero) {
+                               std::int64_t negative, std::int64_t zero, bool from_bottom) {
   CheckedNear out;
   // With no eigenvalue below −τ‖D‖ and σ below that, A − σI is positive definite and the
   // faster LLᵀ factorisation serves the solve.
@@ -133,9 +133,11 @@ CheckedNear solve_near_checked(Mat matrix, NearRequest request, double threshold
   }
   if (out.solution.eigenvalues.empty()) return out;
   const double margin = std::max(threshold, 10.0 * request.settings.tolerance * norm);
-  const double lower = out.solution.eigenvalues.front() - margin, upper = out.solution.eigenvalues.back() + margin;
+  const bool known_lower = from_bottom && zero == out.solution.deflated && out.solution.eigenvalues.front() >= -threshold;
+  const double lower = known_lower ? -threshold : out.solution.eigenvalues.front() - margin;
+  const double upper = out.solution.eigenvalues.back() + margin;
   const double before = counter.seconds_numeric();
-  out.counted = counter.below(upper) - counter.below(lower);
+  out.counted = counter.below(upper) - (known_lower ? negative : counter.below(lower));
   out.seconds_counts = counter.seconds_numeric() - before;
   const bool holds_zero = lower < 0.0 && upper > 0.0;
   const std::int64_t deflated = holds_zero ? out.solution.deflated : 0;
@@ -186,7 +188,7 @@ std::int64_t ModesWork::deflatable() const {
   return std::max<std::int64_t>(0, result.dofs - static_cast<std::int64_t>(dynamical.translations().size()));
 }
 
-void ModesWork::near_modes(InertiaCounter& counter, int count, double target, const char* name) {
+void ModesWork::near_modes(InertiaCounter& counter, int count, double target, const char* name, bool from_bottom) {
   NearRequest request;
   request.settings = options.settings;
   request.count = static_cast<int>(std::min<std::int64_t>(count, deflatable()));
@@ -194,7 +196,7 @@ void ModesWork::near_modes(InertiaCounter& counter, int count, double target, co
   request.deflation = dynamical.translations();
   if (request.count < 1) throw UsageError(std::string(name) + ": the matrix has only its rigid translation modes");
   CheckedNear near =
-      solve_near_checked(matrix, request, threshold, norm, counter, result.negative_modes, result.zero_modes);
+      solve_near_checked(matrix, request, threshold, norm, counter, result.negative_modes, result.zero_modes, from_bottom);
   result.solution = std::move(near.solution);
   result.counted_in_range = near.counted;
   result.complete = near.complete;
@@ -203,7 +205,7 @@ void ModesWork::near_modes(InertiaCounter& counter, int count, double target, co
 }
 
 void ModesWork::lowest_modes(InertiaCounter& counter, int count) {
-  near_modes(counter, count, lowest_shift(norm), "lowest");
+  near_modes(counter, count, lowest_shift(norm), "lowest", true);
   modes = classify(result.solution.eigenvalues, threshold);
   // Every nonzero mode below the largest returned is known, if the solve was complete.
   if (result.complete && !modes.omega.empty()) mode_counts.set_modes(&modes.omega, 0.0, modes.omega.back(), 0);

@@ -99,9 +99,12 @@ struct CheckedNear {
   double seconds_counts = 0.0;
 };
 // `counter` holds the factorisation the caller counted `negative` and `zero` with; the
-// range check reuses it.
+// range check reuses it. from_bottom (the lowest modes of a rigid network: every zero
+// mode deflated, none negative returned): the range is taken from −τ‖D‖, below which
+// `negative` is already counted, so the check costs one factorisation, not two, and also
+// proves that no mode below the returned ones is missing.
 CheckedNear solve_near_checked(Mat matrix, NearRequest request, double threshold, double norm, InertiaCounter& counter,
-                               std::int64_t negative, std::int64_t zero);
+                               std::int64_t negative, std::int64_t zero, bool from_bottom = false);
 
 // One frame's analysis in progress: what every method reads, and the result it fills.
 struct ModesWork {
@@ -124,7 +127,7 @@ struct ModesWork {
   std::int64_t deflatable() const;
   // The K modes nearest σ (translations deflated, never the modes asked for), checked,
   // into the result.
-  void near_modes(InertiaCounter& counter, int count, double target, const char* name);
+  void near_modes(InertiaCounter& counter, int count, double target, const char* name, bool from_bottom = false);
   // The K lowest modes, and the counts they make complete.
   void lowest_modes(InertiaCounter& counter, int count);
   // α over the window and the two windows an octave below and above, from the counts the

@@ -215,8 +215,8 @@ if [[ -z "$only" || "modes" == *"$only"* ]]; then
   row "jamvib modes --method dense (LAPACK dsyevd, values) vs numpy.linalg.eigvalsh" 0 --method dense -- eigvalsh
   cp "$work/ours.$step.dos.csv" "$work/dense.dos.csv"
   dense_solve=$(column "$work/ours.csv" seconds_solve)
-  row "jamvib modes --method lowest --nev 100 (shift-invert, deflated translations, inertia check) vs scipy eigsh shift-invert k = 100" \
-    2 --method lowest --nev 100 -- eigsh 100
+  row "jamvib modes --method lowest --nev 100 --alpha-estimator none (shift-invert, deflated translations, inertia check of completeness; no alpha, which the peer does not fit) vs scipy eigsh shift-invert k = 100" \
+    2 --method lowest --nev 100 --alpha-estimator none -- eigsh 100
   # inertia DOS (the default log bins, 10 per decade) against the dense solve of the same session: identical counts.
   times=()
   for ((i = 0; i < repeats; i++)); do
