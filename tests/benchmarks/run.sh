@@ -4,10 +4,11 @@
 # an error against run time, as one row of tests/benchmarks/RESULTS.md.
 #
 #   tests/benchmarks/run.sh [--quick] [--only WORD] [--build DIR]
-#   Without --only, every benchmark runs and RESULTS.md is written afresh (about 30 minutes
+#   Without --only, every benchmark runs and RESULTS.md is written afresh (about an hour
 #   on 2 cores; --quick: 3 rounds, shorter MD runs, faster timestep sweep, no 10^6 scaling
 #   point). --only WORD runs one benchmark and appends its row: deform/cosine, hexorder,
-#   contactorder-parts, contact/atom, nonaffine, sq, structure, modes, scaling, tolerance, dynmat, timestep, dos.
+#   contactorder-parts, contact/atom, nonaffine, sq, structure, modes, mainjob, scaling, tolerance, dynmat,
+#   timestep, dos.
 # This script builds the inputs, runs and times; the Python side (the numpy/scipy peers,
 # the analysis of what a benchmark leaves in the work directory, the plots) is bench.py.
 set -euo pipefail
@@ -284,6 +285,31 @@ if [[ -z "$only" || "scaling" == *"$only"* ]]; then
   done
   printf '| %s | scaling, one 3d point (fcc crystal, %s dofs): %s | `tests/benchmarks/run.sh%s --only scaling` | 10976 | - | %s | - | - | - |\n' \
     "$(date -u +%F)" "$dofs" "$list" "$flag" "$machine" >> "$results"
+fi
+
+# The main job end to end (inputs/main.sh, both systems; --quick: the default scene, else
+# the paper preset, N = 3000 x 3 realisations), realisations side by side on every core
+# (--jobs = nproc, the default) against one after the other (--jobs 1); each from scratch
+# (--force) into its own folder; one run each (minutes apiece); wall time of the process,
+# with MD and analysis summed over the realisations from summary.json.
+if [[ -z "$only" || "mainjob" == *"$only"* ]]; then
+  scene=() label="default scene (N = 500, 1 realisation)"
+  [ "$repeats" -ge 5 ] && scene=(--paper) label="paper preset (N = 3000, 3 realisations)"
+  echo "benchmark: main job, $label, --jobs $(nproc) vs --jobs 1" >&2
+  declare -A wall md analysis
+  for j in "$(nproc)" 1; do
+    start=$(date +%s.%N)
+    bash "$root/inputs/main.sh" "${scene[@]}" --jobs "$j" --force --out "$work/main$j" --build "$build" 2>"$work/main$j.log" \
+      || die "main.sh --jobs $j failed: $(tail -3 "$work/main$j.log")"
+    wall[$j]=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN {printf "%.1f", b - a}')
+    read -r md[$j] analysis[$j] < <(/usr/bin/python3 -c 'import json, sys; s = json.load(open(sys.argv[1]))["seconds"]; print(s["md"], s["analysis"])' "$work/main$j/summary.json")
+  done
+  cores=$(nproc)
+  ratio=$(awk -v a="${wall[$cores]}" -v b="${wall[1]}" 'BEGIN {printf "%.3f", a/b}')
+  printf '| %s | main job end to end, %s, both systems: inputs/main.sh --jobs %s (realisations side by side) vs --jobs 1; one run each, wall time of the process (summed over the realisations: MD %s s / %s s, analysis %s s / %s s) | `tests/benchmarks/run.sh%s --only mainjob` | %s | - | %s | %s | %s | %s |\n' \
+    "$(date -u +%F)" "$label" "$cores" "${md[$cores]}" "${md[1]}" "${analysis[$cores]}" "${analysis[1]}" "$flag" \
+    "$([ "$repeats" -ge 5 ] && echo 3000 || echo 500)" "$machine" "${wall[$cores]}" "${wall[1]}" "$ratio" >> "$results"
+  echo "main job: ratio $ratio (${wall[$cores]} s vs ${wall[1]} s)" >&2
 fi
 
 # Error against run time of the eigensolvers on the 3000-disc packing (issue: error vs time):
