@@ -135,19 +135,9 @@ class BinaryDumpReader {
     const int* velocity = layout.velocity;
     const bool has_velocity = layout.has_velocity;
     const std::vector<int>& requested = layout.requested;
-    frame.has_z = axis[2] >= 0;
     const auto chunks = value<std::int32_t>("the number of chunks");
     if (chunks < 0) fail(offset_ - 4, "negative number of chunks");
-
-    frame.requested.assign(requested_.size(), {});
-    // Sized as rows arrive: the counts in the file are not trusted with an allocation.
-    frame.ids.clear();
-    frame.positions.clear();
-    frame.types.clear();
-    frame.radii.clear();
-    frame.masses.clear();
-    frame.velocities.clear();
-    frame.least_digits = 99;  // binary doubles carry every digit
+    layout.start(frame);  // binary doubles carry every digit: least_digits stays 99
     const std::int64_t rows_per_block = std::max<std::int64_t>(1, kBlockValues / width);
     std::int64_t row_count = 0;
     for (std::int32_t chunk = 0; chunk < chunks; ++chunk) {

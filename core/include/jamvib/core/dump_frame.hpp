@@ -66,6 +66,20 @@ struct DumpColumnLayout {
   bool has_velocity = false;
   std::vector<int> requested;
 
+  // Empties the atoms of `frame` for a reader about to fill them in this layout (sized as
+  // rows arrive: a count in the file is not trusted with an allocation).
+  void start(DumpFrame& frame) const {
+    frame.has_z = axis[2] >= 0;
+    frame.requested.assign(requested.size(), {});
+    frame.ids.clear();
+    frame.positions.clear();
+    frame.types.clear();
+    frame.radii.clear();
+    frame.masses.clear();
+    frame.velocities.clear();
+    frame.least_digits = 99;
+  }
+
   // The layout; `missing` says what is absent ("no 'id' column", checked in that order:
   // id, x/y, the requested ones), "" when nothing is: the reader adds where it looked.
   static DumpColumnLayout of(const std::vector<std::string>& columns, const std::vector<std::string>& requested_names,
@@ -187,16 +201,7 @@ class DumpFrameReader {
     const int* velocity = layout.velocity;
     const bool has_velocity = layout.has_velocity;
     const std::vector<int>& requested = layout.requested;
-    frame.has_z = axis[2] >= 0;
-    frame.requested.assign(requested_.size(), {});
-    // Sized as rows arrive: the count in the header is not trusted with an allocation.
-    frame.ids.clear();
-    frame.positions.clear();
-    frame.types.clear();
-    frame.radii.clear();
-    frame.masses.clear();
-    frame.velocities.clear();
-    frame.least_digits = 99;
+    layout.start(frame);
     // Fields are views into the reused line: no allocation per row or per field. Blanks
     // are what `istream >> string` skips (isspace in the C locale); fields after the
     // header's count are ignored, as before.
