@@ -10,6 +10,7 @@ add_library(jamvib_analyzer
   src/alpha_law.cpp
   src/alpha_estimator.cpp
   src/contact_network.cpp
+  src/checkpoint.cpp
   src/dense_eigensolver.cpp
   src/eigensolver.cpp
   src/dynamical_matrix.cpp

@@ -20,7 +20,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-SYSTEMS = [("monodisperse", "monodisperse (δ = 0)"), ("bidisperse", "bidisperse (δ = 0.73)")]
+SYSTEMS = ["monodisperse", "bidisperse"]
 BRANCH_STYLE = {"compression": dict(color="tab:red", marker="^", mfc="none"),
                 "decompression": dict(color="tab:blue", marker="o")}
 
@@ -34,9 +34,23 @@ def number(text):
     return float(text) if text not in ("", None) else math.nan
 
 
+def scene(results):
+    """The scene main.sh ran (RESULTS/scene.json): dimension, N, each system's δ. Results
+    written before it existed are the paper's 2d discs."""
+    path = os.path.join(results, "scene.json")
+    found = json.load(open(path)) if os.path.exists(path) else {}
+    found.setdefault("dim", 2)
+    found.setdefault("systems", {"bidisperse": {"delta": 0.73}, "monodisperse": {"delta": 0}})
+    return found
+
+
 def present(results):
     systems = []
-    for name, label in SYSTEMS:
+    setting = scene(results)
+    kind = "spheres" if setting["dim"] == 3 else "discs"
+    for name in SYSTEMS:
+        delta = setting["systems"].get(name, {}).get("delta", 0)
+        label = f"{name} {kind} (δ = {delta:.3g})"
         if os.path.exists(os.path.join(results, name, "structure.csv")):
             systems.append((name, label))
         else:
@@ -137,6 +151,9 @@ def fig1(results, systems):
             ax.set_title(f"{label}: {titles[col]}", fontsize=10)
             ax.axvline(0.0, color="gray", lw=0.5)
             ax.legend(fontsize=7)
+        dim = scene(results)["dim"]
+        axes[row][1].axhline(2 * dim, color="gray", lw=0.8, ls=":", label=f"Z_iso = 2d = {2 * dim}")
+        axes[row][1].legend(fontsize=7)
         axes[row][3].set_yscale("log")
         axes[row][4].set_yscale("log")
         axes[row][4].axhline(1e-4, color="gray", lw=0.5, ls="--")
@@ -162,6 +179,7 @@ def fig3(results, systems):
             for step in drawn.get(branch, []):
                 marked.setdefault(str(step), (None, colour, "."))
         debye_drawn = False
+        slope = scene(results)["dim"] - 1  # Debye: g ~ ω^(d-1)
         # The quenched frames (main.sh --quench) of the three states, dashed beside the dynamic ones.
         curves = [(step, text, colour, marker, "dos", "-") for step, (text, colour, marker) in marked.items()]
         curves += [(step, f"{text}, quenched", colour, None, os.path.join("quenched", "dos"), "--")
@@ -179,8 +197,8 @@ def fig3(results, systems):
             if text == "φ_max" and omega and not debye_drawn:
                 w0 = omega[len(omega) // 3]
                 g0 = g[len(g) // 3]
-                ax.loglog([omega[0], omega[-1]], [g0 * omega[0] / w0, g0 * omega[-1] / w0], "k--", lw=0.8,
-                          label="Debye g ~ ω")
+                ax.loglog([omega[0], omega[-1]], [g0 * (omega[0] / w0) ** slope, g0 * (omega[-1] / w0) ** slope], "k--",
+                          lw=0.8, label="Debye g ~ ω" + ("²" if slope == 2 else ""))
                 debye_drawn = True
         ax.set_xlabel("ω  [√(k_n/m)]")
         ax.set_ylabel("g(ω)  (normalised over nonzero modes)")
@@ -225,6 +243,37 @@ def fig4(results, systems):
     save(fig, results, "fig4_alpha.png")
 
 
+FIG5_ATOMS = 2000  # a panel shows at most about this many particles (a window of a larger frame)
+
+
+def shown_atoms(atoms):
+    """The particles a Fig. 5 panel draws, each with the radius of its drawn circle. In 3d,
+    the slab |z − z_mid| < r_L through the box's middle, each sphere cut by the plane z_mid;
+    in a frame larger than FIG5_ATOMS, the square window about the particle that moves most.
+    Returns them and the words that say which part is shown ("" for all)."""
+    for a in atoms:
+        a["shown_radius"] = number(a.get("radius", "")) if a.get("radius") else 0.5
+    where = ""
+    if "z" in atoms[0]:
+        zs = sorted(number(a["z"]) for a in atoms)
+        middle = 0.5 * (zs[0] + zs[-1])
+        cut = []
+        for a in atoms:
+            dz = number(a["z"]) - middle
+            if abs(dz) < a["shown_radius"]:
+                a["shown_radius"] = math.sqrt(a["shown_radius"] ** 2 - dz ** 2)
+                cut.append(a)
+        atoms, where = cut, f", slice z = {middle:.1f}"
+    if len(atoms) > FIG5_ATOMS:
+        xs, ys = [number(a["x"]) for a in atoms], [number(a["y"]) for a in atoms]
+        side = math.sqrt((max(xs) - min(xs)) * (max(ys) - min(ys)) * FIG5_ATOMS / len(atoms))
+        centre = max(atoms, key=lambda a: number(a["e2"]))
+        cx, cy = number(centre["x"]), number(centre["y"])
+        atoms = [a for a in atoms if abs(number(a["x"]) - cx) < side / 2 and abs(number(a["y"]) - cy) < side / 2]
+        where += f", window {side:.0f} × {side:.0f} r_L"
+    return atoms, where
+
+
 def fig5(results, systems):
     panels = []
     for name, label in systems:
@@ -254,19 +303,9 @@ def fig5(results, systems):
         atoms = [a for a in atoms if a["mode"] == chosen_mode]
         chi_path = os.path.join(results, name, f"chi_atoms.{step}.csv")
         chi = {r["id"]: number(r["chi"]) for r in table(chi_path)} if os.path.exists(chi_path) else {}
-        dump = os.path.join(results, name, f"cycle.{step}.dump")
-        radius = {}
-        if os.path.exists(dump):
-            with open(dump) as handle:
-                lines = handle.read().split("\n")
-            header = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
-            names = lines[header].split()[2:]
-            for line in lines[header + 1:]:
-                if line.strip():
-                    f = dict(zip(names, line.split()))
-                    radius[f["id"]] = float(f.get("radius", 0.5))
+        atoms, where = shown_atoms(atoms)
         for a in atoms:
-            ax.add_patch(plt.Circle((number(a["x"]), number(a["y"])), radius.get(a["id"], 0.5), fill=False, lw=0.3,
+            ax.add_patch(plt.Circle((number(a["x"]), number(a["y"])), a["shown_radius"], fill=False, lw=0.3,
                                     color="lightgray"))
         xs = [number(a["x"]) for a in atoms]
         ys = [number(a["y"]) for a in atoms]
@@ -281,8 +320,8 @@ def fig5(results, systems):
         omega = number(atoms[0]["omega"])
         pr = number(atoms[0]["participation"])
         ax.set_aspect("equal")
-        ax.set_title(f"{label}, {text}: mode ω = {omega:.3f} (PR {pr:.2f})\narrows: eigenvector; χ_i > 5 red, "
-                     "1–5 blue, < 1 black", fontsize=9)
+        ax.set_title(f"{label}, {text}: mode ω = {omega:.3f} (PR {pr:.2f}){where}\narrows: eigenvector; χ_i > 5 "
+                     "red, 1–5 blue, < 1 black", fontsize=9)
         ax.set_xlabel("x [r_L]")
         ax.set_ylabel("y [r_L]")
         ax.autoscale_view()

@@ -30,6 +30,21 @@ FIGURES = [("fig1_structure.png", "Fig. 1: rigid fraction, ⟨Z_q⟩, Q6, nonaff
            ("figS_sq.png", "Supplemental: structure factors at the three states")]
 TABLE_SUFFIXES = (".csv", ".json", ".mtx")
 
+# 3d spheres: the literature's values for frictionless soft spheres at jamming.
+# [OSLN03] C. S. O'Hern, L. E. Silbert, A. J. Liu, S. R. Nagel, PRE 68, 011306 (2003):
+#   φ_J ≈ 0.64 for frictionless spheres (mono- and bidisperse 1:1.4, 50:50 by number) as
+#   N → ∞ (smaller systems jam lower and spread more), the rigid network isostatic at φ_J
+#   (Z = Z_iso = 2d = 6) and Z − Z_iso ∝ (φ − φ_J)^0.5.
+# [SLN05] L. E. Silbert, A. J. Liu, S. R. Nagel, PRL 95, 098301 (2005): the DOS has a
+#   plateau down to ω* ∝ (φ − φ_J)^0.5, so g(ω) ~ ω^α has α → 0 at φ_J; Debye's
+#   g ~ ω^(d−1) (α = 2) only below ω*.
+LITERATURE_3D = [
+    ("phi_J", "φ_J (onset on compression)", "≈ 0.64 as N → ∞ [OSLN03]"),
+    ("phi_uJ", "φ_uJ (loss of rigidity on decompression)", "= φ_J at force balance [OSLN03]"),
+    ("z_rigid_near_phi_J", "⟨Z⟩ of the rigid network, 0.002–0.01 above φ_J", "Z_iso = 2d = 6 (+ ∝ Δφ^0.5) [OSLN03]"),
+    ("alpha_near_phi_J", "α near φ_J", "→ 0: a plateau down to ω* ∝ Δφ^0.5 [SLN05]"),
+]
+
 CHECK = """<script>
 window.addEventListener("load", function () {
   var images = document.querySelectorAll("img.figure"), shown = 0;
@@ -80,8 +95,49 @@ def tables(results):
     return found
 
 
+def section_3d(summary):
+    """The 3d section: each system's jamming and DOS numbers, dynamic and quenched, beside
+    the literature's (LITERATURE_3D)."""
+    parts = ["<h2>3d spheres beside the literature</h2>",
+             "<p>[OSLN03] O'Hern, Silbert, Liu &amp; Nagel, PRE 68, 011306 (2003); [SLN05] Silbert, Liu &amp; "
+             "Nagel, PRL 95, 098301 (2005). Dynamic frames lag the box (overdamped background, "
+             "docs/results.md); the quenched ones (<code>--quench</code>, force balance) are the ones the "
+             "literature's numbers are for.</p>",
+             "<table><tr><th>system</th><th>quantity</th><th>jamvib, dynamic</th><th>jamvib, quenched</th>"
+             "<th>literature</th></tr>"]
+    for name, entry in summary.get("systems", {}).items():
+        quenched = entry.get("quenched", {})
+        for key, label, reference in LITERATURE_3D:
+            parts.append(f'<tr><td class="name">{html.escape(name)}</td><td class="name">{label}</td>'
+                         f"<td>{number(entry.get(key))}</td><td>{number(quenched.get(key))}</td>"
+                         f'<td class="name">{html.escape(reference)}</td></tr>')
+    parts.append("</table>")
+    return parts
+
+
+def stage_tables(results):
+    """Each realisation's stages.csv (main.sh): wall seconds and peak memory per stage."""
+    parts = []
+    for folder, subfolders, files in os.walk(results):
+        subfolders[:] = sorted(d for d in subfolders if not d.startswith("."))
+        if "stages.csv" not in files:
+            continue
+        with open(os.path.join(folder, "stages.csv")) as handle:
+            rows = [line.strip().split(",") for line in handle if line.strip()][1:]
+        total = sum(float(r[1]) for r in rows if len(r) > 1 and r[1])
+        parts.append(f"<h3>{html.escape(os.path.relpath(folder, results))} ({total:.0f} s)</h3><table>"
+                     "<tr><th>stage</th><th>wall s</th><th>peak memory per rank, MiB</th></tr>")
+        for r in rows:
+            if len(r) >= 3 and r[1] and r[2]:
+                parts.append(f'<tr><td class="name">{html.escape(r[0])}</td><td>{float(r[1]):.1f}</td>'
+                             f"<td>{float(r[2]) / 1024:.0f}</td></tr>")
+        parts.append("</table>")
+    return (["<h2>Stages</h2>"] + parts) if parts else []
+
+
 def page(results, parameters):
     summary = load(os.path.join(results, "summary.json")) or {}
+    scene = load(os.path.join(results, "scene.json")) or {}
     stack = load(os.path.join(results, "stack.json")) or {}
     parts = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
              "<title>jamvib results</title>", STYLE, "</head><body>", "<h1>jamvib: jamming and unjamming results</h1>"]
@@ -92,10 +148,12 @@ def page(results, parameters):
                  "<th>jamvib</th><th>[PGS]</th></tr>")
     for name, entry in summary.get("systems", {}).items():
         for key, label in HEADLINES:
-            paper = PAPER.get(name, {}).get(key)
+            paper = PAPER.get(name, {}).get(key) if scene.get("dim", 2) == 2 else None  # [PGS] is 2d
             parts.append(f'<tr><td class="name">{html.escape(name)}</td><td class="name">{label}</td>'
                          f"<td>{number(entry.get(key))}</td><td>{number(paper)}</td></tr>")
     parts.append("</table>")
+    if scene.get("dim") == 3:
+        parts += section_3d(summary)
     parts.append("<h2>Figures</h2>")
     for file, caption in FIGURES:
         if os.path.exists(os.path.join(results, file)):
@@ -111,7 +169,9 @@ def page(results, parameters):
              ("analysis seconds, summed over the realisations", seconds.get("analysis"))]
     for key, value in rows:
         parts.append(f'<tr><td class="name">{html.escape(str(key))}</td><td>{number(value, 6)}</td></tr>')
-    parts.append("</table><h2>Versions</h2><table>")
+    parts.append("</table>")
+    parts += stage_tables(results)
+    parts.append("<h2>Versions</h2><table>")
     for key, value in sorted(stack.items()):
         text = json.dumps(value) if isinstance(value, (dict, list)) else str(value)
         parts.append(f'<tr><td class="name">{html.escape(key)}</td><td class="name">{html.escape(text)}</td></tr>')

@@ -112,6 +112,10 @@ if(JAMVIB_BUILD_ANALYZER)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_modes_cli.sh $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.modes_cli PROPERTIES FIXTURES_REQUIRED packings PROCESSORS 2 LABELS "analyzer;mpi")
+    add_test(NAME analyzer.resume
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_resume.sh $<TARGET_FILE:jamvib>
+                     ${_packings}/jammed.dump ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
+    set_tests_properties(analyzer.resume PROPERTIES FIXTURES_REQUIRED packings PROCESSORS 2 LABELS "analyzer;mpi")
     add_test(NAME analyzer.stability_cli
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_stability_cli.sh $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump)
@@ -165,6 +169,10 @@ if(JAMVIB_BUILD_PLUGIN AND JAMVIB_BUILD_ANALYZER AND LAMMPS_BINARY)
   add_test(NAME e2e.main_job COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_main_job.sh ${PROJECT_SOURCE_DIR}
                                      ${PROJECT_BINARY_DIR})
   set_tests_properties(e2e.main_job PROPERTIES LABELS e2e PROCESSORS 2)
+  # The same in 3d (--dim 3): spheres, checked against O'Hern et al. 2003 and Silbert et al. 2005.
+  add_test(NAME e2e.main_job_3d COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_main_job_3d.sh ${PROJECT_SOURCE_DIR}
+                                        ${PROJECT_BINARY_DIR})
+  set_tests_properties(e2e.main_job_3d PROPERTIES LABELS e2e PROCESSORS 2)
   # LAMMPS's examples/pour/in.pour.2d analysed as the README's "Analyse your own granular run".
   add_test(NAME e2e.pour_analysis
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_pour_analysis.sh ${LAMMPS_BINARY} $<TARGET_FILE:jamvib>

@@ -79,7 +79,10 @@ const std::vector<SummaryQuantity>& summary_quantities() {
       {"phi_J_half_rise", ""},            {"phi_uJ_half_rise", ""},
       {"ke_pe_near_phi_J", ""},           {"ke_pe_near_phi_uJ", ""},
       {"alpha_near_phi_J", ""},           {"alpha_near_phi_uJ", ""},
-      {"alpha_at_phi_max", ""}};
+      {"alpha_at_phi_max", ""},           {"z_rigid_near_phi_J", ""},
+      {"quenched/phi_J", ""},             {"quenched/phi_uJ", ""},
+      {"quenched/nu_compression", ""},    {"quenched/nu_decompression", ""},
+      {"quenched/alpha_near_phi_J", ""},  {"quenched/z_rigid_near_phi_J", ""}};
   return quantities;
 }
 
@@ -93,24 +96,34 @@ std::vector<std::string> realisation_inputs(const std::string& folder) {
   return files;
 }
 
-nlohmann::json summarise_realisation(const std::string& folder, const std::string& label) {
-  const nlohmann::json jam = read_json(join(folder, "jamming.json"), "a `jamvib jamming` summary");
-  const nlohmann::json alpha = read_json(join(folder, "alpha.json"), "a `jamvib alpha` summary");
-  const CsvTable structure = structure_table(folder);
-  const CsvTable modes = read_csv(join(folder, "modes.csv"), {"step", "alpha"}, "a `jamvib modes` table");
-  if (structure.rows.empty()) throw InputError(structure.path, 2, "no frames in the `jamvib structure` table");
+namespace {
+
+// A realisation's frames, dynamic or quenched: its jamming densities, structure and modes
+// tables, and the medians over the frames near a transition.
+struct RealisationFrames {
+  nlohmann::json jam;
+  CsvTable structure, modes;
   std::map<std::string, std::size_t> modes_row;  // a step listed twice: its last row
-  for (std::size_t row = 0; row < modes.rows.size(); ++row) modes_row[modes.at(row, "step")] = row;
-  std::vector<double> phi(structure.rows.size());
-  for (std::size_t row = 0; row < phi.size(); ++row) phi[row] = structure.finite(row, "phi");
-  const std::size_t densest = std::max_element(phi.begin(), phi.end()) - phi.begin();
+  std::vector<double> phi;
+
+  explicit RealisationFrames(const std::string& folder)
+      : jam(read_json(join(folder, "jamming.json"), "a `jamvib jamming` summary")),
+        structure(structure_table(folder)),
+        modes(read_csv(join(folder, "modes.csv"), {"step", "alpha"}, "a `jamvib modes` table")) {
+    if (structure.rows.empty()) throw InputError(structure.path, 2, "no frames in the `jamvib structure` table");
+    for (std::size_t row = 0; row < modes.rows.size(); ++row) modes_row[modes.at(row, "step")] = row;
+    phi.resize(structure.rows.size());
+    for (std::size_t row = 0; row < phi.size(); ++row) phi[row] = structure.finite(row, "phi");
+  }
 
   // Median over the frames 0.002 <= phi - phi_x <= 0.01 above the branch's density: close
-  // enough to speak for the transition, far enough for a fit of alpha to exist.
-  const auto near = [&](const char* key, const char* branch, const char* column, bool from_modes) {
+  // enough to speak for the transition, far enough for a fit of alpha to exist. A column
+  // the table lacks (written by an older version) has no median.
+  double near(const char* key, const char* branch, const char* column, bool from_modes) const {
     const double density = number_in(jam, key, "phi");
+    const CsvTable& source = from_modes ? modes : structure;
+    if (std::isnan(density) || source.column.count(column) == 0) return std::nan("");
     std::vector<double> values;
-    if (std::isnan(density)) return std::nan("");
     for (std::size_t row = 0; row < phi.size(); ++row) {
       if (structure.at(row, "branch") != branch || !(0.002 <= phi[row] - density && phi[row] - density <= 0.01)) continue;
       double value = std::nan("");
@@ -123,9 +136,23 @@ nlohmann::json summarise_realisation(const std::string& folder, const std::strin
       if (!std::isnan(value)) values.push_back(value);
     }
     return median(values);
+  }
+};
+
+}  // namespace
+
+nlohmann::json summarise_realisation(const std::string& folder, const std::string& label) {
+  const RealisationFrames frames(folder);
+  const nlohmann::json& jam = frames.jam;
+  const nlohmann::json alpha = read_json(join(folder, "alpha.json"), "a `jamvib alpha` summary");
+  const std::vector<double>& phi = frames.phi;
+  const std::size_t densest = std::max_element(phi.begin(), phi.end()) - phi.begin();
+  const auto near = [&](const char* key, const char* branch, const char* column, bool from_modes) {
+    return frames.near(key, branch, column, from_modes);
   };
-  const auto at_densest = modes_row.find(structure.at(densest, "step"));
-  const double alpha_at_phi_max = at_densest != modes_row.end() ? modes.number(at_densest->second, "alpha") : std::nan("");
+  const auto at_densest = frames.modes_row.find(frames.structure.at(densest, "step"));
+  const double alpha_at_phi_max =
+      at_densest != frames.modes_row.end() ? frames.modes.number(at_densest->second, "alpha") : std::nan("");
 
   nlohmann::json run = {
       {"folder", label},
@@ -145,11 +172,13 @@ nlohmann::json summarise_realisation(const std::string& folder, const std::strin
       {"ke_pe_near_phi_uJ", value_json(near("phi_uJ", "decompression", "ke_pe", false))},
       {"alpha_near_phi_J", value_json(near("phi_J", "compression", "alpha", true))},
       {"alpha_near_phi_uJ", value_json(near("phi_uJ", "decompression", "alpha", true))},
-      {"alpha_at_phi_max", value_json(alpha_at_phi_max)}};
+      {"alpha_at_phi_max", value_json(alpha_at_phi_max)},
+      {"z_rigid_near_phi_J", value_json(near("phi_J", "compression", "Z_rigid", false))}};
 
   const std::string quenched = join(folder, "quenched");
   if (std::filesystem::exists(join(quenched, "alpha.json"))) {
-    const nlohmann::json qjam = read_json(join(quenched, "jamming.json"), "a `jamvib jamming` summary");
+    const RealisationFrames qframes(quenched);
+    const nlohmann::json& qjam = qframes.jam;
     const nlohmann::json qalpha = read_json(join(quenched, "alpha.json"), "a `jamvib alpha` summary");
     const std::string qmodes_path = join(quenched, "modes.csv");
     const CsvTable qmodes =
@@ -164,6 +193,8 @@ nlohmann::json summarise_realisation(const std::string& folder, const std::strin
                        {"phi_uJ", value_json(number_in(qjam, "phi_uJ", "phi"))},
                        {"nu_compression", value_json(number_in(qalpha, "compression", "nu"))},
                        {"nu_decompression", value_json(number_in(qalpha, "decompression", "nu"))},
+                       {"alpha_near_phi_J", value_json(qframes.near("phi_J", "compression", "alpha", true))},
+                       {"z_rigid_near_phi_J", value_json(qframes.near("phi_J", "compression", "Z_rigid", false))},
                        {"rigid_frames_with_negative_modes", unstable}};
   }
   return run;
@@ -196,13 +227,14 @@ nlohmann::json summarise_system(const nlohmann::json& runs) {
   nlohmann::json entry = {{"realisations", runs}};
   for (const SummaryQuantity& quantity : summary_quantities()) {
     std::vector<double> values, errors;
+    const nlohmann::json::json_pointer where("/" + quantity.key);
     for (const nlohmann::json& run : runs) {
-      values.push_back(number_in(run, quantity.key));
+      values.push_back(run.contains(where) && run[where].is_number() ? run[where].get<double>() : std::nan(""));
       errors.push_back(quantity.error_key.empty() ? 0.0 : number_in(run, quantity.error_key));
     }
     const Estimate estimate = mean_and_spread(values, errors);
     if (estimate.count > 0)
-      entry[quantity.key] = {{"mean", estimate.mean}, {"spread", value_json(estimate.spread)}, {"n", estimate.count}};
+      entry[where] = {{"mean", estimate.mean}, {"spread", value_json(estimate.spread)}, {"n", estimate.count}};
   }
   return entry;
 }

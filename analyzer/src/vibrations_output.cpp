@@ -187,6 +187,7 @@ TableColumns mode_vectors_columns(int dimension) {
                        {"type", "LAMMPS atom type"}};
   const char* const axes[3] = {"x", "y", "z"};
   for (int a = 0; a < dimension; ++a) columns.push_back({axes[a], "LAMMPS length"});
+  columns.push_back({"radius", "LAMMPS length"});
   for (int a = 0; a < dimension; ++a)
     columns.push_back({std::string("e_") + axes[a], "1 (component of the unit-norm eigenvector, mass-weighted)"});
   columns.push_back({"e2", "1 (|e|² of the atom)"});
@@ -210,6 +211,7 @@ std::string mode_vectors_csv(const ModesResult& r, const Frame& frame, const std
       fields.push_back(std::to_string(frame.ids[i]));
       fields.push_back(std::to_string(frame.types[i]));
       for (int a = 0; a < d; ++a) fields.push_back(number(frame.positions[i][a]));
+      fields.push_back(number(frame.radii[i]));
       double e2 = 0.0;
       for (int a = 0; a < d; ++a) {
         const double e = row_of[i] >= 0 ? v[static_cast<std::size_t>(row_of[i]) * d + a] : 0.0;

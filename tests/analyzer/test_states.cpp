@@ -226,6 +226,14 @@ TEST(Summary, RealisationsAndTheirMeanAndSpread) {
   folder.file("bidisperse/quenched/jamming.json", R"({"phi_J": {"phi": 0.831}, "phi_uJ": {"phi": 0.842}})");
   folder.file("bidisperse/quenched/modes.csv", kModes2d);
   folder.file("bidisperse/quenched/modes.json", modes_json(2));
+  // Quenched phi_J 0.831: compression frames 0.833 <= phi <= 0.841 are 300 and 400.
+  folder.file("bidisperse/quenched/structure.csv",
+              "branch,time,step,phi,ke_pe,Z_rigid\n"
+              "compression,0,200,0.8300,0,3.5\n"
+              "compression,1,300,0.8350,0,4.1\n"
+              "compression,2,400,0.8400,0,4.3\n"
+              "compression,3,500,0.8450,0,4.6\n"
+              "decompression,4,800,0.8480,0,4.7\n");
   folder.file("bidisperse/realisation10/ignored-without-count", "");
 
   const nlohmann::json run = jamvib::summarise_realisation(system, "bidisperse");
@@ -248,6 +256,9 @@ TEST(Summary, RealisationsAndTheirMeanAndSpread) {
   ASSERT_TRUE(run.contains("quenched"));
   EXPECT_EQ(run["quenched"]["rigid_frames_with_negative_modes"], 1);  // step 600
   EXPECT_DOUBLE_EQ(run["quenched"]["nu_decompression"].get<double>(), 0.66);
+  EXPECT_DOUBLE_EQ(run["quenched"]["z_rigid_near_phi_J"].get<double>(), 4.2);
+  EXPECT_TRUE(run["quenched"]["alpha_near_phi_J"].is_null());  // 300: nan, 400: ""
+  EXPECT_TRUE(run["z_rigid_near_phi_J"].is_null());             // the dynamic table has no Z_rigid
 
   const std::vector<std::string> folders = jamvib::realisation_folders(system);
   ASSERT_EQ(folders.size(), 3u);  // the folder, realisation1, realisation10 (in order of K)
@@ -267,6 +278,10 @@ TEST(Summary, RealisationsAndTheirMeanAndSpread) {
   EXPECT_FALSE(entry.contains("nu_decompression"));
   EXPECT_FALSE(entry.contains("alpha_near_phi_J"));
   EXPECT_DOUBLE_EQ(entry["alpha_at_phi_max"]["spread"].get<double>(), 0.0);
+  // Nested quantities average as the top-level ones: one realisation has them.
+  EXPECT_DOUBLE_EQ(entry["quenched"]["phi_J"]["mean"].get<double>(), 0.831);
+  EXPECT_EQ(entry["quenched"]["z_rigid_near_phi_J"]["n"], 1);
+  EXPECT_FALSE(entry.contains("z_rigid_near_phi_J"));
   EXPECT_EQ(jamvib::summary_line("bidisperse", entry),
             "bidisperse: phi_J 0.8425 +- 0.014, phi_uJ 0.8395 +- 0.002, nu 0.6 +- 0 / n/a; alpha near phi_J n/a, "
             "at phi_max 1.5 +- 0; KE/PE near phi_J 0.0004 +- 0, near phi_uJ 0.00075 +- 0");

@@ -29,6 +29,12 @@ expect_error "rate" --build "$build" --rate -1e-4
 expect_error "gamma" --build "$build" --gamma 100
 expect_error "no LAMMPS binary" --build "$work/no-build"
 expect_error "unknown argument" --build "$build" --bogus
+expect_error "dim must be 2 or 3" --build "$build" --dim 4
+expect_error "ranks must be an integer" --build "$build" --ranks 0
+expect_error "dump-format must be text or binary" --build "$build" --dump-format hdf5
+expect_error "dumps must be an integer >= 10" --build "$build" --dumps 3
+expect_error "delta must lie in" --build "$build" --delta 1.4
+expect_error "gamma must lie in \[0, 36.4)" --build "$build" --dim 3 --gamma 40
 [ ! -e "$work/bad" ] || [ -z "$(ls -A "$work/bad")" ] || fail "a refused run left output"
 
 bash "$main" --build "$build" --out "$work/results" --system bidisperse --n 200 --quench 2> "$work/log" \

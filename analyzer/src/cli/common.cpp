@@ -131,6 +131,12 @@ std::string flag_of(const std::string& option) {
   return found != spelled.end() ? found->second : "--" + option;
 }
 
+void add_resume_option(CLI::App& app, bool& resume) {
+  app.add_flag("--resume", resume,
+               "go on from the frames an interrupted run with the same options wrote (OUTPUT.checkpoint/; without "
+               "--resume a run starts afresh)");
+}
+
 nlohmann::json versions_json(bool with_blas) {
   const StackVersions versions = stack_versions();
   nlohmann::json out = {{"jamvib", JAMVIB_VERSION}, {"petsc", versions.petsc}, {"slepc", versions.slepc}};

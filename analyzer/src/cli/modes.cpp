@@ -8,6 +8,7 @@
 #include <memory>
 #include <sstream>
 
+#include "jamvib/analyzer/checkpoint.hpp"
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/frames_over_ranks.hpp"
 #include "jamvib/analyzer/mpi_gather.hpp"
@@ -31,6 +32,7 @@ struct ModesCommand {
   std::vector<double> window, alpha_window;
   double memory_limit_gib = 0.0;
   bool linear = false, unstressed = false, keep_rattlers = false, quiet = false, progress = false, vectors = false;
+  bool resume = false;
   std::string distribute = "matrix";
   std::string export_matrix;
   std::string dump;  // eigenvectors per atom as a LAMMPS dump (per_atom_dump.hpp)
@@ -159,7 +161,31 @@ nlohmann::json options_json(const ModesCommand& command, const ModesOptions& o, 
           {"stressed", o.matrix.stressed},
           {"rattlers_removed", o.matrix.remove_rattlers},
           {"masses", command.masses},
+          {"density", o.matrix.density},
+          {"zmin", o.matrix.minimum_contacts},
+          {"vectors", o.settings.vectors},
+          {"max_iterations", o.settings.max_iterations},
+          {"bootstrap", o.bootstrap},
+          {"kpm_moments", o.kpm_moments},
+          {"kpm_probes", o.kpm_probes},
+          {"auto_dense_dofs", o.auto_dense_dofs},
+          {"auto_lowest", o.auto_lowest},
+          {"dim", command.dimension},
           {"distribute", by_frames ? "frames" : "matrix"}};
+}
+
+// What a resumed run must share with the one it resumes (FrameCheckpoint): every option
+// that changes a frame's result, the frames asked for and the inputs. Not the ranks, nor
+// how frames are spread over them: the counts are exact and the rest agree to rounding.
+nlohmann::json checkpoint_run(const ModesCommand& command, const ModesOptions& o, const FrameStream& stream) {
+  nlohmann::json options = options_json(command, o, false);
+  options.erase("distribute");
+  return {{"command", "modes"},
+          {"options", options},
+          {"steps", command.steps},
+          {"export_matrix", command.export_matrix},
+          {"inputs", stream.files()},
+          {"versions", versions_json(true)}};
 }
 
 // The frames' own tables that this run wrote (write_frame_files), with their units.
@@ -193,10 +219,14 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
   const bool writer = by_frames || session.rank() == 0;
   FrameStream stream(command.dumps, ReadOptions{command.dimension, o.matrix.contacts.columns()});
   check_output_paths({command.output + ".csv", command.output + ".json"}, stream.files());
+  if (command.resume && !command.dump.empty())
+    throw UsageError("--resume cannot go on with --dump: the per-atom dump is written from every frame's vectors in "
+                     "one pass, and a resumed frame's are not kept");
   std::unique_ptr<PerAtomDumpWriter> dump;
   if (!command.dump.empty())
     dump = std::make_unique<PerAtomDumpWriter>(session.comm(), command.dump, stream.files(),
                                                std::vector<std::string>{command.output + ".csv", command.output + ".json"});
+  const FrameCheckpoint checkpoint(session.comm(), command.output, checkpoint_run(command, o, stream), command.resume);
   std::vector<FrameRecord> mine;
   Progress progress(command.quiet, command.progress, writer);
   auto selected = [&](const Frame& frame) {
@@ -205,6 +235,13 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
                command.steps.end();
   };
   auto analyse = [&](std::size_t index, const Frame& frame) {
+    if (checkpoint.done(index)) {  // finished by an earlier run: its files are written
+      const nlohmann::json& saved = checkpoint.resume(index, frame);
+      if (!writer) return;
+      mine.push_back({index, saved["row"].get<std::string>(), saved["summary"]});
+      if (!command.quiet) progress.line("modes: step " + std::to_string(frame.timestep) + ": from " + checkpoint.folder());
+      return;
+    }
     const Stopwatch frame_clock;
     ModesOptions frame_options = o;
     if (!command.export_matrix.empty())
@@ -215,6 +252,7 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
     // The modes of PREFIX.<step>.modes.csv; a frame without vectors still gets its frame.
     if (dump) dump->write(index, frame, mode_vector_columns(result, frame, modes_near(result, o.target_omega, o.count)));
     mine.push_back({index, modes_table_row(result), modes_json(result)});
+    checkpoint.save(index, frame, {{"row", mine.back().row}, {"summary", mine.back().summary}});
     if (!command.quiet) report_frame(progress, frame, result, frame_clock.seconds());
   };
   const std::size_t frames =
@@ -236,6 +274,7 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
                                   {"versions", versions_json(true)},
                                   {"mpi_ranks", session.size()},
                                   {"frames", frames_json},
+                                  {"resumed_frames", checkpoint.resumed()},
                                   {"seconds_total", started.seconds()},
                                   {"warnings", warnings_json(stream)}};
   summary["units"] = csv_units(modes_table_columns());
@@ -247,6 +286,7 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
                     "components on the atom, as in modes.csv) and e<k>_2 = |e|^2 (1); then rattler (flag: 1 for a rattler, "
                     "whose e = 0)"}};
   write_file_atomically(command.output + ".json", summary.dump(2) + "\n");
+  checkpoint.finish();
   print_stream_warning(stream);
   return 0;
 }
@@ -325,6 +365,7 @@ Subcommand register_modes(CLI::App& parent) {
                   "matrix: every frame over all ranks (default); frames: one frame per rank at a time")
       ->check(CLI::IsMember({"matrix", "frames"}));
   add_dimension_option(*sub, command->dimension);
+  add_resume_option(*sub, command->resume);
   add_progress_options(*sub, command->quiet, command->progress);
   return {sub, [command](const PetscSession& session) { return run_modes(session, *command); }};
 }

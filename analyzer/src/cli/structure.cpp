@@ -3,6 +3,8 @@
 #include <iostream>
 #include <memory>
 
+#include "jamvib/analyzer/checkpoint.hpp"
+#include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/frames_over_ranks.hpp"
 #include "jamvib/analyzer/output.hpp"
 #include "jamvib/analyzer/per_atom_dump.hpp"
@@ -21,7 +23,7 @@ struct StructureCommand {
   std::string dump;  // per-atom results as a LAMMPS dump (per_atom_dump.hpp)
   int dimension = 0;
   ContactOptions contacts;
-  bool quiet = false, progress = false;
+  bool quiet = false, progress = false, resume = false;
   StructureOptions options;
 };
 
@@ -44,6 +46,31 @@ void row_fields(StructureResult& row, Visit&& visit) {
   visit(row.kinetic_energy);
 }
 
+// A row as the checkpoint keeps it: its numbers in row_fields' order (CBOR keeps every
+// double, NaN included, and every integer exactly).
+nlohmann::json saved_row(StructureResult row) {
+  nlohmann::json fields = nlohmann::json::array();
+  row_fields(row, [&](auto& value) { fields.push_back(value); });
+  return fields;
+}
+
+StructureResult restored_row(const nlohmann::json& fields) {
+  StructureResult row;
+  std::size_t next = 0;
+  row_fields(row, [&](auto& value) { value = fields.at(next++).get<std::decay_t<decltype(value)>>(); });
+  return row;
+}
+
+nlohmann::json options_json(const StructureCommand& command) {
+  return {{"degree", command.options.degree},
+          {"zmin", command.options.minimum_contacts},
+          {"contact_skin", command.options.contact_skin},
+          {"contacts", contact_model_json(command.contacts, command.options.contacts)},
+          {"large_types", command.options.large_types},
+          {"small_types", command.options.small_types},
+          {"dim", command.dimension}};
+}
+
 int run_structure(const PetscSession& session, StructureCommand& command) {
   check_species(command.options.large_types, command.options.small_types);
   command.options.contacts = contact_model(command.contacts);
@@ -55,6 +82,15 @@ int run_structure(const PetscSession& session, StructureCommand& command) {
   if (!command.dump.empty())
     dump = std::make_unique<PerAtomDumpWriter>(session.comm(), command.dump, stream.files(),
                                                std::vector<std::string>{command.output, summary_path});
+  if (command.resume && !command.dump.empty())
+    throw UsageError("--resume cannot go on with --dump: the per-atom dump is written from every frame's atoms in "
+                     "one pass, and a resumed frame's are not kept");
+  const FrameCheckpoint checkpoint(session.comm(), command.output,
+                                   {{"command", "structure"},
+                                    {"options", options_json(command)},
+                                    {"inputs", stream.files()},
+                                    {"versions", versions_json()}},
+                                   command.resume);
   std::vector<StructureResult> rows;
   double analysis_seconds = 0.0;
   const FrameDistribution distribution(session.comm(), FrameDistribution::Mode::OneRankPerFrame);
@@ -62,10 +98,15 @@ int run_structure(const PetscSession& session, StructureCommand& command) {
   const std::size_t frames = frames_over_ranks(
       stream, distribution, [](const Frame&) { return true; },
       [&](std::size_t index, const Frame& frame) {
-        const Stopwatch analysis;
         rows.resize(index + 1);
+        if (checkpoint.done(index)) {  // finished by an earlier run
+          rows[index] = restored_row(checkpoint.resume(index, frame));
+          return;
+        }
+        const Stopwatch analysis;
         StructurePerAtom per_atom;
         rows[index] = analyse_structure(frame, command.options, dump ? &per_atom : nullptr);
+        checkpoint.save(index, frame, saved_row(rows[index]));
         if (dump) dump->write(index, frame, structure_dump_columns(frame, per_atom, command.options.degree));
         analysis_seconds += analysis.seconds();
       },
@@ -83,14 +124,8 @@ int run_structure(const PetscSession& session, StructureCommand& command) {
       {"command", "structure"},
       {"inputs", stream.files()},
       {"frames", rows.size()},
-      {"options",
-       {{"degree", command.options.degree},
-        {"zmin", command.options.minimum_contacts},
-        {"contact_skin", command.options.contact_skin},
-        {"contacts", contact_model_json(command.contacts, command.options.contacts)},
-        {"large_types", command.options.large_types},
-        {"small_types", command.options.small_types},
-        {"dim", command.dimension}}},
+      {"resumed_frames", checkpoint.resumed()},
+      {"options", options_json(command)},
       {"versions", versions_json()},
       {"mpi_ranks", session.size()},
       {"seconds", {{"total", started.seconds()}, {"analysis_rank0", analysis_seconds}}},
@@ -102,6 +137,7 @@ int run_structure(const PetscSession& session, StructureCommand& command) {
     summary["tables"]["per_atom_dump"] = {{"files", command.dump},
                                           {"units", csv_units(structure_dump_layout(dimension, command.options.degree))}};
   write_file_atomically(summary_path, summary.dump(2) + "\n");
+  checkpoint.finish();
   return 0;
 }
 
@@ -129,6 +165,7 @@ Subcommand register_structure(CLI::App& parent) {
                   "1-6 in 3d); PATH with * for one file per frame (* = timestep), else every frame in one file; .gz "
                   "compresses");
   add_species_options(*app, command->options.large_types, command->options.small_types);
+  add_resume_option(*app, command->resume);
   add_progress_options(*app, command->quiet, command->progress);
   return {app, [command](const PetscSession& session) { return run_structure(session, *command); }};
 }

@@ -37,6 +37,8 @@ Subcommand register_summary(CLI::App& parent);
 extern const CLI::Validator kPositive;
 extern const CLI::Validator kNonNegative;
 
+// --resume, as the multi-frame subcommands that save their frames have it (checkpoint.hpp).
+void add_resume_option(CLI::App& app, bool& resume);
 // --dim, --large-types and --small-types, as every frame-reading subcommand has them.
 void add_dimension_option(CLI::App& app, int& dimension);
 void add_species_options(CLI::App& app, std::vector<int>& large_types, std::vector<int>& small_types);

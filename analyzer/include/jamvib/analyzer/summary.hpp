@@ -27,7 +27,8 @@ struct Estimate {
 Estimate mean_and_spread(const std::vector<double>& values, const std::vector<double>& own_errors = {});
 
 // The quantities averaged over realisations, and the key of each one's own uncertainty in a
-// realisation's summary (empty: none, a spread of 0 with one realisation).
+// realisation's summary (empty: none, a spread of 0 with one realisation). A key with a
+// slash is nested: "quenched/phi_J" is run["quenched"]["phi_J"], and so in the system's entry.
 struct SummaryQuantity {
   std::string key, error_key;
 };
@@ -39,9 +40,10 @@ std::vector<std::string> realisation_inputs(const std::string& folder);
 
 // One realisation: φ_J, φ_uJ (and uncertainty, half-rise), ν per branch (and error, range),
 // the frame φ_max; medians of KE/PE (structure.csv) and α (modes.csv) over the frames
-// 0.002 ≤ φ − φ_x ≤ 0.01 above the branch's density; α at the densest frame; with
-// quenched/alpha.json, the quenched densities, ν and the count of rigid frames with negative
-// modes. Missing values are null. `label` names the folder in the result ("folder").
+// 0.002 ≤ φ − φ_x ≤ 0.01 above the branch's density, and so the rigid network's contact
+// number Z_rigid near φ_J (isostatic: 2d); α at the densest frame; with
+// quenched/alpha.json, the quenched densities, ν, α and Z_rigid near φ_J, and the count of
+// rigid frames with negative modes. Missing values are null. `label` names the folder in the result ("folder").
 nlohmann::json summarise_realisation(const std::string& folder, const std::string& label);
 
 // A system's folder and its realisations: the folder itself, then realisation1,
