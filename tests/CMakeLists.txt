@@ -173,6 +173,10 @@ if(JAMVIB_BUILD_PLUGIN AND JAMVIB_BUILD_ANALYZER AND LAMMPS_BINARY)
   add_test(NAME e2e.main_job_3d COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_main_job_3d.sh ${PROJECT_SOURCE_DIR}
                                         ${PROJECT_BINARY_DIR})
   set_tests_properties(e2e.main_job_3d PROPERTIES LABELS e2e PROCESSORS 2)
+  # The multi-node recipe (inputs/cluster.sbatch) under a stand-in 2-task allocation.
+  add_test(NAME e2e.cluster_recipe COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_cluster_recipe.sh
+                                           ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(e2e.cluster_recipe PROPERTIES LABELS "e2e;mpi" PROCESSORS 2)
   # LAMMPS's examples/pour/in.pour.2d analysed as the README's "Analyse your own granular run".
   add_test(NAME e2e.pour_analysis
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_pour_analysis.sh ${LAMMPS_BINARY} $<TARGET_FILE:jamvib>

@@ -239,19 +239,27 @@ struct InertiaCounter::Factor {
 };
 
 InertiaCounter::InertiaCounter(Mat matrix) : matrix_(matrix), factor_(std::make_unique<Factor>()) {
-  const Stopwatch started;
   square_size(matrix, "eigenvalue counts");
-  IsHandle row_order, column_order;
   JAMVIB_PETSC_CALL(MatDuplicate(matrix, MAT_COPY_VALUES, factor_->shifted.out()));
+  analyse();
+}
+
+// MUMPS's analysis (the ordering and the symbolic factor) of a fresh factor, with the
+// working space margin `workspace_percent` (ICNTL(14)).
+void InertiaCounter::analyse() {
+  const Stopwatch started;
+  factor_->factor.reset();
+  IsHandle row_order, column_order;
   JAMVIB_PETSC_CALL(MatGetFactor(factor_->shifted.get(), MATSOLVERMUMPS, MAT_FACTOR_CHOLESKY, factor_->factor.out()));
   // The inertia of a factorisation spread over ranks is only exact without ScaLAPACK on
   // the root front (MUMPS ICNTL(13) = 1).
   JAMVIB_PETSC_CALL(MatMumpsSetIcntl(factor_->factor.get(), 13, 1));
+  if (workspace_percent_ > 0) JAMVIB_PETSC_CALL(MatMumpsSetIcntl(factor_->factor.get(), 14, workspace_percent_));
   JAMVIB_PETSC_CALL(MatFactorInfoInitialize(&factor_->info));
   JAMVIB_PETSC_CALL(MatGetOrdering(factor_->shifted.get(), MATORDERINGNATURAL, row_order.out(), column_order.out()));
   JAMVIB_PETSC_CALL(
       MatCholeskyFactorSymbolic(factor_->factor.get(), factor_->shifted.get(), row_order.get(), &factor_->info));
-  seconds_symbolic_ = started.seconds();
+  seconds_symbolic_ += started.seconds();
 }
 
 InertiaCounter::~InertiaCounter() = default;
@@ -261,7 +269,30 @@ std::int64_t InertiaCounter::below(double shift) {
   const Stopwatch started;
   JAMVIB_PETSC_CALL(MatCopy(matrix_, factor_->shifted.get(), SAME_NONZERO_PATTERN));
   JAMVIB_PETSC_CALL(MatShift(factor_->shifted.get(), -shift));
-  JAMVIB_PETSC_CALL(MatCholeskyFactorNumeric(factor_->factor.get(), factor_->shifted.get(), &factor_->info));
+  // A failed MUMPS factorisation is not a PETSc error: PETSc records it on the factor, and
+  // its inertia would be the previous shift's (MUMPS skips every later factorisation of a
+  // factor whose INFOG(1) < 0). An indefinite LDLᵀ whose delayed pivots outgrow the working
+  // space MUMPS estimated (INFOG(1) = -8, -9, -14, -15, -17, -20) is analysed again with
+  // twice the margin (ICNTL(14): 20 % by default, at most 2560 %); any other failure is a
+  // NumericalError naming MUMPS's code.
+  for (;;) {
+    JAMVIB_PETSC_CALL(MatCholeskyFactorNumeric(factor_->factor.get(), factor_->shifted.get(), &factor_->info));
+    MatFactorError failed = MAT_FACTOR_NOERROR;
+    JAMVIB_PETSC_CALL(MatFactorGetError(factor_->factor.get(), &failed));
+    if (failed == MAT_FACTOR_NOERROR) break;
+    PetscInt code = 0, detail = 0;
+    JAMVIB_PETSC_CALL(MatMumpsGetInfog(factor_->factor.get(), 1, &code));
+    JAMVIB_PETSC_CALL(MatMumpsGetInfog(factor_->factor.get(), 2, &detail));
+    const bool workspace = code == -8 || code == -9 || code == -14 || code == -15 || code == -17 || code == -20;
+    const int margin = workspace_percent_ > 0 ? workspace_percent_ : 20;
+    if (!workspace || margin >= 2560)
+      throw NumericalError("eigenvalue counts: the MUMPS factorisation of D - sigma I at sigma = " +
+                           std::to_string(shift) + " failed (INFOG(1) = " + std::to_string(code) + ", INFOG(2) = " +
+                           std::to_string(detail) + ", working space margin " + std::to_string(margin) + " %)");
+    workspace_percent_ = 2 * margin;
+    ++reanalyses_;
+    analyse();
+  }
   // Only the negative pivots: zero pivots would need MUMPS's null-pivot detection
   // (ICNTL(24)), which perturbs the factorisation; a shift is never an eigenvalue here.
   PetscInt negative = 0;

@@ -26,6 +26,10 @@ std::int64_t count_nonpositive(ModesWork& work, InertiaCounter& counter) {
 void record_counting_time(ModesWork& work, const InertiaCounter& counter, bool solve_includes_counts) {
   work.result.seconds_counts = counter.seconds_symbolic() + counter.seconds_numeric();
   work.result.factorisations = counter.factorisations();
+  if (counter.reanalyses() > 0)
+    work.result.warnings.push_back("MUMPS ran out of its estimated working space (delayed pivots of an indefinite "
+                                   "matrix): analysed again " + std::to_string(counter.reanalyses()) +
+                                   " time(s) with a larger margin; the counts are those of complete factorisations");
   if (solve_includes_counts) work.result.seconds_solve = work.solve_clock.seconds() - work.result.seconds_counts;
 }
 

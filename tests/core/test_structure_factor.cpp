@@ -108,3 +108,26 @@ TEST(StructureFactor, RefusesAGridTooLargeToStore) {
     EXPECT_NE(std::string(error.what()).find("lower q_max"), std::string::npos) << error.what();
   }
 }
+
+// The largest affordable q_max: the cost (wavevectors (2⌊qL/2π⌋ + 1)^d times N) counted
+// by hand for a 2d box, the bound found is within budget and anything 2e-9 of the wanted
+// q_max above it is not; an affordable q_max is returned as it is.
+TEST(StructureFactor, AffordableQMaxIsTheLargestWithinTheBudget) {
+  const Eigen::Vector2d box(500.0, 400.0);
+  const std::size_t n = 100000;
+  const StructureFactorCost cost = structure_factor_cost<2>(n, box, 20.0);
+  const double mx = std::floor(20.0 * 500.0 / (2 * pi)), my = std::floor(20.0 * 400.0 / (2 * pi));
+  EXPECT_EQ(cost.wavevectors, (2 * mx + 1) * (2 * my + 1));
+  EXPECT_EQ(cost.work, cost.wavevectors * n);
+  for (double budget : {3e9, 1e10, 1e11}) {
+    const double q = affordable_q_max<2>(n, box, 20.0, budget);
+    ASSERT_GT(q, 0.0);
+    EXPECT_TRUE(structure_factor_cost<2>(n, box, q).affordable(budget)) << budget;
+    EXPECT_FALSE(structure_factor_cost<2>(n, box, q + 2e-9 * 20.0).affordable(budget)) << budget;
+  }
+  EXPECT_EQ(affordable_q_max<2>(3000, Eigen::Vector2d(80.0, 80.0), 20.0, 3e9), 20.0);
+  const Eigen::Vector3d cube(60.0, 60.0, 60.0);
+  const double q3 = affordable_q_max<3>(50000, cube, 20.0, 3e9);
+  EXPECT_TRUE(structure_factor_cost<3>(50000, cube, q3).affordable(3e9));
+  EXPECT_FALSE(structure_factor_cost<3>(50000, cube, q3 + 4e-8).affordable(3e9));
+}

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <iostream>
 #include <memory>
 #include <stdexcept>
 
@@ -44,6 +45,16 @@ core::StructureFactor frame_structure_factor(const Frame& frame, const SqCommand
   }
 }
 
+// The default q range's budget of multiply-adds (the hard limit is 1e11).
+constexpr double kDefaultWork = 3e9;
+
+template <int Dim>
+double affordable_q_max(const Frame& frame, double wanted) {
+  Eigen::Matrix<double, Dim, 1> length;
+  for (int d = 0; d < Dim; ++d) length[d] = frame.box.length[d];
+  return core::affordable_q_max<Dim>(frame.size(), length, wanted, kDefaultWork);
+}
+
 // The table's columns: its header and the units in the JSON summary.
 TableColumns structure_factor_columns() {
   const char* const wavenumber = "1/LAMMPS length (|q|)";
@@ -77,14 +88,31 @@ int run_sq(const PetscSession& session, const SqCommand& command) {
   // function of q r_L.
   SqCommand resolved = command;
   const double r_large = frame.radii.empty() ? 1.0 : *std::max_element(frame.radii.begin(), frame.radii.end());
-  if (resolved.q_max == 0.0) resolved.q_max = 20.0 / r_large;
+  // The default range is lowered for a large frame, so that S(q) of any frame costs at most
+  // kDefaultWork (about 3 times the paper's 3000-disc frame at 20/r_L, half a minute); a --qmax given is kept,
+  // and refused if it costs more than the hard limit.
+  double lowered_from = 0.0;
+  if (resolved.q_max == 0.0) {
+    resolved.q_max = 20.0 / r_large;
+    const double affordable = frame.dimension == 2 ? affordable_q_max<2>(frame, resolved.q_max)
+                                                   : affordable_q_max<3>(frame, resolved.q_max);
+    if (affordable < resolved.q_max) {
+      lowered_from = resolved.q_max;
+      resolved.q_max = affordable;
+      std::cerr << "jamvib: sq: q_max lowered from " << lowered_from << " to " << affordable << " (1/length) for "
+                << frame.size() << " particles: the default range costs at most " << kDefaultWork
+                << " multiply-adds; give --qmax for more\n";
+    }
+  }
   if (resolved.bin_width == 0.0) resolved.bin_width = 0.05 / r_large;
   const auto s =
       frame.dimension == 2 ? frame_structure_factor<2>(frame, resolved) : frame_structure_factor<3>(frame, resolved);
   write_file_atomically(command.output, structure_factor_csv(s));
   const nlohmann::json summary = {
       {"command", "sq"}, {"input", frame.source}, {"timestep", frame.timestep}, {"particles", frame.size()},
-      {"phi", frame.packing_fraction()}, {"q_max", resolved.q_max}, {"bin_width", resolved.bin_width},
+      {"phi", frame.packing_fraction()}, {"q_max", resolved.q_max},
+      {"q_max_lowered_from", lowered_from > 0.0 ? nlohmann::json(lowered_from) : nlohmann::json(nullptr)},
+      {"bin_width", resolved.bin_width},
       {"normalisation", "1/N; S = S_LL + S_SS + 2 S_mix"}, {"seconds", started.seconds()},
       {"units", csv_units(structure_factor_columns())}};
   write_file_atomically(with_extension(command.output, ".json"), summary.dump(2) + "\n");
@@ -100,7 +128,9 @@ Subcommand register_sq(CLI::App& parent) {
   app->add_option("dumps", command->dumps, "LAMMPS text dumps (plain or .gz, globs allowed)")->required();
   app->add_option("-o,--output", command->output, "CSV table to write (one row per |q| bin)")->required();
   app->add_option("--step", command->step, "timestep of the frame (default: the first)");
-  app->add_option("--qmax", command->q_max, "largest |q| (1/length; default 20/r_L, r_L the largest radius)")
+  app->add_option("--qmax", command->q_max,
+                  "largest |q| (1/length; default 20/r_L, r_L the largest radius, lowered for a large frame to what "
+                  "3e9 multiply-adds allow)")
       ->check(kPositive);
   app->add_option("--dq", command->bin_width, "width of the |q| bins (1/length; default 0.05/r_L)")->check(kPositive);
   add_dimension_option(*app, command->dimension);

@@ -118,13 +118,17 @@ class InertiaCounter {
   double seconds_symbolic() const { return seconds_symbolic_; }
   double seconds_numeric() const { return seconds_numeric_; }
   int factorisations() const { return factorisations_; }
+  // Analyses redone with a larger working space after a failed factorisation (below()).
+  int reanalyses() const { return reanalyses_; }
 
  private:
+  void analyse();
   struct Factor;
   Mat matrix_;
   std::unique_ptr<Factor> factor_;
   double seconds_symbolic_ = 0.0, seconds_numeric_ = 0.0;
-  int factorisations_ = 0;
+  int factorisations_ = 0, reanalyses_ = 0;
+  int workspace_percent_ = 0;  // MUMPS ICNTL(14); 0: MUMPS's default (20)
 };
 
 }  // namespace jamvib

@@ -31,6 +31,47 @@ struct StructureFactor {
   std::vector<double> s_ll, s_ss, s_mix, s_total;
 };
 
+// What structure_factor() costs for n particles in this box up to q_max. The grid of
+// q = 2π m / L up to q_max grows as (q_max L)^d; sizes that could not be stored or summed in
+// reasonable time are refused rather than failed in the allocator. The work is N per
+// wavevector, about 10 ns per multiply-add on this machine's cores: 1e11 is a quarter of an
+// hour, about 100 times the paper's 3000-disc frame at q_max = 20/r_L.
+struct StructureFactorCost {
+  static constexpr double kMostWavevectors = 1e10, kMostPowers = 5e8, kMostWork = 1e11;
+  double wavevectors = 0.0, phase_factors = 0.0, work = 0.0;
+  bool affordable(double most_work = kMostWork) const {
+    return std::isfinite(work) && wavevectors <= kMostWavevectors && phase_factors <= kMostPowers && work <= most_work;
+  }
+};
+
+template <int Dim>
+StructureFactorCost structure_factor_cost(std::size_t n, const Eigen::Matrix<double, Dim, 1>& box_length, double q_max) {
+  StructureFactorCost cost;
+  cost.wavevectors = 1.0;
+  for (int d = 0; d < Dim; ++d) {
+    const double reach = std::floor(q_max * box_length[d] / (2.0 * pi));
+    cost.wavevectors *= 2.0 * reach + 1.0;
+    cost.phase_factors += static_cast<double>(n) * (reach + 1.0);
+  }
+  cost.work = cost.wavevectors * static_cast<double>(n);
+  return cost;
+}
+
+// The largest q_max ≤ wanted whose cost stays within most_work (and the storage limits):
+// wanted itself when affordable, else found by bisection (the cost only grows with q_max),
+// to 1e-9 of wanted.
+template <int Dim>
+double affordable_q_max(std::size_t n, const Eigen::Matrix<double, Dim, 1>& box_length, double wanted,
+                        double most_work) {
+  if (structure_factor_cost<Dim>(n, box_length, wanted).affordable(most_work)) return wanted;
+  double lo = 0.0, hi = wanted;
+  while (hi - lo > 1e-9 * wanted) {
+    const double mid = 0.5 * (lo + hi);
+    (structure_factor_cost<Dim>(n, box_length, mid).affordable(most_work) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 template <int Dim>
 StructureFactor structure_factor(const std::vector<Eigen::Matrix<double, Dim, 1>>& positions,
                                  const std::vector<int>& species, const Eigen::Matrix<double, Dim, 1>& box_length,
@@ -38,25 +79,15 @@ StructureFactor structure_factor(const std::vector<Eigen::Matrix<double, Dim, 1>
   const std::size_t n = positions.size();
   if (n == 0) throw std::invalid_argument("structure factor: no particles");
   if (!(q_max > 0.0) || !(bin_width > 0.0)) throw std::invalid_argument("structure factor: q_max and bin width must be positive");
-  // The grid of q = 2π m / L up to q_max grows as (q_max L)^d; refuse sizes that could not
-  // be stored or summed in reasonable time rather than fail in the allocator.
-  // The work is N per wavevector: 1e11 multiply-adds is a few minutes on one core, about
-  // 100 times the paper's 3000-disc frame at q_max = 20/r_L.
-  constexpr double kMostWavevectors = 1e10, kMostPowers = 5e8, kMostWork = 1e11;
-  double lattice_points = 1.0, table = 0.0;
-  for (int d = 0; d < Dim; ++d) {
-    const double reach = std::floor(q_max * box_length[d] / (2.0 * pi));
-    lattice_points *= 2.0 * reach + 1.0;
-    table += static_cast<double>(n) * (reach + 1.0);
-  }
-  const double work = lattice_points * static_cast<double>(n);
-  if (!std::isfinite(work) || lattice_points > kMostWavevectors || table > kMostPowers || work > kMostWork) {
+  const StructureFactorCost cost = structure_factor_cost<Dim>(n, box_length, q_max);
+  if (!cost.affordable()) {
     char message[400];
     std::snprintf(message, sizeof message,
                   "structure factor: q_max = %g over a box of length %g needs %.3g wavevectors, %.3g phase factors "
                   "(%.3g GB) and %.3g multiply-adds over %zu particles (at most %.0e, %.0e and %.0e); lower q_max",
-                  q_max, box_length.maxCoeff(), lattice_points, table, 16.0 * table / 1e9, work, n, kMostWavevectors,
-                  kMostPowers, kMostWork);
+                  q_max, box_length.maxCoeff(), cost.wavevectors, cost.phase_factors, 16.0 * cost.phase_factors / 1e9,
+                  cost.work, n, StructureFactorCost::kMostWavevectors, StructureFactorCost::kMostPowers,
+                  StructureFactorCost::kMostWork);
     throw std::invalid_argument(message);
   }
   std::array<int, Dim> n_max{};
