@@ -90,9 +90,14 @@ def titles_overflowing(fig):
 
 
 def save(fig, results, name):
+    # Wrapping a title changes the layout, which can narrow a panel (an equal-aspect one):
+    # wrap and lay out again until the titles stay within their panels.
     fig.tight_layout()
-    fit_titles(fig)
-    fig.tight_layout()
+    for _ in range(4):
+        fit_titles(fig)
+        fig.tight_layout()
+        if not titles_overflowing(fig):
+            break
     overflowing = titles_overflowing(fig)
     if overflowing:
         sys.exit(f"figures: {name}: titles wider than their panels: {overflowing}")

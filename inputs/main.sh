@@ -13,7 +13,8 @@
 # Default scene: both systems, N = 500, one realisation (a minute or two on 2 cores).
 # --paper: N = 3000, three realisations (seeds 12345, 13345, 14345), both systems.
 # --dim 3: spheres (bidisperse delta = 1/1.4, 50:50 by number as O'Hern et al. 2003;
-#          phi0 0.58, phi_max 0.72 around phi_J ~ 0.64); 2 (default) is the paper's discs.
+#          phi0 0.55, phi_max 0.72 around phi_J ~ 0.64: the dynamic frames jam near 0.59);
+#          2 (default) is the paper's discs.
 # --delta, --xs: the bidisperse system's r_S/r_L (2d: 0.73) and area (3d: volume) fraction
 #          of the small particles (2d: 0.5; 3d: delta^3/(1 + delta^3), 50:50 by number).
 # --gamma: background damping of the cycle (default 10: KE/PE ~ 1e-4 near the transitions,
@@ -67,7 +68,7 @@ while [ $# -gt 0 ]; do
     --out) out=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,31p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,32p' "$0"; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
@@ -80,7 +81,7 @@ case "$system" in
 esac
 case "$dim" in
   2) : "${phi0:=0.80}" "${phi_max:=0.95}" "${delta:=0.73}" "${xs:=0.5}" ;;
-  3) : "${phi0:=0.58}" "${phi_max:=0.72}" "${delta:=$(awk 'BEGIN {printf "%.17g", 1 / 1.4}')}"
+  3) : "${phi0:=0.55}" "${phi_max:=0.72}" "${delta:=$(awk 'BEGIN {printf "%.17g", 1 / 1.4}')}"
      : "${xs:=$(awk -v d="$delta" 'BEGIN {printf "%.17g", d^3 / (1 + d^3)}')}" ;;
   *) die "--dim must be 2 or 3, got '$dim'" ;;
 esac

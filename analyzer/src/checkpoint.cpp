@@ -82,7 +82,7 @@ std::uint64_t frame_fingerprint(const Frame& frame) {
 }
 
 FrameCheckpoint::FrameCheckpoint(MPI_Comm comm, const std::string& output, nlohmann::json run, bool resume)
-    : folder_(output + ".checkpoint") {
+    : folder_(output + ".checkpoint"), run_(run.dump(2) + "\n") {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   // Rank 0 reads or begins the checkpoint; every rank learns the outcome and the records.
@@ -117,11 +117,10 @@ FrameCheckpoint::FrameCheckpoint(MPI_Comm comm, const std::string& output, nlohm
           }
         }
       } else {
+        // Begun afresh: the folder appears with the first frame saved (save()), so a run
+        // that fails before any frame is finished leaves nothing behind.
         std::error_code ignored;
         fs::remove_all(folder_, ignored);
-        if (!fs::create_directories(folder_, ignored) && !fs::is_directory(folder_))
-          throw OutputError(folder_, "cannot create the checkpoint folder: " + ignored.message());
-        write_file_atomically(run_file, run.dump(2) + "\n");
       }
       const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(records);
       packed.assign(bytes.begin(), bytes.end());
@@ -157,6 +156,15 @@ const nlohmann::json& FrameCheckpoint::resume(std::size_t index, const Frame& fr
 }
 
 void FrameCheckpoint::save(std::size_t index, const Frame& frame, const nlohmann::json& result) const {
+  // The folder and the run's description before this rank's first frame (several ranks
+  // may each write the same description: the rename makes that harmless).
+  if (!begun_) {
+    std::error_code error;
+    if (!fs::create_directories(folder_, error) && !fs::is_directory(folder_))
+      throw OutputError(folder_, "cannot create the checkpoint folder: " + error.message());
+    if (!fs::exists(folder_ + "/run.json")) write_file_atomically(folder_ + "/run.json", run_);
+    begun_ = true;
+  }
   const nlohmann::json entry = {{"index", index},
                                 {"timestep", frame.timestep},
                                 {"fingerprint", frame_fingerprint(frame)},

@@ -70,7 +70,12 @@ expect_ok() {
 expect_ok "10^6 box" -- "$jamvib" structure huge.dump -o huge.csv --quiet
 expect_ok "chi against a 10^9 box" -- "$jamvib" chi huge.dump --reference ref1e9.dump -o chi9.csv
 expect_error "atoms at one point" "denser than any packing" -- "$jamvib" structure onepoint.dump -o one.csv --quiet
-expect_error "S(q) of a 10^4 box" "lower q_max" -- "$jamvib" sq sq.dump -o sq.csv
+# Its default range is lowered to what the budget allows (a note says so); a --qmax beyond
+# the hard limit is refused.
+expect_ok "S(q) of a 10^4 box, default range" -- "$jamvib" sq sq.dump -o sq.csv
+/usr/bin/python3 -c "import json, sys; j = json.load(open('sq.json')); sys.exit(not (j['q_max'] < j['q_max_lowered_from']))" \
+  || fail "S(q) of a 10^4 box: the default range was not lowered"
+expect_error "S(q) of a 10^4 box to q = 33" "lower q_max" -- "$jamvib" sq sq.dump -o sq33.csv --qmax 33
 expect_error "--bins 1e9" "exceeds" -- "$jamvib" modes good.dump -o m --bins 1000000000 --quiet
 expect_error "--bins 2e4 by inertia" "factorisation per" -- "$jamvib" modes good.dump -o m --bins 20000 --method inertia --quiet
 expect_error "--bootstrap 1e8" "exceeds" -- "$jamvib" modes good.dump -o m --bootstrap 100000000 --alpha-estimator cumulative --quiet

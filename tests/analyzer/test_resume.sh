@@ -21,8 +21,9 @@ cd "$work"
 # that is cut short (a dump still being written) until it is mended.
 for s in 10 20 30 40 50 60; do sed "2s/.*/$s/" "$dump" > "f$s.dump"; done
 cp f40.dump whole40
-cut_short() { { cat whole40; sed "2s/.*/45/" whole40 | head -c 400; } > f40.dump; }
-mend() { { cat whole40; sed "2s/.*/45/" whole40; } > f40.dump; }
+sed "2s/.*/45/" whole40 > whole45
+cut_short() { { cat whole40; head -c 400 whole45; } > f40.dump; }
+mend() { cat whole40 whole45 > f40.dump; }
 
 # Every field but the timings (seconds*) equal.
 same_table() {

@@ -19,7 +19,7 @@ d="$work/results/bidisperse"
 grep -q "Loop time of .* on 2 procs" "$d/log.lammps" || fail "LAMMPS did not run on the 2 tasks"
 ls "$d"/cycle.*.bin > /dev/null || fail "no binary dumps"
 [ -z "$(ls "$d"/cycle.*.dump 2>/dev/null)" ] || fail "text dumps beside the binary ones"
-head -c 16 "$(ls "$d"/cycle.*.bin | head -n 1)" | grep -aq DUMPCUSTOM || fail "the .bin dumps are not LAMMPS binary dumps"
+head -c 18 "$(ls "$d"/cycle.*.bin | head -n 1)" | grep -aq DUMPCUSTOM || fail "the .bin dumps are not LAMMPS binary dumps"
 /usr/bin/python3 - "$d" <<'PY'
 import csv, json, sys
 d = sys.argv[1]

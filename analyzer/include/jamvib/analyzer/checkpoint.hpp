@@ -57,6 +57,8 @@ class FrameCheckpoint {
     nlohmann::json result;
   };
   std::string folder_;
+  std::string run_;             // the run's description, as run.json holds it
+  mutable bool begun_ = false;  // this rank has the folder and run.json
   std::map<std::size_t, Record> records_;
 };
 
