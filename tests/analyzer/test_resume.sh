@@ -4,7 +4,7 @@
 # gives the same table as an uninterrupted run (every field but the timings, bit for bit:
 # the resumed rows are the saved ones, the others are recomputed on the same frames), on 1
 # and 2 ranks and with frames spread over the ranks; it analyses only the frames it had not
-# finished; and it refuses, before any work, a checkpoint made with other options or
+# finished; and it refuses, before any work, a checkpoint made with other options (PETSc's passed through included) or
 # frames that changed since. A run without --resume starts afresh; a finished run leaves
 # no checkpoint.
 set -euo pipefail
@@ -100,6 +100,10 @@ cut_short
 mend
 if "$jamvib" modes "f*.dump" -o r --no-dos --resume --zmin 4 --quiet 2> err; then fail "resumed with another --zmin"; fi
 grep -q "different run.*zmin" err || fail "the option that differs was not named: $(cat err)"
+if "$jamvib" modes "f*.dump" -o r --no-dos --resume --quiet -mat_mumps_icntl_7 2 2> err; then
+  fail "resumed with another PETSc option"
+fi
+grep -q "different run.*petsc_options" err || fail "the PETSc option that differs was not named: $(cat err)"
 sed -i '10s/ 0\./ 0.1/' f20.dump
 if "$jamvib" modes "f*.dump" -o r --no-dos --resume --quiet 2> err; then fail "resumed on a changed frame"; fi
 grep -q "timestep 20.*changed since" err || fail "the changed frame was not named: $(cat err)"

@@ -174,14 +174,25 @@ nlohmann::json options_json(const ModesCommand& command, const ModesOptions& o, 
           {"distribute", by_frames ? "frames" : "matrix"}};
 }
 
+// The PETSc/SLEPc options passed through (-eps_*, -mat_mumps_*: they can change a result).
+std::string petsc_options() {
+  char* all = nullptr;
+  if (PetscOptionsGetAll(nullptr, &all) != 0 || all == nullptr) return {};
+  std::string text(all);
+  PetscFree(all);
+  return text;
+}
+
 // What a resumed run must share with the one it resumes (FrameCheckpoint): every option
-// that changes a frame's result, the frames asked for and the inputs. Not the ranks, nor
-// how frames are spread over them: the counts are exact and the rest agree to rounding.
+// that changes a frame's result, the PETSc options passed through, the frames asked for
+// and the inputs. Not the ranks, nor how frames are spread over them: the counts are exact
+// and the rest agree to rounding.
 nlohmann::json checkpoint_run(const ModesCommand& command, const ModesOptions& o, const FrameStream& stream) {
   nlohmann::json options = options_json(command, o, false);
   options.erase("distribute");
   return {{"command", "modes"},
           {"options", options},
+          {"petsc_options", petsc_options()},
           {"steps", command.steps},
           {"export_matrix", command.export_matrix},
           {"inputs", stream.files()},
