@@ -133,9 +133,11 @@ FrameCheckpoint::FrameCheckpoint(MPI_Comm comm, const std::string& output, nlohm
   if (!problem.empty()) throw UsageError(problem);
   broadcast_bytes(comm, packed);
   const nlohmann::json records = nlohmann::json::from_cbor(packed);
+  // A record not of the shape save() writes is left out, so its frame is analysed again.
   for (const nlohmann::json& entry : records) {
-    if (!entry.is_object() || !entry.contains("index") || !entry.contains("timestep") ||
-        !entry.contains("fingerprint") || !entry.contains("result"))
+    if (!entry.is_object() || !entry.contains("index") || !entry["index"].is_number_unsigned() ||
+        !entry.contains("timestep") || !entry["timestep"].is_number_integer() || !entry.contains("fingerprint") ||
+        !entry["fingerprint"].is_number_unsigned() || !entry.contains("result"))
       continue;
     records_[entry["index"].get<std::size_t>()] =
         Record{entry["timestep"].get<std::int64_t>(), entry["fingerprint"].get<std::uint64_t>(), entry["result"]};

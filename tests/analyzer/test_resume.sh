@@ -94,6 +94,31 @@ else
 fi
 rm -f f70.dump f80.dump f90.dump f100.dump f110.dump f120.dump
 
+# A damaged checkpoint: an unreadable frame file is analysed again (a warning says so), a
+# readable record that is not its frame's (another fingerprint, a wrong result) is an error
+# naming the checkpoint; neither crashes.
+rm -rf g.* g.checkpoint
+cut_short
+"$jamvib" modes "f*.dump" -o g --no-dos --quiet 2>/dev/null && fail "modes read a frame cut short"
+mend
+printf 'not cbor' > g.checkpoint/frame.0.cbor
+"$jamvib" modes "f*.dump" -o g --no-dos --resume --quiet 2> err || fail "an unreadable frame file stopped the resume"
+grep -q "frame.0.cbor cannot be read" err || fail "no warning for the unreadable frame file: $(cat err)"
+[ "$(resumed g.json)" = 3 ] || fail "$(resumed g.json) frames resumed beside the unreadable one, expected 3"
+same_table g.csv fresh.csv "the table resumed beside an unreadable frame file differs"
+cut_short
+"$jamvib" modes "f*.dump" -o g --no-dos --quiet 2>/dev/null && fail "modes read a frame cut short"
+mend
+/usr/bin/python3 - <<'PY'
+import sys
+# CBOR of {"index": 1, "timestep": 20, "fingerprint": 7, "result": 5}: the right keys, wrong values
+sys.stdout.flush()
+open("g.checkpoint/frame.1.cbor", "wb").write(bytes([0xa4, 0x65]) + b"index" + bytes([0x01, 0x68]) + b"timestep" +
+    bytes([0x14, 0x6b]) + b"fingerprint" + bytes([0x07, 0x66]) + b"result" + bytes([0x05]))
+PY
+if "$jamvib" modes "f*.dump" -o g --no-dos --resume --quiet 2> err; then fail "resumed from a malformed record"; fi
+grep -q "checkpoint" err || fail "a malformed record: $(cat err)"
+
 # Refusals, before any work: other options, frames changed since, --dump.
 cut_short
 "$jamvib" modes "f*.dump" -o r --no-dos --quiet 2>/dev/null && fail "modes read a frame cut short"

@@ -249,6 +249,9 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
     if (checkpoint.done(index)) {  // finished by an earlier run: its files are written
       const nlohmann::json& saved = checkpoint.resume(index, frame);
       if (!writer) return;
+      if (!saved.is_object() || !saved.contains("row") || !saved["row"].is_string() || !saved.contains("summary"))
+        throw InputError(checkpoint.folder(), 0, "the saved result of frame " + std::to_string(index + 1) +
+                                                     " is not what jamvib writes; run without --resume");
       mine.push_back({index, saved["row"].get<std::string>(), saved["summary"]});
       if (!command.quiet) progress.line("modes: step " + std::to_string(frame.timestep) + ": from " + checkpoint.folder());
       return;

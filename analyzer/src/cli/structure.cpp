@@ -54,10 +54,15 @@ nlohmann::json saved_row(StructureResult row) {
   return fields;
 }
 
-StructureResult restored_row(const nlohmann::json& fields) {
+StructureResult restored_row(const nlohmann::json& fields, const std::string& folder, std::size_t index) {
   StructureResult row;
   std::size_t next = 0;
-  row_fields(row, [&](auto& value) { value = fields.at(next++).get<std::decay_t<decltype(value)>>(); });
+  try {
+    row_fields(row, [&](auto& value) { value = fields.at(next++).get<std::decay_t<decltype(value)>>(); });
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(folder, 0, "the saved row of frame " + std::to_string(index + 1) +
+                                    " is not what jamvib writes; run without --resume");
+  }
   return row;
 }
 
@@ -100,7 +105,7 @@ int run_structure(const PetscSession& session, StructureCommand& command) {
       [&](std::size_t index, const Frame& frame) {
         rows.resize(index + 1);
         if (checkpoint.done(index)) {  // finished by an earlier run
-          rows[index] = restored_row(checkpoint.resume(index, frame));
+          rows[index] = restored_row(checkpoint.resume(index, frame), checkpoint.folder(), index);
           return;
         }
         const Stopwatch analysis;
