@@ -8,6 +8,7 @@ figS_sq.png (PNG via matplotlib's Agg backend; Debian's python3-matplotlib). A s
 whose tables are missing is left out of every figure, with a note on stderr.
 """
 import csv
+import functools
 import glob
 import json
 import math
@@ -34,6 +35,7 @@ def number(text):
     return float(text) if text not in ("", None) else math.nan
 
 
+@functools.lru_cache(maxsize=None)
 def scene(results):
     """The scene main.sh ran (RESULTS/scene.json): dimension, N, each system's δ. Results
     written before it existed are the paper's 2d discs."""

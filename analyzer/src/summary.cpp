@@ -147,9 +147,6 @@ nlohmann::json summarise_realisation(const std::string& folder, const std::strin
   const nlohmann::json alpha = read_json(join(folder, "alpha.json"), "a `jamvib alpha` summary");
   const std::vector<double>& phi = frames.phi;
   const std::size_t densest = std::max_element(phi.begin(), phi.end()) - phi.begin();
-  const auto near = [&](const char* key, const char* branch, const char* column, bool from_modes) {
-    return frames.near(key, branch, column, from_modes);
-  };
   const auto at_densest = frames.modes_row.find(frames.structure.at(densest, "step"));
   const double alpha_at_phi_max =
       at_densest != frames.modes_row.end() ? frames.modes.number(at_densest->second, "alpha") : std::nan("");
@@ -168,12 +165,12 @@ nlohmann::json summarise_realisation(const std::string& folder, const std::strin
       {"nu_decompression", value_json(number_in(alpha, "decompression", "nu"))},
       {"nu_decompression_error", value_json(number_in(alpha, "decompression", "nu_error"))},
       {"nu_range", alpha.is_object() && alpha.contains("nu_range") ? alpha["nu_range"] : nlohmann::json(nullptr)},
-      {"ke_pe_near_phi_J", value_json(near("phi_J", "compression", "ke_pe", false))},
-      {"ke_pe_near_phi_uJ", value_json(near("phi_uJ", "decompression", "ke_pe", false))},
-      {"alpha_near_phi_J", value_json(near("phi_J", "compression", "alpha", true))},
-      {"alpha_near_phi_uJ", value_json(near("phi_uJ", "decompression", "alpha", true))},
+      {"ke_pe_near_phi_J", value_json(frames.near("phi_J", "compression", "ke_pe", false))},
+      {"ke_pe_near_phi_uJ", value_json(frames.near("phi_uJ", "decompression", "ke_pe", false))},
+      {"alpha_near_phi_J", value_json(frames.near("phi_J", "compression", "alpha", true))},
+      {"alpha_near_phi_uJ", value_json(frames.near("phi_uJ", "decompression", "alpha", true))},
       {"alpha_at_phi_max", value_json(alpha_at_phi_max)},
-      {"z_rigid_near_phi_J", value_json(near("phi_J", "compression", "Z_rigid", false))}};
+      {"z_rigid_near_phi_J", value_json(frames.near("phi_J", "compression", "Z_rigid", false))}};
 
   const std::string quenched = join(folder, "quenched");
   if (std::filesystem::exists(join(quenched, "alpha.json"))) {

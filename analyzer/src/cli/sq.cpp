@@ -32,8 +32,7 @@ template <int Dim>
 core::StructureFactor frame_structure_factor(const Frame& frame, const SqCommand& command) {
   std::vector<Eigen::Matrix<double, Dim, 1>> x(frame.size());
   std::vector<int> species(frame.size(), -1);
-  Eigen::Matrix<double, Dim, 1> length;
-  for (int d = 0; d < Dim; ++d) length[d] = frame.box.length[d];
+  const Eigen::Matrix<double, Dim, 1> length = frame.box_of_dimension<Dim>().length;
   for (std::size_t i = 0; i < frame.size(); ++i) {
     for (int d = 0; d < Dim; ++d) x[i][d] = frame.positions[i][d] - frame.box.lo[d];
     species[i] = core::species_of(frame.types[i], command.large_types, command.small_types);
@@ -50,9 +49,7 @@ constexpr double kDefaultWork = 3e9;
 
 template <int Dim>
 double affordable_q_max(const Frame& frame, double wanted) {
-  Eigen::Matrix<double, Dim, 1> length;
-  for (int d = 0; d < Dim; ++d) length[d] = frame.box.length[d];
-  return core::affordable_q_max<Dim>(frame.size(), length, wanted, kDefaultWork);
+  return core::affordable_q_max<Dim>(frame.size(), frame.box_of_dimension<Dim>().length, wanted, kDefaultWork);
 }
 
 // The table's columns: its header and the units in the JSON summary.
