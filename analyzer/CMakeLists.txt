@@ -6,27 +6,29 @@ find_package(ZLIB REQUIRED)
 find_package(LAPACK REQUIRED)  # Debian's liblapack.so.3 alternative, OpenBLAS by cmake/install-deps.sh
 
 add_library(jamvib_analyzer
-  src/petsc_session.cpp
-  src/alpha_law.cpp
-  src/alpha_estimator.cpp
-  src/contact_network.cpp
-  src/checkpoint.cpp
-  src/dense_eigensolver.cpp
-  src/eigensolver.cpp
-  src/dynamical_matrix.cpp
-  src/frames.cpp
-  src/jamming.cpp
-  src/kpm.cpp
-  src/nonaffine.cpp
-  src/output.cpp
-  src/per_atom_dump.cpp
-  src/states.cpp
-  src/structure.cpp
-  src/summary.cpp
-  src/modes_methods.cpp
-  src/modes_work.cpp
-  src/vibrations.cpp
-  src/vibrations_output.cpp
+  src/parallel/petsc_session.cpp
+  src/cycle/alpha_law.cpp
+  src/vibrations/alpha_estimator.cpp
+  src/structure/contact_network.cpp
+  src/io/checkpoint.cpp
+  src/vibrations/dense_eigensolver.cpp
+  src/vibrations/eigensolver.cpp
+  src/vibrations/dynamical_matrix.cpp
+  src/io/frames.cpp
+  src/cycle/jamming.cpp
+  src/vibrations/kpm.cpp
+  src/structure/nonaffine.cpp
+  src/io/output.cpp
+  src/io/tables.cpp
+  src/io/per_atom_dump.cpp
+  src/cycle/states.cpp
+  src/structure/structure.cpp
+  src/structure/structure_factor.cpp
+  src/cycle/summary.cpp
+  src/vibrations/modes_methods.cpp
+  src/vibrations/modes_work.cpp
+  src/vibrations/vibrations.cpp
+  src/vibrations/vibrations_output.cpp
 )
 add_library(jamvib::analyzer ALIAS jamvib_analyzer)
 target_include_directories(jamvib_analyzer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -214,6 +214,18 @@ def fig3(results, systems):
     save(fig, results, "fig3_dos.png")
 
 
+def alpha_window(results, name):
+    """α's window in units of ω_0 as `jamvib modes` snapped it to its grid (modes.json)."""
+    path = os.path.join(results, name, "modes.json")
+    if not os.path.exists(path):
+        return None
+    for frame in json.load(open(path)).get("frames", []):
+        window = frame.get("alpha", {}).get("window_in_omega_0")
+        if window:
+            return window
+    return None
+
+
 def fig4(results, systems):
     fig, axes = columns(systems, 5)
     for col, (name, label) in enumerate(systems):
@@ -244,7 +256,8 @@ def fig4(results, systems):
                             label=f"fit{suffix}: ν = {nu:.2f} ± {fit['nu_error']:.2f}")
         ax.set_xscale("log")
         ax.set_xlabel("Δφ = φ − φ_J (compression), φ − φ_uJ (decompression)")
-        ax.set_ylabel("α of g(ω) ~ ω^α  (window 0.022–1.12 √(k_n/m_L))")
+        window = alpha_window(results, name)
+        ax.set_ylabel("α of g(ω) ~ ω^α" + (f"  (window {window[0]:.2g}–{window[1]:.3g} √(k_n/m_L))" if window else ""))
         ax.set_title(f"{label}: low-frequency exponent", fontsize=10)
         ax.legend(fontsize=7)
     save(fig, results, "fig4_alpha.png")

@@ -18,7 +18,7 @@
 # --delta, --xs: the bidisperse system's r_S/r_L (2d: 0.73) and area (3d: volume) fraction
 #          of the small particles (2d: 0.5; 3d: delta^3/(1 + delta^3), 50:50 by number).
 # --gamma: background damping of the cycle (default 10: KE/PE ~ 1e-4 near the transitions,
-#          as [PGS]'s; 0.05 is the inertial cycle of earlier versions).
+#          as [PGS]'s; 0.05 gives an inertial cycle, KE/PE ~ 1e-2).
 # --dumps: frames over the cycle (default 200). --dump-format: text (%.17g) or binary
 #          (LAMMPS's .bin: exact, a third of the disk); default binary from N = 20000.
 # --quench: also every frame quenched to force balance (inputs/quench.lmp, FIRE), with its

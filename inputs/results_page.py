@@ -31,18 +31,18 @@ FIGURES = [("fig1_structure.png", "Fig. 1: rigid fraction, ⟨Z_q⟩, Q6, nonaff
 TABLE_SUFFIXES = (".csv", ".json", ".mtx")
 
 # 3d spheres: the literature's values for frictionless soft spheres at jamming.
-# [OSLN03] C. S. O'Hern, L. E. Silbert, A. J. Liu, S. R. Nagel, PRE 68, 011306 (2003):
+# [OSLN] C. S. O'Hern, L. E. Silbert, A. J. Liu, S. R. Nagel, PRE 68, 011306 (2003):
 #   φ_J ≈ 0.64 for frictionless spheres (mono- and bidisperse 1:1.4, 50:50 by number) as
 #   N → ∞ (smaller systems jam lower and spread more), the rigid network isostatic at φ_J
 #   (Z = Z_iso = 2d = 6) and Z − Z_iso ∝ (φ − φ_J)^0.5.
-# [SLN05] L. E. Silbert, A. J. Liu, S. R. Nagel, PRL 95, 098301 (2005): the DOS has a
+# [SLN] L. E. Silbert, A. J. Liu, S. R. Nagel, PRL 95, 098301 (2005): the DOS has a
 #   plateau down to ω* ∝ (φ − φ_J)^0.5, so g(ω) ~ ω^α has α → 0 at φ_J; Debye's
 #   g ~ ω^(d−1) (α = 2) only below ω*.
 LITERATURE_3D = [
-    ("phi_J", "φ_J (onset on compression)", "≈ 0.64 as N → ∞ [OSLN03]"),
-    ("phi_uJ", "φ_uJ (loss of rigidity on decompression)", "= φ_J at force balance [OSLN03]"),
-    ("z_rigid_near_phi_J", "⟨Z⟩ of the rigid network, 0.002–0.01 above φ_J", "Z_iso = 2d = 6 (+ ∝ Δφ^0.5) [OSLN03]"),
-    ("alpha_near_phi_J", "α near φ_J", "→ 0: a plateau down to ω* ∝ Δφ^0.5 [SLN05]"),
+    ("phi_J", "φ_J (onset on compression)", "≈ 0.64 as N → ∞ [OSLN]"),
+    ("phi_uJ", "φ_uJ (loss of rigidity on decompression)", "= φ_J at force balance [OSLN]"),
+    ("z_rigid_near_phi_J", "⟨Z⟩ of the rigid network, {near} above φ_J", "Z_iso = 2d = 6 (+ ∝ Δφ^0.5) [OSLN]"),
+    ("alpha_near_phi_J", "α near φ_J", "→ 0: a plateau down to ω* ∝ Δφ^0.5 [SLN]"),
 ]
 
 CHECK = """<script>
@@ -99,15 +99,18 @@ def section_3d(summary):
     """The 3d section: each system's jamming and DOS numbers, dynamic and quenched, beside
     the literature's (LITERATURE_3D)."""
     parts = ["<h2>3d spheres beside the literature</h2>",
-             "<p>[OSLN03] O'Hern, Silbert, Liu &amp; Nagel, PRE 68, 011306 (2003); [SLN05] Silbert, Liu &amp; "
+             "<p>[OSLN] O'Hern, Silbert, Liu &amp; Nagel, PRE 68, 011306 (2003); [SLN] Silbert, Liu &amp; "
              "Nagel, PRL 95, 098301 (2005). Dynamic frames lag the box (overdamped background, "
              "docs/results.md); the quenched ones (<code>--quench</code>, force balance) are the ones the "
              "literature's numbers are for.</p>",
              "<table><tr><th>system</th><th>quantity</th><th>jamvib, dynamic</th><th>jamvib, quenched</th>"
              "<th>literature</th></tr>"]
+    lower, upper = summary["near_transition_window"]
+    near = f"{lower:g}–{upper:g}"
     for name, entry in summary.get("systems", {}).items():
         quenched = entry.get("quenched", {})
         for key, label, reference in LITERATURE_3D:
+            label = label.format(near=near)
             parts.append(f'<tr><td class="name">{html.escape(name)}</td><td class="name">{label}</td>'
                          f"<td>{number(entry.get(key))}</td><td>{number(quenched.get(key))}</td>"
                          f'<td class="name">{html.escape(reference)}</td></tr>')

@@ -58,7 +58,7 @@ inline void write_row(double *row, bool partials, bool rattlers, const core::Par
 }    // namespace
 
 ComputeContactOrderAtom::ComputeContactOrderAtom(LAMMPS *lmp, int narg, char **arg) :
-    Compute(lmp, narg, arg), degree(6), minimum_contacts(domain->dimension + 1), contact_skin(0.0),
+    Compute(lmp, narg, arg), degree(6), minimum_contacts(core::default_minimum_contacts(domain->dimension)), contact_skin(0.0),
     find_rattlers(true), species_partials(true), species(lmp), list(nullptr), nmax(0), output(nullptr),
     orders2(6, true), orders3(6, true)
 {

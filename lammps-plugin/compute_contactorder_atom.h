@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "jamvib/core/contact_graph.hpp"
-#include "jamvib/core/contact_order.hpp"
+#include "jamvib/core/contacts/contact_graph.hpp"
+#include "jamvib/core/structure/contact_order.hpp"
 
 namespace LAMMPS_NS {
 

@@ -38,10 +38,10 @@
 
 #include <Eigen/Dense>
 
-#include "jamvib/core/contact_search.hpp"
-#include "jamvib/core/dump_frame.hpp"
-#include "jamvib/core/nonaffine.hpp"
-#include "jamvib/core/species.hpp"
+#include "jamvib/core/contacts/contact_search.hpp"
+#include "jamvib/core/dump/dump_frame.hpp"
+#include "jamvib/core/nonaffine/nonaffine.hpp"
+#include "jamvib/core/geometry/species.hpp"
 
 using namespace LAMMPS_NS;
 namespace core = jamvib::core;
@@ -93,22 +93,17 @@ double spectral_norm(const Eigen::Matrix3d &map)
   return Eigen::JacobiSVD<Eigen::Matrix3d>(map).singularValues()(0);
 }
 
-// Minimum image of a separation in a (possibly triclinic) periodic box
-// h = (xprd, yprd, zprd, yz, xz, xy), as Domain::minimum_image but for any stored box.
-void minimum_image(const double *h, const int *periodic, double *dx)
+// A stored box h = (xprd, yprd, zprd, yz, xz, xy) as core's cell, whose minimum image is
+// the one both products use.
+template <int Dim> core::Box<Dim> image_cell(const double *h, const int *periodic)
 {
-  if (periodic[2]) {
-    const double n = std::round(dx[2] / h[ZPRD]);
-    dx[2] -= n * h[ZPRD];
-    dx[1] -= n * h[YZ];
-    dx[0] -= n * h[XZ];
+  core::Box<Dim> cell;
+  for (int d = 0; d < Dim; d++) {
+    cell.length[d] = h[XPRD + d];
+    cell.periodic[d] = periodic[d] != 0;
   }
-  if (periodic[1]) {
-    const double n = std::round(dx[1] / h[YPRD]);
-    dx[1] -= n * h[YPRD];
-    dx[0] -= n * h[XY];
-  }
-  if (periodic[0]) dx[0] -= std::round(dx[0] / h[XPRD]) * h[XPRD];
+  cell.tilt = {h[YZ], h[XZ], h[XY]};
+  return cell;
 }
 }    // namespace
 
@@ -121,7 +116,7 @@ void minimum_image(const double *h, const int *periodic, double *dx)
 ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), neighbourhood{core::NeighbourRegion::Cutoff, 0.0}, reference_mode(Reference::Now),
     update_every(0), next_update(0), neighbors_in_reference(true), normalize(false),
-    min_neighbors(domain->dimension), species(lmp), store(nullptr), box_store(nullptr), list(nullptr),
+    min_neighbors(core::default_minimum_neighbours(domain->dimension)), species(lmp), store(nullptr), box_store(nullptr), list(nullptr),
     list_cutoff(0.0), built_cutoff(0.0), init_radius(0.0), built_radius(0.0), nmax(0), output(nullptr),
     reference(nullptr), lost_atoms(0.0), warned_run(-1), warned_unreferenced(-1)
 {
@@ -186,7 +181,7 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else if (word == "zmin") {
       min_neighbors = utils::inumeric(FLERR, value, false, lmp);
-      if (min_neighbors < domain->dimension)
+      if (min_neighbors < core::default_minimum_neighbours(domain->dimension))
         error->all(FLERR, "{}: zmin must be at least the dimension {} (a strain needs d neighbours), got {}", style,
                    domain->dimension, value);
       iarg += 2;
@@ -557,6 +552,7 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension(double radius_ma
   const double *box = reference_box();
   int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
   if (Dim == 2) periodic[2] = 0;
+  const core::Box<Dim> reference_cell = image_cell<Dim>(box, periodic);
   totals = core::NonaffineTotals{};
   lost_atoms = 0.0;
 
@@ -580,7 +576,7 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension(double radius_ma
         d[k] = x[j][k] - x[i][k];
       }
       if (Dim == 2) r[2] = d[2] = 0.0;
-      minimum_image(box, periodic, r);
+      reference_cell.wrap(r);
       // The list may hold pairs beyond the search (LAMMPS widens a short custom cutoff to
       // the pair list's); only those within it are there on every rank and after any
       // history of exchanges, so only those count as found.
@@ -593,7 +589,7 @@ template <int Dim> void ComputeNonaffineAtom::compute_dimension(double radius_ma
     const core::NonaffineFit<Dim> fit = fitter.fit();
     row[tail + NEIGHBORS] = fit.neighbors;
     if (!fit.valid || fit.neighbors < min_neighbors) continue;
-    row[CHI] = normalize ? fit.chi / fit.neighbors : fit.chi;
+    row[CHI] = fit.reported_chi(normalize);
     for (int a = 0; a < Dim; a++)
       for (int b = 0; b < Dim; b++) row[GRADIENT + a * Dim + b] = fit.gradient(a, b);
     row[tail + VOLUMETRIC] = fit.volumetric();
@@ -635,6 +631,7 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search, double r
   const double *box = reference_box(), *lo_ref = reference_lo();
   int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
   if (Dim == 2) periodic[2] = 0;
+  const core::Box<Dim> reference_cell = image_cell<Dim>(box, periodic), current_cell = image_cell<Dim>(domain->h, periodic);
 
   const Eigen::Matrix3d map = affine_map(box, domain->h, Dim);
   const double norm = spectral_norm(map);
@@ -652,7 +649,7 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search, double r
     const Eigen::Vector3d affine = map * offset;
     double u[3] = {0.0, 0.0, 0.0};
     for (int d = 0; d < Dim; d++) u[d] = x[i][d] - domain->boxlo[d] - affine[d];
-    minimum_image(domain->h, periodic, u);
+    current_cell.wrap(u);
     drift[i] = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     drift_local = std::max(drift_local, drift[i]);
   }
@@ -690,12 +687,8 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search, double r
   std::vector<core::Vector<Dim>> positions(n);
   for (std::size_t k = 0; k < n; k++)
     for (int d = 0; d < Dim; d++) positions[k][d] = table[TABLE_STRIDE * k + TABLE_X + d];
-  core::Box<Dim> cell_box;
-  for (int d = 0; d < Dim; d++) {
-    cell_box.lo[d] = lo_ref[d];
-    cell_box.length[d] = box[d];
-    cell_box.periodic[d] = periodic[d] != 0;
-  }
+  core::Box<Dim> cell_box = reference_cell;
+  for (int d = 0; d < Dim; d++) cell_box.lo[d] = lo_ref[d];
   const double limit_max = neighbourhood.reach(radius_max);
   double farthest = 0.0;
   const auto visit = [&](std::size_t self, std::size_t j, int &expected) {
@@ -705,12 +698,12 @@ template <int Dim> void ComputeNonaffineAtom::count_lost(double search, double r
       r[k] = their_row[TABLE_X + k] - mine_row[TABLE_X + k];
       d[k] = their_row[TABLE_NOW + k] - mine_row[TABLE_NOW + k];
     }
-    minimum_image(box, periodic, r);
+    reference_cell.wrap(r);
     if (!neighbourhood.is_neighbour(r[0] * r[0] + r[1] * r[1] + r[2] * r[2], mine_row[TABLE_RADIUS],
                                     their_row[TABLE_RADIUS]))
       return;
     expected++;
-    minimum_image(domain->h, periodic, d);
+    current_cell.wrap(d);
     const double distance = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     if (distance >= search) farthest = std::max(farthest, distance);
   };

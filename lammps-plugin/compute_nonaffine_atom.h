@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "jamvib/core/nonaffine.hpp"
+#include "jamvib/core/nonaffine/nonaffine.hpp"
 
 namespace LAMMPS_NS {
 

@@ -16,7 +16,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "jamvib/core/geometry.hpp"
+#include "jamvib/core/geometry/geometry.hpp"
 
 using namespace LAMMPS_NS;
 
@@ -169,14 +169,12 @@ double FixDeformCosine::current_time() const
 // Sum of particle areas (2d) or volumes (3d) of all atoms over the box area or volume.
 double FixDeformCosine::measure_phi() const
 {
-  double local = 0.0;
-  const double *radius = atom->radius;
-  for (int i = 0; i < atom->nlocal; i++) local += jamvib::core::particle_measure(domain->dimension, radius[i]);
+  const double local = jamvib::core::solid_measure(domain->dimension, atom->radius, atom->nlocal);
   double total = 0.0;
   MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, world);
-  double measure = 1.0;
-  for (int i = 0; i < domain->dimension; i++) measure *= domain->boxhi[i] - domain->boxlo[i];
-  return total / measure;
+  const double lengths[3] = {domain->boxhi[0] - domain->boxlo[0], domain->boxhi[1] - domain->boxlo[1],
+                             domain->boxhi[2] - domain->boxlo[2]};
+  return jamvib::core::packing_fraction(domain->dimension, total, lengths);
 }
 
 /* ---------------------------------------------------------------------- */

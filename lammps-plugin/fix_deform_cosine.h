@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "jamvib/core/cosine_profile.hpp"
+#include "jamvib/core/cycle/cosine_profile.hpp"
 
 namespace LAMMPS_NS {
 

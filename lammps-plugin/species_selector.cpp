@@ -5,17 +5,19 @@
 #include "lammps.h"
 #include "utils.h"
 
-#include <algorithm>
-
-#include "jamvib/core/species.hpp"
-
+namespace core = jamvib::core;
 using namespace LAMMPS_NS;
 
 SpeciesSelector::SpeciesSelector(LAMMPS *lmp) : lmp(lmp), by_radius(false), radius_split(0.0)
 {
+  tabulate(core::SpeciesTypes{});
+}
+
+// The per-type lookup of the compute's inner loops, filled from the one species rule.
+void SpeciesSelector::tabulate(const core::SpeciesTypes &types)
+{
   of_type.assign(lmp->atom->ntypes + 1, -1);
-  of_type[1] = jamvib::core::kLarge;
-  if (lmp->atom->ntypes >= 2) of_type[2] = jamvib::core::kSmall;
+  for (int t = 1; t <= lmp->atom->ntypes; t++) of_type[t] = types.of(t);
 }
 
 int SpeciesSelector::parse(const std::string &style, int iarg, int narg, char **arg)
@@ -33,20 +35,20 @@ int SpeciesSelector::parse(const std::string &style, int iarg, int narg, char **
     error->all(FLERR, "{}: species must be 'types LTYPES STYPES' or 'radius R', got '{}'", style, how);
   if (iarg + 4 > narg) utils::missing_cmd_args(FLERR, style + " species types", error);
   by_radius = false;
-  std::fill(of_type.begin(), of_type.end(), -1);
-  for (int which : {jamvib::core::kLarge, jamvib::core::kSmall}) {
+  core::SpeciesTypes types;
+  for (std::vector<int> *listed : {&types.large, &types.small}) {
     int lo = 0, hi = 0;
-    utils::bounds(FLERR, arg[iarg + 2 + which], 1, lmp->atom->ntypes, lo, hi, error);
-    for (int t = lo; t <= hi; t++) {
-      if (of_type[t] >= 0 && of_type[t] != which) error->all(FLERR, "{}: type {} is in both species", style, t);
-      of_type[t] = which;
-    }
+    utils::bounds(FLERR, arg[iarg + 2 + (listed == &types.large ? 0 : 1)], 1, lmp->atom->ntypes, lo, hi, error);
+    listed->clear();
+    for (int t = lo; t <= hi; t++) listed->push_back(t);
   }
+  if (const int type = types.type_in_both()) error->all(FLERR, "{}: type {} is in both species", style, type);
+  tabulate(types);
   return 4;
 }
 
 int SpeciesSelector::of(int i) const
 {
-  if (by_radius) return lmp->atom->radius[i] > radius_split ? jamvib::core::kLarge : jamvib::core::kSmall;
+  if (by_radius) return core::species_by_radius(lmp->atom->radius[i], radius_split);
   return of_type[lmp->atom->type[i]];
 }

@@ -18,6 +18,8 @@ if(JAMVIB_SANITIZE)
   set(JAMVIB_TEST_ENVIRONMENT "LD_PRELOAD=${_jamvib_libasan}")
 endif()
 
+# Test support shared by the suites (fixtures, packings, the PETSc environment).
+include_directories(${CMAKE_CURRENT_SOURCE_DIR}/support)
 add_library(jamvib_mpi_gtest_main STATIC support/mpi_gtest_main.cpp)
 target_link_libraries(jamvib_mpi_gtest_main PUBLIC GTest::gtest MPI::MPI_CXX)
 
@@ -32,19 +34,19 @@ function(jamvib_mpi_test name target)
   endforeach()
 endfunction()
 
-add_executable(test_core core/test_cosine_profile.cpp core/test_contact_order.cpp core/test_nonaffine.cpp core/test_dump_frame.cpp core/test_dump_fast_parse.cpp core/test_structure_factor.cpp core/test_hessian.cpp
-                         core/test_contact_law.cpp)
+add_executable(test_core core/cycle/test_cosine_profile.cpp core/structure/test_contact_order.cpp core/nonaffine/test_nonaffine.cpp core/dump/test_dump_frame.cpp core/dump/test_dump_fast_parse.cpp core/structure/test_structure_factor.cpp core/mechanics/test_hessian.cpp
+                         core/contacts/test_contact_law.cpp)
 target_link_libraries(test_core PRIVATE jamvib::core GTest::gtest_main)
 gtest_discover_tests(test_core PROPERTIES LABELS core)
 
 if(JAMVIB_BUILD_ANALYZER)
-  add_executable(test_analyzer_serial analyzer/test_stack.cpp analyzer/test_command_line.cpp analyzer/test_jamming.cpp
-                                      analyzer/test_alpha_law.cpp analyzer/test_states.cpp)
+  add_executable(test_analyzer_serial analyzer/parallel/test_stack.cpp analyzer/cli/test_command_line.cpp analyzer/cycle/test_jamming.cpp
+                                      analyzer/cycle/test_alpha_law.cpp analyzer/cycle/test_states.cpp)
   target_link_libraries(test_analyzer_serial PRIVATE jamvib::analyzer GTest::gtest_main)
   gtest_discover_tests(test_analyzer_serial PROPERTIES LABELS analyzer)
 
   if(JAMVIB_BUILD_PLUGIN AND LAMMPS_BINARY)
-    add_executable(test_analyzer_frames analyzer/test_frames_structure.cpp)
+    add_executable(test_analyzer_frames analyzer/structure/test_frames_structure.cpp)
     target_link_libraries(test_analyzer_frames PRIVATE jamvib::analyzer GTest::gtest_main)
     target_compile_definitions(test_analyzer_frames PRIVATE
       JAMVIB_PLUGIN_FILE="$<TARGET_FILE:jamvibplugin>" JAMVIB_LAMMPS_BINARY="${LAMMPS_BINARY}")
@@ -52,43 +54,43 @@ if(JAMVIB_BUILD_ANALYZER)
     gtest_discover_tests(test_analyzer_frames PROPERTIES LABELS analyzer ENVIRONMENT "${JAMVIB_TEST_ENVIRONMENT}")
 
     add_test(NAME analyzer.hostile_inputs
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_hostile_inputs.sh $<TARGET_FILE:jamvib>
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/cli/test_hostile_inputs.sh $<TARGET_FILE:jamvib>
                      ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.hostile_inputs PROPERTIES PROCESSORS 2 LABELS "analyzer;mpi")
 
     add_test(NAME analyzer.frames_over_ranks
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_frames_over_ranks.sh ${LAMMPS_BINARY}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/io/test_frames_over_ranks.sh ${LAMMPS_BINARY}
                      $<TARGET_FILE:jamvib> ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.frames_over_ranks PROPERTIES PROCESSORS 2 LABELS "analyzer;mpi")
 
     # LAMMPS binary dumps read directly: the same tables as from the text dumps of the same
     # frames; truncated and corrupted binary files are clear errors.
     add_test(NAME analyzer.binary_dumps
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_binary_dumps.sh ${LAMMPS_BINARY}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/io/test_binary_dumps.sh ${LAMMPS_BINARY}
                      $<TARGET_FILE:jamvib> ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.binary_dumps PROPERTIES PROCESSORS 2 LABELS "analyzer;mpi")
 
     # Per-atom results as LAMMPS dumps (structure, chi, modes --dump): read back by LAMMPS
     # (rerun) and by jamvib bit for bit, the same on 1 and 2 ranks, refused paths.
     add_test(NAME analyzer.per_atom_dump
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_per_atom_dump.sh ${LAMMPS_BINARY}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/io/test_per_atom_dump.sh ${LAMMPS_BINARY}
                      $<TARGET_FILE:jamvib> ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.per_atom_dump PROPERTIES PROCESSORS 2 LABELS "analyzer;mpi")
 
     # Dynamical matrix, pressure tensor, stress/atom and Z against LAMMPS's own for every
     # contact law, with fix wall/gran walls (LAMMPS through its library API).
     if(LAMMPS_LIBRARY)
-      add_executable(test_contact_laws_vs_lammps analyzer/test_contact_laws_vs_lammps.cpp)
+      add_executable(test_contact_laws_vs_lammps analyzer/structure/test_contact_laws_vs_lammps.cpp)
       target_link_libraries(test_contact_laws_vs_lammps PRIVATE jamvib::analyzer jamvib_lammps jamvib_mpi_gtest_main)
       jamvib_mpi_test(analyzer.contact_laws_vs_lammps test_contact_laws_vs_lammps RANKS 1 2 LABELS analyzer)
     endif()
   endif()
 
-  add_executable(test_analyzer_mpi analyzer/test_slepc_chain.cpp)
+  add_executable(test_analyzer_mpi analyzer/vibrations/test_slepc_chain.cpp)
   target_link_libraries(test_analyzer_mpi PRIVATE jamvib::analyzer jamvib_mpi_gtest_main)
   jamvib_mpi_test(analyzer.slepc_chain test_analyzer_mpi RANKS 1 2 LABELS analyzer)
 
-  add_executable(test_vibrations analyzer/test_vibrations.cpp)
+  add_executable(test_vibrations analyzer/vibrations/test_vibrations.cpp)
   target_link_libraries(test_vibrations PRIVATE jamvib::analyzer jamvib_mpi_gtest_main)
   jamvib_mpi_test(analyzer.vibrations test_vibrations RANKS 1 2 LABELS analyzer)
 
@@ -100,7 +102,7 @@ if(JAMVIB_BUILD_ANALYZER)
                '${LAMMPS_BINARY}' -in '${CMAKE_CURRENT_SOURCE_DIR}/analyzer/jammed_packing.lmp' -log none -screen none -var out jammed.dump
                '${LAMMPS_BINARY}' -in '${CMAKE_CURRENT_SOURCE_DIR}/analyzer/jammed_packing.lmp' -log none -screen none -var out floppy.dump -var phi 0.80 -var steps 300")
     set_tests_properties(analyzer.make_packings PROPERTIES FIXTURES_SETUP packings LABELS analyzer)
-    add_executable(test_vibrations_jammed analyzer/test_vibrations_jammed.cpp)
+    add_executable(test_vibrations_jammed analyzer/vibrations/test_vibrations_jammed.cpp)
     target_link_libraries(test_vibrations_jammed PRIVATE jamvib::analyzer jamvib_mpi_gtest_main)
     target_compile_definitions(test_vibrations_jammed PRIVATE
       JAMVIB_JAMMED_DUMP="${_packings}/jammed.dump" JAMVIB_FLOPPY_DUMP="${_packings}/floppy.dump")
@@ -109,25 +111,25 @@ if(JAMVIB_BUILD_ANALYZER)
       set_tests_properties(analyzer.vibrations_jammed.np${ranks} PROPERTIES FIXTURES_REQUIRED packings)
     endforeach()
     add_test(NAME analyzer.modes_cli
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_modes_cli.sh $<TARGET_FILE:jamvib>
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/vibrations/test_modes_cli.sh $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.modes_cli PROPERTIES FIXTURES_REQUIRED packings PROCESSORS 2 LABELS "analyzer;mpi")
     add_test(NAME analyzer.resume
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_resume.sh $<TARGET_FILE:jamvib>
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/io/test_resume.sh $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.resume PROPERTIES FIXTURES_REQUIRED packings PROCESSORS 2 LABELS "analyzer;mpi")
     add_test(NAME analyzer.stability_cli
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_stability_cli.sh $<TARGET_FILE:jamvib>
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/cli/test_stability_cli.sh $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump)
     set_tests_properties(analyzer.stability_cli PROPERTIES FIXTURES_REQUIRED packings LABELS analyzer)
     add_test(NAME analyzer.dynmat_vs_lammps
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_dynmat_vs_lammps.sh ${LAMMPS_BINARY} $<TARGET_FILE:jamvib>
-                     ${_packings}/jammed.dump ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/dynmat_lammps.lmp)
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/vibrations/test_dynmat_vs_lammps.sh ${LAMMPS_BINARY} $<TARGET_FILE:jamvib>
+                     ${_packings}/jammed.dump ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/vibrations/dynmat_lammps.lmp)
     set_tests_properties(analyzer.dynmat_vs_lammps PROPERTIES FIXTURES_REQUIRED packings LABELS analyzer)
     # Every table loads in numpy (no empty field: undefined is nan), its JSON gives the unit of
     # every column, and progress goes to a file only with --progress, without \r.
     add_test(NAME analyzer.tables_load
-             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/test_tables_load.sh $<TARGET_FILE:jamvib>
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/io/test_tables_load.sh $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.tables_load PROPERTIES FIXTURES_REQUIRED packings PROCESSORS 2 LABELS "analyzer;mpi")
   endif()

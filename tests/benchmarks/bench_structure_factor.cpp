@@ -9,7 +9,7 @@
 #include <random>
 #include <vector>
 
-#include "jamvib/core/structure_factor.hpp"
+#include "jamvib/core/structure/structure_factor.hpp"
 
 using namespace jamvib::core;
 

@@ -32,8 +32,7 @@ def eigenvalues(path):
 
 
 def number(text):
-    """A CSV field as a float; jamvib writes an undefined value as nan (versions before
-    it left the field empty)."""
+    """A CSV field as a float; an undefined value is nan (or an empty field)."""
     return float(text) if text not in ("", "nan") else float("nan")
 
 

@@ -10,8 +10,8 @@
 #include <sstream>
 #include <string>
 
-#include "jamvib/core/binary_dump.hpp"
-#include "jamvib/core/dump_frame.hpp"
+#include "jamvib/core/dump/binary_dump.hpp"
+#include "jamvib/core/dump/dump_frame.hpp"
 
 namespace {
 template <typename Reader>

@@ -13,8 +13,8 @@
 #include "atom.h"
 #include "domain.h"
 
-#include "jamvib/core/cosine_profile.hpp"
-#include "jamvib/core/geometry.hpp"
+#include "jamvib/core/cycle/cosine_profile.hpp"
+#include "jamvib/core/geometry/geometry.hpp"
 #include "lammps_fixture.h"
 
 using jamvib::core::CosineProfile;

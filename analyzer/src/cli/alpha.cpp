@@ -6,9 +6,10 @@
 #include <iostream>
 #include <memory>
 
-#include "jamvib/analyzer/alpha_law.hpp"
+#include "jamvib/analyzer/cycle/alpha_law.hpp"
 #include "jamvib/analyzer/errors.hpp"
-#include "jamvib/analyzer/output.hpp"
+#include "jamvib/analyzer/io/output.hpp"
+#include "jamvib/analyzer/io/tables.hpp"
 #include "subcommands.hpp"
 
 namespace jamvib::cli {

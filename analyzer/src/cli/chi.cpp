@@ -4,11 +4,12 @@
 #include <cstdio>
 #include <memory>
 
-#include "jamvib/analyzer/frames_over_ranks.hpp"
-#include "jamvib/analyzer/nonaffine.hpp"
-#include "jamvib/analyzer/output.hpp"
-#include "jamvib/analyzer/per_atom_dump.hpp"
-#include "jamvib/analyzer/petsc_handles.hpp"
+#include "jamvib/analyzer/io/frames_over_ranks.hpp"
+#include "jamvib/analyzer/structure/nonaffine.hpp"
+#include "jamvib/analyzer/io/output.hpp"
+#include "jamvib/analyzer/io/tables.hpp"
+#include "jamvib/analyzer/io/per_atom_dump.hpp"
+#include "jamvib/analyzer/parallel/petsc_handles.hpp"
 #include "subcommands.hpp"
 
 namespace jamvib::cli {
@@ -19,7 +20,7 @@ struct ChiCommand {
   std::vector<std::string> dumps;
   std::string reference, output, per_atom, dump;
   long long reference_step = -1;
-  double cutoff = 0.0, radius_factor = 1.2;
+  double cutoff = 0.0, radius_factor = core::kDefaultRadiusFactor;
   bool contacts = false, current = false, quiet = false, progress = false;
   int dimension = 0;
   NonaffineOptions options;
@@ -68,15 +69,15 @@ std::string per_atom_csv(const Frame& frame, const NonaffineResult& result) {
 }
 
 int run_chi(const PetscSession& session, ChiCommand& command) {
-  check_species(command.options.large_types, command.options.small_types);
+  check_species(command.options.species);
   if (command.cutoff > 0.0) {
-    command.options.region = NonaffineOptions::Region::Cutoff;
-    command.options.value = command.cutoff;
+    command.options.neighbourhood.region = core::NeighbourRegion::Cutoff;
+    command.options.neighbourhood.value = command.cutoff;
   } else if (command.contacts) {
-    command.options.region = NonaffineOptions::Region::Contacts;
+    command.options.neighbourhood.region = core::NeighbourRegion::Contacts;
   } else {
-    command.options.region = NonaffineOptions::Region::Radius;
-    command.options.value = command.radius_factor;
+    command.options.neighbourhood.region = core::NeighbourRegion::Radius;
+    command.options.neighbourhood.value = command.radius_factor;
   }
   command.options.neighbors_in_reference = !command.current;
   std::vector<std::string> inputs;
@@ -125,8 +126,8 @@ int run_chi(const PetscSession& session, ChiCommand& command) {
     csv += csv_row(columns, {std::to_string(r.step), csv_number(r.phi), csv_number(r.total), csv_number(r.large),
                              csv_number(r.small), csv_number(r.mean), std::to_string(r.invalid)});
   write_file_atomically(command.output, csv);
-  const char* const region = command.options.region == NonaffineOptions::Region::Cutoff     ? "cutoff"
-                             : command.options.region == NonaffineOptions::Region::Contacts ? "contacts"
+  const char* const region = command.options.neighbourhood.region == core::NeighbourRegion::Cutoff     ? "cutoff"
+                             : command.options.neighbourhood.region == core::NeighbourRegion::Contacts ? "contacts"
                                                                                             : "radius";
   nlohmann::json summary = {
       {"command", "chi"},
@@ -135,15 +136,15 @@ int run_chi(const PetscSession& session, ChiCommand& command) {
       {"frames", rows.size()},
       {"options",
        {{"neighbourhood", region},
-        {"cutoff", command.options.region == NonaffineOptions::Region::Cutoff ? nlohmann::json(command.options.value)
+        {"cutoff", command.options.neighbourhood.region == core::NeighbourRegion::Cutoff ? nlohmann::json(command.options.neighbourhood.value)
                                                                                : nlohmann::json(nullptr)},
-        {"radius_factor", command.options.region == NonaffineOptions::Region::Radius
-                              ? nlohmann::json(command.options.value)
+        {"radius_factor", command.options.neighbourhood.region == core::NeighbourRegion::Radius
+                              ? nlohmann::json(command.options.neighbourhood.value)
                               : nlohmann::json(nullptr)},
         {"neighbours_in", command.current ? "current frame" : "reference frame"},
         {"normalize", command.options.normalize},
-        {"large_types", command.options.large_types},
-        {"small_types", command.options.small_types},
+        {"large_types", command.options.species.large},
+        {"small_types", command.options.species.small},
         {"dim", command.dimension}}},
       {"versions", versions_json()},
       {"mpi_ranks", session.size()},
@@ -173,7 +174,8 @@ Subcommand register_chi(CLI::App& parent) {
   CLI::Option* cutoff =
       app->add_option("--cutoff", command->cutoff, "neighbourhood: closer than this distance")->check(kPositive);
   CLI::Option* radius =
-      app->add_option("--radius", command->radius_factor, "neighbourhood: closer than F (r_i + r_j) (default 1.2)")
+      app->add_option("--radius", command->radius_factor,
+                      "neighbourhood: closer than F (r_i + r_j) (default " + default_text(core::kDefaultRadiusFactor) + ")")
           ->check(kPositive);
   CLI::Option* contacts = app->add_flag("--contacts", command->contacts, "neighbourhood: the contacts");
   cutoff->excludes(radius)->excludes(contacts);
@@ -186,7 +188,7 @@ Subcommand register_chi(CLI::App& parent) {
   app->add_flag("--current", command->current, "choose neighbours in the current frame, not the reference");
   app->add_flag("--normalize", command->options.normalize, "divide chi by the number of neighbours");
   add_dimension_option(*app, command->dimension);
-  add_species_options(*app, command->options.large_types, command->options.small_types);
+  add_species_options(*app, command->options.species);
   return {app, [command](const PetscSession& session) { return run_chi(session, *command); }};
 }
 

@@ -35,16 +35,29 @@ void add_dimension_option(CLI::App& app, int& dimension) {
   app.add_option("--dim", dimension, "2 or 3 (default: 2 when all z are equal)")->check(CLI::IsMember({0, 2, 3}));
 }
 
-void add_species_options(CLI::App& app, std::vector<int>& large_types, std::vector<int>& small_types) {
-  app.add_option("--large-types", large_types, "atom types of the large species (default 1)");
-  app.add_option("--small-types", small_types, "atom types of the small species (default 2)");
+void add_species_options(CLI::App& app, core::SpeciesTypes& species) {
+  const auto listed = [](const std::vector<int>& types) {
+    std::string text;
+    for (int type : types) text += (text.empty() ? "" : " ") + std::to_string(type);
+    return text;
+  };
+  const core::SpeciesTypes defaults;
+  app.add_option("--large-types", species.large,
+                 "atom types of the large species (default " + listed(defaults.large) + ")");
+  app.add_option("--small-types", species.small,
+                 "atom types of the small species (default " + listed(defaults.small) + ")");
 }
 
-void check_species(const std::vector<int>& large, const std::vector<int>& small) {
-  for (int type : large)
-    if (std::find(small.begin(), small.end(), type) != small.end())
-      throw UsageError("atom type " + std::to_string(type) +
-                       " is in both --large-types and --small-types; a type belongs to one species");
+std::string default_text(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
+void check_species(const core::SpeciesTypes& species) {
+  if (const int type = species.type_in_both())
+    throw UsageError("atom type " + std::to_string(type) +
+                     " is in both --large-types and --small-types; a type belongs to one species");
 }
 
 void add_contact_options(CLI::App& app, ContactOptions& options) {

@@ -4,8 +4,8 @@
 #include <iostream>
 #include <memory>
 
-#include "jamvib/analyzer/jamming.hpp"
-#include "jamvib/analyzer/output.hpp"
+#include "jamvib/analyzer/cycle/jamming.hpp"
+#include "jamvib/analyzer/io/output.hpp"
 #include "subcommands.hpp"
 
 namespace jamvib::cli {
@@ -14,7 +14,7 @@ namespace {
 
 struct JammingCommand {
   std::string table, on = "rigid", output;
-  double bin_width = 0.002;
+  double bin_width = kDefaultJammingBinWidth;
 };
 
 nlohmann::json density_json(const BranchDensity& density) {
@@ -62,7 +62,8 @@ Subcommand register_jamming(CLI::App& parent) {
                   "pressure extrapolated to zero)");
   app->add_option("-o,--output", command->output, "JSON file to write (default: stdout only)");
   app->add_option("--bin-width", command->bin_width,
-                  "average frames in phi bins of this width first (default 0.002; 0: none)")
+                  "average frames in phi bins of this width first (default " + default_text(kDefaultJammingBinWidth) +
+                      "; 0: none)")
       ->check(kNonNegative);
   return {app, [command](const PetscSession& session) { return run_jamming(session, *command); }};
 }

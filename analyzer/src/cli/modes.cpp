@@ -8,14 +8,15 @@
 #include <memory>
 #include <sstream>
 
-#include "jamvib/analyzer/checkpoint.hpp"
+#include "jamvib/analyzer/io/checkpoint.hpp"
 #include "jamvib/analyzer/errors.hpp"
-#include "jamvib/analyzer/frames_over_ranks.hpp"
-#include "jamvib/analyzer/mpi_gather.hpp"
-#include "jamvib/analyzer/output.hpp"
-#include "jamvib/analyzer/per_atom_dump.hpp"
-#include "jamvib/analyzer/petsc_handles.hpp"
-#include "jamvib/analyzer/vibrations.hpp"
+#include "jamvib/analyzer/io/frames_over_ranks.hpp"
+#include "jamvib/analyzer/parallel/mpi_gather.hpp"
+#include "jamvib/analyzer/io/output.hpp"
+#include "jamvib/analyzer/io/tables.hpp"
+#include "jamvib/analyzer/io/per_atom_dump.hpp"
+#include "jamvib/analyzer/parallel/petsc_handles.hpp"
+#include "jamvib/analyzer/vibrations/vibrations.hpp"
 #include "subcommands.hpp"
 
 namespace jamvib::cli {
@@ -334,7 +335,8 @@ Subcommand register_modes(CLI::App& parent) {
                                   "no DOS: only what alpha and the zero/negative counts need (inertia factorises at "
                                   "alpha's grid edges only); no per-frame .dos.csv");
   sub->add_option("--bins-per-decade", o.bins_per_decade,
-                  "log bins per decade of the grid omega_0 10^((k+1/2)/B) that alpha and the default DOS use (default 10)")
+                  "log bins per decade of the grid omega_0 10^((k+1/2)/B) that alpha and the default DOS use (default " +
+                      std::to_string(kAlphaBinsPerDecade) + ")")
       ->check(CLI::Range(1, 1000));
   sub->add_option("--kpm-moments", o.kpm_moments, "kpm: Chebyshev moments, even (default 1024)")->check(kPositive);
   sub->add_option("--kpm-probes", o.kpm_probes, "kpm: random probe vectors (default 8)")->check(kPositive);
@@ -343,7 +345,8 @@ Subcommand register_modes(CLI::App& parent) {
   sub->add_option("--omega-max", o.omega_max, "highest DOS edge (default sqrt(||D||_inf): above every mode)");
   sub->add_option("--zero-tol", o.zero_tolerance, "|lambda| <= tol ||D||_inf is a zero mode (default 1e-10)");
   sub->add_option("--alpha-window", command->alpha_window,
-                  "alpha's window in units of omega_0 = sqrt(k/m_L) (k: k_n for hooke, the mean contact stiffness for hertz), snapped to the grid (default 0.02 1)")
+                  "alpha's window in units of omega_0 = sqrt(k/m_L) (k: k_n for hooke, the mean contact stiffness for hertz), snapped to the grid (default " +
+                      default_text(kAlphaWindowLower) + " " + default_text(kAlphaWindowUpper) + ")")
       ->expected(2);
   sub->add_option("--alpha-estimator", command->alpha_estimator,
                   "bins (Poisson likelihood on the grid's bin counts, default), cumulative (log N against log omega "

@@ -4,8 +4,8 @@
 #include <iostream>
 #include <memory>
 
-#include "jamvib/analyzer/output.hpp"
-#include "jamvib/analyzer/states.hpp"
+#include "jamvib/analyzer/io/output.hpp"
+#include "jamvib/analyzer/cycle/states.hpp"
 #include "subcommands.hpp"
 
 namespace jamvib::cli {

@@ -3,13 +3,14 @@
 #include <iostream>
 #include <memory>
 
-#include "jamvib/analyzer/checkpoint.hpp"
+#include "jamvib/analyzer/io/checkpoint.hpp"
 #include "jamvib/analyzer/errors.hpp"
-#include "jamvib/analyzer/frames_over_ranks.hpp"
-#include "jamvib/analyzer/output.hpp"
-#include "jamvib/analyzer/per_atom_dump.hpp"
-#include "jamvib/analyzer/petsc_handles.hpp"
-#include "jamvib/analyzer/structure.hpp"
+#include "jamvib/analyzer/io/frames_over_ranks.hpp"
+#include "jamvib/analyzer/io/output.hpp"
+#include "jamvib/analyzer/io/tables.hpp"
+#include "jamvib/analyzer/io/per_atom_dump.hpp"
+#include "jamvib/analyzer/parallel/petsc_handles.hpp"
+#include "jamvib/analyzer/structure/structure.hpp"
 #include "subcommands.hpp"
 
 namespace jamvib::cli {
@@ -71,13 +72,13 @@ nlohmann::json options_json(const StructureCommand& command) {
           {"zmin", command.options.minimum_contacts},
           {"contact_skin", command.options.contact_skin},
           {"contacts", contact_model_json(command.contacts, command.options.contacts)},
-          {"large_types", command.options.large_types},
-          {"small_types", command.options.small_types},
+          {"large_types", command.options.species.large},
+          {"small_types", command.options.species.small},
           {"dim", command.dimension}};
 }
 
 int run_structure(const PetscSession& session, StructureCommand& command) {
-  check_species(command.options.large_types, command.options.small_types);
+  check_species(command.options.species);
   command.options.contacts = contact_model(command.contacts);
   const Stopwatch started;
   FrameStream stream(command.dumps, ReadOptions{command.dimension, command.options.contacts.columns()});
@@ -169,7 +170,7 @@ Subcommand register_structure(CLI::App& parent) {
                   "Coordination rattler Q<L> Q<L>_same Q<L>_other c_stress[k] (LAMMPS's stress/atom: 1 2 4 in 2d, "
                   "1-6 in 3d); PATH with * for one file per frame (* = timestep), else every frame in one file; .gz "
                   "compresses");
-  add_species_options(*app, command->options.large_types, command->options.small_types);
+  add_species_options(*app, command->options.species);
   add_resume_option(*app, command->resume);
   add_progress_options(*app, command->quiet, command->progress);
   return {app, [command](const PetscSession& session) { return run_structure(session, *command); }};

@@ -10,9 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "jamvib/analyzer/contact_network.hpp"
-#include "jamvib/analyzer/frames.hpp"
-#include "jamvib/analyzer/petsc_session.hpp"
+#include "jamvib/analyzer/structure/contact_network.hpp"
+#include "jamvib/analyzer/io/frames.hpp"
+#include "jamvib/analyzer/parallel/petsc_session.hpp"
+#include "jamvib/core/geometry/species.hpp"
 
 namespace jamvib::cli {
 
@@ -41,7 +42,7 @@ extern const CLI::Validator kNonNegative;
 void add_resume_option(CLI::App& app, bool& resume);
 // --dim, --large-types and --small-types, as every frame-reading subcommand has them.
 void add_dimension_option(CLI::App& app, int& dimension);
-void add_species_options(CLI::App& app, std::vector<int>& large_types, std::vector<int>& small_types);
+void add_species_options(CLI::App& app, core::SpeciesTypes& species);
 // The contact law and the walls (--law, --kn, --youngs-modulus, --poisson-ratio, --wall,
 // --wall-fix), as structure and modes take them: contact_model() checks them together.
 struct ContactOptions {
@@ -56,7 +57,9 @@ ContactModel contact_model(const ContactOptions& options);
 nlohmann::json contact_model_json(const ContactOptions& options, const ContactModel& model);
 
 // A type in both species lists would count its atoms twice.
-void check_species(const std::vector<int>& large, const std::vector<int>& small);
+void check_species(const core::SpeciesTypes& species);
+// A default value as the help text shows it (%g: 1.2, 0.02, 1e-06), from the rule that holds it.
+std::string default_text(double value);
 
 // The frame with this timestep (the first when step < 0), or a UsageError naming `what`.
 Frame require_frame(FrameStream& stream, long long step, const std::string& what);

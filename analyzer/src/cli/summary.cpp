@@ -7,8 +7,8 @@
 #include <set>
 
 #include "jamvib/analyzer/errors.hpp"
-#include "jamvib/analyzer/output.hpp"
-#include "jamvib/analyzer/summary.hpp"
+#include "jamvib/analyzer/io/output.hpp"
+#include "jamvib/analyzer/cycle/summary.hpp"
 #include "subcommands.hpp"
 
 namespace jamvib::cli {
@@ -73,6 +73,7 @@ int run_summary(const PetscSession& session, const SummaryCommand& command) {
         {"wall", seconds_json(command.wall_seconds)},
         {"jobs", command.jobs > 0 ? nlohmann::json(command.jobs) : nlohmann::json(nullptr)}}},
       {"systems", systems},
+      {"near_transition_window", {kNearTransitionLower, kNearTransitionUpper}},
       {"versions", versions_json()}};
   if (!command.output.empty()) write_file_atomically(command.output, out.dump(2) + "\n");
   if (!command.quiet)

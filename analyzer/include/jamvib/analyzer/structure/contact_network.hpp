@@ -1,0 +1,54 @@
+#pragma once
+// How the analyses find a frame's contacts and what the contacts carry: the contact law
+// (core/contact_law.hpp) and the walls, from the command line (flat planes) or from the
+// per-atom contacts a LAMMPS fix wall/gran ... contacts wrote into the dump. Structure and
+// the dynamical matrix build their network here, so both count the same contacts.
+
+#include <string>
+#include <vector>
+
+#include "jamvib/analyzer/io/frames.hpp"
+#include "jamvib/core/contacts/contact_graph.hpp"
+#include "jamvib/core/contacts/contact_law.hpp"
+#include "jamvib/core/contacts/walls.hpp"
+
+namespace jamvib {
+
+// A flat wall x_axis = position, or at the frame's box bound along the axis (LAMMPS's
+// fix wall/gran ... zplane 0.0 NULL in a box whose lower z bound is the wall).
+struct WallPlane {
+  enum class At { Lower, Upper, Position };
+  int axis = 0;
+  At at = At::Position;
+  double position = 0.0;
+
+  // "zlo", "yhi", "x=1.5"; throws OptionError("wall", ...) otherwise.
+  static WallPlane parse(const std::string& text);
+  std::string text() const;
+};
+
+struct ContactModel {
+  core::ContactLaw law;
+  std::vector<WallPlane> walls;
+  // IDs of fixes wall/gran or wall/gran/region with the `contacts` keyword whose per-atom
+  // columns f_ID[1] (in contact) and f_ID[5..7] (the wall point nearest the centre) the
+  // dump holds. LAMMPS keeps one contact per atom and fix.
+  std::vector<std::string> wall_fixes;
+
+  // The dump columns the wall fixes need: ReadOptions::columns, in this order.
+  std::vector<std::string> columns() const;
+};
+
+template <int Dim>
+struct ContactNetwork {
+  core::ContactGraph<Dim> pairs;  // particle contacts (each from both sides)
+  core::ContactGraph<Dim> walls;  // wall contacts: flat planes first, then one per wall fix
+  std::vector<int> wall_counts;   // per particle, for the rattler peel
+};
+
+// The contacts of the frame within `skin` (flat planes as well; a wall fix's contacts are
+// those its flag says). The frame's columns are ContactModel::columns().
+template <int Dim>
+ContactNetwork<Dim> contact_network(const Frame& frame, const ContactModel& model, double skin);
+
+}  // namespace jamvib

@@ -1,0 +1,183 @@
+#include "jamvib/analyzer/io/checkpoint.hpp"
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <sstream>
+#include <vector>
+
+#include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/io/output.hpp"
+
+namespace jamvib {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+class Fnv1a {
+ public:
+  template <typename T>
+  void add(const T& value) {
+    unsigned char bytes[sizeof(T)];
+    std::memcpy(bytes, &value, sizeof(T));
+    for (unsigned char byte : bytes) hash_ = (hash_ ^ byte) * 1099511628211ull;
+  }
+  std::uint64_t value() const { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 14695981039346656037ull;
+};
+
+std::string read_whole(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), 0, "cannot be read");
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+std::string frame_file(const std::string& folder, std::size_t index) {
+  return folder + "/frame." + std::to_string(index) + ".cbor";
+}
+
+// The first place two runs' descriptions differ, as "key: earlier vs now".
+std::string first_difference(const nlohmann::json& earlier, const nlohmann::json& now) {
+  const nlohmann::json patch = nlohmann::json::diff(earlier, now);
+  if (patch.empty()) return {};
+  const nlohmann::json::json_pointer where(patch[0]["path"].get<std::string>());
+  const std::string before = earlier.contains(where) ? earlier[where].dump() : "(absent)";
+  const std::string after = now.contains(where) ? now[where].dump() : "(absent)";
+  return where.to_string() + ": " + before + " then, " + after + " now";
+}
+
+void broadcast_bytes(MPI_Comm comm, std::string& bytes) {
+  unsigned long long length = bytes.size();
+  MPI_Bcast(&length, 1, MPI_UNSIGNED_LONG_LONG, 0, comm);
+  bytes.resize(length);
+  // In pieces below INT_MAX bytes.
+  constexpr unsigned long long kPiece = 1ull << 30;
+  for (unsigned long long offset = 0; offset < length; offset += kPiece)
+    MPI_Bcast(bytes.data() + offset, static_cast<int>(std::min(kPiece, length - offset)), MPI_CHAR, 0, comm);
+}
+
+}  // namespace
+
+std::uint64_t frame_fingerprint(const Frame& frame) {
+  Fnv1a hash;
+  hash.add(frame.timestep);
+  hash.add(frame.dimension);
+  hash.add(static_cast<std::uint64_t>(frame.size()));
+  for (int a = 0; a < 3; ++a) {
+    hash.add(frame.box.lo[a]);
+    hash.add(frame.box.length[a]);
+  }
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    hash.add(frame.ids[i]);
+    hash.add(frame.types[i]);
+    for (int a = 0; a < frame.dimension; ++a) hash.add(frame.positions[i][a]);
+    hash.add(frame.radii.empty() ? 0.0 : frame.radii[i]);
+  }
+  return hash.value();
+}
+
+FrameCheckpoint::FrameCheckpoint(MPI_Comm comm, const std::string& output, nlohmann::json run, bool resume)
+    : folder_(output + ".checkpoint"), run_(run.dump(2) + "\n") {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  // Rank 0 reads or begins the checkpoint; every rank learns the outcome and the records.
+  std::string problem, packed;
+  if (rank == 0) {
+    try {
+      const std::string run_file = folder_ + "/run.json";
+      nlohmann::json records = nlohmann::json::array();
+      std::error_code exists_error;
+      const bool earlier = resume && fs::exists(run_file, exists_error);
+      if (earlier) {
+        nlohmann::json before;
+        try {
+          before = nlohmann::json::parse(read_whole(run_file));
+        } catch (const nlohmann::json::exception&) {
+          throw UsageError(run_file + ": the checkpoint's description is not JSON; remove " + folder_ +
+                           " (or run without --resume) to start afresh");
+        }
+        const std::string difference = first_difference(before, run);
+        if (!difference.empty())
+          throw UsageError("--resume: the checkpoint " + folder_ + " was made by a different run (" + difference +
+                           "); run without --resume to start afresh, or repeat the earlier run's options");
+        for (const fs::directory_entry& entry : fs::directory_iterator(folder_)) {
+          const std::string name = entry.path().filename().string();
+          if (name.rfind("frame.", 0) != 0 || entry.path().extension() != ".cbor") continue;
+          try {
+            const std::string bytes = read_whole(entry.path());
+            records.push_back(nlohmann::json::from_cbor(bytes));
+          } catch (const std::exception& error) {
+            std::cerr << "jamvib: warning: " << entry.path().string() << " cannot be read (" << error.what()
+                      << "); its frame is analysed again\n";
+          }
+        }
+      } else {
+        // Begun afresh: the folder appears with the first frame saved (save()), so a run
+        // that fails before any frame is finished leaves nothing behind.
+        std::error_code ignored;
+        fs::remove_all(folder_, ignored);
+      }
+      const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(records);
+      packed.assign(bytes.begin(), bytes.end());
+    } catch (const std::exception& error) {
+      problem = error.what();
+      if (problem.empty()) problem = "the checkpoint failed";
+    }
+  }
+  broadcast_bytes(comm, problem);
+  if (!problem.empty()) throw UsageError(problem);
+  broadcast_bytes(comm, packed);
+  const nlohmann::json records = nlohmann::json::from_cbor(packed);
+  // A record not of the shape save() writes is left out, so its frame is analysed again.
+  for (const nlohmann::json& entry : records) {
+    if (!entry.is_object() || !entry.contains("index") || !entry["index"].is_number_unsigned() ||
+        !entry.contains("timestep") || !entry["timestep"].is_number_integer() || !entry.contains("fingerprint") ||
+        !entry["fingerprint"].is_number_unsigned() || !entry.contains("result"))
+      continue;
+    records_[entry["index"].get<std::size_t>()] =
+        Record{entry["timestep"].get<std::int64_t>(), entry["fingerprint"].get<std::uint64_t>(), entry["result"]};
+  }
+}
+
+const nlohmann::json& FrameCheckpoint::resume(std::size_t index, const Frame& frame) const {
+  const Record& record = records_.at(index);
+  if (record.timestep != frame.timestep || record.fingerprint != frame_fingerprint(frame)) {
+    std::ostringstream what;
+    what << "--resume: frame " << index + 1 << " (timestep " << frame.timestep << ") is not the frame the checkpoint "
+         << folder_ << " analysed (timestep " << record.timestep
+         << (record.timestep == frame.timestep ? ", other atoms or box" : "")
+         << "): the dumps changed since; run without --resume to start afresh";
+    throw InputError(frame.source, 0, what.str());
+  }
+  return record.result;
+}
+
+void FrameCheckpoint::save(std::size_t index, const Frame& frame, const nlohmann::json& result) const {
+  // The folder and the run's description before this rank's first frame (several ranks
+  // may each write the same description: the rename makes that harmless).
+  if (!begun_) {
+    std::error_code error;
+    if (!fs::create_directories(folder_, error) && !fs::is_directory(folder_))
+      throw OutputError(folder_, "cannot create the checkpoint folder: " + error.message());
+    if (!fs::exists(folder_ + "/run.json")) write_file_atomically(folder_ + "/run.json", run_);
+    begun_ = true;
+  }
+  const nlohmann::json entry = {{"index", index},
+                                {"timestep", frame.timestep},
+                                {"fingerprint", frame_fingerprint(frame)},
+                                {"result", result}};
+  const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(entry);
+  write_file_atomically(frame_file(folder_, index), std::string(bytes.begin(), bytes.end()));
+}
+
+void FrameCheckpoint::finish() const {
+  std::error_code ignored;
+  fs::remove_all(folder_, ignored);
+}
+
+}  // namespace jamvib
