@@ -190,6 +190,10 @@ add_test(NAME toolchain.build_lammps_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/toolchain/test_build_lammps_errors.sh
                  ${PROJECT_SOURCE_DIR}/cmake/build-lammps.sh)
 set_tests_properties(toolchain.build_lammps_errors PROPERTIES LABELS toolchain)
+# The concept folders include only themselves and the folders before them in the data flow.
+add_test(NAME toolchain.include_layering
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/toolchain/check_layering.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(toolchain.include_layering PROPERTIES LABELS toolchain)
 
 # Benchmarks: built with the project, run by tests/benchmarks/run.sh, never by ctest.
 add_executable(bench_structure_factor benchmarks/bench_structure_factor.cpp)

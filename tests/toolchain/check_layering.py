@@ -1,0 +1,36 @@
+#!/usr/bin/env python3
+"""The concept folders read top-down as the data flows: a header or source in one folder
+includes only its own folder and those above it (README, Folders). Exits 1 naming every
+include that climbs back up, or a folder the order does not know."""
+import glob
+import os
+import re
+import sys
+
+root = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "..")
+# Folders on one level may not include each other: structure, nonaffine and mechanics all
+# read contacts, none reads another.
+core = {"dump": 0, "geometry": 1, "contacts": 2, "structure": 3, "nonaffine": 3, "mechanics": 3, "cycle": 4}
+analyzer = {"parallel": 0, "io": 1, "structure": 2, "vibrations": 3, "cycle": 4, "cli": 5}
+problems = []
+
+
+def check(pattern, levels, prefix):
+    for path in glob.glob(os.path.join(root, pattern)):
+        here = os.path.basename(os.path.dirname(path))
+        if here not in levels:
+            problems.append(f"{path}: folder '{here}' has no place in the order")
+            continue
+        for there in re.findall(r'#include "jamvib/' + prefix + r'/(\w+)/', open(path, encoding="utf-8").read()):
+            if there not in levels:
+                problems.append(f"{path}: includes unknown folder '{there}'")
+            elif levels[there] > levels[here] or (levels[there] == levels[here] and there != here):
+                problems.append(f"{path}: {here}/ includes {there}/, which comes later in the data flow")
+
+
+check("core/include/jamvib/core/*/*.hpp", core, "core")
+for pattern in ("analyzer/include/jamvib/analyzer/*/*.hpp", "analyzer/src/*/*.cpp", "analyzer/src/*/*.hpp"):
+    check(pattern, analyzer, "analyzer")
+for problem in problems:
+    print(problem)
+sys.exit(1 if problems else 0)
