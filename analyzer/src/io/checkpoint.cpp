@@ -23,7 +23,10 @@ class Fnv1a {
   void add(const T& value) {
     unsigned char bytes[sizeof(T)];
     std::memcpy(bytes, &value, sizeof(T));
-    for (unsigned char byte : bytes) hash_ = (hash_ ^ byte) * 1099511628211ull;
+    add_bytes(bytes, sizeof(T));
+  }
+  void add_bytes(const unsigned char* bytes, std::size_t count) {
+    for (std::size_t k = 0; k < count; ++k) hash_ = (hash_ ^ bytes[k]) * 1099511628211ull;
   }
   std::uint64_t value() const { return hash_; }
 
@@ -39,6 +42,48 @@ std::string read_whole(const fs::path& path) {
 
 std::string frame_file(const std::string& folder, std::size_t index) {
   return folder + "/frame." + std::to_string(index) + ".cbor";
+}
+
+std::uint64_t digest_of(const std::vector<std::uint8_t>& bytes) {
+  Fnv1a hash;
+  hash.add_bytes(bytes.data(), bytes.size());
+  return hash.value();
+}
+std::uint64_t digest_of(const std::string& text) {
+  Fnv1a hash;
+  hash.add_bytes(reinterpret_cast<const unsigned char*>(text.data()), text.size());
+  return hash.value();
+}
+
+// A frame file: {"record": the record's CBOR bytes, "digest": their FNV-1a}, the record
+// carrying the digest of the run's description. The record of a file that was damaged
+// (the digest of its bytes differs) or made by another run (another description's digest)
+// is not returned: the frame is analysed again.
+std::string frame_file_bytes(const nlohmann::json& record) {
+  const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(record);
+  const nlohmann::json file = {{"record", nlohmann::json::binary(bytes)}, {"digest", digest_of(bytes)}};
+  const std::vector<std::uint8_t> out = nlohmann::json::to_cbor(file);
+  return std::string(out.begin(), out.end());
+}
+// The record of a frame file, or the reason it is not taken.
+nlohmann::json record_of(const std::string& bytes, std::uint64_t run_digest, std::string& why) {
+  const nlohmann::json file = nlohmann::json::from_cbor(bytes);
+  if (!file.is_object() || !file.contains("record") || !file["record"].is_binary() || !file.contains("digest") ||
+      !file["digest"].is_number_unsigned()) {
+    why = "not a frame file of this version";
+    return nullptr;
+  }
+  const std::vector<std::uint8_t>& record_bytes = file["record"].get_binary();
+  if (digest_of(record_bytes) != file["digest"].get<std::uint64_t>()) {
+    why = "its content does not match its digest (the file was changed or damaged)";
+    return nullptr;
+  }
+  nlohmann::json record = nlohmann::json::from_cbor(record_bytes);
+  if (!record.is_object() || !record.contains("run") || record["run"] != run_digest) {
+    why = "it was made by a run with another description (options, inputs or versions)";
+    return nullptr;
+  }
+  return record;
 }
 
 // The first place two runs' descriptions differ, as "key: earlier vs now".
@@ -82,7 +127,7 @@ std::uint64_t frame_fingerprint(const Frame& frame) {
 }
 
 FrameCheckpoint::FrameCheckpoint(MPI_Comm comm, const std::string& output, nlohmann::json run, bool resume)
-    : folder_(output + ".checkpoint"), run_(run.dump(2) + "\n") {
+    : folder_(output + ".checkpoint"), run_(run.dump(2) + "\n"), run_digest_(digest_of(run_)) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   // Rank 0 reads or begins the checkpoint; every rank learns the outcome and the records.
@@ -108,13 +153,16 @@ FrameCheckpoint::FrameCheckpoint(MPI_Comm comm, const std::string& output, nlohm
         for (const fs::directory_entry& entry : fs::directory_iterator(folder_)) {
           const std::string name = entry.path().filename().string();
           if (name.rfind("frame.", 0) != 0 || entry.path().extension() != ".cbor") continue;
+          std::string why;
           try {
-            const std::string bytes = read_whole(entry.path());
-            records.push_back(nlohmann::json::from_cbor(bytes));
+            nlohmann::json record = record_of(read_whole(entry.path()), run_digest_, why);
+            if (!record.is_null()) records.push_back(std::move(record));
           } catch (const std::exception& error) {
-            std::cerr << "jamvib: warning: " << entry.path().string() << " cannot be read (" << error.what()
-                      << "); its frame is analysed again\n";
+            why = std::string("it cannot be read: ") + error.what();
           }
+          if (!why.empty())
+            std::cerr << "jamvib: warning: " << entry.path().string() << " is not used (" << why
+                      << "); its frame is analysed again\n";
         }
       } else {
         // Begun afresh: the folder appears with the first frame saved (save()), so a run
@@ -167,12 +215,12 @@ void FrameCheckpoint::save(std::size_t index, const Frame& frame, const nlohmann
     if (!fs::exists(folder_ + "/run.json")) write_file_atomically(folder_ + "/run.json", run_);
     begun_ = true;
   }
-  const nlohmann::json entry = {{"index", index},
-                                {"timestep", frame.timestep},
-                                {"fingerprint", frame_fingerprint(frame)},
-                                {"result", result}};
-  const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(entry);
-  write_file_atomically(frame_file(folder_, index), std::string(bytes.begin(), bytes.end()));
+  const nlohmann::json record = {{"index", index},
+                                 {"timestep", frame.timestep},
+                                 {"fingerprint", frame_fingerprint(frame)},
+                                 {"run", run_digest_},
+                                 {"result", result}};
+  write_file_atomically(frame_file(folder_, index), frame_file_bytes(record));
 }
 
 void FrameCheckpoint::finish() const {

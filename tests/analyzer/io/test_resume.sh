@@ -94,16 +94,16 @@ else
 fi
 rm -f f70.dump f80.dump f90.dump f100.dump f110.dump f120.dump
 
-# A damaged checkpoint: an unreadable frame file is analysed again (a warning says so), a
-# readable record that is not its frame's (another fingerprint, a wrong result) is an error
-# naming the checkpoint; neither crashes.
+# A damaged checkpoint: an unreadable frame file, or one not of the shape save() writes
+# (right keys, wrong values, no digest), is never used: its frame is analysed again and a
+# warning says so; neither crashes.
 rm -rf g.* g.checkpoint
 cut_short
 "$jamvib" modes "f*.dump" -o g --no-dos --quiet 2>/dev/null && fail "modes read a frame cut short"
 mend
 printf 'not cbor' > g.checkpoint/frame.0.cbor
 "$jamvib" modes "f*.dump" -o g --no-dos --resume --quiet 2> err || fail "an unreadable frame file stopped the resume"
-grep -q "frame.0.cbor cannot be read" err || fail "no warning for the unreadable frame file: $(cat err)"
+grep -q "frame.0.cbor is not used (it cannot be read" err || fail "no warning for the unreadable frame file: $(cat err)"
 [ "$(resumed g.json)" = 3 ] || fail "$(resumed g.json) frames resumed beside the unreadable one, expected 3"
 same_table g.csv fresh.csv "the table resumed beside an unreadable frame file differs"
 cut_short
@@ -116,8 +116,50 @@ sys.stdout.flush()
 open("g.checkpoint/frame.1.cbor", "wb").write(bytes([0xa4, 0x65]) + b"index" + bytes([0x01, 0x68]) + b"timestep" +
     bytes([0x14, 0x6b]) + b"fingerprint" + bytes([0x07, 0x66]) + b"result" + bytes([0x05]))
 PY
-if "$jamvib" modes "f*.dump" -o g --no-dos --resume --quiet 2> err; then fail "resumed from a malformed record"; fi
-grep -q "checkpoint" err || fail "a malformed record: $(cat err)"
+"$jamvib" modes "f*.dump" -o g --no-dos --resume --quiet 2> err || fail "a malformed record stopped the resume"
+grep -q "frame.1.cbor is not used (not a frame file" err || fail "a malformed record: $(cat err)"
+[ "$(resumed g.json)" = 3 ] || fail "$(resumed g.json) frames resumed beside the malformed one, expected 3"
+same_table g.csv fresh.csv "the table resumed beside a malformed frame file differs"
+
+# Frame files bound to their run and their content, on 1 and 2 ranks: a frame file of a
+# run with other options (--contact-skin for structure, --kn for modes) copied in, one
+# with a byte of its record flipped, and one cut short are never used; each frame is
+# analysed again with a warning, and the table equals an uninterrupted run's.
+for ranks in 1 2; do
+  run=("$mpiexec" "${mpi_flags[@]}" -n "$ranks" "$jamvib")
+  for command in structure modes; do
+    if [ "$command" = structure ]; then
+      flags=() other=(--contact-skin 0.05) out=b.csv other_out=a.csv table=b.csv fresh_table=fresh_structure.csv
+    else
+      flags=(--no-dos) other=(--kn 3) out=b other_out=a table=b.csv fresh_table=fresh.csv
+    fi
+    rm -rf a.* b.* a.checkpoint b.checkpoint
+    cut_short
+    "${run[@]}" "$command" "f*.dump" -o "$other_out" "${flags[@]}" "${other[@]}" --quiet 2>/dev/null \
+      && fail "$command read a frame cut short"
+    "${run[@]}" "$command" "f*.dump" -o "$out" "${flags[@]}" --quiet 2>/dev/null && fail "$command read a frame cut short"
+    mend
+    cp "$other_out.checkpoint/frame.0.cbor" "$out.checkpoint/frame.0.cbor"
+    /usr/bin/python3 - "$out.checkpoint/frame.1.cbor" "$out.checkpoint/frame.2.cbor" <<'PY'
+import sys
+flipped = bytearray(open(sys.argv[1], "rb").read())
+flipped[len(flipped) // 2] ^= 0x01
+open(sys.argv[1], "wb").write(flipped)
+cut = open(sys.argv[2], "rb").read()
+open(sys.argv[2], "wb").write(cut[: len(cut) // 2])
+PY
+    "${run[@]}" "$command" "f*.dump" -o "$out" "${flags[@]}" --resume --quiet 2> err \
+      || fail "$command on $ranks ranks: damaged frame files stopped the resume: $(cat err)"
+    grep -q "frame.0.cbor is not used (it was made by a run with another description" err \
+      || fail "$command on $ranks ranks: a frame file of another run was not refused: $(cat err)"
+    grep -q "frame.1.cbor is not used (its content does not match its digest" err \
+      || fail "$command on $ranks ranks: a tampered frame file was not refused: $(cat err)"
+    grep -q "frame.2.cbor is not used (it cannot be read" err \
+      || fail "$command on $ranks ranks: a truncated frame file was not refused: $(cat err)"
+    [ "$(resumed b.json)" = 1 ] || fail "$command on $ranks ranks: $(resumed b.json) frames resumed, expected 1"
+    same_table "$table" "$fresh_table" "$command on $ranks ranks: the table resumed beside damaged frame files differs"
+  done
+done
 
 # Refusals, before any work: other options, frames changed since, --dump.
 cut_short

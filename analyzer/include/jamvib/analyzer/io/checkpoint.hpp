@@ -31,7 +31,9 @@ class FrameCheckpoint {
   // OUTPUT.checkpoint/. Without `resume` an earlier one is discarded and a new one begun.
   // With it, an earlier one whose `run` (subcommand, options, inputs, versions) differs is
   // refused (UsageError naming the first difference and the way out); none at all starts
-  // afresh. A frame file that cannot be read is analysed again (a warning says so).
+  // afresh. A frame file that cannot be read, whose content does not match its digest, or
+  // that carries another run's digest is never used: its frame is analysed again (a
+  // warning says so).
   FrameCheckpoint(MPI_Comm comm, const std::string& output, nlohmann::json run, bool resume);
 
   // Whether the frame with this index (in the order of selection) was finished before;
@@ -58,6 +60,7 @@ class FrameCheckpoint {
   };
   std::string folder_;
   std::string run_;             // the run's description, as run.json holds it
+  std::uint64_t run_digest_;    // its digest, which every frame file of this run carries
   mutable bool begun_ = false;  // this rank has the folder and run.json
   std::map<std::size_t, Record> records_;
 };
