@@ -45,6 +45,18 @@ std::string WallPlane::text() const {
   return axis_name + "=" + number;
 }
 
+void ContactModel::refuse_overflow(const Frame& frame, const std::string& quantity, double value, double limit,
+                                   double unit_value) const {
+  char message[512];
+  std::snprintf(message, sizeof message,
+                "%s, timestep %lld: the %s is %g, beyond %g, what double precision holds here: k_n = %g is too stiff "
+                "for this frame (forces, energies and stiffnesses scale with k_n; k_n up to about %.2g keeps it within); "
+                "give a smaller --kn (hertz/material: --youngs-modulus), i.e. other units",
+                frame.source.c_str(), static_cast<long long>(frame.timestep), quantity.c_str(), value, limit,
+                law.normal_stiffness(), limit / std::abs(unit_value));
+  throw NumericalError(message);
+}
+
 std::vector<std::string> ContactModel::columns() const {
   std::vector<std::string> names;
   for (const auto& fix : wall_fixes)
@@ -77,16 +89,28 @@ std::vector<core::FlatWall> flat_walls(const Frame& frame, const ContactModel& m
                                                 std::string(1, letter) +
                                                 "): it follows the atoms, it is not a wall; give the wall's position (" +
                                                 std::string(1, "xyz"[wall.axis]) + "=...)");
-    const double lower = frame.box.lo[wall.axis], upper = lower + frame.box.length[wall.axis];
+    const double length = frame.box.length[wall.axis], lower = frame.box.lo[wall.axis], upper = lower + length;
     const core::FlatWall plane{wall.axis, wall.at == WallPlane::At::Lower   ? lower
                                           : wall.at == WallPlane::At::Upper ? upper
                                                                             : wall.position};
+    // A plane farther than a box length outside the box touches no particle of it, and at
+    // such a distance the squared separations of the contact test can overflow.
+    if (!(plane.position >= lower - length && plane.position <= upper + length))
+      throw OptionError("wall", "a wall", "'" + wall.text() + "' lies more than a box length (" + number_text(length) +
+                                              ") outside the box [" + number_text(lower) + ", " + number_text(upper) +
+                                              "] along " + std::string(1, "xyz"[wall.axis]) + ": no particle touches it");
     for (const core::FlatWall& earlier : flat)
       if (earlier.axis == plane.axis && earlier.position == plane.position)
         throw OptionError("wall", "a wall", "'" + wall.text() + "' is a wall given twice (its contacts would count twice)");
     flat.push_back(plane);
   }
   return flat;
+}
+
+// Two planes are one when they lie on one axis within the rounding of the box's coordinates.
+bool same_plane(int axis, double a, double b, const Frame& frame) {
+  const double scale = std::max({frame.box.length[axis], std::abs(frame.box.lo[axis]), std::abs(a)});
+  return std::abs(a - b) <= 1e-12 * scale;
 }
 
 // The contact of atom i with the wall of fix `fix` (columns from `base`), if its flag says
@@ -100,6 +124,7 @@ std::vector<core::FlatWall> flat_walls(const Frame& frame, const ContactModel& m
 template <int Dim>
 void add_fix_contact(const Frame& frame, const ContactModel& model, std::size_t fix, int wall,
                      const core::Box<Dim>& box, const core::Vector<Dim>& x, int i, const std::string& where,
+                     double skin, const std::vector<core::FlatWall>& flat, std::vector<core::FlatWall>& touched,
                      core::ContactGraph<Dim>& walls) {
   const std::string& id = model.wall_fixes[fix];
   const std::size_t base = 4 * fix;
@@ -118,14 +143,35 @@ void add_fix_contact(const Frame& frame, const ContactModel& model, std::size_t 
   int along = 0;
   for (int d = 0; d < Dim; ++d) along += separation[d] != 0.0 ? 1 : 0;
   const double distance = separation.norm();
-  if (along == 0 || distance > 2.0 * radius)
+  // LAMMPS flags a contact closer than r to the centre (no skin); a point farther than
+  // r + the contact skin, beyond the coordinates' rounding, is not this atom's contact.
+  const double reach = radius + skin + 1e-12 * std::max(box.length.maxCoeff(), x.cwiseAbs().maxCoeff());
+  if (along == 0 || distance > reach)
     throw InputError(frame.source, 0, atom + "fix " + id + " flags a wall contact, but its wall point (f_" + id +
                                           "[5..7]) is " + number_text(distance) + " from the centre of an atom of radius " +
-                                          number_text(radius));
+                                          number_text(radius) + (skin > 0.0 ? " (contact skin " + number_text(skin) + ")" : "") +
+                                          ": expected at most the radius");
   if (along > 1)
     throw InputError(frame.source, 0, atom + "the wall of fix " + id + " is not a plane normal to an axis (its contact "
                                           "normal has " + std::to_string(along) + " components): jamvib takes walls "
                                           "as such planes (xplane, yplane, zplane)");
+  int axis = 0;
+  for (int d = 0; d < Dim; ++d)
+    if (separation[d] != 0.0) axis = d;
+  const core::FlatWall plane{axis, x[axis] + separation[axis]};
+  const auto twice = [&](const std::string& other) {
+    throw OptionError("wall-fix", "a wall",
+                      id + ": the wall it flags at " + std::string(1, "xyz"[axis]) + " = " + number_text(plane.position) +
+                          " (atom " + std::to_string(frame.ids[i]) + ", timestep " + std::to_string(frame.timestep) +
+                          ") is also " + other + ": its contacts would count twice");
+  };
+  for (std::size_t w = 0; w < flat.size(); ++w)
+    if (flat[w].axis == axis && same_plane(axis, flat[w].position, plane.position, frame))
+      twice("the wall '" + model.walls[w].text() + "'");
+  for (const core::FlatWall& earlier : touched)
+    if (earlier.axis == axis && same_plane(axis, earlier.position, plane.position, frame))
+      twice("the wall of an earlier wall fix");
+  touched.push_back(plane);
   walls.add(i, wall, separation, distance, radius - distance);
 }
 
@@ -144,10 +190,13 @@ ContactNetwork<Dim> contact_network(const Frame& frame, const ContactModel& mode
   network.walls.reset(n);
   try {
     core::find_contacts(x, frame.radii, box, skin, network.pairs);
+    std::vector<core::FlatWall> touched;  // the planes of atom i's fix contacts so far
     for (int i = 0; i < n; ++i) {
       core::add_flat_wall_contacts(network.walls, i, x[i], frame.radii[i], flat, skin);
+      touched.clear();
       for (std::size_t f = 0; f < model.wall_fixes.size(); ++f)
-        add_fix_contact(frame, model, f, static_cast<int>(flat.size() + f), box, x[i], i, where, network.walls);
+        add_fix_contact(frame, model, f, static_cast<int>(flat.size() + f), box, x[i], i, where, skin, flat, touched,
+                        network.walls);
     }
   } catch (const std::invalid_argument& error) {
     throw InputError(frame.source, 0, where + error.what());

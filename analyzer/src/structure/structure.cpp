@@ -1,6 +1,8 @@
 #include "jamvib/analyzer/structure/structure.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -101,7 +103,34 @@ StructureResult analyse_structure(const Frame& frame, const StructureOptions& op
   if (options.minimum_contacts < 0)
     throw OptionError("minimum_contacts", "the rattler threshold (fewest contacts of a rigid particle)",
                       "must be >= 0, got " + std::to_string(options.minimum_contacts));
-  return frame.dimension == 2 ? analyse<2>(frame, options, per_atom) : analyse<3>(frame, options, per_atom);
+  StructureResult result =
+      frame.dimension == 2 ? analyse<2>(frame, options, per_atom) : analyse<3>(frame, options, per_atom);
+  // The contact sums are linear in k_n: one that overflowed is refused with the k_n the frame
+  // holds, found from the same frame under the unit law. The sums are the virial (the
+  // pressure tensor times the volume) and the energy (per particle times N).
+  double volume = 1.0;
+  for (int d = 0; d < frame.dimension; ++d) volume *= frame.box.length[d];
+  const auto largest_contact_sum = [&](const StructureResult& r) {
+    double largest = 0.0;
+    for (double value : {r.pressure_tensor[0], r.pressure_tensor[1], r.pressure_tensor[2], r.pressure_tensor[3],
+                         r.pressure_tensor[4], r.pressure_tensor[5], frame.dimension * r.pressure})
+      largest = std::isnan(value) ? value : std::max(largest, std::abs(value) * volume);
+    const double energy = r.energy * static_cast<double>(r.particles);
+    return std::isnan(energy) ? energy : std::max(largest, std::abs(energy));
+  };
+  const double largest = largest_contact_sum(result);
+  if (!std::isfinite(largest)) {
+    StructureOptions unit = options;
+    unit.contacts.law = options.contacts.law.unit();
+    const double unit_largest = largest_contact_sum(frame.dimension == 2 ? analyse<2>(frame, unit, nullptr)
+                                                                         : analyse<3>(frame, unit, nullptr));
+    options.contacts.refuse_overflow(frame, "virial or elastic energy summed over the contacts", largest,
+                                     std::numeric_limits<double>::max(), unit_largest);
+  }
+  if (!std::isnan(result.kinetic_energy) && !std::isfinite(result.kinetic_energy))
+    throw NumericalError(frame.source + ", timestep " + std::to_string(frame.timestep) +
+                         ": the kinetic energy overflows double precision (the dump's masses and velocities)");
+  return result;
 }
 
 // The tensor components of a d-dimensional frame, in LAMMPS's order: xx yy xy in 2d.

@@ -421,6 +421,28 @@ TEST(WalledFrame, BadWallInputIsRefusedWithItsReason) {
   text = kOnTheFloor;
   const std::string tilted = bad_dump("tilted.dump", text.replace(text.find("1 2 0 0\n2"), 7, "1 2.1 0 0"));
   EXPECT_NE(error_reading_with(tilted, fix).find("not a plane normal to an axis"), std::string::npos);
+  // The floor of the fix given again as a plane (by its bound or its position), or by a
+  // second fix reading the same columns: one plane by two routes. A flagged point beyond
+  // the radius (0.6 from a centre of radius 0.5); a
+  // plane farther than a box length outside the box.
+  for (const char* again_as : {"ylo", "y=0"}) {
+    jamvib::ContactModel both = fix;
+    both.walls.push_back(jamvib::WallPlane::parse(again_as));
+    EXPECT_NE(error_reading_with(bad_dump("both.dump", kOnTheFloor), both).find("its contacts would count twice"),
+              std::string::npos)
+        << again_as;
+  }
+  jamvib::ContactModel two_fixes = fix;
+  two_fixes.wall_fixes.push_back("floor");
+  EXPECT_NE(error_reading_with(bad_dump("two.dump", kOnTheFloor), two_fixes).find("an earlier wall fix"),
+            std::string::npos);
+  text = kOnTheFloor;
+  const std::string beyond = bad_dump("beyond.dump", text.replace(text.find("1 1 2 0.45 0.5 1 2 0 0"), 22, "1 1 2 0.45 0.5 1 2 -0.15 0"));
+  EXPECT_NE(error_reading_with(beyond, fix).find("expected at most the radius"), std::string::npos);
+  for (const char* outside : {"y=1e308", "y=-10.5"})
+    EXPECT_NE(error_reading_with(bad_dump("outside.dump", kOnTheFloor), plane_at(outside)).find("more than a box length"),
+              std::string::npos)
+        << outside;
 }
 
 // A dump with unwrapped coordinates (xu: atom 1 one box length to the right) and the wall

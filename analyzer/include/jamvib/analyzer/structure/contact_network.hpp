@@ -37,6 +37,13 @@ struct ContactModel {
 
   // The dump columns the wall fixes need: ReadOptions::columns, in this order.
   std::vector<std::string> columns() const;
+
+  // The NumericalError of a frame whose `quantity` (the pressure, ‖D‖_∞, ...) is `value`,
+  // not finite or above `limit`, under this law. Every force, energy and stiffness scales
+  // with k_n, so with `unit_value` (the same quantity under law.unit()) it names the
+  // largest k_n that keeps the quantity within the limit.
+  [[noreturn]] void refuse_overflow(const Frame& frame, const std::string& quantity, double value, double limit,
+                                    double unit_value) const;
 };
 
 template <int Dim>

@@ -25,6 +25,10 @@ struct DynamicalMatrixOptions {
   int minimum_contacts = 0;     // rattler threshold; 0: d + 1
 };
 
+// The largest ‖D‖_∞ a frame's solvers take: the norms of residuals and vectors sum squares
+// of D's entries, which must stay below double precision's 1.8e308.
+inline constexpr double kLargestMatrixNorm = 1e150;
+
 class DynamicalMatrix {
  public:
   DynamicalMatrix(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& options);

@@ -47,6 +47,10 @@ class ContactLaw {
     return {Kind::Hertz, (4.0 / 3.0) * youngs_modulus / (2.0 * (1.0 - poisson_ratio * poisson_ratio))};
   }
 
+  // The same law with k_n = 1: every force, stiffness and energy of a contact is k_n times
+  // its value (the law is linear in k_n), so this law's response bounds the k_n a frame holds.
+  ContactLaw unit() const { return {kind_, 1.0}; }
+
   Kind kind() const { return kind_; }
   // k_n of the table above (for hertz/material the (4/3) E_eff it stands for).
   double normal_stiffness() const { return normal_stiffness_; }
