@@ -50,8 +50,8 @@ namespace {
 // Domain::h: the box lengths, then the tilts.
 enum Shape { XPRD = 0, YPRD, ZPRD, YZ, XZ, XY, NSHAPE };
 // Slots of the internal fixes; restart files hold them in this order, so it stays.
-// Per atom: the reference position and the atom's id (rows of atoms added later hold
-// anything else there).
+// Per atom: the reference position and the atom's id; a row without a reference holds
+// NaN and id 0 (no atom has it).
 enum AtomSlot { ATOM_X = 0, ATOM_ID = ATOM_X + 3, NATOMSLOTS };
 // The reference box: whether one was stored, h, the step of the next update (reference
 // update), boxlo, and the number of atoms then.
@@ -220,6 +220,11 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
                                   static_cast<int>(NATOMSLOTS)));
     if (!modify->get_fix_by_id(id_box))
       modify->add_fix(fmt::format("{} all STORE/GLOBAL {} 1", id_box, static_cast<int>(NBOXSLOTS)));
+    // FixStoreAtom leaves the row a created atom takes as it was: after delete_atoms it can
+    // hold the deleted atom's reference and id, and that id can be given out again
+    // (create_atoms after deleting the largest id, or after reset_atoms id). LAMMPS calls
+    // set_arrays() of computes with this flag for every atom it creates.
+    create_attribute = 1;
     bind_stores();
     const bool restored = store->restart_reset && box_store->vstore[BOX_SET] != 0.0;
     store->restart_reset = 0;
@@ -780,6 +785,16 @@ void ComputeNonaffineAtom::unpack_forward_comm(int n, int first, double *buf)
   int m = 0;
   for (int k = 0; k < n; k++)
     for (int d = 0; d < 3; d++) reference[first + k][d] = buf[m++];
+}
+
+// A created atom has no reference, whatever id it was given (see create_attribute in the
+// constructor); reference update gives it one at the next update.
+void ComputeNonaffineAtom::set_arrays(int i)
+{
+  auto *reference_store = dynamic_cast<FixStoreAtom *>(modify->get_fix_by_id(id_store));
+  if (!reference_store) return;    // unfixed: compute_peratom() reports it
+  for (int d = 0; d < 3; d++) reference_store->astore[i][ATOM_X + d] = std::nan("");
+  reference_store->astore[i][ATOM_ID] = 0.0;
 }
 
 double ComputeNonaffineAtom::memory_usage()

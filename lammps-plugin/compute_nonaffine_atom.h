@@ -27,6 +27,7 @@ class ComputeNonaffineAtom : public Compute {
   void compute_vector() override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
+  void set_arrays(int) override;
   double memory_usage() override;
 
  private:

@@ -3,11 +3,15 @@
 // under rerun, restarts; on 1 and 2 MPI ranks.
 #include <gtest/gtest.h>
 
+#include "atom.h"
+#include "domain.h"
+#include "lammps.h"
 #include "library.h"
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -249,6 +253,103 @@ TEST(ComputeNonaffine, StoredReferenceSurvivesRestart) {
   for (size_t i = 0; i < values.size(); i += columns_for(2)) chi += values[i];
   EXPECT_GT(chi, 0.0);  // the restored reference predates the displacement
   jamvib_test::remove_scratch(restart);
+}
+
+// FixStoreAtom leaves the row a created atom takes as it was: after delete_atoms it can
+// still hold the deleted atom's reference and id, and create_atoms hands the largest id out
+// again (after `reset_atoms id` too). A created atom has no reference whatever its id:
+// under `reference update` it is invalid until the next update (one warning) and then
+// gets χ; under `reference now` it is an error. Every other atom has not moved since the
+// reference: χ = 0 and valid.
+TEST(ComputeNonaffine, CreatedAtomReusingADeletedAtomsIdHasNoReference) {
+  const std::string log = jamvib_test::scratch_file("reused-id.log");
+  const int columns = columns_for(2), valid = columns - 2;
+  for (const bool renumber : {false, true}) {
+    const std::string label = renumber ? "delete_atoms, reset_atoms id, create_atoms" : "delete_atoms, create_atoms";
+    std::vector<double> before, after;
+    double invalid = -1.0;
+    int natoms = 0;
+    {
+      LammpsInstance lammps(log);
+      lammps.load_plugin();
+      lattice(lammps, 2, 0.0);  // no displace_atoms, no run: atoms keep their creation order
+      natoms = static_cast<int>(lammps_get_natoms(lammps.lmp()));
+      // The atom with the largest id was created last: it holds the last row on its rank,
+      // the row an atom created there takes. Without renumbering it is the one deleted, and
+      // the created atom gets its id back. With renumbering the first atom of that rank is
+      // deleted and the last atom moves into its row (a copy: the last row keeps its
+      // reference and id); reset_atoms id then leaves the largest id free again. The new
+      // atom goes near where the last row's reference is, so that a stale reference would
+      // give it a full neighbourhood and χ > 0 instead of lost neighbours.
+      auto* atom = lammps.lmp()->atom;
+      auto* domain = lammps.lmp()->domain;
+      double chosen[3] = {-1.0, 0.0, 0.0};  // victim id, the new atom's x and y
+      const int last = atom->map(natoms);
+      if (last >= 0 && last < atom->nlocal) {
+        EXPECT_EQ(last, atom->nlocal - 1) << "atom " << natoms << " holds the last row";
+        chosen[0] = static_cast<double>(atom->tag[renumber ? 0 : last]);
+        // 30% of the way to the centre of the subdomain: another place, on the same rank.
+        for (int d = 0; d < 2; ++d)
+          chosen[1 + d] = atom->x[last][d] + 0.3 * (0.5 * (domain->sublo[d] + domain->subhi[d]) - atom->x[last][d]);
+      }
+      int owner = chosen[0] > 0.0 ? jamvib_test::mpi_rank() : -1, root = -1;
+      MPI_Allreduce(&owner, &root, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+      MPI_Bcast(chosen, 3, MPI_DOUBLE, root, MPI_COMM_WORLD);
+      const int victim = static_cast<int>(chosen[0]);
+      char position[128];
+      std::snprintf(position, sizeof position, "%.17g %.17g 0", chosen[1], chosen[2]);
+      lammps.commands({"compute na all nonaffine/atom cutoff 2.5 reference update 100",
+                       "thermo_style custom step c_na[5]", "thermo 100", "group victim id " + std::to_string(victim),
+                       "delete_atoms group victim compress no"});
+      if (renumber) lammps.command("reset_atoms id");
+      lammps.commands({"create_atoms 1 single " + std::string(position) + " units box", "run 0"});
+      ASSERT_EQ(lammps_get_natoms(lammps.lmp()), natoms);
+      before = lammps.per_atom("c_na", columns);
+      invalid = lammps.compute_vector("na", 4);
+      lammps.commands({"run 100", "run 0"});  // the update at step 100 gives the new atom a reference
+      after = lammps.per_atom("c_na", columns);
+    }
+    jamvib_test::barrier();
+    const int created = natoms - 1;  // index of the created atom: it has the largest id again
+    EXPECT_EQ(before[created * columns + valid], 0.0) << label << ": no reference, so no χ";
+    EXPECT_EQ(before[created * columns], 0.0) << label;
+    // Nor is it anyone's neighbour: an atom with a reference has χ = 0.
+    for (int i = 0; i < created; ++i) {
+      if (before[i * columns + valid] != 1.0) continue;
+      EXPECT_LE(before[i * columns], 1e-20) << label << ", atom " << i + 1;
+    }
+    if (!renumber) {  // renumbered atoms have no reference either
+      EXPECT_EQ(invalid, 1.0) << label;
+      for (int i = 0; i < created; ++i) EXPECT_EQ(before[i * columns + valid], 1.0) << label << ", atom " << i + 1;
+    } else {
+      EXPECT_GE(invalid, 2.0) << label << ": the atom moved into the deleted one's row is renumbered";
+    }
+    for (int i = 0; i < natoms; ++i) {
+      EXPECT_EQ(after[i * columns + valid], 1.0) << label << " and a reference update, atom " << i + 1;
+      EXPECT_LE(after[i * columns], 1e-20) << label << " and a reference update, atom " << i + 1;
+    }
+    if (jamvib_test::mpi_rank() == 0) {
+      std::ifstream in(log);
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      EXPECT_NE(text.find("have no reference yet"), std::string::npos) << label;
+    }
+    jamvib_test::barrier();
+  }
+  {  // reference now: a replaced atom is an error, not a χ against the deleted atom
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    lattice(lammps, 2, 0.0);
+    const int natoms = static_cast<int>(lammps_get_natoms(lammps.lmp()));
+    const std::vector<double> x = lammps.gather("x", 3);
+    char position[128];  // next to the last atom created, in the top right corner: on its rank
+    std::snprintf(position, sizeof position, "%.17g %.17g 0", x[3 * (natoms - 1)] - 0.5, x[3 * (natoms - 1) + 1] - 0.5);
+    lammps.commands({"compute na all nonaffine/atom cutoff 2.5 reference now", "thermo_style custom step c_na[1]",
+                     "group victim id " + std::to_string(natoms), "delete_atoms group victim compress no",
+                     "create_atoms 1 single " + std::string(position) + " units box"});
+    const std::string message = error_of(lammps, "run 0");
+    EXPECT_NE(message.find("replaced"), std::string::npos) << message;
+  }
+  jamvib_test::remove_scratch(log);
 }
 
 TEST(ComputeNonaffine, BadInputIsALammpsErrorNamingWhat) {
