@@ -14,6 +14,7 @@
 #include "update.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 #include "jamvib/core/geometry/geometry.hpp"
@@ -51,8 +52,11 @@ jamvib_detail::ParentArguments::ParentArguments(LAMMPS *lmp, int narg, char **ar
                     "Fix deform/cosine: the first argument after the style must be N, the box update interval in "
                     "steps (fix ID group deform/cosine N phi PHI_MAX period T ...), got '{}'",
                     narg < 4 ? "" : arg[3]);
-  if (utils::inumeric(FLERR, arg[3], false, lmp) < 1)
-    lmp->error->all(FLERR, "Fix deform/cosine: N (the box update interval) must be at least 1 step, got {}", arg[3]);
+  // strtoll, not utils::inumeric: its out-of-range error would not name N.
+  const long long interval = std::strtoll(arg[3], nullptr, 10);
+  if (interval < 1 || interval > MAXSMALLINT)
+    lmp->error->all(FLERR, "Fix deform/cosine: N (the box update interval) must be in [1, {}] steps, got {}",
+                    MAXSMALLINT, arg[3]);
   if (narg < 6) utils::missing_cmd_args(FLERR, "fix deform/cosine", lmp->error);
   const int dimension = lmp->domain->dimension;
   for (int i = 0; i < 4 && i < narg; i++) words.emplace_back(arg[i]);
@@ -89,6 +93,15 @@ FixDeformCosine::FixDeformCosine(LAMMPS *lmp, int narg, char **arg) :
   extscalar = 0;
   extvector = 0;
 
+  // Every number must be finite and in its range; the messages name the keyword and the
+  // range. utils::numeric would refuse 'inf', 'nan' and 1e400 too, but without saying
+  // which keyword.
+  const auto number_in = [&](const std::string &word, const char *value, const char *range, auto &&allowed) {
+    const double number = utils::is_double(value) ? std::strtod(value, nullptr) : std::nan("");
+    if (!std::isfinite(number) || !allowed(number))
+      error->all(FLERR, "Fix deform/cosine: {} must be a finite number in {}, got '{}'", word, range, value);
+    return number;
+  };
   bool have_target = false, have_period = false, have_start = false;
   int iarg = 4;
   while (iarg < narg) {
@@ -98,28 +111,28 @@ FixDeformCosine::FixDeformCosine(LAMMPS *lmp, int narg, char **arg) :
     if (word == "phi" || word == "scale") {
       if (have_target) error->all(FLERR, "Fix deform/cosine: give exactly one of 'phi' or 'scale'");
       have_target = true;
-      const double number = utils::numeric(FLERR, value, false, lmp);
-      if (!(number > 0.0) || !std::isfinite(number))
-        error->all(FLERR, "Fix deform/cosine: {} must be a positive number, got {}", word, value);
       if (word == "phi") {
+        // phi = Σ a_i / V is below 1 for any packing of particles that do not overlap,
+        // whatever their sizes (polydisperse packings get arbitrarily close to 1); the
+        // densest equal discs or spheres are no bound for mixtures. Soft particles get to
+        // phi >= 1 only by overlapping, where Σ a_i counts shared area twice.
+        phi_target = number_in(word, value,
+                               "(0, 1) (a packing fraction; 1 bounds packings of non-overlapping particles "
+                               "of any size distribution)",
+                               [](double x) { return x > 0.0 && x < 1.0; });
         mode = Mode::PackingFraction;
-        phi_target = number;
       } else {
+        scale_target = number_in(word, value, "(0, inf) (L_f/L_0)", [](double x) { return x > 0.0; });
         mode = Mode::Scale;
-        scale_target = number;
       }
     } else if (word == "period") {
-      period = utils::numeric(FLERR, value, false, lmp);
-      if (!(period > 0.0) || !std::isfinite(period))
-        error->all(FLERR, "Fix deform/cosine: period must be > 0 (time units), got {}", value);
+      period = number_in(word, value, "(0, inf) (time units)", [](double x) { return x > 0.0; });
       have_period = true;
     } else if (word == "start") {
-      start_time = utils::numeric(FLERR, value, false, lmp);
+      start_time = number_in(word, value, "(-inf, inf) (absolute simulation time)", [](double) { return true; });
       have_start = true;
     } else if (word == "cycles") {
-      cycles = utils::numeric(FLERR, value, false, lmp);
-      if (!(cycles > 0.0) || !std::isfinite(cycles))
-        error->all(FLERR, "Fix deform/cosine: cycles must be > 0 (0.5 = compression only), got {}", value);
+      cycles = number_in(word, value, "(0, inf) (0.5 = compression only)", [](double x) { return x > 0.0; });
     } else if (word == "remap") {
       // already handed to FixDeform, which validated it
     } else {
@@ -133,6 +146,11 @@ FixDeformCosine::FixDeformCosine(LAMMPS *lmp, int narg, char **arg) :
 
   definition_time = current_time();
   if (!have_start) start_time = definition_time;
+  if (!std::isfinite(start_time + cycles * period))
+    error->all(FLERR,
+               "Fix deform/cosine: the profile ends at start + cycles * period = {} + {} * {}, beyond the range of a "
+               "double; use fewer cycles or a shorter period",
+               start_time, cycles, period);
 
   for (int i = 0; i < 3; i++) {
     length_initial[i] = domain->boxhi[i] - domain->boxlo[i];
@@ -148,16 +166,56 @@ FixDeformCosine::FixDeformCosine(LAMMPS *lmp, int narg, char **arg) :
   } else if (atom->radius_flag) {
     phi_initial = measure_phi();
   }
+  check_target();
+  // Documented, not an error: a phi below phi0 expands the box first.
+  if (mode == Mode::PackingFraction && phi_target < phi_initial && comm->me == 0)
+    utils::logmesg(lmp,
+                   "Fix deform/cosine: phi {} is below the packing fraction {:.6g} now: the first half of the period "
+                   "is an expansion (L_f/L_0 = {:.6g})\n",
+                   phi_target, phi_initial, final_scale());
 }
 
 /* ---------------------------------------------------------------------- */
 
-jamvib::core::CosineProfile FixDeformCosine::profile() const
+// L_f/L_0: given (scale), or (phi0/phi_max)^(1/d) (phi).
+double FixDeformCosine::final_scale() const
 {
-  const double final_scale = mode == Mode::PackingFraction
+  return mode == Mode::PackingFraction
       ? jamvib::core::CosineProfile::scale_for_packing_fraction(ndeformed, phi_initial, phi_target)
       : scale_target;
-  return {final_scale, period, start_time, cycles};
+}
+
+jamvib::core::CosineProfile FixDeformCosine::profile() const
+{
+  return {final_scale(), period, start_time, cycles};
+}
+
+// What the keywords allow one by one can still be impossible together with the box and
+// phi0 (measured now, or restored from a restart file): a box length or edge rate beyond
+// the range of a double. 'scale' is not bounded by phi: it is the geometric mode, also
+// where the radii do not make a packing (a touching crystal squeezed past phi = 1 as an
+// affine map).
+void FixDeformCosine::check_target() const
+{
+  const char *keyword = mode == Mode::PackingFraction ? "phi" : "scale";
+  const double target = mode == Mode::PackingFraction ? phi_target : scale_target;
+  const double scale = final_scale();
+  // In the order CosineProfile::scale_rate() multiplies, so that this overflows when it does.
+  const double max_scale_rate = std::fabs(1.0 - scale) * jamvib::core::pi / period;
+  for (int i = 0; i < ndeformed; i++) {
+    const double length = length_initial[i] * scale;
+    if (!std::isfinite(length) || !(length > 0.0))
+      error->all(FLERR,
+                 "Fix deform/cosine: {} {} takes the {} box length from {} to {} (L_f/L_0 = {}), which a double "
+                 "cannot hold",
+                 keyword, target, "xyz"[i], length_initial[i], length, scale);
+    const double edge_rate = length_initial[i] * max_scale_rate;
+    if (!std::isfinite(edge_rate))
+      error->all(FLERR,
+                 "Fix deform/cosine: period {} with {} {} moves the box edges at up to {} length/time, beyond the "
+                 "range of a double; use a longer period",
+                 period, keyword, target, edge_rate);
+  }
 }
 
 // Absolute simulation time now, continuous across runs and restarts (as thermo's 'time').
@@ -188,6 +246,7 @@ void FixDeformCosine::init()
                "Fix deform/cosine: start {} lies before the time {} the fix was defined at; a profile is "
                "continued across runs by keeping the fix defined, or across restarts by write_restart/read_restart",
                start_time, definition_time);
+  if (restored) check_target();    // against the restored L0 and phi0
   FixDeform::init();    // one-deform-fix check, kspace flag, rigid bodies, h_rate pointers
   set_targets(current_time());
   check_step_size();
@@ -212,8 +271,7 @@ void FixDeformCosine::set_targets(double time)
 // than half the neighbour skin, or strains the box by more than 1e-3.
 void FixDeformCosine::check_step_size()
 {
-  const jamvib::core::CosineProfile shape = profile();
-  const double max_scale_rate = std::fabs(1.0 - shape.final_scale()) * jamvib::core::pi / period;
+  const double max_scale_rate = std::fabs(1.0 - final_scale()) * jamvib::core::pi / period;
   const double strain_step = max_scale_rate * update->dt * nevery;
   double max_length = 0.0;
   for (int i = 0; i < ndeformed; i++) max_length = std::max(max_length, length_initial[i]);

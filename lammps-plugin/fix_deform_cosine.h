@@ -54,7 +54,9 @@ class FixDeformCosine : private jamvib_detail::ParentArguments, public FixDeform
   int ndeformed;            // periodic dimensions driven: d (x, y in 2d; x, y, z in 3d)
   bool restored;            // the origin came from a restart file
 
+  double final_scale() const;
   jamvib::core::CosineProfile profile() const;
+  void check_target() const;
   double current_time() const;
   double measure_phi() const;
   void set_targets(double time);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -395,6 +396,128 @@ TEST(FixDeformCosine, BadInputIsALammpsErrorNamingTheArgument) {
     EXPECT_NE(error_of(lammps, "fix s all deform/cosine 1 scale 0.9 period 5").find("triclinic"),
               std::string::npos);
   }
+}
+
+// Impossible or non-finite numbers are refused when the fix is defined, each with a LAMMPS
+// error naming the keyword (and, for a number as typed, the value): a packing fraction
+// outside (0, 1) — 1 bounds every packing of non-overlapping particles whatever their
+// sizes —, a scale, period or cycles outside (0, inf), anything non-finite ('inf', 'nan',
+// 1e400 beyond a double), and combinations whose box length, edge rate or end time a
+// double cannot hold. Before, 'phi 1e308' ended in "Neighbor list overflow" and 'phi 1.5'
+// ran on into massive overlap.
+TEST(FixDeformCosine, ImpossibleOrNonFiniteNumbersAreErrorsNamingTheKeyword) {
+  struct Case {
+    std::string arguments, keyword, value;  // value: as it must be quoted ("" to skip)
+  };
+  const std::vector<Case> cases = {
+      {"1 phi 1e308 period 5", "phi", "1e308"},
+      {"1 phi 1.5 period 5", "phi", "1.5"},
+      {"1 phi 1 period 5", "phi", "1"},
+      {"1 phi 0 period 5", "phi", "0"},
+      {"1 phi inf period 5", "phi", "inf"},
+      {"1 phi nan period 5", "phi", "nan"},
+      {"1 phi 1e400 period 5", "phi", "1e400"},
+      {"1 scale 0 period 5", "scale", "0"},
+      {"1 scale -0.9 period 5", "scale", "-0.9"},
+      {"1 scale inf period 5", "scale", "inf"},
+      {"1 scale 1e400 period 5", "scale", "1e400"},
+      {"1 scale 1e308 period 5", "scale", ""},  // L_f = L_0 × 1e308 overflows
+      {"1 phi 0.9 period 0", "period", "0"},
+      {"1 phi 0.9 period -5", "period", "-5"},
+      {"1 phi 0.9 period inf", "period", "inf"},
+      {"1 phi 0.9 period 1e400", "period", "1e400"},
+      {"1 scale 1e10 period 1e-300", "period", ""},  // edge rate L_0 × 1e10 π / 1e-300 overflows
+      {"1 phi 0.9 period 5 cycles 0", "cycles", "0"},
+      {"1 phi 0.9 period 5 cycles -1", "cycles", "-1"},
+      {"1 phi 0.9 period 5 cycles nan", "cycles", "nan"},
+      {"1 phi 0.9 period 5 cycles 1e400", "cycles", "1e400"},
+      {"1 phi 0.9 period 1e300 cycles 1e300", "cycles", ""},  // the end time overflows
+      {"1 phi 0.9 period 5 start inf", "start", "inf"},
+      {"1 phi 0.9 period 5 start -1e400", "start", "-1e400"},
+      {"1 phi 0.9 period 5 start nan", "start", "nan"},
+      {"99999999999 phi 0.9 period 5", "N (the box update interval)", ""},
+      {"0 phi 0.9 period 5", "N (the box update interval)", ""},
+  };
+  LammpsInstance lammps;
+  lammps.load_plugin();
+  granular_packing(lammps, 2, true, 0.7, 50);
+  for (const Case& c : cases) {
+    const std::string message = error_of(lammps, "fix s all deform/cosine " + c.arguments);
+    EXPECT_NE(message.find("Fix deform/cosine"), std::string::npos) << c.arguments << ": " << message;
+    EXPECT_NE(message.find(c.keyword), std::string::npos) << c.arguments << ": " << message;
+    if (!c.value.empty()) {
+      EXPECT_NE(message.find("'" + c.value + "'"), std::string::npos) << message;
+    }
+  }
+  // The messages give the range allowed.
+  EXPECT_NE(error_of(lammps, "fix s all deform/cosine 1 phi 1.5 period 5").find("(0, 1)"), std::string::npos);
+  EXPECT_NE(error_of(lammps, "fix s all deform/cosine 1 period inf phi 0.9").find("(0, inf)"), std::string::npos);
+  // Just inside the bounds is accepted: the fix is defined.
+  for (const std::string arguments : {"1 phi 0.999 period 50", "1 scale 0.85 period 50", "1 scale 1e3 period 50"}) {
+    EXPECT_EQ(error_of(lammps, "fix s all deform/cosine " + arguments), "") << arguments;
+    lammps.command("unfix s");
+  }
+}
+
+// A phi below phi0 is documented, not refused: the first half period is an expansion to
+// phi at t0 + T/2, so the box grows by (phi0/phi)^(1/d), and back. The log says so.
+TEST(FixDeformCosine, PhiBelowPhi0ExpandsFirst) {
+  const std::string log = jamvib_test::scratch_file("expand.log");
+  double L0 = 0.0, phi0 = 0.0, half = 0.0, phi_half = 0.0, end = 0.0;
+  {
+    LammpsInstance lammps(log);
+    lammps.load_plugin();
+    granular_packing(lammps, 2, true, 0.5, 200);
+    L0 = lammps.box_length(0);
+    phi0 = solid_measure(lammps, 2) / box_measure(lammps, 2);  // 0.5 up to the box length's digits
+    lammps.commands({"fix grow all deform/cosine 1 phi 0.25 period 20", "run 500"});  // t = T/2
+    half = lammps.box_length(0);
+    phi_half = lammps.fix_scalar("grow");
+    lammps.command("run 500");
+    end = lammps.box_length(0);
+  }
+  EXPECT_NEAR(half, L0 * std::sqrt(phi0 / 0.25), 1e-12 * L0);
+  EXPECT_NEAR(phi_half, 0.25, 1e-12);
+  EXPECT_NEAR(end, L0, 1e-12 * L0);
+  jamvib_test::barrier();
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("the first half of the period is an expansion"), std::string::npos);
+  jamvib_test::remove_scratch(log);
+}
+
+// After read_restart, L0 is the stored one: a scale the box at hand can take may overflow
+// the stored, larger L0 (the restart was written at the end of a compression to half the
+// length), an error at the first run.
+TEST(FixDeformCosine, RestoredOriginIsCheckedAgainstTheTarget) {
+  const std::string restart = jamvib_test::scratch_file("squeezed.restart");
+  double L0 = 0.0, now = 0.0;
+  {
+    LammpsInstance lammps;
+    lammps.load_plugin();
+    granular_packing(lammps, 2, true, 0.2, 100);
+    L0 = lammps.box_length(0);
+    lammps.commands({"fix s all deform/cosine 1 scale 0.5 period 40 cycles 0.5", "run 1000",
+                     "write_restart " + restart});
+    now = lammps.box_length(0);
+  }
+  ASSERT_NEAR(now, 0.5 * L0, 1e-12 * L0);
+  // A scale that takes the box at hand to 90% of the largest double, and L0 beyond it.
+  char scale[64];
+  std::snprintf(scale, sizeof scale, "%.6g", 0.9 * std::numeric_limits<double>::max() / now);
+  ASSERT_FALSE(std::isfinite(L0 * std::strtod(scale, nullptr)));
+  jamvib_test::barrier();
+  {
+    LammpsInstance second;
+    second.load_plugin();
+    second.commands({"read_restart " + restart, "comm_modify vel yes", "neighbor 0.3 bin",
+                     "pair_style gran/hooke 1.0 NULL 0.5 NULL 0.0 0", "pair_coeff * *", "timestep 0.02"});
+    EXPECT_EQ(error_of(second, std::string("fix s all deform/cosine 1 scale ") + scale + " period 1e300"), "");
+    const std::string message = error_of(second, "run 0");
+    EXPECT_NE(message.find("scale"), std::string::npos) << message;
+    EXPECT_NE(message.find("cannot hold"), std::string::npos) << message;
+  }
+  jamvib_test::remove_scratch(restart);
 }
 
 // A strain step per box update too large for the neighbour skin gets a warning.
