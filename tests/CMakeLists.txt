@@ -184,6 +184,11 @@ if(JAMVIB_BUILD_PLUGIN AND JAMVIB_BUILD_ANALYZER AND LAMMPS_BINARY)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_pour_analysis.sh ${LAMMPS_BINARY} $<TARGET_FILE:jamvib>
                    ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
   set_tests_properties(e2e.pour_analysis PROPERTIES LABELS "e2e;mpi" PROCESSORS 2)
+  # LAMMPS's examples/granular/in.pour.drum (frictional, 3d) analysed frictionless: alpha is
+  # not reported on its unstable matrix, and the all-rattler case names the rattler rule.
+  add_test(NAME e2e.drum_unstable
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_drum_unstable.sh ${LAMMPS_BINARY} $<TARGET_FILE:jamvib>)
+  set_tests_properties(e2e.drum_unstable PROPERTIES LABELS e2e)
 endif()
 
 add_test(NAME toolchain.build_lammps_errors

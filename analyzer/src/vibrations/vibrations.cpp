@@ -6,6 +6,7 @@
 
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/vibrations/kpm.hpp"
+#include "jamvib/core/contacts/rattlers.hpp"
 #include "modes_work.hpp"
 
 namespace jamvib {
@@ -91,6 +92,25 @@ std::vector<double> dos_edges(const ModesOptions& options, const AlphaGrid& grid
 }
 
 // What the counts and residuals say about the packing and the solve.
+// α describes vibrations about a state the packing can stay in. A matrix with at least as
+// many unstable directions (negative modes beyond the zero tolerance) as real modes in α's
+// window is not near such a state: the window's spectrum is mostly missing. Its α, and
+// those of the shifted windows, are not reported. (The protocol's dynamic frames, out of
+// force balance by KE/PE ~ 1e-4, have at most 0.3 negative modes per mode in the window; a
+// frictional pile analysed frictionless, more than 1.)
+void invalidate_alpha_of_unstable_frame(ModesResult& result) {
+  const std::int64_t in_window = result.alpha.modes;
+  if (!result.alpha.valid || result.negative_modes <= 0 || result.negative_modes < in_window) return;
+  const std::string note = "not valid: " + std::to_string(result.negative_modes) + " negative modes, at least the " +
+                           std::to_string(in_window) +
+                           " modes in alpha's window: the frame is not near a stable state of the frictionless "
+                           "model (not at force balance, or a frictional packing held by tangential forces)";
+  for (AlphaFit* fit : {&result.alpha, &result.alpha_shifted_down, &result.alpha_shifted_up}) {
+    fit->valid = false;
+    fit->note = note;
+  }
+}
+
 void add_spectrum_warnings(const ModesOptions& options, ModesMethod method, std::size_t translations,
                            ModesResult& result) {
   if (options.matrix.remove_rattlers && result.zero_modes >= 0 && result.zero_modes != static_cast<std::int64_t>(translations))
@@ -228,7 +248,10 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
   if (!options.matrix_market.empty()) write_matrix_market(matrix, options.matrix_market);
   if (result.dofs == 0) {
     result.method = "none";
-    result.message = "no vibrational modes: every particle is a rattler (no rigid contact network)";
+    result.message = "no vibrational modes: every particle is a rattler under the rattler rule (fewer than " +
+                     std::to_string(core::minimum_contacts_or_default(options.matrix.minimum_contacts, frame.dimension)) +
+                     " contacts, --zmin; the default d + 1 is the frictionless one): a pile held by friction or by "
+                     "walls the analysis does not know has fewer contacts per particle; give the walls, or a smaller --zmin";
     return result;
   }
   PetscReal norm = 0.0;
@@ -269,6 +292,7 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
   modes::ModesWork work{frame,  options, dynamical, result, matrix, norm, threshold, grid, window,
                         octave, add_lowest, modes::ModeCounts(threshold), {}, Stopwatch()};
   entry_of(method).run(work);
+  invalidate_alpha_of_unstable_frame(result);
   add_spectrum_warnings(options, method, dynamical.translations().size(), result);
   return result;
 }
