@@ -120,13 +120,15 @@ std::vector<FrameRecord> gather_records(MPI_Comm comm, const std::vector<FrameRe
 }
 
 // A frame's own files: DOS, eigenvalues and (when asked) eigenvectors.
+// A frame's own tables, staged in the checkpoint until the run is complete.
 void write_frame_files(const ModesCommand& command, const ModesOptions& o, const Frame& frame,
-                       const ModesResult& result) {
+                       const ModesResult& result, const FrameCheckpoint& checkpoint) {
   const std::string stem = command.output + "." + std::to_string(frame.timestep);
-  if (!result.dos.edges.empty()) write_file_atomically(stem + ".dos.csv", dos_csv(result));
-  if (!result.solution.eigenvalues.empty()) write_file_atomically(stem + ".eigenvalues.csv", eigenvalues_csv(result));
+  if (!result.dos.edges.empty()) write_file_atomically(checkpoint.staged(stem + ".dos.csv"), dos_csv(result));
+  if (!result.solution.eigenvalues.empty())
+    write_file_atomically(checkpoint.staged(stem + ".eigenvalues.csv"), eigenvalues_csv(result));
   if (o.settings.vectors && !result.solution.vectors.empty())
-    write_file_atomically(stem + ".modes.csv",
+    write_file_atomically(checkpoint.staged(stem + ".modes.csv"),
                           mode_vectors_csv(result, frame, modes_near(result, o.target_omega, o.count)));
 }
 
@@ -263,7 +265,7 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
       frame_options.matrix_market = command.export_matrix + "." + std::to_string(frame.timestep) + ".mtx";
     const ModesResult result = analyse_modes(solve_comm, frame, frame_options);
     if (!writer) return;
-    write_frame_files(command, o, frame, result);
+    write_frame_files(command, o, frame, result, checkpoint);
     // The modes of PREFIX.<step>.modes.csv; a frame without vectors still gets its frame.
     if (dump) dump->write(index, frame, mode_vector_columns(result, frame, modes_near(result, o.target_omega, o.count)));
     mine.push_back({index, modes_table_row(result), modes_json(result)});
@@ -276,6 +278,7 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
   if (dump) dump->finish(frames);
   const std::vector<FrameRecord> records = gather_records(session.comm(), mine);
   if (session.rank() != 0) return 0;
+  checkpoint.publish();
   std::string table = modes_table_header();
   nlohmann::json frames_json = nlohmann::json::array();
   for (const FrameRecord& record : records) {

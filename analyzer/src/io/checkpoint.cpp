@@ -86,6 +86,33 @@ nlohmann::json record_of(const std::string& bytes, std::uint64_t run_digest, std
   return record;
 }
 
+// Whether `folder` holds only what a checkpoint is made of (run.json, frame.N.cbor, the
+// staged per-frame files OUTPUT.*.csv, and the temporary files of their atomic writes,
+// NAME.tmp.PID): jamvib removes no other.
+bool made_by_jamvib(const std::string& folder, const std::string& output, std::string& stranger) {
+  const std::string staged_prefix = fs::path(output).filename().string() + ".";
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(folder, error);
+  if (!fs::is_directory(status)) {
+    stranger = fs::is_symlink(status) ? "a symbolic link" : "not a folder";
+    return false;
+  }
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder, error)) {
+    const std::string name = entry.path().filename().string();
+    const std::string stem = name.substr(0, name.find(".tmp."));
+    const bool frame = stem.rfind("frame.", 0) == 0 && stem.size() > 11 &&
+                       stem.compare(stem.size() - 5, 5, ".cbor") == 0 &&
+                       stem.find_first_not_of("0123456789", 6) == stem.size() - 5;
+    const bool staged = stem.rfind(staged_prefix, 0) == 0 && stem.size() > staged_prefix.size() + 4 &&
+                        stem.compare(stem.size() - 4, 4, ".csv") == 0;
+    if (!entry.is_regular_file(error) || (stem != "run.json" && !frame && !staged)) {
+      stranger = "it holds " + name + ", which no checkpoint holds";
+      return false;
+    }
+  }
+  return !error;
+}
+
 // The first place two runs' descriptions differ, as "key: earlier vs now".
 std::string first_difference(const nlohmann::json& earlier, const nlohmann::json& now) {
   const nlohmann::json patch = nlohmann::json::diff(earlier, now);
@@ -127,7 +154,7 @@ std::uint64_t frame_fingerprint(const Frame& frame) {
 }
 
 FrameCheckpoint::FrameCheckpoint(MPI_Comm comm, const std::string& output, nlohmann::json run, bool resume)
-    : folder_(output + ".checkpoint"), run_(run.dump(2) + "\n"), run_digest_(digest_of(run_)) {
+    : output_(output), folder_(output + ".checkpoint"), run_(run.dump(2) + "\n"), run_digest_(digest_of(run_)) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   // Rank 0 reads or begins the checkpoint; every rank learns the outcome and the records.
@@ -137,6 +164,10 @@ FrameCheckpoint::FrameCheckpoint(MPI_Comm comm, const std::string& output, nlohm
       const std::string run_file = folder_ + "/run.json";
       nlohmann::json records = nlohmann::json::array();
       std::error_code exists_error;
+      std::string stranger;
+      if (fs::exists(fs::symlink_status(folder_, exists_error)) && !made_by_jamvib(folder_, output_, stranger))
+        throw UsageError(folder_ + " is in the way of this run's checkpoint but is not one jamvib made (" + stranger +
+                         "): move it away or choose another output; jamvib removes nothing it did not write");
       const bool earlier = resume && fs::exists(run_file, exists_error);
       if (earlier) {
         nlohmann::json before;
@@ -205,22 +236,48 @@ const nlohmann::json& FrameCheckpoint::resume(std::size_t index, const Frame& fr
   return record.result;
 }
 
+// The folder and the run's description before this rank's first file in it (several ranks
+// may each write the same description: the rename makes that harmless).
+void FrameCheckpoint::begin() const {
+  if (begun_) return;
+  std::error_code error;
+  if (!fs::create_directories(folder_, error) && !fs::is_directory(folder_))
+    throw OutputError(folder_, "cannot create the checkpoint folder: " + error.message());
+  if (!fs::exists(folder_ + "/run.json")) write_file_atomically(folder_ + "/run.json", run_);
+  begun_ = true;
+}
+
 void FrameCheckpoint::save(std::size_t index, const Frame& frame, const nlohmann::json& result) const {
-  // The folder and the run's description before this rank's first frame (several ranks
-  // may each write the same description: the rename makes that harmless).
-  if (!begun_) {
-    std::error_code error;
-    if (!fs::create_directories(folder_, error) && !fs::is_directory(folder_))
-      throw OutputError(folder_, "cannot create the checkpoint folder: " + error.message());
-    if (!fs::exists(folder_ + "/run.json")) write_file_atomically(folder_ + "/run.json", run_);
-    begun_ = true;
-  }
+  begin();
   const nlohmann::json record = {{"index", index},
                                  {"timestep", frame.timestep},
                                  {"fingerprint", frame_fingerprint(frame)},
                                  {"run", run_digest_},
                                  {"result", result}};
   write_file_atomically(frame_file(folder_, index), frame_file_bytes(record));
+}
+
+std::string FrameCheckpoint::staged(const std::string& path) const {
+  begin();
+  return folder_ + "/" + fs::path(path).filename().string();
+}
+
+void FrameCheckpoint::publish() const {
+  std::error_code error;
+  if (!fs::is_directory(folder_, error)) return;
+  const fs::path beside = fs::path(output_).parent_path();
+  const std::string prefix = fs::path(output_).filename().string() + ".";
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder_)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0 || name.find(".tmp.") != std::string::npos) continue;
+    const fs::path place = beside / name;
+    const fs::file_status status = fs::symlink_status(place, error);
+    if (fs::exists(status) && !fs::is_regular_file(status))
+      throw OutputError(place.string(), "exists and is not a regular file; it is not replaced (the frame's file stays "
+                                        "in " + folder_ + " for --resume)");
+    fs::rename(entry.path(), place, error);
+    if (error) throw OutputError(place.string(), "cannot move the finished file into place: " + error.message());
+  }
 }
 
 void FrameCheckpoint::finish() const {

@@ -180,6 +180,7 @@ PerAtomDumpWriter::PerAtomDumpWriter(MPI_Comm comm, std::string path, std::vecto
 PerAtomDumpWriter::~PerAtomDumpWriter() {
   output_.reset();
   for (const std::string& part : my_parts_) std::remove(part.c_str());
+  for (const auto& staged : my_frames_) std::remove(staged.first.c_str());
 }
 
 std::string PerAtomDumpWriter::file_of(std::int64_t timestep) const {
@@ -213,7 +214,10 @@ void PerAtomDumpWriter::write(std::size_t index, const Frame& frame, const std::
     std::vector<std::string> outputs = other_outputs_;
     outputs.push_back(file);
     check_output_paths(outputs, inputs_);
-    write_file_atomically(file, gzip_ ? gzip_text(text) : text);
+    // Beside its place until finish(): a run that fails later leaves no frame's file.
+    const std::string staged = file + ".tmp." + token_;
+    write_file_atomically(staged, gzip_ ? gzip_text(text) : text);
+    my_frames_.emplace_back(staged, file);
     return;
   }
   if (rank_ == 0 && index == next_) {
@@ -232,7 +236,13 @@ void PerAtomDumpWriter::write(std::size_t index, const Frame& frame, const std::
 }
 
 void PerAtomDumpWriter::finish(std::size_t frames) {
-  if (per_frame_) return;
+  if (per_frame_) {
+    for (const auto& [staged, file] : my_frames_)
+      if (std::rename(staged.c_str(), file.c_str()) != 0)
+        throw OutputError(file, "cannot rename the finished output into place");
+    my_frames_.clear();
+    return;
+  }
   // Every part is closed before rank 0 opens it.
   MPI_Barrier(comm_);
   RankFailure failure;

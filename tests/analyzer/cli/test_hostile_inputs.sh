@@ -137,6 +137,30 @@ rows = list(csv.DictReader(open("short.csv")))
 assert rows and all(r["complete"] == "0" for r in rows), [r["complete"] for r in rows]
 PY
 
+# Arithmetic that overflows: a k_n whose forces or matrix double precision cannot hold is
+# refused naming the k_n the frame holds (once: pressure inf, exit 0; a hang in the solver).
+expect_error "structure --kn 1e308" "too stiff for this frame.*k_n up to about" -- \
+  "$jamvib" structure good.dump -o over.csv --law hertz --kn 1e308 --quiet
+for method in auto inertia lowest dense; do
+  expect_error "modes --kn 1e308 --method $method" "dynamical matrix's norm.*too stiff" -- \
+    "$jamvib" modes good.dump -o over_$method --law hertz --kn 1e308 --method $method --quiet
+done
+expect_error "a wall at 1e308" "more than a box length" -- "$jamvib" structure walled.dump -o far.csv --wall y=1e308 --quiet
+# Outputs that destroy or stay behind: what stands where a checkpoint goes is never
+# removed; a refused run leaves no per-frame file.
+echo precious > keep.csv.checkpoint
+expect_error "a file where the checkpoint goes" "not one jamvib made" -- "$jamvib" structure good.dump -o keep.csv --quiet
+grep -q precious keep.csv.checkpoint || fail "the file in the checkpoint's place was changed"
+mkdir -p mine.csv.checkpoint && echo mine > mine.csv.checkpoint/notes.txt
+expect_error "a user's folder where the checkpoint goes" "holds notes.txt" -- \
+  "$jamvib" structure good.dump -o mine.csv --quiet
+grep -q mine mine.csv.checkpoint/notes.txt || fail "the user's file in the checkpoint's place was removed"
+mkdir -p sd && ln -sf /nonexistent sd/200.dump
+expect_error "--dump onto a symbolic link" "symbolic link" -- "$jamvib" structure good.dump -o sd.csv --dump 'sd/*.dump' --quiet
+[ "$(ls sd)" = 200.dump ] || fail "a refused --dump run left files: $(ls sd)"
+expect_error "modes, one bad frame" "onebad.dump" -- "$jamvib" modes onebad.dump -o left --quiet
+! ls left.[0-9]*.csv 2>/dev/null || fail "a refused modes run left per-frame files beside its output"
+
 # An error in a frame that only one rank analyses reaches every rank: no deadlock.
 for ranks in 2 3; do
   expect_error "structure, one bad frame, $ranks ranks" "rank 1: onebad.dump" -- \

@@ -56,10 +56,14 @@ for launch in "1" "2" "2 --distribute frames"; do
   saved=$(ls m.checkpoint | grep -c '^frame\.')
   [ "$saved" = 4 ] || fail "$launch ranks: $saved frames saved before the cut frame, expected 4"
   [ ! -e m.csv ] || fail "a failed run wrote its table"
+  ! ls m.[0-9]*.csv 2>/dev/null || fail "$launch ranks: a failed run left per-frame files beside its output"
   mend
   "${run[@]}" modes "f*.dump" -o m --no-dos --resume --quiet "$@"
   [ "$(resumed m.json)" = 4 ] || fail "$launch ranks: $(resumed m.json) frames resumed, expected 4"
   same_table m.csv fresh.csv "modes on $launch ranks: the resumed table differs from an uninterrupted run's"
+  for f in fresh.[0-9]*.csv; do
+    cmp -s "$f" "m${f#fresh}" || fail "$launch ranks: the resumed run's ${f#fresh} differs from an uninterrupted run's"
+  done
   [ ! -e m.checkpoint ] || fail "the resumed run left its checkpoint"
 
   rm -rf s.csv* s.json

@@ -45,6 +45,14 @@ class FrameCheckpoint {
   // Saves a finished frame's result; called by the rank that analysed it, after the
   // frame's own files are written.
   void save(std::size_t index, const Frame& frame, const nlohmann::json& result) const;
+  // Where a frame's own output file (PREFIX.<step>.dos.csv beside the output) is written
+  // until the run is complete: inside the checkpoint, so that a run that fails leaves no
+  // per-frame file outside it and a resumed run still has those of its finished frames.
+  std::string staged(const std::string& path) const;
+  // Moves the staged files to their places beside the output: rank 0, after every rank
+  // has written its frames (the gather) and before the run's table. A place that exists
+  // and is not a regular file is an OutputError (the files stay staged for --resume).
+  void publish() const;
   // The number of frames taken from an earlier run.
   std::size_t resumed() const { return records_.size(); }
   const std::string& folder() const { return folder_; }
@@ -53,11 +61,13 @@ class FrameCheckpoint {
   void finish() const;
 
  private:
+  void begin() const;
   struct Record {
     std::int64_t timestep = 0;
     std::uint64_t fingerprint = 0;
     nlohmann::json result;
   };
+  std::string output_;
   std::string folder_;
   std::string run_;             // the run's description, as run.json holds it
   std::uint64_t run_digest_;    // its digest, which every frame file of this run carries

@@ -33,6 +33,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "jamvib/analyzer/io/frames.hpp"
@@ -61,7 +62,8 @@ std::string gzip_text(const std::string& text);
 //     the frames it can (the next in order) to a temporary beside the target; any other
 //     frame goes to a part file beside it, which rank 0 appends in order in finish()
 //     before renaming the temporary over the target. Memory stays one frame per rank.
-// Temporaries left by a run that failed are removed by the destructor.
+// A file per frame is written beside its place and renamed into it by finish(). Temporaries
+// left by a run that failed are removed by the destructor: a refused run leaves no file.
 class PerAtomDumpWriter {
  public:
   // Collective over `comm`. Refuses (UsageError, on every rank alike) a one-file path that
@@ -100,6 +102,8 @@ class PerAtomDumpWriter {
   std::size_t next_ = 0;                // rank 0: the next frame the one file needs
   std::unique_ptr<Output> output_;      // rank 0: the open temporary of the one file
   std::vector<std::string> my_parts_;   // part files this rank wrote and rank 0 has not taken
+  // per frame: the temporaries this rank wrote and their places, renamed in finish()
+  std::vector<std::pair<std::string, std::string>> my_frames_;
 };
 
 }  // namespace jamvib
