@@ -48,7 +48,7 @@ TEST(DumpFrame, ReadsScaledAndDiameterColumns) {
 
 TEST(DumpFrame, ReadsTheTimeItem) {
   std::istringstream in(std::string("ITEM: TIME\n12.5\n") + kHead + "1\n" + kBox + "ITEM: ATOMS id x y\n3 1 2\n" +
-                        kHead + "1\n" + kBox + "ITEM: ATOMS id x y\n3 1 2\n");
+                        "ITEM: TIMESTEP\n8\nITEM: NUMBER OF ATOMS\n1\n" + kBox + "ITEM: ATOMS id x y\n3 1 2\n");
   DumpFrameReader reader(in);
   DumpFrame frame;
   ASSERT_TRUE(reader.next(frame));
@@ -162,4 +162,117 @@ TEST(DumpFrame, TruncatedFrameNamesItsTimestep) {
   } catch (const DumpFormatError& error) {
     EXPECT_NE(std::string(error.what()).find("timestep 300"), std::string::npos) << error.what();
   }
+}
+
+namespace {
+// The line and message of the error a text dump ends in (line 0 and "" when it reads).
+struct Refusal {
+  long line = 0;
+  std::string message;
+};
+Refusal refusal(const std::string& text) {
+  std::istringstream in(text);
+  DumpFrameReader reader(in);
+  DumpFrame frame;
+  try {
+    while (reader.next(frame)) {
+    }
+  } catch (const DumpFormatError& error) {
+    return {error.line(), error.what()};
+  }
+  return {};
+}
+// One atom at timestep 0 under the given BOX BOUNDS line.
+std::string with_box_line(const std::string& box_line) {
+  std::string text = one_atom("0");
+  const std::string standard = "ITEM: BOX BOUNDS pp pp pp\n";
+  return text.replace(text.find(standard), standard.size(), box_line + "\n");
+}
+}  // namespace
+
+#define EXPECT_REFUSED_AT(text, at, wanted)                                                  \
+  do {                                                                                       \
+    const Refusal got = refusal(text);                                                       \
+    EXPECT_EQ(got.line, at) << got.message;                                                  \
+    EXPECT_NE(got.message.find("line " + std::to_string(at) + ": "), std::string::npos) << got.message; \
+    EXPECT_NE(got.message.find(wanted), std::string::npos) << got.message;                   \
+  } while (0)
+
+// LAMMPS refuses a negative timestep (Update::reset_timestep), so a dump never has one.
+TEST(DumpStrict, NegativeTimestepIsAnError) {
+  EXPECT_REFUSED_AT(one_atom("-1"), 2, "expected a timestep >= 0 (LAMMPS never writes a negative one), found -1");
+  EXPECT_REFUSED_AT(one_atom("0") + one_atom("-100"), 12, "found -100");
+  EXPECT_EQ(refusal(one_atom("0")).line, 0);
+}
+
+// A file's frames come in the order LAMMPS ran them, each timestep once (it refuses
+// reset_timestep under an active single-file dump): a repeated or earlier timestep is an
+// error at its line, naming the timestep it follows and that one's line.
+TEST(DumpStrict, TimestepsIncreaseStrictlyWithinAFile) {
+  EXPECT_REFUSED_AT(one_atom("100") + one_atom("100"), 12,
+                    "timestep 100 follows timestep 100 (line 2): expected strictly increasing timesteps within a file");
+  EXPECT_REFUSED_AT(one_atom("0") + one_atom("200") + one_atom("100"), 22, "timestep 100 follows timestep 200 (line 12)");
+  // With dump_modify units yes and time yes headers the timestep lines move by one or two.
+  EXPECT_REFUSED_AT("ITEM: UNITS\nlj\nITEM: TIME\n0\n" + one_atom("5") + "ITEM: TIME\n0.5\n" + one_atom("3"), 18,
+                    "timestep 3 follows timestep 5 (line 6)");
+  EXPECT_EQ(refusal(one_atom("0") + one_atom("1") + one_atom("9223372036854775807")).line, 0);
+}
+
+// LAMMPS writes one boundary pair per axis after BOX BOUNDS, also in 2d (z is "pp" there:
+// Domain::boundary_string), separated from the item by a blank.
+TEST(DumpStrict, BoxBoundsCarryExactlyThreeBoundaryPairs) {
+  EXPECT_REFUSED_AT(with_box_line("ITEM: BOX BOUNDS"), 5, "expected three boundary pairs after 'ITEM: BOX BOUNDS'");
+  EXPECT_REFUSED_AT(with_box_line("ITEM: BOX BOUNDS  \r"), 5, "found 0 words");
+  EXPECT_REFUSED_AT(with_box_line("ITEM: BOX BOUNDS pp pp"), 5, "found 2 words");
+  EXPECT_REFUSED_AT(with_box_line("ITEM: BOX BOUNDS pp pp pp pp"), 5, "found 4 words");
+  EXPECT_REFUSED_AT(with_box_line("ITEM: BOX BOUNDSpp pp pp"), 5,
+                    "expected 'ITEM: BOX BOUNDS pp pp pp', found 'ITEM: BOX BOUNDSpp pp pp'");
+  EXPECT_REFUSED_AT(with_box_line("ITEM: BOX BOUNDS pp px pp"), 5,
+                    "expected the y boundary as two of p, f, s, m (p on both sides or neither), found 'px'");
+  EXPECT_REFUSED_AT(with_box_line("ITEM: BOX BOUNDS pp pp pf"), 5, "expected the z boundary");
+  EXPECT_REFUSED_AT(with_box_line("ITEM: BOX BOUNDS PP pp pp"), 5, "found 'PP'");
+  EXPECT_REFUSED_AT(with_box_line("ITEM: BOX BOUNDS ppp pp pp"), 5, "found 'ppp'");
+  EXPECT_REFUSED_AT(with_box_line("ITEM: BOX BOUNDS abc origin pp pp pp"), 5, "triclinic boxes are not supported");
+  // What LAMMPS writes is read, blanks and a CRLF end aside.
+  for (const char* good : {"ITEM: BOX BOUNDS pp pp pp", "ITEM: BOX BOUNDS ff sm pp", "ITEM: BOX BOUNDS\tmm fs ss\r",
+                           "ITEM: BOX BOUNDS pp ff pp "}) {
+    std::istringstream in(with_box_line(good));
+    DumpFrameReader reader(in);
+    DumpFrame frame;
+    ASSERT_TRUE(reader.next(frame)) << good;
+    EXPECT_EQ(frame.periodic[0], std::string(good).find("BOUNDS pp") != std::string::npos) << good;
+  }
+  std::istringstream in(with_box_line("ITEM: BOX BOUNDS ff sm pp"));
+  DumpFrameReader reader(in);
+  DumpFrame frame;
+  ASSERT_TRUE(reader.next(frame));
+  EXPECT_EQ(frame.boundary[0], "ff");
+  EXPECT_EQ(frame.boundary[1], "sm");
+  EXPECT_EQ(frame.boundary[2], "pp");
+  EXPECT_EQ(frame.periodic, (std::array<bool, 3>{false, false, true}));
+}
+
+// An atom row has exactly the columns the header names: one field more (or fewer) is an
+// error at its line saying how many were expected and found; trailing blanks are no field.
+TEST(DumpStrict, AtomRowsHaveExactlyTheHeadersColumns) {
+  const std::string head = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\n" + std::string(kBox) + "ITEM: ATOMS id type x y radius\n";
+  EXPECT_REFUSED_AT(head + "1 1 1 1 0.5\n2 1 2 2 0.5 7\n", 11, "expected 5 columns, as the ATOMS header names them, found 6");
+  EXPECT_REFUSED_AT(head + "1 1 1 1 0.5 7 8\n2 1 2 2 0.5\n", 10, "found 7");
+  EXPECT_REFUSED_AT(head + "1 1 1 1 0.5\n2 1 2 2\n", 11, "expected 5 columns, as the ATOMS header names them, found 4");
+  EXPECT_EQ(refusal(head + "1 1 1 1 0.5 \t\r\n 2 1 2 2 0.5\n").line, 0);
+}
+
+// ITEM lines are read as LAMMPS spells them: no word glued to an item, nothing after one
+// that has no values on its line.
+TEST(DumpStrict, ItemsAreSpelledAsLammpsWritesThem) {
+  EXPECT_REFUSED_AT("ITEM: TIMESTEPS\n0\n", 1, "expected 'ITEM: TIMESTEP', found 'ITEM: TIMESTEPS'");
+  EXPECT_REFUSED_AT("ITEM: TIMEX\n0.5\n" + one_atom("0"), 1, "expected 'ITEM: TIMESTEP', found 'ITEM: TIMEX'");
+  EXPECT_REFUSED_AT("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMSx\n1\n", 3, "expected 'ITEM: NUMBER OF ATOMS'");
+  std::string glued = one_atom("0");
+  glued.replace(glued.find("ITEM: ATOMS id"), 14, "ITEM: ATOMSid");
+  EXPECT_REFUSED_AT(glued, 9, "expected 'ITEM: ATOMS' and the column names, found 'ITEM: ATOMSid type x y z radius'");
+  EXPECT_EQ(refusal("ITEM: TIMESTEP \r\n0\r\nITEM: NUMBER OF ATOMS\r\n1\r\nITEM: BOX BOUNDS pp pp pp\r\n0 1\r\n0 1\r\n0 1\r\n"
+                    "ITEM: ATOMS id x y\r\n1 0.5 0.5\r\n")
+                .line,
+            0);
 }

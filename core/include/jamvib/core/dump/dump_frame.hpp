@@ -4,7 +4,10 @@
 // in the ITEM: ATOMS header (x y z, scaled xs ys zs, or unwrapped xu yu zu), and type,
 // radius (or diameter), mass and velocity (vx vy [vz]) where present, and any further
 // columns the caller names (e.g. a fix's per-atom values, f_ID[k]). Errors name the line
-// and what was expected there.
+// and what was expected there. Only what LAMMPS writes is read: the ITEM lines as it spells
+// them, timesteps >= 0 and strictly increasing within a file (LAMMPS refuses a negative
+// timestep and a reset_timestep under an active single-file dump), one boundary pair per
+// axis, and atom rows of exactly the header's columns.
 
 #include <array>
 #include <cerrno>
@@ -38,11 +41,15 @@ class DumpFormatError : public std::runtime_error {
 
 struct DumpFrame {
   std::int64_t timestep = 0;
+  // Where the timestep was read, for messages about the order of frames: its line in a text
+  // dump (0 in a binary one), its byte offset in a binary dump (-1 in a text one).
+  long timestep_line = 0;
+  std::int64_t timestep_byte = -1;
   double time = std::nan("");          // from ITEM: TIME (dump_modify time yes), else NaN
   std::array<double, 3> lo{}, hi{};
   std::array<bool, 3> periodic{};
   // LAMMPS's boundary letters per axis, lower and upper: p (periodic), f (fixed), s (shrink-
-  // wrapped), m (shrink-wrapped with a minimum); "pp" when the header has none.
+  // wrapped), m (shrink-wrapped with a minimum).
   std::array<std::string, 3> boundary{"pp", "pp", "pp"};
   bool has_z = false;                  // a z (zs, zu) column was present
   std::vector<std::int64_t> ids;
@@ -138,34 +145,49 @@ class DumpFrameReader {
     std::string line;
     if (!read_line(line, /*allow_eof=*/true)) return false;
     frame.time = std::nan("");
-    if (line.rfind("ITEM: UNITS", 0) == 0) {  // dump_modify units yes: before the first frame's header
+    if (is_item(line, "ITEM: UNITS")) {  // dump_modify units yes: before the first frame's header
       read_line(line);
       read_line(line);
     }
-    if (line.rfind("ITEM: TIME", 0) == 0 && line.rfind("ITEM: TIMESTEP", 0) != 0) {
+    if (is_item(line, "ITEM: TIME")) {
       frame.time = number<double>("a time");
       if (!std::isfinite(frame.time)) throw DumpFormatError(line_, "the time must be finite");
       read_line(line);
     }
     expect(line, "ITEM: TIMESTEP");
     frame.timestep = number<long long>("a timestep (an integer)");
+    frame.timestep_line = line_;
+    frame.timestep_byte = -1;
+    if (frame.timestep < 0)
+      throw DumpFormatError(line_, "expected a timestep >= 0 (LAMMPS never writes a negative one), found " +
+                                       std::to_string(frame.timestep));
+    // LAMMPS writes a file's frames in the order of its run, each timestep once.
+    if (previous_line_ > 0 && frame.timestep <= previous_timestep_)
+      throw DumpFormatError(line_, "timestep " + std::to_string(frame.timestep) + " follows timestep " +
+                                       std::to_string(previous_timestep_) + " (line " + std::to_string(previous_line_) +
+                                       "): expected strictly increasing timesteps within a file");
+    previous_timestep_ = frame.timestep;
+    previous_line_ = line_;
     read_line(line);
     expect(line, "ITEM: NUMBER OF ATOMS");
     const long long count = number<long long>("the number of atoms (an integer)");
     if (count < 0) throw DumpFormatError(line_, "negative number of atoms");
     read_line(line);
-    if (line.rfind("ITEM: BOX BOUNDS", 0) != 0) throw DumpFormatError(line_, "expected 'ITEM: BOX BOUNDS'");
-    std::istringstream bounds(line.substr(16));
-    std::vector<std::string> words;
-    for (std::string w; bounds >> w;) words.push_back(w);
-    if (words.size() >= 3 && words[0] == "xy")
+    const std::vector<std::string> words = item_words(line, "ITEM: BOX BOUNDS", "'ITEM: BOX BOUNDS pp pp pp'");
+    if (!words.empty() && (words[0] == "xy" || words[0] == "abc"))
       throw DumpFormatError(line_, "triclinic boxes are not supported (orthogonal boxes only)");
+    // One pair per axis, also in 2d (LAMMPS's Domain::boundary_string: z is "pp" there).
+    if (words.size() != 3)
+      throw DumpFormatError(line_, "expected three boundary pairs after 'ITEM: BOX BOUNDS', one per axis as LAMMPS "
+                                   "writes them ('pp pp pp', also in 2d), found " +
+                                       std::to_string(words.size()) + " word" + (words.size() == 1 ? "" : "s"));
     for (int d = 0; d < 3; ++d) {
-      frame.boundary[d] = words.size() == 3 ? words[d] : "pp";
-      const std::string& letters = frame.boundary[d];
+      const std::string& letters = words[d];
       if (letters.size() != 2 || letters.find_first_not_of("pfsm") != std::string::npos ||
           (letters[0] == 'p') != (letters[1] == 'p'))
-        throw DumpFormatError(line_, "box boundary '" + letters + "' is not LAMMPS's (two of p, f, s, m; p on both sides or neither)");
+        throw DumpFormatError(line_, std::string("expected the ") + "xyz"[d] + " boundary as two of p, f, s, m (p on "
+                                     "both sides or neither), found '" + letters + "'");
+      frame.boundary[d] = letters;
       frame.periodic[d] = letters == "pp";
     }
     for (int d = 0; d < 3; ++d) {
@@ -187,10 +209,7 @@ class DumpFrameReader {
         throw DumpFormatError(line_, "expected box bounds 'lo hi': two finite numbers with hi > lo");
     }
     read_line(line);
-    if (line.rfind("ITEM: ATOMS", 0) != 0) throw DumpFormatError(line_, "expected 'ITEM: ATOMS'");
-    std::istringstream header(line.substr(11));
-    std::vector<std::string> columns;
-    for (std::string w; header >> w;) columns.push_back(w);
+    const std::vector<std::string> columns = item_words(line, "ITEM: ATOMS", "'ITEM: ATOMS' and the column names");
     std::string missing;
     const DumpColumnLayout layout = DumpColumnLayout::of(columns, requested_, &missing);
     if (!missing.empty()) throw DumpFormatError(line_, missing + " in the ATOMS header");
@@ -203,8 +222,8 @@ class DumpFrameReader {
     const std::vector<int>& requested = layout.requested;
     layout.start(frame);
     // Fields are views into the reused line: no allocation per row or per field. Blanks
-    // are what `istream >> string` skips (isspace in the C locale); fields after the
-    // header's count are ignored, as before.
+    // are what `istream >> string` skips (isspace in the C locale). A row has exactly the
+    // header's columns: its end is checked once, after the last field.
     std::vector<std::string_view> fields(columns.size());
     for (std::int64_t k = 0; k < count; ++k) {
       if (!read_line(line, true))
@@ -214,11 +233,13 @@ class DumpFrameReader {
       const char* const end = cursor + line.size();
       for (auto& field : fields) {
         while (cursor != end && blank(*cursor)) ++cursor;
-        if (cursor == end) throw DumpFormatError(line_, "expected " + std::to_string(columns.size()) + " columns");
+        if (cursor == end) throw wrong_width(line, columns.size());
         const char* start = cursor;
         while (cursor != end && !blank(*cursor)) ++cursor;
         field = std::string_view(start, static_cast<std::size_t>(cursor - start));
       }
+      while (cursor != end && blank(*cursor)) ++cursor;
+      if (cursor != end) throw wrong_width(line, columns.size());
       try {
         frame.ids.push_back(whole<long long>(fields[id]));
         if (frame.ids.back() < 0) throw DumpFormatError(line_, "negative atom id " + std::string(fields[id]));
@@ -280,8 +301,42 @@ class DumpFrameReader {
     if (allow_eof) return false;
     throw DumpFormatError(line_, "unexpected end of file");
   }
+  // The line is `item` as LAMMPS spells it, with nothing after it but blanks.
+  static bool is_item(const std::string& line, const std::string& item) {
+    return line.compare(0, item.size(), item) == 0 && all_blank(std::string_view(line).substr(item.size()));
+  }
   void expect(const std::string& line, const std::string& item) {
-    if (line.rfind(item, 0) != 0) throw DumpFormatError(line_, "expected '" + item + "'");
+    if (!is_item(line, item)) throw DumpFormatError(line_, "expected '" + item + "', found " + quoted(line));
+  }
+  // The words after `item` on its line, which must start with it and a blank (or end there):
+  // "ITEM: BOX BOUNDSpp pp pp" is no BOX BOUNDS line.
+  std::vector<std::string> item_words(const std::string& line, const std::string& item, const std::string& wanted) {
+    if (line.compare(0, item.size(), item) != 0 || (line.size() > item.size() && !blank(line[item.size()])))
+      throw DumpFormatError(line_, "expected " + wanted + ", found " + quoted(line));
+    std::istringstream rest(line.substr(item.size()));
+    std::vector<std::string> words;
+    for (std::string w; rest >> w;) words.push_back(w);
+    return words;
+  }
+  // An atom row with fewer or more fields than the header names (off the hot path: counted
+  // only to say so).
+  DumpFormatError wrong_width(const std::string& line, std::size_t expected) const {
+    std::size_t found = 0;
+    for (std::size_t k = 0; k < line.size(); ++k)
+      if (!blank(line[k]) && (k == 0 || blank(line[k - 1]))) ++found;
+    return DumpFormatError(line_, "expected " + std::to_string(expected) + " columns, as the ATOMS header names them, "
+                                  "found " + std::to_string(found));
+  }
+  // A line as a message shows it: on one line, quoted, its first 60 characters.
+  static std::string quoted(std::string_view line) {
+    std::string shown;
+    for (char c : line.substr(0, 60)) shown += c >= ' ' && c != '\x7f' ? c : '?';
+    return "'" + shown + (line.size() > 60 ? "...'" : "'");
+  }
+  static bool all_blank(std::string_view text) {
+    for (char c : text)
+      if (!blank(c)) return false;
+    return true;
   }
   // A header value: the whole line (surrounding blanks aside) must be the number, so a
   // timestep "1e3", "3.7" or "12abc" is an error, not 1, 3 or 12.
@@ -293,7 +348,7 @@ class DumpFrameReader {
     try {
       return whole<T>(line.substr(first, last - first + 1));
     } catch (const std::logic_error&) {
-      throw DumpFormatError(line_, "expected " + what + ", found '" + line + "'");
+      throw DumpFormatError(line_, "expected " + what + ", found " + quoted(line));
     }
   }
   static bool blank(char c) {
@@ -352,6 +407,9 @@ class DumpFrameReader {
   std::istream& in_;
   std::vector<std::string> requested_;
   long line_ = 0;
+  // The previous frame's timestep and its line (0: no frame yet).
+  std::int64_t previous_timestep_ = 0;
+  long previous_line_ = 0;
 };
 
 }  // namespace jamvib::core
