@@ -249,3 +249,73 @@ TEST(BinaryDump, TruncatedAndCorruptFilesAreClearErrors) {
   EXPECT_NE(read_error(no_id.bytes).find("no 'id' column"), std::string::npos);
   EXPECT_NE(read_error("ITEM: TIMESTEP\n0\n").find("expected the LAMMPS binary dump marker"), std::string::npos);
 }
+
+namespace {
+// The message of the error a binary dump ends in, checked to name `at` and `wanted`.
+void expect_binary_refusal(const std::string& bytes, std::int64_t at, const std::string& wanted) {
+  ASSERT_TRUE(jamvib::core::is_binary_dump(bytes.data(), bytes.size())) << "read as text: " << wanted;
+  const std::string message = read_error(bytes);
+  EXPECT_EQ(message.rfind("byte " + std::to_string(at) + ": ", 0), 0u) << message;
+  EXPECT_NE(message.find(wanted), std::string::npos) << message;
+}
+}  // namespace
+
+// A negative timestep (LAMMPS refuses one) and a repeated or earlier one within a file are
+// errors at the timestep's byte (26 in a frame), naming the timestep it follows and where.
+TEST(BinaryDumpStrict, TimestepsAreNonNegativeAndIncreaseStrictly) {
+  const std::string columns = "id type x y radius";
+  const std::vector<std::vector<double>> atom = {{1, 1, 0.5, 0.5, 1.0}};
+  BinaryWriter negative;
+  negative.frame(-5, columns, atom, 1);
+  expect_binary_refusal(negative.bytes, 26, "expected a timestep >= 0 (LAMMPS never writes a negative one), found -5");
+  BinaryWriter repeated;
+  repeated.frame(100, columns, atom, 1);
+  const auto second = static_cast<std::int64_t>(repeated.bytes.size());
+  repeated.frame(100, columns, atom, 1);
+  expect_binary_refusal(repeated.bytes, second + 26,
+                        "timestep 100 follows timestep 100 (byte 26): expected strictly increasing timesteps within a file");
+  BinaryWriter descending;
+  descending.frame(0, columns, atom, 1);
+  const auto at_200 = static_cast<std::int64_t>(descending.bytes.size());
+  descending.frame(200, columns, atom, 1);
+  const auto at_100 = static_cast<std::int64_t>(descending.bytes.size());
+  descending.frame(100, columns, atom, 1);
+  expect_binary_refusal(descending.bytes, at_100 + 26,
+                        "timestep 100 follows timestep 200 (byte " + std::to_string(at_200 + 26) + ")");
+  BinaryWriter increasing;
+  for (std::int64_t step : {0, 1, 1000}) increasing.frame(step, columns, atom, 1);
+  EXPECT_EQ(read_error(increasing.bytes), "");
+}
+
+// A corrupt length field before the magic string is the binary reader's error at byte 0
+// (what was read and what was expected there), not a text dump's at line 1; so is another
+// dump style's binary file (dump atom: DUMPATOM, marker -8).
+TEST(BinaryDumpStrict, AWrongMagicLengthIsABinaryError) {
+  BinaryWriter good;
+  good.frame(0, "id type x y radius", {{1, 1, 0.5, 0.5, 1.0}}, 1);
+  for (const std::int64_t marker : {std::int64_t{-11}, std::int64_t{10}, std::int64_t{0}, -(std::int64_t{1} << 40)}) {
+    std::string bytes = good.bytes;
+    std::memcpy(bytes.data(), &marker, sizeof marker);
+    expect_binary_refusal(bytes, 0,
+                          "expected the LAMMPS binary dump marker -10 (minus the length of the magic string DUMPCUSTOM "
+                          "that follows it, in a 'dump custom' .bin file of format revision 2), found " +
+                              std::to_string(marker) + " before the magic string DUMPCUSTOM: the length field is corrupt");
+  }
+  // The marker of a later frame: its byte is where that frame starts.
+  std::string two = good.bytes + good.bytes;
+  two[good.bytes.size()] = static_cast<char>(-12);
+  expect_binary_refusal(two, static_cast<std::int64_t>(good.bytes.size()), "found -12 before the magic string DUMPCUSTOM");
+  // The right marker before a wrong magic string: byte 8.
+  std::string magic = good.bytes;
+  magic[9] = 'A';
+  expect_binary_refusal(magic, 8, "expected the magic string DUMPCUSTOM");
+  // LAMMPS's dump atom binary file: its own magic string is named.
+  std::string atom(8, '\0');
+  const std::int64_t atom_marker = -8;
+  std::memcpy(atom.data(), &atom_marker, sizeof atom_marker);
+  atom += "DUMPATOM" + good.bytes.substr(18);
+  expect_binary_refusal(atom, 0, "found -8 before the magic string DUMPATOM: another dump style's binary file");
+  // Text is still text.
+  const std::string text = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n0\n";
+  EXPECT_FALSE(jamvib::core::is_binary_dump(text.data(), text.size()));
+}

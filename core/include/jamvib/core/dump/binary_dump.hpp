@@ -4,7 +4,8 @@
 // tools/binary2txt.cpp), parsed from a stream the caller opened, into the same DumpFrame
 // the text reader fills and with the same checks: columns are found by name in the
 // header's column string, ids and types must be whole numbers, coordinates finite, radii
-// and masses positive. Errors name the byte offset and what was expected there.
+// and masses positive, timesteps >= 0 and strictly increasing within a file. Errors name
+// the byte offset and what was expected there.
 //
 // Per frame: int64 -len, the magic "DUMPCUSTOM", int32 endian (1), int32 revision (2),
 // int64 timestep, int64 atoms, int32 triclinic, int32 boundary[3][2] (0 p, 1 f, 2 s, 3 m),
@@ -29,14 +30,21 @@ namespace jamvib::core {
 
 inline constexpr char kBinaryDumpMagic[] = "DUMPCUSTOM";
 
-// True when `head` (the first bytes of a file) starts a LAMMPS binary `dump custom` file.
+// True when `head` (the first bytes of a file) starts a LAMMPS binary dump: the marker
+// -10 (minus the length of the magic string) or the magic string DUMPCUSTOM after it, or
+// another style's (DUMPATOM, DUMPGRID: a small negative marker and "DUMP"). One of them
+// corrupt is then the binary reader's error at its byte, not a text dump's at line 1; no
+// text dump starts so (it starts "ITEM: ").
 inline bool is_binary_dump(const char* head, std::size_t size) {
   const std::size_t length = sizeof kBinaryDumpMagic - 1;
-  if (size < sizeof(std::int64_t) + length) return false;
+  if (size < sizeof(std::int64_t)) return false;
   std::int64_t marker = 0;
   std::memcpy(&marker, head, sizeof marker);
-  return marker == -static_cast<std::int64_t>(length) &&
-         std::memcmp(head + sizeof marker, kBinaryDumpMagic, length) == 0;
+  if (marker == -static_cast<std::int64_t>(length)) return true;
+  const char* magic = head + sizeof marker;
+  const std::size_t after = size - sizeof marker;
+  if (after >= length && std::memcmp(magic, kBinaryDumpMagic, length) == 0) return true;
+  return marker < 0 && marker >= -64 && after >= 4 && std::memcmp(magic, "DUMP", 4) == 0;
 }
 
 class BinaryDumpReader {
@@ -51,9 +59,7 @@ class BinaryDumpReader {
     if (got == 0) return false;
     if (got != static_cast<std::streamsize>(sizeof marker)) truncated("the start of a frame (8 bytes)");
     const auto magic_length = static_cast<std::int64_t>(sizeof kBinaryDumpMagic - 1);
-    if (marker != -magic_length)
-      fail(frame_start_, "expected the LAMMPS binary dump marker -" + std::to_string(magic_length) +
-                             " (a 'dump custom' .bin file of format revision 2), found " + std::to_string(marker));
+    if (marker != -magic_length) marker_error(marker, magic_length);
     char magic[sizeof kBinaryDumpMagic - 1];
     read(magic, sizeof magic, "the magic string DUMPCUSTOM");
     if (std::memcmp(magic, kBinaryDumpMagic, sizeof magic) != 0)
@@ -65,6 +71,18 @@ class BinaryDumpReader {
     const auto revision = value<std::int32_t>("the format revision");
     if (revision != 2) fail(offset_ - 4, "expected format revision 2, found " + std::to_string(revision));
     frame.timestep = value<std::int64_t>("the timestep");
+    frame.timestep_byte = offset_ - 8;
+    frame.timestep_line = 0;
+    if (frame.timestep < 0)
+      fail(frame.timestep_byte, "expected a timestep >= 0 (LAMMPS never writes a negative one), found " +
+                                    std::to_string(frame.timestep));
+    // LAMMPS writes a file's frames in the order of its run, each timestep once.
+    if (previous_byte_ >= 0 && frame.timestep <= previous_timestep_)
+      fail(frame.timestep_byte, "timestep " + std::to_string(frame.timestep) + " follows timestep " +
+                                    std::to_string(previous_timestep_) + " (byte " + std::to_string(previous_byte_) +
+                                    "): expected strictly increasing timesteps within a file");
+    previous_timestep_ = frame.timestep;
+    previous_byte_ = frame.timestep_byte;
     const auto count = value<std::int64_t>("the number of atoms");
     if (count < 0) fail(offset_ - 8, "negative number of atoms");
     const auto triclinic = value<std::int32_t>("the triclinic flag");
@@ -244,6 +262,21 @@ class BinaryDumpReader {
     read(&v, sizeof v, what);
     return v;
   }
+  // The first 8 bytes of a frame are not -10: says what they are, and what follows them
+  // when that tells the cause (a corrupt length before DUMPCUSTOM, another dump style).
+  [[noreturn]] void marker_error(std::int64_t marker, std::int64_t magic_length) {
+    std::string message = "expected the LAMMPS binary dump marker -" + std::to_string(magic_length) +
+                          " (minus the length of the magic string DUMPCUSTOM that follows it, in a 'dump custom' "
+                          ".bin file of format revision 2), found " + std::to_string(marker);
+    char after[16] = {};
+    const std::streamsize got = raw(after, marker < 0 && marker >= -16 ? static_cast<std::size_t>(-marker) : 10);
+    const std::string magic(after, static_cast<std::size_t>(got));
+    if (magic.compare(0, 10, kBinaryDumpMagic) == 0)
+      message += " before the magic string DUMPCUSTOM: the length field is corrupt";
+    else if (magic.compare(0, 4, "DUMP") == 0 && std::all_of(magic.begin(), magic.end(), [](char c) { return c >= 'A' && c <= 'Z'; }))
+      message += " before the magic string " + magic + ": another dump style's binary file (only 'dump custom' is read)";
+    fail(frame_start_, message);
+  }
   [[noreturn]] void truncated(const std::string& what) const {
     fail(offset_, "truncated binary dump: expected " + what + ", found the end of the file");
   }
@@ -257,6 +290,9 @@ class BinaryDumpReader {
   std::vector<double> buffer_;
   std::int64_t offset_ = 0;
   std::int64_t frame_start_ = 0;
+  // The previous frame's timestep and its byte offset (-1: no frame yet).
+  std::int64_t previous_timestep_ = 0;
+  std::int64_t previous_byte_ = -1;
 };
 
 }  // namespace jamvib::core
