@@ -261,8 +261,13 @@ run_system() {
   say "4/$stages" "$label: X_q against the phi_max frame; modes at omega = 0.05 at the three states"
   "${jv[@]}" chi "${mpi[@]}" "$jamvib" chi "$dumps_glob" --reference "$dir/cycle.$densest.$ext" -o "$dir/chi.csv" \
     || die "jamvib chi failed"
+  # Each frame once (phi_J may be the densest frame): jamvib refuses a file given twice.
   local state_dumps=()
-  for s in "${states[@]}"; do state_dumps+=("$dir/cycle.$s.$ext"); done
+  local -A state_seen=()
+  for s in "${states[@]}"; do
+    [ -n "${state_seen[$s]:-}" ] || state_dumps+=("$dir/cycle.$s.$ext")
+    state_seen[$s]=1
+  done
   "$jamvib" chi "${state_dumps[@]}" --reference "$dir/cycle.$densest.$ext" -o "$dir/chi_states.csv" \
     --per-atom "$dir/chi_atoms" || die "jamvib chi --per-atom failed"
   "${jv[@]}" modes_w005 "${mpi[@]}" "$jamvib" modes "$dumps_glob" "${steps[@]}" -o "$dir/modes_w005" --method target \

@@ -162,20 +162,45 @@ struct FrameStream::Open {
 
 namespace {
 
-// The first timestep of a file, for the order of the files. A text file's first frame is
-// read whole (a file that is no dump fails here, with that said); `kept` then holds the
-// open file with that frame pending. A binary file's timestep sits at byte 26 (after the
-// marker, magic, endian and revision): its frame is read, and checked, when its turn
-// comes; a file too short for it is read now, for the reader's message.
-std::int64_t first_timestep(const std::string& path, std::unique_ptr<FrameStream::Open>& kept) {
+// Where a frame's timestep was read, for messages about the order of frames: "a.dump:12"
+// (a text dump's line) or "a.bin, byte 26" (a binary dump's offset).
+std::string timestep_place(const std::string& file, const core::DumpFrame& frame) {
+  return frame.timestep_byte >= 0 ? file + ", byte " + std::to_string(frame.timestep_byte)
+                                  : file + ":" + std::to_string(frame.timestep_line);
+}
+
+// An error at a frame's timestep: the line of a text dump, the byte of a binary one.
+InputError timestep_error(const std::string& file, const core::DumpFrame& frame, const std::string& what) {
+  if (frame.timestep_byte >= 0)
+    return InputError(file, 0, "byte " + std::to_string(frame.timestep_byte) + ": " + what);
+  return InputError(file, frame.timestep_line, what);
+}
+
+// The first frame's timestep of a file (with where it was read), for the order of the
+// files. A text file's first frame is read whole (a file that is no dump fails here, with
+// that said); `kept` then holds the open file with that frame pending. A binary file's
+// timestep sits at byte 26 (after the marker, magic, endian and revision): its frame is
+// read, and checked, when its turn comes; a header that is not LAMMPS's (or too short to
+// tell) is read now, for the reader's message.
+core::DumpFrame first_timestep(const std::string& path, std::unique_ptr<FrameStream::Open>& kept) {
   kept = std::make_unique<FrameStream::Open>(path, std::vector<std::string>{});
   if (kept->binary) {
     const std::string head = head_of(path, 34);
     if (head.size() == 34) {
-      std::int64_t timestep = 0;
+      std::int64_t marker = 0, timestep = 0;
+      std::int32_t endian = 0, revision = 0;
+      std::memcpy(&marker, head.data(), sizeof marker);
+      std::memcpy(&endian, head.data() + 18, sizeof endian);
+      std::memcpy(&revision, head.data() + 22, sizeof revision);
       std::memcpy(&timestep, head.data() + 26, sizeof timestep);
-      kept.reset();
-      return timestep;
+      if (marker == -10 && std::memcmp(head.data() + 8, "DUMPCUSTOM", 10) == 0 && endian == 1 && revision == 2 &&
+          timestep >= 0) {
+        kept.reset();
+        core::DumpFrame first;
+        first.timestep = timestep;
+        first.timestep_byte = 26;
+        return first;
+      }
     }
     next_frame(*kept->binary, kept->buffer, path, "not a LAMMPS binary dump: ", kept->pending);
     throw InputError(path, 0, "not a LAMMPS binary dump: truncated header");
@@ -183,7 +208,10 @@ std::int64_t first_timestep(const std::string& path, std::unique_ptr<FrameStream
   if (!next_frame(*kept->text, kept->buffer, path, "not a LAMMPS text dump: ", kept->pending))
     throw InputError(path, 1, "not a LAMMPS text dump: the file is empty");
   kept->has_pending = true;
-  return kept->pending.timestep;
+  core::DumpFrame first;
+  first.timestep = kept->pending.timestep;
+  first.timestep_line = kept->pending.timestep_line;
+  return first;
 }
 
 }  // namespace
@@ -193,22 +221,41 @@ FrameStream::FrameStream(const std::vector<std::string>& patterns, ReadOptions o
     throw OptionError("dimension", "the dimension", "must be 2 or 3");
   files_ = expand(patterns);
   if (files_.empty()) throw UsageError("no dump files given");
-  std::vector<std::pair<std::int64_t, std::string>> ordered;
+  struct FirstFrame {
+    std::int64_t timestep;
+    std::string file;
+    core::DumpFrame where;  // its timestep and where it was read, no atoms
+    bool operator<(const FirstFrame& other) const {
+      return timestep < other.timestep || (timestep == other.timestep && file < other.file);
+    }
+  };
+  std::vector<FirstFrame> ordered;
   // The open first file in order, if its first frame can be kept: read without requested
   // columns it is next()'s frame only when none are requested.
   std::unique_ptr<Open> first;
   std::size_t least = 0;
   for (const auto& file : files_) {
     std::unique_ptr<Open> kept;
-    ordered.emplace_back(first_timestep(file, kept), file);
+    core::DumpFrame where = first_timestep(file, kept);
+    ordered.push_back({where.timestep, file, std::move(where)});
     if (ordered.size() == 1 || ordered.back() < ordered[least]) {
       least = ordered.size() - 1;
       first = options_.columns.empty() ? std::move(kept) : nullptr;
     }
   }
   std::stable_sort(ordered.begin(), ordered.end());
+  // Frames are taken in timestep order: one timestep in two files has no place in it (next()
+  // finds overlaps further in; this one is found before any frame is analysed).
+  for (std::size_t k = 1; k < ordered.size(); ++k)
+    if (ordered[k].timestep == ordered[k - 1].timestep)
+      throw timestep_error(ordered[k].file, ordered[k].where,
+                           ordered[k].file == ordered[k - 1].file
+                               ? "the file is given twice (expected each frame once)"
+                               : "timestep " + std::to_string(ordered[k].timestep) + " is also the first timestep of " +
+                                     timestep_place(ordered[k - 1].file, ordered[k - 1].where) +
+                                     ": expected distinct timesteps across files (frames are taken in timestep order)");
   files_.clear();
-  for (auto& [step, file] : ordered) files_.push_back(file);
+  for (auto& entry : ordered) files_.push_back(entry.file);
   open_ = std::move(first);
 }
 
@@ -226,6 +273,15 @@ bool FrameStream::next(Frame& frame) {
     ++current_;
   }
   const std::string& file = files_[current_];
+  // A file's own frames increase (its reader checks); files must not overlap either.
+  if (!last_place_.empty() && raw.timestep <= last_timestep_)
+    throw timestep_error(file, raw,
+                         "timestep " + std::to_string(raw.timestep) + " follows timestep " +
+                             std::to_string(last_timestep_) + " of " + last_place_ +
+                             ": expected strictly increasing timesteps across files (files are taken in the order of "
+                             "their first timesteps and must not overlap)");
+  last_timestep_ = raw.timestep;
+  last_place_ = timestep_place(file, raw);
   if (raw.ids.empty()) throw InputError(file, 0, "frame at timestep " + std::to_string(raw.timestep) + " has no atoms");
   if (raw.radii.empty()) throw InputError(file, 0, "no 'radius' or 'diameter' column: contacts need radii");
   frame.source = file;

@@ -27,6 +27,8 @@ def frame(step, n=200, L=20.0, lo=0.0):
 w = lambda name, text: open(name, "w").write(text)
 good = frame(0) + frame(100) + frame(200)
 w("good.dump", good)
+w("later.dump", frame(300) + frame(400) + frame(500))
+w("backwards.dump", frame(100) + frame(0))
 w("a[1].dump", frame(0))
 w("huge.dump", frame(0, n=50, L=1e6, lo=-5e5))          # 10^6 box: the cell index overflowed int
 w("ref1e9.dump", frame(0, n=50, L=1e9))
@@ -89,9 +91,17 @@ expect_error "gzip cut at a frame boundary" "unexpected end of file" -- "$jamvib
 
 # Names that look like patterns.
 expect_ok "a file named a[1].dump" -- "$jamvib" structure 'a[1].dump' -o a1.csv --quiet
-mkdir -p 'run[1]' && cp good.dump 'run[1]/cycle.0.dump' && cp good.dump 'run[1]/cycle.1.dump'
+mkdir -p 'run[1]' && cp good.dump 'run[1]/cycle.0.dump' && cp later.dump 'run[1]/cycle.1.dump'
 expect_ok "a folder named run[1]" -- "$jamvib" structure 'run[1]/cycle.*.dump' -o r1.csv --quiet
 [ "$(wc -l < r1.csv)" = 7 ] || fail "run[1]/cycle.*.dump: expected 6 frames, got $(($(wc -l < r1.csv) - 1))"
+
+# Timesteps out of order: within a file, and one timestep in two files.
+expect_error "descending timesteps in a file" "backwards.dump:211: timestep 0 follows timestep 100 (line 2)" -- \
+  "$jamvib" structure backwards.dump -o back.csv --quiet
+cp good.dump again.dump
+expect_error "one timestep in two files" "good.dump:2: timestep 0 is also the first timestep of again.dump:2" -- \
+  "$jamvib" structure good.dump again.dump -o again.csv --quiet
+[ -e back.csv ] || [ -e again.csv ] && fail "a refused input left an output behind"
 
 # Destructive output paths.
 cp good.dump input.dump

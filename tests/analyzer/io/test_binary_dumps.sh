@@ -91,5 +91,14 @@ refused "binary dump with an absurd atom count" "atoms" "$work/count.bin"
 cp "$work/frame.350.bin" "$work/columns.bin"
 printf '\x00\x00\x00\x40' | patch_bytes of="$work/columns.bin" bs=1 seek=118 conv=notrunc status=none
 refused "binary dump with an absurd column count" "columns, found 1073741824" "$work/columns.bin"
+cp "$work/frame.350.bin" "$work/marker.bin"
+printf '\xf5' | patch_bytes of="$work/marker.bin" bs=1 seek=0 conv=notrunc status=none
+refused "binary dump with a wrong magic length" "byte 0: expected the LAMMPS binary dump marker -10" "$work/marker.bin"
+refused "binary dump with a wrong magic length: what was read" "found -11 before the magic string DUMPCUSTOM" "$work/marker.bin"
+cp "$work/frame.350.bin" "$work/again.bin"
+message=$("$jamvib" structure "$work/frame.350.bin" "$work/again.bin" -o "$work/refused.csv" --quiet 2>&1) && status=0 || status=$?
+same=0
+[[ $status -eq 1 && "$message" == *"frame.350.bin: byte 26: timestep 350 is also the first timestep of $work/again.bin, byte 26"* ]] || same=1
+check "one timestep in two binary dumps" $same "exit $status, '$message'"
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -326,6 +326,56 @@ TEST(FrameStream, BadInputNamesFileLineAndExpectation) {
 }
 
 namespace {
+// Two discs at the given timestep, 11 lines.
+std::string two_discs(long long step) {
+  return "ITEM: TIMESTEP\n" + std::to_string(step) +
+         "\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n-0.5 0.5\n"
+         "ITEM: ATOMS id type x y radius\n1 1 1 1 0.5\n2 1 3 3 0.5\n";
+}
+// The message of reading all frames of the files, "" if they read; the files are removed.
+std::string error_reading_all(const std::vector<std::string>& paths) {
+  std::string message;
+  try {
+    jamvib::FrameStream stream(paths);
+    jamvib::Frame frame;
+    while (stream.next(frame)) {
+    }
+  } catch (const jamvib::InputError& error) {
+    message = error.what();
+  }
+  for (const auto& path : paths) std::remove(path.c_str());
+  return message;
+}
+}  // namespace
+
+// Frames are taken in timestep order across files: one timestep in two files, or a file
+// whose frames run past the next file's first, has no place in that order. The error names
+// the file and line of the later timestep and where the earlier one was read.
+TEST(FrameStream, TimestepsIncreaseStrictlyAcrossFiles) {
+  const std::string a = scratch("order-a.dump"), b = scratch("order-b.dump");
+  std::string message = error_reading_all({bad_dump("order-b.dump", two_discs(0) + two_discs(100)),
+                                           bad_dump("order-a.dump", two_discs(0))});
+  EXPECT_NE(message.find(b + ":2: timestep 0 is also the first timestep of " + a + ":2: expected distinct timesteps "
+                         "across files"),
+            std::string::npos)
+      << message;
+  message = error_reading_all({bad_dump("order-a.dump", two_discs(0) + two_discs(200)), bad_dump("order-b.dump", two_discs(100))});
+  EXPECT_NE(message.find(b + ":2: timestep 100 follows timestep 200 of " + a + ":13: expected strictly increasing "
+                         "timesteps across files"),
+            std::string::npos)
+      << message;
+  message = error_reading_all({bad_dump("order-a.dump", two_discs(0)), a});
+  EXPECT_NE(message.find(a + ":2: the file is given twice"), std::string::npos) << message;
+  // Within one file it is the reader's error, at its line.
+  message = error_reading_all({bad_dump("order-a.dump", two_discs(300) + two_discs(300))});
+  EXPECT_NE(message.find(a + ":13: timestep 300 follows timestep 300 (line 2)"), std::string::npos) << message;
+  // Files in any order on the command line whose timesteps interleave nowhere are read.
+  EXPECT_EQ(error_reading_all({bad_dump("order-b.dump", two_discs(300) + two_discs(400)),
+                               bad_dump("order-a.dump", two_discs(0) + two_discs(200))}),
+            "");
+}
+
+namespace {
 // Three equal discs of radius 1/2 on a floor y = 0 (x periodic, y fixed: boundary p f p):
 // A and B rest on the floor overlapping each other by 1/20, C sits on both. Written with
 // the columns fix wall/gran ... contacts gives (flag, wall point) for the floor fix `floor`.

@@ -70,7 +70,9 @@ void require_periodic(const Frame& frame, const std::string& analysis);
 
 class FrameStream {
  public:
-  // Patterns are paths or globs; files are ordered by their first timestep.
+  // Patterns are paths or globs; files are ordered by their first timestep. Timesteps must
+  // increase strictly through the stream: within a file and from file to file (no two
+  // files share one, a file's frames do not run past the next file's first).
   FrameStream(const std::vector<std::string>& patterns, ReadOptions options = {});
   ~FrameStream();
   FrameStream(const FrameStream&) = delete;
@@ -91,6 +93,8 @@ class FrameStream {
   ReadOptions options_;
   std::string precision_warning_;
   int dimension_ = 0;        // of the first frame: all must match
+  std::int64_t last_timestep_ = 0;  // of the previous frame, read at last_place_
+  std::string last_place_;          // "" before the first frame
 };
 
 // The first frame with this timestep (the first frame of all when step < 0) into `frame`;
