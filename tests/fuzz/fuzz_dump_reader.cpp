@@ -17,9 +17,14 @@ namespace {
 template <typename Reader>
 void check(Reader& reader) {
   jamvib::core::DumpFrame frame;
+  std::int64_t previous = -1;
   try {
     for (int frames = 0; frames < 64 && reader.next(frame); ++frames) {
       // What the reader promises of every frame it returns.
+      if (frame.timestep < 0 || frame.timestep <= previous) std::abort();
+      previous = frame.timestep;
+      for (const auto& letters : frame.boundary)
+        if (letters.size() != 2 || letters.find_first_not_of("pfsm") != std::string::npos) std::abort();
       if (frame.ids.size() != frame.positions.size()) std::abort();
       if (!frame.types.empty() && frame.types.size() != frame.ids.size()) std::abort();
       if (!frame.radii.empty() && frame.radii.size() != frame.ids.size()) std::abort();
