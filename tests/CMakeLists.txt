@@ -122,6 +122,12 @@ if(JAMVIB_BUILD_ANALYZER)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/cli/test_stability_cli.sh $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump)
     set_tests_properties(analyzer.stability_cli PROPERTIES FIXTURES_REQUIRED packings LABELS analyzer)
+    # Hostile option values over the CLI, a seeded bounded campaign: a clear refusal that
+    # leaves nothing, or complete outputs without an infinite number; never a signal or a hang.
+    add_test(NAME analyzer.option_fuzz
+             COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/cli/test_option_fuzz.py $<TARGET_FILE:jamvib>
+                     ${_packings}/jammed.dump 160 20261219)
+    set_tests_properties(analyzer.option_fuzz PROPERTIES FIXTURES_REQUIRED packings LABELS analyzer)
     add_test(NAME analyzer.dynmat_vs_lammps
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/vibrations/test_dynmat_vs_lammps.sh ${LAMMPS_BINARY} $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/vibrations/dynmat_lammps.lmp)

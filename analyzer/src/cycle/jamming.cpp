@@ -218,11 +218,26 @@ JammingReport jamming_from_table(const std::string& csv_path, const std::string&
   // values[c][branch]: column c (φ first) on the compression (0) or decompression (1) branch.
   std::vector<std::array<std::vector<double>, 2>> values(required.size() - 1);
   for (std::size_t row = 0; row < table.rows.size(); ++row) {
-    const int branch = table.at(row, "branch") == core::branch_name(core::Branch::Compression) ? 0 : 1;
+    const std::string& name = table.at(row, "branch");
+    const bool compression = name == core::branch_name(core::Branch::Compression);
+    if (!compression && name != core::branch_name(core::Branch::Decompression))
+      throw InputError(csv_path, table.lines[row], "expected 'compression' or 'decompression' in column 'branch', found '" +
+                                                       name + "'");
+    const int branch = compression ? 0 : 1;
     // A density or fraction of a `jamvib structure` row: always a finite number there.
     values[0][branch].push_back(table.finite(row, "phi"));
     for (std::size_t c = 0; c < columns.size(); ++c) values[c + 1][branch].push_back(table.finite(row, columns[c]));
   }
+  // Each branch needs the frames its estimator reads: the five-point derivative 5, the
+  // pressure extrapolation 3. Fewer is a table that is not a cycle, not a missing transition.
+  const std::size_t needed = on == "pressure" ? 3 : 5;
+  for (int branch : {0, 1})
+    if (values[0][branch].size() < needed)
+      throw InputError(csv_path, 0, "the " + std::string(core::branch_name(static_cast<core::Branch>(branch))) +
+                                        " branch has " + std::to_string(values[0][branch].size()) + " frames; " +
+                                        (on == "pressure" ? "the pressure onset" : "the five-point derivative") +
+                                        " needs at least " + std::to_string(needed) +
+                                        " (a `jamvib structure` table of a whole cycle)");
   JammingReport report;
   report.on = on;
   if (on == "pressure") {

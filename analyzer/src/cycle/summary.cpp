@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/core/cycle/branches.hpp"
 #include "jamvib/analyzer/io/tables.hpp"
 #include "jamvib/analyzer/cycle/states.hpp"
 
@@ -143,9 +144,17 @@ struct RealisationFrames {
 nlohmann::json summarise_realisation(const std::string& folder, const std::string& label) {
   const RealisationFrames frames(folder);
   const nlohmann::json& jam = frames.jam;
+  // The headline densities: without them a realisation has nothing to summarise.
+  for (const char* key : {"phi_J", "phi_uJ"})
+    if (std::isnan(number_in(jam, key, "phi")))
+      throw InputError(join(folder, "jamming.json"), 0,
+                       std::string("no ") + key + ": `jamvib jamming` found no transition on the " +
+                           core::branch_name(std::string(key) == "phi_J" ? core::Branch::Compression
+                                                                         : core::Branch::Decompression) +
+                           " branch, so the realisation has no headline density to summarise");
   const nlohmann::json alpha = read_json(join(folder, "alpha.json"), "a `jamvib alpha` summary");
   const std::vector<double>& phi = frames.phi;
-  const std::size_t densest = std::max_element(phi.begin(), phi.end()) - phi.begin();
+  const std::size_t densest = core::densest_frame(phi.size(), [&](std::size_t k) { return phi[k]; });
   const auto at_densest = frames.modes_row.find(frames.structure.at(densest, "step"));
   const double alpha_at_phi_max =
       at_densest != frames.modes_row.end() ? frames.modes.number(at_densest->second, "alpha") : std::nan("");

@@ -53,7 +53,11 @@ CsvTable read_csv(const std::string& path, const std::vector<std::string>& requi
     std::istringstream cells(line);
     for (std::string name; std::getline(cells, name, ',');) header.push_back(name);
   }
-  for (std::size_t k = 0; k < header.size(); ++k) table.column[header[k]] = k;
+  for (std::size_t k = 0; k < header.size(); ++k)
+    if (!table.column.emplace(header[k], k).second)
+      throw InputError(path, 1, "the column '" + header[k] + "' appears twice (columns " +
+                                    std::to_string(table.column[header[k]] + 1) + " and " + std::to_string(k + 1) +
+                                    "): expected " + what + " with one column per name");
   for (const std::string& name : required)
     if (!table.column.count(name)) throw InputError(path, 1, "no '" + name + "' column (is it " + what + "?)");
   for (long number = 2; std::getline(in, line); ++number) {

@@ -250,8 +250,9 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
     result.method = "none";
     result.message = "no vibrational modes: every particle is a rattler under the rattler rule (fewer than " +
                      std::to_string(core::minimum_contacts_or_default(options.matrix.minimum_contacts, frame.dimension)) +
-                     " contacts, --zmin; the default d + 1 is the frictionless one): a pile held by friction or by "
-                     "walls the analysis does not know has fewer contacts per particle; give the walls, or a smaller --zmin";
+                     " contacts, --zmin; the default d + 1 is the frictionless one): the frame is unjammed, or, if it "
+                     "is a pile held by friction or by walls the analysis was not given, its particles have fewer "
+                     "contacts: give the walls, or a smaller --zmin";
     return result;
   }
   PetscReal norm = 0.0;
