@@ -403,8 +403,7 @@ TEST(FixDeformCosine, BadInputIsALammpsErrorNamingTheArgument) {
 // outside (0, 1) — 1 bounds every packing of non-overlapping particles whatever their
 // sizes —, a scale, period or cycles outside (0, inf), anything non-finite ('inf', 'nan',
 // 1e400 beyond a double), and combinations whose box length, edge rate or end time a
-// double cannot hold. Before, 'phi 1e308' ended in "Neighbor list overflow" and 'phi 1.5'
-// ran on into massive overlap.
+// double cannot hold.
 TEST(FixDeformCosine, ImpossibleOrNonFiniteNumbersAreErrorsNamingTheKeyword) {
   struct Case {
     std::string arguments, keyword, value;  // value: as it must be quoted ("" to skip)

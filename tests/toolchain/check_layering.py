@@ -15,8 +15,13 @@ analyzer = {"parallel": 0, "io": 1, "structure": 2, "vibrations": 3, "cycle": 4,
 problems = []
 
 
+scanned = 0
+
+
 def check(pattern, levels, prefix):
+    global scanned
     for path in glob.glob(os.path.join(root, pattern)):
+        scanned += 1
         here = os.path.basename(os.path.dirname(path))
         if here not in levels:
             problems.append(f"{path}: folder '{here}' has no place in the order")
@@ -31,6 +36,8 @@ def check(pattern, levels, prefix):
 check("core/include/jamvib/core/*/*.hpp", core, "core")
 for pattern in ("analyzer/include/jamvib/analyzer/*/*.hpp", "analyzer/src/*/*.cpp", "analyzer/src/*/*.hpp"):
     check(pattern, analyzer, "analyzer")
+if scanned < 50:
+    problems.append(f"only {scanned} files found under {root}: is it the project's root?")
 for problem in problems:
     print(problem)
 sys.exit(1 if problems else 0)

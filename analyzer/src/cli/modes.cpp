@@ -119,8 +119,8 @@ std::vector<FrameRecord> gather_records(MPI_Comm comm, const std::vector<FrameRe
   return records;
 }
 
-// A frame's own files: DOS, eigenvalues and (when asked) eigenvectors.
-// A frame's own tables, staged in the checkpoint until the run is complete.
+// A frame's own tables (DOS, eigenvalues and, when asked, eigenvectors), staged in the
+// checkpoint until the run is complete.
 void write_frame_files(const ModesCommand& command, const ModesOptions& o, const Frame& frame,
                        const ModesResult& result, const FrameCheckpoint& checkpoint) {
   const std::string stem = command.output + "." + std::to_string(frame.timestep);

@@ -229,7 +229,8 @@ JammingReport jamming_from_table(const std::string& csv_path, const std::string&
     for (std::size_t c = 0; c < columns.size(); ++c) values[c + 1][branch].push_back(table.finite(row, columns[c]));
   }
   // Each branch needs the frames its estimator reads: the five-point derivative 5, the
-  // pressure extrapolation 3. Fewer is a table that is not a cycle, not a missing transition.
+  // pressure extrapolation 3. Fewer is a table that is not a cycle, not a missing
+  // transition. (Binning may still leave too few bins: then no transition is found.)
   const std::size_t needed = on == "pressure" ? 3 : 5;
   for (int branch : {0, 1})
     if (values[0][branch].size() < needed)

@@ -44,15 +44,14 @@ std::string frame_file(const std::string& folder, std::size_t index) {
   return folder + "/frame." + std::to_string(index) + ".cbor";
 }
 
-std::uint64_t digest_of(const std::vector<std::uint8_t>& bytes) {
+std::uint64_t digest_of(const unsigned char* bytes, std::size_t count) {
   Fnv1a hash;
-  hash.add_bytes(bytes.data(), bytes.size());
+  hash.add_bytes(bytes, count);
   return hash.value();
 }
+std::uint64_t digest_of(const std::vector<std::uint8_t>& bytes) { return digest_of(bytes.data(), bytes.size()); }
 std::uint64_t digest_of(const std::string& text) {
-  Fnv1a hash;
-  hash.add_bytes(reinterpret_cast<const unsigned char*>(text.data()), text.size());
-  return hash.value();
+  return digest_of(reinterpret_cast<const unsigned char*>(text.data()), text.size());
 }
 
 // A frame file: {"record": the record's CBOR bytes, "digest": their FNV-1a}, the record
@@ -86,11 +85,18 @@ nlohmann::json record_of(const std::string& bytes, std::uint64_t run_digest, std
   return record;
 }
 
+// A frame's own file staged for the output OUTPUT: OUTPUT.<...>.csv (not run.json or a
+// frame record, whatever the output is called).
+bool is_staged(const std::string& name, const std::string& output) {
+  const std::string prefix = fs::path(output).filename().string() + ".";
+  return name.rfind(prefix, 0) == 0 && name.size() > prefix.size() + 4 && name.compare(name.size() - 4, 4, ".csv") == 0 &&
+         name.find(".tmp.") == std::string::npos;
+}
+
 // Whether `folder` holds only what a checkpoint is made of (run.json, frame.N.cbor, the
 // staged per-frame files OUTPUT.*.csv, and the temporary files of their atomic writes,
 // NAME.tmp.PID): jamvib removes no other.
 bool made_by_jamvib(const std::string& folder, const std::string& output, std::string& stranger) {
-  const std::string staged_prefix = fs::path(output).filename().string() + ".";
   std::error_code error;
   const fs::file_status status = fs::symlink_status(folder, error);
   if (!fs::is_directory(status)) {
@@ -103,9 +109,7 @@ bool made_by_jamvib(const std::string& folder, const std::string& output, std::s
     const bool frame = stem.rfind("frame.", 0) == 0 && stem.size() > 11 &&
                        stem.compare(stem.size() - 5, 5, ".cbor") == 0 &&
                        stem.find_first_not_of("0123456789", 6) == stem.size() - 5;
-    const bool staged = stem.rfind(staged_prefix, 0) == 0 && stem.size() > staged_prefix.size() + 4 &&
-                        stem.compare(stem.size() - 4, 4, ".csv") == 0;
-    if (!entry.is_regular_file(error) || (stem != "run.json" && !frame && !staged)) {
+    if (!entry.is_regular_file(error) || (stem != "run.json" && !frame && !is_staged(stem, output))) {
       stranger = "it holds " + name + ", which no checkpoint holds";
       return false;
     }
@@ -196,7 +200,7 @@ FrameCheckpoint::FrameCheckpoint(MPI_Comm comm, const std::string& output, nlohm
                       << "); its frame is analysed again\n";
         }
       } else {
-        // Begun afresh: the folder appears with the first frame saved (save()), so a run
+        // Begun afresh: the folder appears with the first frame saved or file staged, so a run
         // that fails before any frame is finished leaves nothing behind.
         std::error_code ignored;
         fs::remove_all(folder_, ignored);
@@ -266,17 +270,21 @@ void FrameCheckpoint::publish() const {
   std::error_code error;
   if (!fs::is_directory(folder_, error)) return;
   const fs::path beside = fs::path(output_).parent_path();
-  const std::string prefix = fs::path(output_).filename().string() + ".";
+  std::vector<std::string> names;
   for (const fs::directory_entry& entry : fs::directory_iterator(folder_)) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind(prefix, 0) != 0 || name.find(".tmp.") != std::string::npos) continue;
-    const fs::path place = beside / name;
-    const fs::file_status status = fs::symlink_status(place, error);
+    if (is_staged(name, output_)) names.push_back(name);
+  }
+  // Every place is checked before any file moves, so a refusal leaves all of them staged.
+  for (const std::string& name : names) {
+    const fs::file_status status = fs::symlink_status(beside / name, error);
     if (fs::exists(status) && !fs::is_regular_file(status))
-      throw OutputError(place.string(), "exists and is not a regular file; it is not replaced (the frame's file stays "
-                                        "in " + folder_ + " for --resume)");
-    fs::rename(entry.path(), place, error);
-    if (error) throw OutputError(place.string(), "cannot move the finished file into place: " + error.message());
+      throw OutputError((beside / name).string(), "exists and is not a regular file; it is not replaced (the frame "
+                                                  "files stay in " + folder_ + " for --resume)");
+  }
+  for (const std::string& name : names) {
+    fs::rename(fs::path(folder_) / name, beside / name, error);
+    if (error) throw OutputError((beside / name).string(), "cannot move the finished file into place: " + error.message());
   }
 }
 

@@ -236,11 +236,15 @@ void PerAtomDumpWriter::write(std::size_t index, const Frame& frame, const std::
 }
 
 void PerAtomDumpWriter::finish(std::size_t frames) {
-  if (per_frame_) {
-    for (const auto& [staged, file] : my_frames_)
-      if (std::rename(staged.c_str(), file.c_str()) != 0)
-        throw OutputError(file, "cannot rename the finished output into place");
-    my_frames_.clear();
+  if (per_frame_) {  // each rank its own frames; a failure anywhere reaches every rank
+    RankFailure failure;
+    failure.run([&] {
+      for (const auto& [staged, file] : my_frames_)
+        if (std::rename(staged.c_str(), file.c_str()) != 0)
+          throw OutputError(file, "cannot rename the finished output into place");
+      my_frames_.clear();
+    });
+    failure.agree(comm_);
     return;
   }
   // Every part is closed before rank 0 opens it.

@@ -18,11 +18,11 @@ void throw_petsc_failure(PetscErrorCode code, const char* call) {
 
 namespace {
 
-// Every stage and event is registered at once, on whichever rank first opens a scope, so
-// that their ids are the same on every rank whatever work a rank does first.
+// Every stage and event is registered at once, when the session starts (or, for a caller
+// without a session, at the first scope), so that their ids are the same on every rank.
 struct LogRegistry {
-  PetscLogStage stages[5] = {};
-  PetscLogEvent events[4] = {};
+  PetscLogStage stages[static_cast<int>(LogStage::Dense) + 1] = {};
+  PetscLogEvent events[static_cast<int>(LogEvent::EpsSolve) + 1] = {};
   LogRegistry() {
     for (const auto& [stage, name] : {std::pair{LogStage::Assembly, "jamvib assembly"},
                                       std::pair{LogStage::Counts, "jamvib counts"},
@@ -61,6 +61,7 @@ PetscSession::PetscSession(int* argc, char*** argv) {
   const PetscErrorCode code = SlepcInitialize(argc, argv, nullptr, nullptr);
   if (code) throw PetscFailure(static_cast<int>(code), "SlepcInitialize", "cannot initialise MPI/PETSc/SLEPc");
   JAMVIB_PETSC_CALL(PetscPushErrorHandler(PetscReturnErrorHandler, nullptr));
+  static_cast<void>(log_registry());  // every rank, before any work
 }
 
 PetscSession::~PetscSession() {

@@ -72,6 +72,12 @@ std::string number_text(double value) {
   return text;
 }
 
+// Two planes are one when they lie on one axis within the rounding of the box's coordinates.
+bool same_plane(int axis, double a, double b, const Frame& frame) {
+  const double scale = std::max({frame.box.length[axis], std::abs(frame.box.lo[axis]), std::abs(a)});
+  return std::abs(a - b) <= 1e-12 * scale;
+}
+
 // The flat walls of the model in this frame, checked: each along a non-periodic axis of
 // the frame's dimension, at a box bound that is a wall (boundary f, not a shrink-wrapped
 // bound that follows the atoms), and none given twice.
@@ -100,18 +106,13 @@ std::vector<core::FlatWall> flat_walls(const Frame& frame, const ContactModel& m
                                               ") outside the box [" + number_text(lower) + ", " + number_text(upper) +
                                               "] along " + std::string(1, "xyz"[wall.axis]) + ": no particle touches it");
     for (const core::FlatWall& earlier : flat)
-      if (earlier.axis == plane.axis && earlier.position == plane.position)
+      if (earlier.axis == plane.axis && same_plane(plane.axis, earlier.position, plane.position, frame))
         throw OptionError("wall", "a wall", "'" + wall.text() + "' is a wall given twice (its contacts would count twice)");
     flat.push_back(plane);
   }
   return flat;
 }
 
-// Two planes are one when they lie on one axis within the rounding of the box's coordinates.
-bool same_plane(int axis, double a, double b, const Frame& frame) {
-  const double scale = std::max({frame.box.length[axis], std::abs(frame.box.lo[axis]), std::abs(a)});
-  return std::abs(a - b) <= 1e-12 * scale;
-}
 
 // The contact of atom i with the wall of fix `fix` (columns from `base`), if its flag says
 // so. The fix's flag decides (LAMMPS tested the unrounded distance against r, with no

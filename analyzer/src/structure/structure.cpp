@@ -110,6 +110,7 @@ StructureResult analyse_structure(const Frame& frame, const StructureOptions& op
   // pressure tensor times the volume) and the energy (per particle times N).
   double volume = 1.0;
   for (int d = 0; d < frame.dimension; ++d) volume *= frame.box.length[d];
+  if (!(volume > 0.0) || !std::isfinite(volume)) volume = 1.0;  // the sums' scale only bounds the message's k_n
   const auto largest_contact_sum = [&](const StructureResult& r) {
     double largest = 0.0;
     for (double value : {r.pressure_tensor[0], r.pressure_tensor[1], r.pressure_tensor[2], r.pressure_tensor[3],

@@ -91,7 +91,6 @@ std::vector<double> dos_edges(const ModesOptions& options, const AlphaGrid& grid
   return edges;
 }
 
-// What the counts and residuals say about the packing and the solve.
 // α describes vibrations about a state the packing can stay in. A matrix with at least as
 // many unstable directions (negative modes beyond the zero tolerance) as real modes in α's
 // window is not near such a state: the window's spectrum is mostly missing. Its α, and
@@ -111,6 +110,7 @@ void invalidate_alpha_of_unstable_frame(ModesResult& result) {
   }
 }
 
+// What the counts and residuals say about the packing and the solve.
 void add_spectrum_warnings(const ModesOptions& options, ModesMethod method, std::size_t translations,
                            ModesResult& result) {
   if (options.matrix.remove_rattlers && result.zero_modes >= 0 && result.zero_modes != static_cast<std::int64_t>(translations))

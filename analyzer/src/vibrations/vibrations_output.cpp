@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <numeric>
 
@@ -157,10 +158,12 @@ std::string dos_csv(const ModesResult& r) {
   const DosHistogram& dos = r.dos;
   for (std::size_t b = 0; b + 1 < dos.edges.size(); ++b) {
     const double lo = dos.edges[b], hi = dos.edges[b + 1];
-    // The geometric (log bins) or arithmetic centre, in a form that cannot overflow where
-    // the plain one would (edges near the top of double precision).
+    // The geometric (log bins) or arithmetic centre, in a form that cannot overflow or
+    // underflow where the plain one would (edges near the ends of double precision).
     const bool log_bin = lo > 0.0 && hi / lo > 1.0 + 1e-12 && dos.edges.front() > 0.0;
-    const double centre = log_bin ? (std::isfinite(lo * hi) ? std::sqrt(lo * hi) : std::sqrt(lo) * std::sqrt(hi))
+    const double product = lo * hi;
+    const bool representable = std::isfinite(product) && product >= std::numeric_limits<double>::min();
+    const double centre = log_bin ? (representable ? std::sqrt(product) : std::sqrt(lo) * std::sqrt(hi))
                                   : (std::isfinite(lo + hi) ? 0.5 * (lo + hi) : 0.5 * lo + 0.5 * hi);
     const bool estimated = !dos.expected.empty();
     csv += csv_row(columns, {number(lo), number(hi), number(centre),

@@ -148,7 +148,7 @@ assert rows and all(r["complete"] == "0" for r in rows), [r["complete"] for r in
 PY
 
 # Arithmetic that overflows: a k_n whose forces or matrix double precision cannot hold is
-# refused naming the k_n the frame holds (once: pressure inf, exit 0; a hang in the solver).
+# refused naming the k_n the frame holds, for every solver.
 expect_error "structure --kn 1e308" "too stiff for this frame.*k_n up to about" -- \
   "$jamvib" structure good.dump -o over.csv --law hertz --kn 1e308 --quiet
 for method in auto inertia lowest dense; do
