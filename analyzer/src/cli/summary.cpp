@@ -59,7 +59,7 @@ int run_summary(const PetscSession& session, const SummaryCommand& command) {
     for (std::size_t r = 0; r < folders[s].size(); ++r)
       runs.push_back(summarise_realisation(folders[s][r], r == 0 ? name : name + "/" + system_name(folders[s][r])));
     most = std::max(most, folders[s].size());
-    systems[name] = summarise_system(runs);
+    systems[name] = summarise_system(runs, name);
   }
   if (session.rank() != 0) return 0;
   const nlohmann::json out = {

@@ -144,14 +144,6 @@ struct RealisationFrames {
 nlohmann::json summarise_realisation(const std::string& folder, const std::string& label) {
   const RealisationFrames frames(folder);
   const nlohmann::json& jam = frames.jam;
-  // The headline densities: without them a realisation has nothing to summarise.
-  for (const char* key : {"phi_J", "phi_uJ"})
-    if (std::isnan(number_in(jam, key, "phi")))
-      throw InputError(join(folder, "jamming.json"), 0,
-                       std::string("no ") + key + ": `jamvib jamming` found no transition on the " +
-                           core::branch_name(std::string(key) == "phi_J" ? core::Branch::Compression
-                                                                         : core::Branch::Decompression) +
-                           " branch, so the realisation has no headline density to summarise");
   const nlohmann::json alpha = read_json(join(folder, "alpha.json"), "a `jamvib alpha` summary");
   const std::vector<double>& phi = frames.phi;
   const std::size_t densest = core::densest_frame(phi.size(), [&](std::size_t k) { return phi[k]; });
@@ -228,7 +220,7 @@ std::vector<std::string> realisation_folders(const std::string& system_folder, i
   return folders;
 }
 
-nlohmann::json summarise_system(const nlohmann::json& runs) {
+nlohmann::json summarise_system(const nlohmann::json& runs, const std::string& name) {
   nlohmann::json entry = {{"realisations", runs}};
   for (const SummaryQuantity& quantity : summary_quantities()) {
     std::vector<double> values, errors;
@@ -241,6 +233,15 @@ nlohmann::json summarise_system(const nlohmann::json& runs) {
     if (estimate.count > 0)
       entry[where] = {{"mean", estimate.mean}, {"spread", value_json(estimate.spread)}, {"n", estimate.count}};
   }
+  // The headline densities: a system none of whose realisations has one has nothing to
+  // summarise (a realisation without it is left out of the mean, as any missing value).
+  for (const char* key : {"phi_J", "phi_uJ"})
+    if (!entry.contains(key))
+      throw UsageError("summary: no realisation of " + (name.empty() ? std::string("the system") : name) + " has " +
+                       key + ": `jamvib jamming` found no transition on the " +
+                       core::branch_name(std::string(key) == "phi_J" ? core::Branch::Compression
+                                                                     : core::Branch::Decompression) +
+                       " branch of any of them (see each realisation's jamming.json)");
   return entry;
 }
 

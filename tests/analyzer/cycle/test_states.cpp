@@ -285,6 +285,16 @@ TEST(Summary, RealisationsAndTheirMeanAndSpread) {
   EXPECT_EQ(jamvib::summary_line("bidisperse", entry),
             "bidisperse: phi_J 0.8425 +- 0.014, phi_uJ 0.8395 +- 0.002, nu 0.6 +- 0 / n/a; alpha near phi_J n/a, "
             "at phi_max 1.5 +- 0; KE/PE near phi_J 0.0004 +- 0, near phi_uJ 0.00075 +- 0");
+  // A system none of whose realisations has phi_uJ (a header-only or one-branch table) has
+  // no headline density: refused, naming the system and the branch.
+  const nlohmann::json without = nlohmann::json::array({runs[1]});
+  try {
+    jamvib::summarise_system(without, "bidisperse");
+    ADD_FAILURE() << "a system without phi_uJ was summarised";
+  } catch (const jamvib::UsageError& error) {
+    EXPECT_NE(std::string(error.what()).find("no realisation of bidisperse has phi_uJ"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("decompression branch"), std::string::npos) << error.what();
+  }
 }
 
 // The frames Fig. 3 draws beside the states: among the modes rows with dofs (300 has

@@ -60,7 +60,8 @@ std::vector<std::string> realisation_folders(const std::string& system_folder, i
 // A system's entry from its realisations' summaries: {"realisations": runs} and, for every
 // summary_quantities() key with a value in some run, {"mean", "spread", "n"} (spread null
 // when unknown).
-nlohmann::json summarise_system(const nlohmann::json& runs);
+// A system none of whose runs has φ_J or φ_uJ is a UsageError naming it (`name`).
+nlohmann::json summarise_system(const nlohmann::json& runs, const std::string& name = std::string());
 
 // One line for a system's entry: "NAME: phi_J 0.8312 +- 0.002, phi_uJ ..., nu ... / ...;
 // alpha near phi_J ..., at phi_max ...; KE/PE near phi_J ..., near phi_uJ ...".
