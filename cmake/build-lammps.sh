@@ -1,10 +1,17 @@
 #!/usr/bin/env bash
-# Builds the host LAMMPS that jamvib's plugin is loaded into: LAMMPS 4Feb2025 from
-# Debian's own source package, with PLUGIN and the packages our peers live in.
+# Builds a host LAMMPS that jamvib's plugin is loaded into, from Debian's own source
+# package of that release, with PLUGIN and the packages our peers live in.
 #
-# Installs into a cache prefix outside any source tree, keyed by a hash of this recipe,
-# so later builds and CI on the same machine reuse it. Prints the prefix on stdout when
-# asked with --print-prefix; otherwise it is quiet when the build is already present.
+#   cmake/build-lammps.sh [--version 20220106|20250204|20260704] [--print-prefix]
+#
+# The default is 20250204 (LAMMPS 4Feb2025, trixie's source), the release jamvib's default
+# build and the main job use. The others are the oldest and newest releases the plugin is
+# tested against: 20220106 (LAMMPS 29Sep2021 update 2, bookworm's source) and 20260704
+# (LAMMPS 4Jul2026, forky's and sid's source).
+#
+# Installs into a cache prefix outside any source tree, keyed by the release and a hash of
+# its recipe, so later builds and CI on the same machine reuse it. Prints the prefix on
+# stdout when asked with --print-prefix; otherwise it is quiet when the build is present.
 #
 # Environment:
 #   JAMVIB_CACHE  cache root (default: ${XDG_CACHE_HOME:-$HOME/.cache}/jamvib)
@@ -16,9 +23,33 @@ set -euo pipefail
 die() { echo "build-lammps: $*" >&2; exit 1; }
 say() { echo "build-lammps: $*" >&2; }
 
-lammps_version=20250204+dfsg.1-2        # Debian's source package (the trixie release)
-lammps_dir=lammps-4Feb2025              # what its .orig tarball unpacks to
-source_suite=trixie
+release=20250204
+print_prefix=no
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --print-prefix) print_prefix=yes ;;
+    --version) [ $# -ge 2 ] || die "--version needs a release: 20220106, 20250204 or 20260704"; release=$2; shift ;;
+    --version=*) release=${1#--version=} ;;
+    *) die "unknown argument '$1' (expected --version 20220106|20250204|20260704 and/or --print-prefix)" ;;
+  esac
+  shift
+done
+
+# Each release: Debian's source package version, the suites whose source index has it, the
+# name the cache prefix carries, and the flags only that release needs.
+release_flags=()
+case "$release" in
+  20220106)  # bookworm's source: the 29Sep2021 stable release, update 2
+    lammps_version=20220106.git7586adbb6a+ds1-2; source_suites="bookworm"; lammps_name=29Sep2021
+    # LAMMPS_EXCEPTIONS: optional until 2Aug2023 (then the only mode). KSPACE: this
+    # release's PHONON (dynamical_matrix, the peer of jamvib's matrix) refuses to build without.
+    release_flags=(-DLAMMPS_EXCEPTIONS=on -DPKG_KSPACE=on) ;;
+  20250204)
+    lammps_version=20250204+dfsg.1-2; source_suites="trixie"; lammps_name=4Feb2025 ;;
+  20260704)
+    lammps_version=20260704+dfsg-2; source_suites="forky sid"; lammps_name=4Jul2026 ;;
+  *) die "no recipe for LAMMPS release '$release' (expected 20220106, 20250204 or 20260704: the releases in Debian's archive)" ;;
+esac
 
 # What defines the build; its hash names the cache prefix, so changing any of it
 # rebuilds, and editing anything else in this script does not.
@@ -29,12 +60,13 @@ lammps_cmake_flags=(
   -DWITH_JPEG=off -DWITH_PNG=off -DWITH_FFMPEG=off -DWITH_CURL=off -DDOWNLOAD_POTENTIALS=off
   -DPKG_PLUGIN=on -DPKG_GRANULAR=on -DPKG_EXTRA-FIX=on -DPKG_EXTRA-COMPUTE=on
   -DPKG_EXTRA-PAIR=on -DPKG_PHONON=on -DPKG_COMPRESS=on
+  ${release_flags[@]+"${release_flags[@]}"}
 )
 cache="${JAMVIB_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/jamvib}"
 recipe=$(printf '%s\n' "$lammps_version" "${lammps_cmake_flags[@]}" | sha256sum | cut -c1-12)
-prefix="$cache/lammps-4Feb2025-$recipe"
+prefix="$cache/lammps-$lammps_name-$recipe"
 
-if [ "${1:-}" = "--print-prefix" ]; then echo "$prefix"; exit 0; fi
+if [ "$print_prefix" = yes ]; then echo "$prefix"; exit 0; fi
 
 if [ -f "$prefix/.complete" ] && "$prefix/bin/lmp" -h >/dev/null 2>&1; then
   exit 0
@@ -44,10 +76,10 @@ for tool in cmake make "${CXX:-g++}" mpicxx xz sha256sum apt-get apt-cache; do
   command -v "$tool" >/dev/null || die "missing '$tool' (a C++ compiler, CMake, MPI, xz and apt are needed): run cmake/install-deps.sh first"
 done
 
-mkdir -p "$cache/download" "$cache/apt/lists/partial" "$cache/apt/cache/archives/partial"
-tarball="$cache/download/lammps_${lammps_version%-*}.orig.tar.xz"
+apt_dir="$cache/apt/$release"
+mkdir -p "$cache/download" "$apt_dir/lists/partial" "$apt_dir/cache/archives/partial"
 
-# A private apt configuration that knows only Debian's source index for $source_suite,
+# A private apt configuration that knows only Debian's source indexes of $source_suites,
 # derived from the archive this machine already uses, so the system's apt setup is left
 # untouched and no archive host is written anywhere in the repository.
 apt_etc="${JAMVIB_APT_ETC:-/etc/apt}"
@@ -66,63 +98,80 @@ archive_uri() {
 
 apt_opts=()
 fetch_source() {
-  local uri
+  local uri suite
   uri=$(archive_uri)
   [ -n "$uri" ] || die "no Debian bookworm archive found in $apt_etc/sources.list or $apt_etc/sources.list.d/debian.sources to derive a deb-src entry from"
-  printf 'deb-src %s %s main\n' "$uri" "$source_suite" > "$cache/apt/sources.list"
-  apt_opts=(-o "Dir::Etc::SourceList=$cache/apt/sources.list" -o "Dir::Etc::SourceParts=/nonexistent"
-            -o "Dir::State::Lists=$cache/apt/lists" -o "Dir::Cache=$cache/apt/cache"
+  : > "$apt_dir/sources.list"
+  for suite in $source_suites; do printf 'deb-src %s %s main\n' "$uri" "$suite" >> "$apt_dir/sources.list"; done
+  apt_opts=(-o "Dir::Etc::SourceList=$apt_dir/sources.list" -o "Dir::Etc::SourceParts=/nonexistent"
+            -o "Dir::State::Lists=$apt_dir/lists" -o "Dir::Cache=$apt_dir/cache"
             -o "Dir::Cache::pkgcache=" -o "Dir::Cache::srcpkgcache=" -o "APT::Sandbox::User=root")
-  say "reading Debian's $source_suite source index"
-  apt-get "${apt_opts[@]}" update -qq >"$cache/apt/update.log" 2>&1 \
-    || die "cannot read the $source_suite source index from $uri (see $cache/apt/update.log)"
+  say "reading Debian's source index of $source_suites"
+  apt-get "${apt_opts[@]}" update -qq >"$apt_dir/update.log" 2>&1 \
+    || die "cannot read the source index of $source_suites from $uri (see $apt_dir/update.log)"
 }
 
 expected_sha=""
+tarball=""
 lookup_checksum() {
-  local record
+  local record line
   # showsrc takes a package name, not name=version: pick the record of our version.
   record=$(apt-cache "${apt_opts[@]}" showsrc lammps 2>/dev/null \
              | awk -v v="$lammps_version" 'BEGIN{RS=""} index($0, "\nVersion: " v "\n") {print; exit}')
-  [ -n "$record" ] || die "apt's $source_suite source index has no lammps $lammps_version"
-  expected_sha=$(printf '%s\n' "$record" | awk '/^Checksums-Sha256:/{f=1;next} /^[^ ]/{f=0} f && $3 ~ /\.orig\.tar\.xz$/ {print $1; exit}')
-  [ -n "$expected_sha" ] || die "apt's source index lists no SHA-256 for the lammps $lammps_version orig tarball"
+  [ -n "$record" ] || die "the source index of $source_suites has no lammps $lammps_version"
+  # The upstream tarball: .tar.xz up to 2025, .tar.gz since (4Jul2026 in Debian).
+  line=$(printf '%s\n' "$record" | awk '/^Checksums-Sha256:/{f=1;next} /^[^ ]/{f=0} f && $3 ~ /\.orig\.tar\.(xz|gz)$/ {print $1, $3; exit}')
+  [ -n "$line" ] || die "the source index lists no SHA-256 for the lammps $lammps_version orig tarball"
+  expected_sha=${line%% *}
+  tarball="$cache/download/${line#* }"
 }
 
 fetch_source
 lookup_checksum
 if [ ! -f "$tarball" ] || [ "$(sha256sum "$tarball" | cut -d' ' -f1)" != "$expected_sha" ]; then
   rm -f "$tarball"
-  say "downloading lammps $lammps_version source (about 132 MB)"
+  say "downloading lammps $lammps_version source ($(basename "$tarball"))"
   # apt-get exits non-zero when the .dsc is missing from the archive even though the
   # tarballs arrived, so its exit code is not trusted: the checksum below decides.
   (cd "$cache/download" && apt-get "${apt_opts[@]}" source --download-only -qq "lammps=$lammps_version" \
-     >"$cache/download/source.log" 2>&1) || true
-  [ -f "$tarball" ] || die "download of $(basename "$tarball") failed (see $cache/download/source.log)"
+     >"$cache/download/source-$release.log" 2>&1) || true
+  [ -f "$tarball" ] || die "download of $(basename "$tarball") failed (see $cache/download/source-$release.log)"
 fi
 actual_sha=$(sha256sum "$tarball" | cut -d' ' -f1)
 [ "$actual_sha" = "$expected_sha" ] \
   || die "checksum mismatch for $tarball: got $actual_sha, apt's source index lists $expected_sha"
 
-# Earlier recipes' builds are of no further use: drop them with this one's leftovers.
-rm -rf "$prefix" "$cache"/build-* "$cache"/lammps-4Feb2025-*
-mkdir -p "$prefix"
+# Earlier recipes' builds of this release are of no further use: drop them with this
+# one's leftovers (other releases' builds stay).
+build_dir="$cache/build-$lammps_name-$recipe"
+rm -rf "$prefix" "$cache/build-$lammps_name-"* "$cache/lammps-$lammps_name-"*
+mkdir -p "$prefix/unpack"
 say "unpacking LAMMPS source"
-tar -xJf "$tarball" -C "$prefix"
-[ -d "$prefix/$lammps_dir/src" ] || die "$tarball did not unpack to $lammps_dir/src"
+tar -xaf "$tarball" -C "$prefix/unpack"
+# The tarball holds lammps-<date>/ (up to 2025) or the tree itself (4Jul2026 in Debian).
+if [ -d "$prefix/unpack/src" ] && [ -d "$prefix/unpack/cmake" ]; then
+  source_root="$prefix/unpack"
+else
+  source_root=$(find "$prefix/unpack" -mindepth 1 -maxdepth 1 -type d)
+  [ "$(printf '%s\n' "$source_root" | wc -l)" = 1 ] && [ -d "$source_root/src" ] && [ -d "$source_root/cmake" ] \
+    || die "$tarball unpacked to neither a LAMMPS tree nor one folder holding one"
+fi
+lammps_dir="lammps-$lammps_name"
+mv "$source_root" "$prefix/$lammps_dir.tmp" && rm -rf "$prefix/unpack" && mv "$prefix/$lammps_dir.tmp" "$prefix/$lammps_dir"
+[ -f "$prefix/$lammps_dir/src/lammpsplugin.h" ] || die "the LAMMPS source of $release has no src/lammpsplugin.h (no PLUGIN package)"
 ln -s "$lammps_dir" "$prefix/lammps"
 
 jobs="${JAMVIB_JOBS:-$(nproc)}"
-say "configuring LAMMPS (log: $cache/build-$recipe/configure.log)"
-mkdir -p "$cache/build-$recipe"
-cmake -S "$prefix/$lammps_dir/cmake" -B "$cache/build-$recipe" \
+say "configuring LAMMPS (log: $build_dir/configure.log)"
+mkdir -p "$build_dir"
+cmake -S "$prefix/$lammps_dir/cmake" -B "$build_dir" \
   -DCMAKE_INSTALL_PREFIX="$prefix" "${lammps_cmake_flags[@]}" \
-  >"$cache/build-$recipe/configure.log" 2>&1 || die "LAMMPS configure failed (see $cache/build-$recipe/configure.log)"
-say "building LAMMPS with $jobs jobs (about 7 minutes on 2 cores; log: $cache/build-$recipe/build.log)"
-cmake --build "$cache/build-$recipe" -j "$jobs" >"$cache/build-$recipe/build.log" 2>&1 \
-  || die "LAMMPS build failed (see $cache/build-$recipe/build.log)"
-cmake --install "$cache/build-$recipe" >"$cache/build-$recipe/install.log" 2>&1 \
-  || die "LAMMPS install failed (see $cache/build-$recipe/install.log)"
+  >"$build_dir/configure.log" 2>&1 || die "LAMMPS configure failed (see $build_dir/configure.log)"
+say "building LAMMPS with $jobs jobs (about 7 minutes on 2 cores; log: $build_dir/build.log)"
+cmake --build "$build_dir" -j "$jobs" >"$build_dir/build.log" 2>&1 \
+  || die "LAMMPS build failed (see $build_dir/build.log)"
+cmake --install "$build_dir" >"$build_dir/install.log" 2>&1 \
+  || die "LAMMPS install failed (see $build_dir/install.log)"
 
 # The installed lmp must load its own liblammps, not a system liblammps0 (Debian's 2021 one).
 lib_used=$(readlink -f "$(ldd "$prefix/bin/lmp" | awk '/liblammps/ {print $3}')")
@@ -131,7 +180,7 @@ lib_used=$(readlink -f "$(ldd "$prefix/bin/lmp" | awk '/liblammps/ {print $3}')"
 # has written its whole help text (lmp then dies of SIGPIPE).
 help_text=$("$prefix/bin/lmp" -h 2>/dev/null) || die "installed lmp -h failed"
 grep -qw "PLUGIN" <<<"$help_text" || die "installed lmp does not report the PLUGIN package"
-cp "$cache/build-$recipe/CMakeCache.txt" "$prefix/CMakeCache.lammps.txt"
-rm -rf "$cache/build-$recipe"
+cp "$build_dir/CMakeCache.txt" "$prefix/CMakeCache.lammps.txt"
+rm -rf "$build_dir"
 touch "$prefix/.complete"
 say "LAMMPS installed in $prefix"

@@ -4,6 +4,7 @@
 ------------------------------------------------------------------------- */
 
 #include "compute_contactorder_atom.h"
+#include "lammps_compat.h"
 #include "lammps_support.h"
 
 #include "atom.h"
@@ -69,19 +70,19 @@ ComputeContactOrderAtom::ComputeContactOrderAtom(LAMMPS *lmp, int narg, char **a
   while (iarg < narg) {
     const std::string word = arg[iarg];
     if (word == "degree") {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute contactorder/atom degree", error);
+      if (iarg + 2 > narg) jamvib_compat::missing_cmd_args(FLERR, "compute contactorder/atom degree", error);
       degree = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (degree < 1 || degree > 32)
         error->all(FLERR, "Compute contactorder/atom: degree must be in 1..32, got {}", arg[iarg + 1]);
       iarg += 2;
     } else if (word == "zmin") {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute contactorder/atom zmin", error);
+      if (iarg + 2 > narg) jamvib_compat::missing_cmd_args(FLERR, "compute contactorder/atom zmin", error);
       minimum_contacts = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (minimum_contacts < 0)
         error->all(FLERR, "Compute contactorder/atom: zmin must be >= 0, got {}", arg[iarg + 1]);
       iarg += 2;
     } else if (word == "contact/skin") {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute contactorder/atom contact/skin", error);
+      if (iarg + 2 > narg) jamvib_compat::missing_cmd_args(FLERR, "compute contactorder/atom contact/skin", error);
       contact_skin = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (contact_skin < 0.0)
         error->all(FLERR, "Compute contactorder/atom: contact/skin must be >= 0, got {}", arg[iarg + 1]);
@@ -89,7 +90,7 @@ ComputeContactOrderAtom::ComputeContactOrderAtom(LAMMPS *lmp, int narg, char **a
     } else if (word == "species") {
       iarg += species.parse("Compute contactorder/atom", iarg, narg, arg);
     } else if (word == "rattlers" || word == "partials") {
-      if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute contactorder/atom " + word, error);
+      if (iarg + 2 > narg) jamvib_compat::missing_cmd_args(FLERR, "compute contactorder/atom " + word, error);
       const std::string value = arg[iarg + 1];
       if (value != "yes" && value != "no")
         error->all(FLERR, "Compute contactorder/atom: {} must be yes or no, got '{}'", word, value);
@@ -103,7 +104,7 @@ ComputeContactOrderAtom::ComputeContactOrderAtom(LAMMPS *lmp, int narg, char **a
                      arg[iarg]);
         wall_ids.emplace_back(arg[iarg]);
       }
-      if (iarg == first) utils::missing_cmd_args(FLERR, "compute contactorder/atom walls (one or more fix IDs)", error);
+      if (iarg == first) jamvib_compat::missing_cmd_args(FLERR, "compute contactorder/atom walls (one or more fix IDs)", error);
     } else {
       error->all(FLERR,
                  "Compute contactorder/atom: unknown keyword '{}' (expected degree, zmin, contact/skin, species, "
@@ -149,7 +150,10 @@ void ComputeContactOrderAtom::init()
   // A half list with newton off, holding every pair closer than r_i + r_j + neighbor skin
   // once per rank that owns one of them: each contact is tested and its harmonics made
   // once, for both of its atoms.
-  neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_OCCASIONAL | NeighConst::REQ_NEWTON_OFF);
+  jamvib_compat::NeighborListRequest request;
+  request.size = true;
+  request.newton_off = true;
+  jamvib_compat::request_occasional_list(neighbor, this, instance_me, request);
 }
 
 void ComputeContactOrderAtom::init_list(int, NeighList *ptr)
@@ -161,7 +165,7 @@ void ComputeContactOrderAtom::init_list(int, NeighList *ptr)
 // 1 for an atom touching the wall at the fix's last post_force).
 Fix *ComputeContactOrderAtom::wall_fix(const std::string &id) const
 {
-  Fix *fix = modify->get_fix_by_id(id);
+  Fix *fix = jamvib_compat::fix_by_id(modify, id);
   if (fix == nullptr) error->all(FLERR, "Compute contactorder/atom: walls fix ID {} does not exist", id);
   if (!utils::strmatch(fix->style, "^wall/gran"))
     error->all(FLERR, "Compute contactorder/atom: walls fix {} has style {}, not wall/gran or wall/gran/region", id,
@@ -309,7 +313,7 @@ template <int Dim> void ComputeContactOrderAtom::compute_dimension(core::Pairwis
       int any = 0;
       MPI_Allreduce(&flagged, &any, 1, MPI_INT, MPI_SUM, world);
       if (any == 0) break;
-      comm->forward_comm(this);
+      jamvib_compat::forward_comm(comm, this);
     }
     for (int i = 0; i < nlocal; i++)
       if (rattler[i] && (mask[i] & groupbit)) output[i][RATTLER] = 1.0;

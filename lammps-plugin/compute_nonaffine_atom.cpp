@@ -11,21 +11,19 @@
 ------------------------------------------------------------------------- */
 
 #include "compute_nonaffine_atom.h"
+#include "lammps_compat.h"
 #include "lammps_support.h"
 
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
-#include "fix_store_atom.h"
-#include "fix_store_global.h"
 #include "group.h"
 #include "memory.h"
 #include "modify.h"
 #include "neigh_list.h"
 #include "neigh_request.h"
 #include "neighbor.h"
-#include "platform.h"
 #include "update.h"
 
 #include <algorithm>
@@ -121,14 +119,14 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
     reference(nullptr), lost_atoms(0.0), warned_run(-1), warned_unreferenced(-1)
 {
   const std::string style = "Compute nonaffine/atom";
-  if (narg < 4) utils::missing_cmd_args(FLERR, "compute nonaffine/atom", error);
+  if (narg < 4) jamvib_compat::missing_cmd_args(FLERR, "compute nonaffine/atom", error);
   std::fill(file_box, file_box + NSHAPE, 0.0);
   std::fill(file_lo, file_lo + 3, 0.0);
 
   int iarg = 3;
   const std::string how = arg[iarg];
   if (how == "cutoff" || how == "radius") {
-    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute nonaffine/atom " + how, error);
+    if (iarg + 2 > narg) jamvib_compat::missing_cmd_args(FLERR, "compute nonaffine/atom " + how, error);
     neighbourhood.region = how == "cutoff" ? core::NeighbourRegion::Cutoff : core::NeighbourRegion::Radius;
     neighbourhood.value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
     if (!(neighbourhood.value > 0.0)) error->all(FLERR, "{}: {} must be > 0, got {}", style, how, arg[iarg + 1]);
@@ -150,7 +148,7 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
       iarg += species.parse(style, iarg, narg, arg);
       continue;
     }
-    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "compute nonaffine/atom " + word, error);
+    if (iarg + 2 > narg) jamvib_compat::missing_cmd_args(FLERR, "compute nonaffine/atom " + word, error);
     const std::string value = arg[iarg + 1];
     if (word == "reference") {
       have_reference = true;
@@ -158,13 +156,13 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
         reference_mode = Reference::Now;
         iarg += 2;
       } else if (value == "update") {
-        if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "compute nonaffine/atom reference update", error);
+        if (iarg + 3 > narg) jamvib_compat::missing_cmd_args(FLERR, "compute nonaffine/atom reference update", error);
         reference_mode = Reference::Update;
         update_every = utils::bnumeric(FLERR, arg[iarg + 2], false, lmp);
         if (update_every <= 0) error->all(FLERR, "{}: reference update N needs N > 0, got {}", style, arg[iarg + 2]);
         iarg += 3;
       } else if (value == "file") {
-        if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, "compute nonaffine/atom reference file", error);
+        if (iarg + 3 > narg) jamvib_compat::missing_cmd_args(FLERR, "compute nonaffine/atom reference file", error);
         reference_mode = Reference::File;
         file = arg[iarg + 2];
         iarg += 3;
@@ -177,10 +175,10 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
       neighbors_in_reference = value == "reference";
       iarg += 2;
     } else if (word == "normalize") {
-      normalize = utils::logical(FLERR, value, false, lmp) != 0;
+      normalize = jamvib_compat::logical(FLERR, value, false, lmp) != 0;
       iarg += 2;
     } else if (word == "zmin") {
-      min_neighbors = utils::inumeric(FLERR, value, false, lmp);
+      min_neighbors = utils::inumeric(FLERR, value.c_str(), false, lmp);
       if (min_neighbors < core::default_minimum_neighbours(domain->dimension))
         error->all(FLERR, "{}: zmin must be at least the dimension {} (a strain needs d neighbours), got {}", style,
                    domain->dimension, value);
@@ -215,11 +213,11 @@ ComputeNonaffineAtom::ComputeNonaffineAtom(LAMMPS *lmp, int narg, char **arg) :
     // read_restart, defining this compute again restores it instead of taking a new one.
     id_store = std::string(id) + "_NONAFFINE_REFERENCE";
     id_box = std::string(id) + "_NONAFFINE_BOX";
-    if (!modify->get_fix_by_id(id_store))
-      modify->add_fix(fmt::format("{} {} STORE/ATOM {} 0 0 1", id_store, group->names[igroup],
-                                  static_cast<int>(NATOMSLOTS)));
-    if (!modify->get_fix_by_id(id_box))
-      modify->add_fix(fmt::format("{} all STORE/GLOBAL {} 1", id_box, static_cast<int>(NBOXSLOTS)));
+    if (!jamvib_compat::fix_by_id(modify, id_store))
+      modify->add_fix(fmt::format("{} {} {}", id_store, group->names[igroup],
+                                  jamvib_compat::per_atom_store_style(NATOMSLOTS)));
+    if (!jamvib_compat::fix_by_id(modify, id_box))
+      modify->add_fix(fmt::format("{} all {}", id_box, jamvib_compat::global_store_style(NBOXSLOTS)));
     // FixStoreAtom leaves the row a created atom takes as it was: after delete_atoms it can
     // hold the deleted atom's reference and id, and that id can be given out again
     // (create_atoms after deleting the largest id, or after reset_atoms id). LAMMPS calls
@@ -241,8 +239,8 @@ ComputeNonaffineAtom::~ComputeNonaffineAtom()
   // At LAMMPS teardown Modify deletes the fixes before the computes: only delete ours
   // when they still exist (uncompute, clear).
   if (modify && !id_store.empty()) {
-    if (modify->get_fix_by_id(id_store)) modify->delete_fix(id_store);
-    if (modify->get_fix_by_id(id_box)) modify->delete_fix(id_box);
+    if (jamvib_compat::fix_by_id(modify, id_store)) modify->delete_fix(id_store);
+    if (jamvib_compat::fix_by_id(modify, id_box)) modify->delete_fix(id_box);
   }
   memory->destroy(output);
   memory->destroy(reference);
@@ -255,8 +253,8 @@ ComputeNonaffineAtom::~ComputeNonaffineAtom()
 void ComputeNonaffineAtom::bind_stores()
 {
   if (reference_mode == Reference::File) return;
-  store = dynamic_cast<FixStoreAtom *>(modify->get_fix_by_id(id_store));
-  box_store = dynamic_cast<FixStoreGlobal *>(modify->get_fix_by_id(id_box));
+  store = dynamic_cast<jamvib_compat::PerAtomStore *>(jamvib_compat::fix_by_id(modify, id_store));
+  box_store = dynamic_cast<jamvib_compat::GlobalStore *>(jamvib_compat::fix_by_id(modify, id_box));
   if (!store || !box_store)
     error->all(FLERR,
                "Compute nonaffine/atom {}: its reference is kept in the internal fixes {} and {}, and {} was "
@@ -281,7 +279,7 @@ void ComputeNonaffineAtom::read_reference_file(const std::string &path)
   if (comm->me == 0) {
     const std::string broken = "reference file " + path + ": the decompressor reports a corrupt or truncated file";
     // Readable first: a compressed file is read through a pipe, which opens anyway.
-    const bool readable = platform::file_is_readable(path);
+    const bool readable = jamvib_compat::file_is_readable(path);
     jamvib_support::InputFile file(readable ? path : std::string());
     if (!readable || !file.is_open()) {
       status = 1;
@@ -435,7 +433,7 @@ void ComputeNonaffineAtom::load_reference()
                "delete_atoms ... compress yes or reset_atoms id, or atoms replaced); the reference is stored by id, "
                "so keep ids (compress no) or take a new reference");
   }
-  comm->forward_comm(this);
+  jamvib_compat::forward_comm(comm, this);
 }
 
 // Largest radius over all atoms (0 without radii or atoms).
@@ -495,7 +493,10 @@ void ComputeNonaffineAtom::init()
                                             : "",
                ghost + neighbor->skin, neighbor->skin, need + neighbor->skin);
   list_cutoff = std::max(std::min(need, ghost), std::min(ghost, kImageSafety * half));
-  neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL)->set_cutoff(list_cutoff);
+  jamvib_compat::NeighborListRequest request;
+  request.full = true;
+  request.cutoff = list_cutoff;
+  jamvib_compat::request_occasional_list(neighbor, this, instance_me, request);
 }
 
 void ComputeNonaffineAtom::init_list(int, NeighList *ptr)
@@ -791,7 +792,7 @@ void ComputeNonaffineAtom::unpack_forward_comm(int n, int first, double *buf)
 // constructor); reference update gives it one at the next update.
 void ComputeNonaffineAtom::set_arrays(int i)
 {
-  auto *reference_store = dynamic_cast<FixStoreAtom *>(modify->get_fix_by_id(id_store));
+  auto *reference_store = dynamic_cast<jamvib_compat::PerAtomStore *>(jamvib_compat::fix_by_id(modify, id_store));
   if (!reference_store) return;    // unfixed: compute_peratom() reports it
   for (int d = 0; d < 3; d++) reference_store->astore[i][ATOM_X + d] = std::nan("");
   reference_store->astore[i][ATOM_ID] = 0.0;

@@ -8,6 +8,7 @@
 #define JAMVIB_COMPUTE_NONAFFINE_ATOM_H
 
 #include "compute.h"
+#include "lammps_compat.h"
 #include "species_selector.h"
 
 #include <string>
@@ -52,8 +53,8 @@ class ComputeNonaffineAtom : public Compute {
   // used (a user may unfix them); their slots are AtomSlot and BoxSlot in the .cpp.
   std::string id_store;           // per-atom reference positions and ids
   std::string id_box;             // reference box
-  class FixStoreAtom *store;
-  class FixStoreGlobal *box_store;
+  jamvib_compat::PerAtomStore *store;
+  jamvib_compat::GlobalStore *box_store;
   std::vector<double> file_positions;    // by atom id (file)
   std::vector<char> file_present;
   double file_box[6];             // h of the file's box

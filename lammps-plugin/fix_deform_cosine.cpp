@@ -9,7 +9,6 @@
 #include "domain.h"
 #include "error.h"
 #include "force.h"
-#include "kspace.h"
 #include "neighbor.h"
 #include "update.h"
 
@@ -57,7 +56,7 @@ jamvib_detail::ParentArguments::ParentArguments(LAMMPS *lmp, int narg, char **ar
   if (interval < 1 || interval > MAXSMALLINT)
     lmp->error->all(FLERR, "Fix deform/cosine: N (the box update interval) must be in [1, {}] steps, got {}",
                     MAXSMALLINT, arg[3]);
-  if (narg < 6) utils::missing_cmd_args(FLERR, "fix deform/cosine", lmp->error);
+  if (narg < 6) jamvib_compat::missing_cmd_args(FLERR, "fix deform/cosine", lmp->error);
   const int dimension = lmp->domain->dimension;
   for (int i = 0; i < 4 && i < narg; i++) words.emplace_back(arg[i]);
   static const char *names[3] = {"x", "y", "z"};
@@ -75,7 +74,7 @@ jamvib_detail::ParentArguments::ParentArguments(LAMMPS *lmp, int narg, char **ar
 
 FixDeformCosine::FixDeformCosine(LAMMPS *lmp, int narg, char **arg) :
     jamvib_detail::ParentArguments(lmp, narg, arg),
-    FixDeform(lmp, static_cast<int>(pointers.size()), pointers.data()), mode(Mode::PackingFraction),
+    FixDeformChild(lmp, static_cast<int>(pointers.size()), pointers.data()), mode(Mode::PackingFraction),
     phi_target(0.0), scale_target(0.0), period(0.0), cycles(1.0), start_time(0.0), definition_time(0.0),
     phi_initial(0.0), ndeformed(domain->dimension), restored(false)
 {
@@ -106,7 +105,7 @@ FixDeformCosine::FixDeformCosine(LAMMPS *lmp, int narg, char **arg) :
   int iarg = 4;
   while (iarg < narg) {
     const std::string word = arg[iarg];
-    if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "fix deform/cosine " + word, error);
+    if (iarg + 2 > narg) jamvib_compat::missing_cmd_args(FLERR, "fix deform/cosine " + word, error);
     const char *value = arg[iarg + 1];
     if (word == "phi" || word == "scale") {
       if (have_target) error->all(FLERR, "Fix deform/cosine: give exactly one of 'phi' or 'scale'");
@@ -286,8 +285,7 @@ void FixDeformCosine::check_step_size()
 void FixDeformCosine::end_of_step()
 {
   set_targets(current_time());
-  update_domain();
-  if (kspace_flag) force->kspace->setup();
+  update_box(ndeformed);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -7,7 +7,7 @@
 #ifndef JAMVIB_FIX_DEFORM_COSINE_H
 #define JAMVIB_FIX_DEFORM_COSINE_H
 
-#include "fix_deform.h"
+#include "lammps_compat.h"
 
 #include <string>
 #include <vector>
@@ -28,9 +28,9 @@ struct ParentArguments {
 
 // Derives from FixDeform because Domain::init() treats every fix named deform* as one
 // (it reads remapflag for velocity remapping across periodic images), other box-changing
-// fixes check FixDeform::dimflag for conflicts, and FixDeform::update_domain() already
-// remaps atoms and rigid bodies correctly.
-class FixDeformCosine : private jamvib_detail::ParentArguments, public FixDeform {
+// fixes check FixDeform::dimflag for conflicts, and FixDeform's box update already remaps
+// atoms and rigid bodies correctly (reached through jamvib_compat::FixDeformChild).
+class FixDeformCosine : private jamvib_detail::ParentArguments, public jamvib_compat::FixDeformChild {
  public:
   FixDeformCosine(class LAMMPS *, int, char **);
   void init() override;

@@ -1,8 +1,15 @@
 // Registers every jamvib style with LAMMPS on `plugin load jamvibplugin.so`
 // (or automatically from a directory in LAMMPS_PLUGIN_PATH).
 
+#include "error.h"
+#include "lammps.h"
 #include "lammpsplugin.h"
+#include "library.h"
 #include "version.h"
+
+#include <cstdio>
+#include <cstring>
+#include <string>
 
 #include "compute_contactorder_atom.h"
 #include "compute_nonaffine_atom.h"
@@ -25,11 +32,52 @@ Compute *nonaffine_atom_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new ComputeNonaffineAtom(lmp, argc, argv);
 }
+
+constexpr const char *kMonths[12] = {"Jan", "Feb", "Mar", "Apr", "May", "Jun",
+                                     "Jul", "Aug", "Sep", "Oct", "Nov", "Dec"};
+
+// A release date as LAMMPS numbers it (lammps_version(): 20250204 for "4 Feb 2025"), 0 when
+// the text is not "D Mon YYYY".
+int release_number(const char *text)
+{
+  int day = 0, year = 0;
+  char month[4] = {0};
+  if (std::sscanf(text, "%d %3s %d", &day, month, &year) != 3) return 0;
+  for (int m = 0; m < 12; m++)
+    if (std::strcmp(month, kMonths[m]) == 0) return year * 10000 + (m + 1) * 100 + day;
+  return 0;
+}
+
+// 20250204 -> "4Feb2025", as LAMMPS names its releases.
+std::string release_name(int number)
+{
+  const int month = number / 100 % 100;
+  if (month < 1 || month > 12) return std::to_string(number);
+  return std::to_string(number % 100) + kMonths[month - 1] + std::to_string(number / 10000);
+}
 }    // namespace
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   auto register_plugin = (lammpsplugin_regfunc) regfunc;
+
+  // A plugin compiled against another release's headers would run with that release's
+  // class layouts (members were added to Fix, Compute and others): undefined behaviour,
+  // which LAMMPS itself only logs. Refuse before registering anything. Only what every
+  // release has in the same place is used here: lammps_version() of the library
+  // interface, and LAMMPS::error (its second member since before 29Sep2021) with
+  // Error::universe_all(), whose signature has not changed.
+  const int built_for = release_number(LAMMPS_VERSION);
+  const int loaded_into = lammps_version(lmp);
+  if (built_for != loaded_into) {
+    const std::string message = "jamvib plugin: compiled against LAMMPS " + release_name(built_for) +
+        " but loaded into LAMMPS " + release_name(loaded_into) +
+        "; a plugin only works in the release whose headers it was compiled with. Rebuild it against this "
+        "LAMMPS: cmake -S <jamvib> -B <build> -DLAMMPS_SOURCE_DIR=<this lammps>/src -DLAMMPS_LIBRARY=<its "
+        "liblammps.so> && cmake --build <build> --target jamvibplugin";
+    static_cast<LAMMPS *>(lmp)->error->universe_all(FLERR, message);
+  }
+
   lammpsplugin_t plugin;
 
   plugin.version = LAMMPS_VERSION;

@@ -11,7 +11,7 @@
 #include "lammps.h"
 #include "neighbor.h"
 #include "pair.h"
-#include "platform.h"
+#include "lammps_compat.h"
 
 #include <algorithm>
 #include <cmath>
@@ -38,16 +38,16 @@ double ghost_cutoff_at_init(LAMMPS *lmp)
 }
 
 InputFile::InputFile(const std::string &path) :
-    file(nullptr), piped(platform::has_compress_extension(path))
+    file(nullptr), piped(jamvib_compat::has_compress_extension(path))
 {
-  file = piped ? platform::compressed_read(path) : fopen(path.c_str(), "r");
+  file = piped ? jamvib_compat::compressed_read(path) : fopen(path.c_str(), "r");
 }
 
 InputFile::~InputFile()
 {
   if (!file) return;
   if (piped)
-    platform::pclose(file);
+    jamvib_compat::compressed_close(file);
   else
     fclose(file);
 }
@@ -57,7 +57,7 @@ bool InputFile::finish()
   if (!file) return true;
   while (fread(buffer, 1, sizeof buffer, file) > 0) {
   }
-  const int status = piped ? platform::pclose(file) : fclose(file);
+  const int status = piped ? jamvib_compat::compressed_close(file) : fclose(file);
   file = nullptr;
   return status == 0;
 }

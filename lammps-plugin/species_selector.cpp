@@ -1,5 +1,7 @@
 #include "species_selector.h"
 
+#include "lammps_compat.h"
+
 #include "atom.h"
 #include "error.h"
 #include "lammps.h"
@@ -23,7 +25,7 @@ void SpeciesSelector::tabulate(const core::SpeciesTypes &types)
 int SpeciesSelector::parse(const std::string &style, int iarg, int narg, char **arg)
 {
   Error *error = lmp->error;
-  if (iarg + 3 > narg) utils::missing_cmd_args(FLERR, style + " species", error);
+  if (iarg + 3 > narg) jamvib_compat::missing_cmd_args(FLERR, style + " species", error);
   const std::string how = arg[iarg + 1];
   if (how == "radius") {
     if (!lmp->atom->radius_flag) error->all(FLERR, "{}: species radius needs per-atom radii", style);
@@ -33,7 +35,7 @@ int SpeciesSelector::parse(const std::string &style, int iarg, int narg, char **
   }
   if (how != "types")
     error->all(FLERR, "{}: species must be 'types LTYPES STYPES' or 'radius R', got '{}'", style, how);
-  if (iarg + 4 > narg) utils::missing_cmd_args(FLERR, style + " species types", error);
+  if (iarg + 4 > narg) jamvib_compat::missing_cmd_args(FLERR, style + " species types", error);
   by_radius = false;
   core::SpeciesTypes types;
   for (std::vector<int> *listed : {&types.large, &types.small}) {
