@@ -87,6 +87,8 @@ _jamvib_lammps_feature(UTILS_LOGICAL "utils.h"
   "int f(LAMMPS *l) { return utils::logical(\"f\", 1, std::string(\"yes\"), false, l); }")
 _jamvib_lammps_feature(GET_FIX_BY_ID "modify.h"
   "Fix *f(Modify *m) { return m->get_fix_by_id(\"id\"); }")
+_jamvib_lammps_feature(GET_COMPUTE_BY_ID "modify.h"
+  "Compute *f(Modify *m) { return m->get_compute_by_id(\"id\"); }")
 _jamvib_lammps_feature(ADD_REQUEST "neighbor.h;neigh_request.h;comm.h;compute.h"
   "void f(Neighbor *n, Comm *c, Compute *k) { n->add_request(k, NeighConst::REQ_OCCASIONAL)->set_cutoff(1.0); c->forward_comm(k); }")
 _jamvib_lammps_feature(UPDATE_DOMAIN "fix_deform.h"

@@ -41,7 +41,7 @@ release_flags=()
 case "$release" in
   20220106)  # bookworm's source: the 29Sep2021 stable release, update 2
     lammps_version=20220106.git7586adbb6a+ds1-2; source_suites="bookworm"; lammps_name=29Sep2021
-    # LAMMPS_EXCEPTIONS: optional until 2Aug2023 (then the only mode). KSPACE: this
+    # LAMMPS_EXCEPTIONS: off by default in this release. KSPACE: this
     # release's PHONON (dynamical_matrix, the peer of jamvib's matrix) refuses to build without.
     release_flags=(-DLAMMPS_EXCEPTIONS=on -DPKG_KSPACE=on) ;;
   20250204)

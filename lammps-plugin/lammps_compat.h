@@ -57,6 +57,9 @@
 #ifndef JAMVIB_LAMMPS_HAS_GET_FIX_BY_ID
 #define JAMVIB_LAMMPS_HAS_GET_FIX_BY_ID 1
 #endif
+#ifndef JAMVIB_LAMMPS_HAS_GET_COMPUTE_BY_ID
+#define JAMVIB_LAMMPS_HAS_GET_COMPUTE_BY_ID 1
+#endif
 #ifndef JAMVIB_LAMMPS_HAS_ADD_REQUEST
 #define JAMVIB_LAMMPS_HAS_ADD_REQUEST 1
 #endif
@@ -137,6 +140,17 @@ inline Fix *fix_by_id(Modify *modify, const std::string &id)
 #else
   const int index = modify->find_fix(id);
   return index < 0 ? nullptr : modify->fix[index];
+#endif
+}
+
+// Modify::get_compute_by_id: not in 29Sep2021 (present by 23Jun2022).
+inline Compute *compute_by_id(Modify *modify, const std::string &id)
+{
+#if JAMVIB_LAMMPS_HAS_GET_COMPUTE_BY_ID
+  return modify->get_compute_by_id(id);
+#else
+  const int index = modify->find_compute(id);
+  return index < 0 ? nullptr : modify->compute[index];
 #endif
 }
 

@@ -150,6 +150,7 @@ if(JAMVIB_BUILD_PLUGIN)
                                    plugin/test_stability.cpp plugin/test_workflows.cpp
                                    plugin/lammps_fixture.cpp)
     target_link_libraries(test_plugin_mpi PRIVATE jamvib::core jamvib_lammps jamvib_mpi_gtest_main)
+    target_include_directories(test_plugin_mpi PRIVATE ${PROJECT_SOURCE_DIR}/lammps-plugin)    # lammps_compat.h
     target_compile_definitions(test_plugin_mpi PRIVATE
       JAMVIB_PLUGIN_FILE="$<TARGET_FILE:jamvibplugin>"
       JAMVIB_LAMMPS_BINARY="${LAMMPS_BINARY}")

@@ -7,7 +7,7 @@
 # and the message names the rule and --zmin. Both exit 0: the spectrum is reported as it is.
 set -euo pipefail
 lmp=$1 jamvib=$2
-example="$(dirname "$(dirname "$lmp")")/lammps-4Feb2025/examples/granular/in.pour.drum"
+example="$(dirname "$(dirname "$lmp")")/lammps/examples/granular/in.pour.drum"
 [ -r "$example" ] || { echo "FAIL: $example is missing (cmake/build-lammps.sh keeps the LAMMPS source beside the host build)"; exit 1; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

@@ -15,7 +15,7 @@ set -euo pipefail
 lmp=$1 jamvib=$2 mpiexec=$3
 shift 3
 mpi_flags=("$@")
-example="$(dirname "$(dirname "$lmp")")/lammps-4Feb2025/examples/pour/in.pour.2d"
+example="$(dirname "$(dirname "$lmp")")/lammps/examples/pour/in.pour.2d"
 [ -r "$example" ] || { echo "FAIL: $example is missing (cmake/build-lammps.sh keeps the LAMMPS source beside the host build)"; exit 1; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

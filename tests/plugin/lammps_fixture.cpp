@@ -5,6 +5,7 @@
 #include "fix.h"
 #include "input.h"
 #include "lammps.h"
+#include "lammps_compat.h"
 #include "library.h"
 #include "modify.h"
 
@@ -51,14 +52,22 @@ double LammpsInstance::compute_vector(const std::string& compute_id, int entry) 
   return values ? values[entry] : NAN;
 }
 
+int LammpsInstance::fix_per_atom_columns(const std::string& fix_id) const {
+  return LAMMPS_NS::jamvib_compat::fix_by_id(lmp_->modify, fix_id)->size_peratom_cols;
+}
+
+bool LammpsInstance::has_style(const std::string& category, const std::string& name) const {
+  return lammps_has_style(lmp_, category.c_str(), name.c_str()) != 0;
+}
+
 double LammpsInstance::box_length(int dim) const { return lmp_->domain->prd[dim]; }
 
 double LammpsInstance::fix_scalar(const std::string& fix_id) const {
-  return lmp_->modify->get_fix_by_id(fix_id)->compute_scalar();
+  return LAMMPS_NS::jamvib_compat::fix_by_id(lmp_->modify, fix_id)->compute_scalar();
 }
 
 double LammpsInstance::fix_vector(const std::string& fix_id, int index) const {
-  return lmp_->modify->get_fix_by_id(fix_id)->compute_vector(index);
+  return LAMMPS_NS::jamvib_compat::fix_by_id(lmp_->modify, fix_id)->compute_vector(index);
 }
 
 std::string error_of(LammpsInstance& lammps, const std::string& line) {

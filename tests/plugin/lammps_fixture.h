@@ -35,6 +35,11 @@ class LammpsInstance {
   // Entry of a compute's global vector (NaN when the compute has none).
   double compute_vector(const std::string& compute_id, int entry) const;
   double box_length(int dim) const;
+  // Columns of a fix's per-atom array (stock styles grow columns between releases).
+  int fix_per_atom_columns(const std::string& fix_id) const;
+  // Whether this LAMMPS has the style ("fix", "compute", ...): stock peers are missing in
+  // older releases, and the comparison with them is then skipped.
+  bool has_style(const std::string& category, const std::string& name) const;
   double fix_scalar(const std::string& fix_id) const;
   double fix_vector(const std::string& fix_id, int index) const;
 

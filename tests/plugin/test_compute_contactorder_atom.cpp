@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "lammps_compat.h"
 #include "lammps_fixture.h"
 
 using jamvib_test::error_of;
@@ -254,6 +255,35 @@ TEST(ComputeContactOrder, RandomBidisperseMatchesBruteForce) {
     // Species partials add up: Z_L N_L + Z_S N_S = Σ Z.
     EXPECT_NEAR(lammps.compute_vector("co", Z_L) * n_large + lammps.compute_vector("co", Z_S) * n_small, total_contacts, 1e-9);
   }
+}
+
+// The rattler flags equal stock compute rattlers/atom (EXTRA-COMPUTE, 7Feb2024 on) with
+// radius cutoffs and zmin d + 1, on 1 and 2 ranks. Under newton on only: in 4Feb2025 the
+// stock compute is wrong under newton off (it skips half of the pairs with ghost atoms by
+// a parity rule meant for newton on, and misses contacts across periodic faces).
+TEST(ComputeContactOrder, RattlersEqualStockRattlersAtomUnderNewtonOn) {
+  LammpsInstance lammps;
+  if (!lammps.has_style("compute", "rattlers/atom"))
+    GTEST_SKIP() << "this LAMMPS has no stock compute rattlers/atom (EXTRA-COMPUTE, 7Feb2024 on) to compare with";
+  lammps.load_plugin();
+  const double area = M_PI * (180 + 180 * 0.73 * 0.73), length = std::sqrt(area / 0.86);
+  const std::string side = std::to_string(length);
+  lammps.commands({"units lj", "dimension 2", "atom_style sphere", "atom_modify map array", "newton on",
+                   "boundary p p p", "comm_modify vel yes", "region box block 0 " + side + " 0 " + side + " -0.5 0.5",
+                   "create_box 2 box", "create_atoms 1 random 180 4821 NULL", "create_atoms 2 random 180 9137 NULL",
+                   "set type 1 diameter 2.0", "set type 2 diameter 1.46", "set group all density 1.0",
+                   "pair_style gran/hooke 1.0 NULL 0.5 NULL 0.0 0", "pair_coeff * *", "neighbor 0.3 bin",
+                   "fix integrate all nve/sphere", "fix damp all viscous 1.0", "fix flat all enforce2d",
+                   "timestep 0.02", "run 200", "compute co all contactorder/atom",
+                   "compute stock all rattlers/atom radius 3 100000", "run 0"});
+  const std::vector<double> ours = lammps.per_atom("c_co", NCOLUMNS), stock = lammps.per_atom("c_stock", 1);
+  int rattlers = 0;
+  for (size_t i = 0; i < stock.size(); ++i) {
+    EXPECT_EQ(ours[i * NCOLUMNS + RATTLER], stock[i]) << "atom " << i + 1;
+    rattlers += stock[i] != 0.0;
+  }
+  EXPECT_GT(rattlers, 0);  // the packing exercises the removal
+  EXPECT_LT(rattlers, 360);
 }
 
 // rattlers no / partials no leave out the rattler peel and the species partials: what is
@@ -528,7 +558,7 @@ TEST(ComputeContactOrder, OnlyTheContactCountsAreExtensive) {
   lattice(lammps, "hex", 1.98);
   lammps.load_plugin();
   lammps.command("compute co all contactorder/atom");
-  const LAMMPS_NS::Compute* compute = lammps.lmp()->modify->get_compute_by_id("co");
+  const LAMMPS_NS::Compute* compute = LAMMPS_NS::jamvib_compat::compute_by_id(lammps.lmp()->modify, "co");
   ASSERT_NE(compute, nullptr);
   ASSERT_EQ(compute->size_vector, NENTRIES);
   EXPECT_EQ(compute->extvector, -1);

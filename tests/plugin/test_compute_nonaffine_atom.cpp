@@ -132,6 +132,8 @@ TEST(ComputeNonaffine, SingleDisplacedAtomClosedForm) {
 // cutoff, normalised by the neighbour count — √χ is stock's d2min column.
 TEST(ComputeNonaffine, MatchesStockFixNonaffineDisplacement) {
   LammpsInstance lammps;
+  if (!lammps.has_style("fix", "nonaffine/displacement"))
+    GTEST_SKIP() << "this LAMMPS has no stock fix nonaffine/displacement (EXTRA-FIX, 2024 on) to compare with";
   lammps.load_plugin();
   lattice(lammps, 2);
   lammps.commands({"compute na all nonaffine/atom cutoff 2.5 reference now neighbors current normalize yes",
@@ -140,11 +142,14 @@ TEST(ComputeNonaffine, MatchesStockFixNonaffineDisplacement) {
                    // step 0) and computes in post_force: move on from step 0 before displacing.
                    "run 1", "displace_atoms all random 0.04 0.04 0 991 units box", "run 1"});
   const int columns = columns_for(2);
-  const std::vector<double> ours = lammps.per_atom("c_na", columns), stock = lammps.per_atom("f_stock", 3);
+  // Column 1 is sqrt(D2min) in every release (3 columns until 2025, 9 in 4Jul2026).
+  const int stock_columns = lammps.fix_per_atom_columns("stock");
+  const std::vector<double> ours = lammps.per_atom("c_na", columns),
+                            stock = lammps.per_atom("f_stock", stock_columns);
   double moved = 0.0;
-  for (size_t i = 0; i < stock.size() / 3; ++i) {
-    EXPECT_NEAR(std::sqrt(ours[i * columns]), stock[3 * i], 1e-10) << "atom " << i + 1;
-    moved = std::max(moved, stock[3 * i]);
+  for (size_t i = 0; i < stock.size() / stock_columns; ++i) {
+    EXPECT_NEAR(std::sqrt(ours[i * columns]), stock[stock_columns * i], 1e-10) << "atom " << i + 1;
+    moved = std::max(moved, stock[stock_columns * i]);
   }
   EXPECT_GT(moved, 1e-3);
 }

@@ -14,7 +14,7 @@ set -euo pipefail
 lmp=$1 plugin=$2 mpiexec=$3
 shift 3
 mpi_flags=("$@")
-examples="$(dirname "$(dirname "$lmp")")/lammps-4Feb2025/examples"
+examples="$(dirname "$(dirname "$lmp")")/lammps/examples"    # the source build-lammps.sh keeps beside the build
 example="$examples/pour/in.pour.2d"
 [ -r "$example" ] || { echo "FAIL: $example is missing (cmake/build-lammps.sh keeps the LAMMPS source beside the host build)"; exit 1; }
 work=$(mktemp -d)
