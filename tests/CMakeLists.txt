@@ -94,6 +94,12 @@ if(JAMVIB_BUILD_ANALYZER)
   target_link_libraries(test_vibrations PRIVATE jamvib::analyzer jamvib_mpi_gtest_main)
   jamvib_mpi_test(analyzer.vibrations test_vibrations RANKS 1 2 LABELS analyzer)
 
+  # Inertia counts when MUMPS runs out of working space (delayed pivots forced by a shift at
+  # the diagonal): the retry with a larger margin, the cap, the user's ICNTL(14)/ICNTL(23).
+  add_executable(test_mumps_workspace analyzer/vibrations/test_mumps_workspace.cpp)
+  target_link_libraries(test_mumps_workspace PRIVATE jamvib::analyzer jamvib_mpi_gtest_main)
+  jamvib_mpi_test(analyzer.mumps_workspace test_mumps_workspace RANKS 1 2 LABELS analyzer)
+
   # Disordered packings at force balance from the host LAMMPS (FIRE), made once per test run.
   if(LAMMPS_BINARY)
     set(_packings ${CMAKE_CURRENT_BINARY_DIR}/packings)

@@ -25,7 +25,7 @@ SUBCOMMANDS = {
     "modes-agreement": ("modes.agreement", "eigenvalue agreement of jamvib and a peer",
                         ("ours", "peer", "skip")),
     "timestep-point": ("timestep.point", "one (dt, seed) protocol run of the timestep sweep",
-                       ("sweep", "run", "densest", "divisor", "dt", "seed", "seconds")),
+                       ("sweep", "run", "densest", "fraction", "dt", "seed", "seconds")),
     "timestep-summary": ("timestep.summary", "timestep sweep: plot and row text", ("sweep", "plot")),
     "tolerance-point": ("tolerance.point", "one --tol run against the dense eigenvalues",
                         ("sweep", "work", "method", "tol", "reference", "seconds")),

@@ -365,22 +365,25 @@ if [[ -z "$only" || "dynmat" == *"$only"* ]]; then
 fi
 
 # MD timestep against error and run time (the default scene, N = 500 bidisperse): dt from
-# t_c/10 to t_c/200 (t_c = 1.635, the shortest, small–small contact time of the protocol's
-# gran/hooke), each with the same seeds. Per dt: φ_J and φ_uJ (jamvib jamming), KE/PE at
+# 0.8 to 0.05 of dt_max, the stability bound of the protocol's explicit integration (printed
+# by protocol.lmp; 0.103: the cycle's background damping, m_S/gamma = 0.053, is its shortest
+# time, far below the contact time t_c = 1.635 of gran/hooke alone, so t_c/10 would lie
+# beyond the bound), each with the same seeds. Per dt: φ_J and φ_uJ (jamvib jamming), KE/PE at
 # φ_max (thermo KE, elastic energy from jamvib structure) against the finest dt, and the
 # energy balance: the relative energy drift of the φ_max frame run at that dt without
 # dissipation or deformation (energy_drift.lmp); the MD loop time.
 if [[ -z "$only" || "timestep" == *"$only"* ]]; then
   echo "benchmark: MD timestep sweep" >&2
-  t_c=1.635
+  dt_max=$("$lmp" -nocite -log none -in "$root/inputs/protocol.lmp" -var print_dt_max yes | sed -n 's/^dt_max = //p')
+  [ -n "$dt_max" ] || die "protocol.lmp printed no dt_max"
   if [ "$repeats" -ge 5 ]; then rate=1e-4; seeds=(12345 13345 14345 15345); else rate=1e-3; seeds=(12345 13345); fi
   jamvib="$build/analyzer/jamvib"
   sweep="$work/timestep.csv"
   rm -f "$sweep"
-  for divisor in 10 20 50 100 200; do
-    dt=$(awk -v t="$t_c" -v k="$divisor" 'BEGIN {printf "%.6g", t / k}')
+  for fraction in 0.8 0.4 0.2 0.1 0.05; do
+    dt=$(awk -v t="$dt_max" -v f="$fraction" 'BEGIN {printf "%.6g", t * f}')
     for seed in "${seeds[@]}"; do
-      run_dir="$work/md_${divisor}_$seed"
+      run_dir="$work/md_${fraction}_$seed"
       mkdir -p "$run_dir"
       "$lmp" -nocite -screen none -log "$run_dir/log.lammps" -in "$root/inputs/protocol.lmp" -var dt "$dt" \
         -var seed "$seed" -var rate "$rate" -var out "$run_dir" >/dev/null \
@@ -392,14 +395,14 @@ if [[ -z "$only" || "timestep" == *"$only"* ]]; then
       "$lmp" -nocite -screen none -log "$run_dir/drift.log" -in "$here/energy_drift.lmp" -var in "$run_dir/cycle.$densest.dump" \
         -var step "$densest" -var dt "$dt" >/dev/null \
         || die "energy_drift.lmp failed at dt $dt: $(grep -m1 ERROR "$run_dir/drift.log")"
-      bench timestep-point "$sweep" "$run_dir" "$densest" "$divisor" "$dt" "$seed" "$seconds"
+      bench timestep-point "$sweep" "$run_dir" "$densest" "$fraction" "$dt" "$seed" "$seconds"
       rm -f "$run_dir"/cycle.*.dump
-      echo "  dt = t_c/$divisor, seed $seed: $(tail -1 "$sweep")" >&2
+      echo "  dt = $fraction dt_max, seed $seed: $(tail -1 "$sweep")" >&2
     done
   done
   summary=$(bench timestep-summary "$sweep" "$here/timestep_vs_error.png")
-  printf '| %s | MD timestep sweep (protocol, rate %s, %s seed(s); per dt the means over the seeds and, as d, their differences from dt = t_c/200 ± the combined standard error; KE/PE at phi_max; energy drift without dissipation at phi_max; LAMMPS loop times): %s; plot tests/benchmarks/timestep_vs_error.png | `tests/benchmarks/run.sh%s --only timestep` | 500 | - | %s | - | - | - |\n' \
-    "$(date -u +%F)" "$rate" "${#seeds[@]}" "$summary" "$flag" "$machine" >> "$results"
+  printf '| %s | MD timestep sweep (protocol, rate %s, %s seed(s); per dt the means over the seeds and, as d, their differences from the finest dt ± the combined standard error; dt as fractions of the stability bound dt_max = %s; KE/PE at phi_max; energy drift without dissipation at phi_max; LAMMPS loop times): %s; plot tests/benchmarks/timestep_vs_error.png | `tests/benchmarks/run.sh%s --only timestep` | 500 | - | %s | - | - | - |\n' \
+    "$(date -u +%F)" "$rate" "${#seeds[@]}" "$dt_max" "$summary" "$flag" "$machine" >> "$results"
   echo "timestep sweep: $summary" >&2
 fi
 

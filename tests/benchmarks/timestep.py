@@ -6,7 +6,7 @@ import numpy as np
 
 from common import append_point, pyplot, read_json, rows, save_figure
 
-COLUMNS = ("divisor", "dt", "seed", "seconds", "phi_J", "phi_uJ", "ke_over_pe", "energy_drift")
+COLUMNS = ("fraction", "dt", "seed", "seconds", "phi_J", "phi_uJ", "ke_over_pe", "energy_drift")
 
 
 def thermo(path):
@@ -25,9 +25,9 @@ def thermo(path):
     return blocks
 
 
-def point(sweep, run, densest, divisor, dt, seed, seconds):
+def point(sweep, run, densest, fraction, dt, seed, seconds):
     """Append the run in directory RUN (log.lammps, structure.csv, jamming.json, drift.log
-    of the NVE run from its densest frame, step DENSEST) to SWEEP."""
+    of the NVE run from its densest frame, step DENSEST) to SWEEP; FRACTION = dt/dt_max."""
     jam = read_json(f"{run}/jamming.json")
     energy = {r["step"]: float(r["energy"]) for r in rows(f"{run}/structure.csv")}[densest]
     # The cycle's KE line nearest the densest frame.
@@ -36,7 +36,7 @@ def point(sweep, run, densest, divisor, dt, seed, seconds):
     # The NVE run is the last block (the first, run 0, has no velocities yet).
     e = np.array([r["TotEng"] for r in thermo(f"{run}/drift.log")[-1]])
     balance = np.abs(e - e[0]).max() / abs(e[0])
-    append_point(sweep, COLUMNS, (divisor, dt, seed, seconds, jam["phi_J"]["phi"], jam["phi_uJ"]["phi"],
+    append_point(sweep, COLUMNS, (fraction, dt, seed, seconds, jam["phi_J"]["phi"], jam["phi_uJ"]["phi"],
                                   f"{ke / energy:.6g}", f"{balance:.6g}"))
 
 
@@ -47,7 +47,7 @@ def summary(sweep, plot):
     # standard error of the two means (the noise floor below which dt does not matter).
     by = defaultdict(list)
     for r in rows(sweep):
-        by[int(r["divisor"])].append(r)
+        by[float(r["fraction"])].append(r)
 
     def values(rs, k):
         return np.array([float(r[k]) for r in rs])
@@ -55,16 +55,16 @@ def summary(sweep, plot):
     def sem(x):
         return x.std(ddof=1) / np.sqrt(len(x)) if len(x) > 1 else float("nan")
 
-    finest = max(by)
+    finest = min(by)
     stats = []
-    for divisor in sorted(by):
-        s = dict(divisor=divisor, seconds=values(by[divisor], "seconds").mean(),
-                 drift=values(by[divisor], "energy_drift").mean())
+    for fraction in sorted(by, reverse=True):
+        s = dict(fraction=fraction, seconds=values(by[fraction], "seconds").mean(),
+                 drift=values(by[fraction], "energy_drift").mean())
         for key in ("phi_J", "phi_uJ", "ke_over_pe"):
-            x, ref = values(by[divisor], key), values(by[finest], key)
+            x, ref = values(by[fraction], key), values(by[finest], key)
             s[key] = x.mean()
             s[key + "_error"] = x.mean() - ref.mean()
-            s[key + "_noise"] = np.hypot(sem(x), sem(ref)) if divisor != finest else sem(x)
+            s[key + "_noise"] = np.hypot(sem(x), sem(ref)) if fraction != finest else sem(x)
         stats.append(s)
 
     plt = pyplot()
@@ -73,17 +73,17 @@ def summary(sweep, plot):
     # Means over the seeds with their standard errors: a dt whose mean lies within the
     # noise of the others changes nothing the seeds could resolve.
     for key, label in (("phi_J", "φ_J"), ("phi_uJ", "φ_uJ")):
-        noise = [sem(values(by[s["divisor"]], key)) for s in stats]
+        noise = [sem(values(by[s["fraction"]], key)) for s in stats]
         ax[0].errorbar(t, [s[key] for s in stats], yerr=noise, marker="o", capsize=3,
                        label=label + " ± s.e.m. over seeds")
     for s in stats:
-        ax[0].annotate(f"t_c/{s['divisor']}", (s["seconds"], s["phi_J"]), fontsize=7)
+        ax[0].annotate(f"{s['fraction']:g} dt_max", (s["seconds"], s["phi_J"]), fontsize=7)
     ax[0].set_xscale("log")
     ax[0].set_xlabel("MD loop time [s]")
     ax[0].set_ylabel("packing fraction")
     ax[0].legend(fontsize=8)
     ax[1].errorbar(t, [s["ke_over_pe"] for s in stats],
-                   yerr=[sem(values(by[s["divisor"]], "ke_over_pe")) for s in stats],
+                   yerr=[sem(values(by[s["fraction"]], "ke_over_pe")) for s in stats],
                    marker="o", capsize=3, color="C2")
     ax[1].set_xscale("log")
     ax[1].set_yscale("log")
@@ -91,13 +91,13 @@ def summary(sweep, plot):
     ax[1].set_ylabel("KE / PE at φ_max")
     ax[2].loglog(t, [s["drift"] for s in stats], "s-", color="C3")
     for s in stats:
-        ax[2].annotate(f"t_c/{s['divisor']}", (s["seconds"], s["drift"]), fontsize=7)
+        ax[2].annotate(f"{s['fraction']:g} dt_max", (s["seconds"], s["drift"]), fontsize=7)
     ax[2].set_xlabel("MD loop time [s]")
     ax[2].set_ylabel("max |E(t) − E(0)| / E(0), no dissipation")
     fig.suptitle(f"protocol timestep: error vs run time (N = 500 bidisperse, {len(by[finest])} seeds)", fontsize=10)
     fig.tight_layout()
     save_figure(fig, plot)
     return "; ".join(
-        f"t_c/{s['divisor']}: {s['seconds']:.3g} s, phi_J {s['phi_J']:.4f} (d {s['phi_J_error']:+.1e} ± {s['phi_J_noise']:.0e}), "
+        f"{s['fraction']:g} dt_max: {s['seconds']:.3g} s, phi_J {s['phi_J']:.4f} (d {s['phi_J_error']:+.1e} ± {s['phi_J_noise']:.0e}), "
         f"phi_uJ {s['phi_uJ']:.4f} (d {s['phi_uJ_error']:+.1e} ± {s['phi_uJ_noise']:.0e}), KE/PE {s['ke_over_pe']:.2g} ± "
         f"{s['ke_over_pe_noise']:.0e}, drift {s['drift']:.1e}" for s in stats)

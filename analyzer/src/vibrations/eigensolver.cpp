@@ -246,14 +246,20 @@ struct InertiaCounter::Factor {
   MatFactorInfo info;
 };
 
-InertiaCounter::InertiaCounter(Mat matrix) : matrix_(matrix), factor_(std::make_unique<Factor>()) {
+InertiaCounter::InertiaCounter(Mat matrix, const InertiaSettings& settings)
+    : matrix_(matrix), factor_(std::make_unique<Factor>()), settings_(settings),
+      requested_percent_(settings.workspace_percent) {
   square_size(matrix, "eigenvalue counts");
+  if (settings.workspace_percent < 0 || settings.max_workspace_percent < 1)
+    throw UsageError("eigenvalue counts: the MUMPS working space margin (ICNTL(14), percent) must be >= 0 and its cap >= 1, got " +
+                     std::to_string(settings.workspace_percent) + " and " + std::to_string(settings.max_workspace_percent));
   JAMVIB_PETSC_CALL(MatDuplicate(matrix, MAT_COPY_VALUES, factor_->shifted.out()));
   analyse();
 }
 
 // MUMPS's analysis (the ordering and the symbolic factor) of a fresh factor, with the
-// working space margin `workspace_percent` (ICNTL(14)).
+// working space margin `requested_percent_` (ICNTL(14)); then what MUMPS took, since the
+// options database overrides values set through the API.
 void InertiaCounter::analyse() {
   const Stopwatch started;
   const LogStageScope stage(LogStage::Counts);
@@ -261,15 +267,30 @@ void InertiaCounter::analyse() {
   factor_->factor.reset();
   IsHandle row_order, column_order;
   JAMVIB_PETSC_CALL(MatGetFactor(factor_->shifted.get(), MATSOLVERMUMPS, MAT_FACTOR_CHOLESKY, factor_->factor.out()));
+  const char* prefix = nullptr;
+  JAMVIB_PETSC_CALL(MatGetOptionsPrefix(factor_->factor.get(), &prefix));
+  options_prefix_ = prefix ? prefix : "";
+  PetscBool margin_given = PETSC_FALSE;
+  JAMVIB_PETSC_CALL(PetscOptionsHasName(nullptr, prefix, "-mat_mumps_icntl_14", &margin_given));
   // The inertia of a factorisation spread over ranks is only exact without ScaLAPACK on
   // the root front (MUMPS ICNTL(13) = 1).
   JAMVIB_PETSC_CALL(MatMumpsSetIcntl(factor_->factor.get(), 13, 1));
-  if (workspace_percent_ > 0) JAMVIB_PETSC_CALL(MatMumpsSetIcntl(factor_->factor.get(), 14, workspace_percent_));
+  if (requested_percent_ > 0) JAMVIB_PETSC_CALL(MatMumpsSetIcntl(factor_->factor.get(), 14, requested_percent_));
   JAMVIB_PETSC_CALL(MatFactorInfoInitialize(&factor_->info));
   JAMVIB_PETSC_CALL(MatGetOrdering(factor_->shifted.get(), MATORDERINGNATURAL, row_order.out(), column_order.out()));
   JAMVIB_PETSC_CALL(
       MatCholeskyFactorSymbolic(factor_->factor.get(), factor_->shifted.get(), row_order.get(), &factor_->info));
+  PetscInt margin = 0, memory = 0;
+  JAMVIB_PETSC_CALL(MatMumpsGetIcntl(factor_->factor.get(), 14, &margin));
+  JAMVIB_PETSC_CALL(MatMumpsGetIcntl(factor_->factor.get(), 23, &memory));
+  margin_ = static_cast<int>(margin);
+  memory_megabytes_ = static_cast<int>(memory);
+  margin_from_options_ = margin_given || (requested_percent_ > 0 && margin_ != requested_percent_);
   seconds_symbolic_ += started.seconds();
+}
+
+std::string InertiaCounter::option(int icntl) const {
+  return "-" + options_prefix_ + "mat_mumps_icntl_" + std::to_string(icntl);
 }
 
 InertiaCounter::~InertiaCounter() = default;
@@ -282,10 +303,11 @@ std::int64_t InertiaCounter::below(double shift) {
   JAMVIB_PETSC_CALL(MatShift(factor_->shifted.get(), -shift));
   // A failed MUMPS factorisation is not a PETSc error: PETSc records it on the factor, and
   // its inertia would be the previous shift's (MUMPS skips every later factorisation of a
-  // factor whose INFOG(1) < 0). An indefinite LDLᵀ whose delayed pivots outgrow the working
-  // space MUMPS estimated (INFOG(1) = -8, -9, -14, -15, -17, -20) is analysed again with
-  // twice the margin (ICNTL(14): 20 % by default, at most 2560 %); any other failure is a
-  // NumericalError naming MUMPS's code.
+  // factor whose INFOG(1) < 0). Out of working space (InertiaSettings) the analysis is
+  // redone with twice the margin; with the user's margin, or under the user's memory bound
+  // ICNTL(23) (-19, or -9 which the MUMPS guide then says to answer with a larger ICNTL(23)),
+  // and at the cap, it is a NumericalError naming INFOG(1) and the option; any other failure
+  // is a NumericalError naming MUMPS's code.
   for (;;) {
     {
       const LogEventScope event(LogEvent::MumpsFactorisation);
@@ -297,13 +319,23 @@ std::int64_t InertiaCounter::below(double shift) {
     PetscInt code = 0, detail = 0;
     JAMVIB_PETSC_CALL(MatMumpsGetInfog(factor_->factor.get(), 1, &code));
     JAMVIB_PETSC_CALL(MatMumpsGetInfog(factor_->factor.get(), 2, &detail));
+    const std::string failure = "eigenvalue counts: the MUMPS factorisation of D - sigma I at sigma = " +
+                                std::to_string(shift) + " failed (INFOG(1) = " + std::to_string(code) +
+                                ", INFOG(2) = " + std::to_string(detail) + ")";
+    const std::string margin = "ICNTL(14) = " + std::to_string(margin_) + " %";
     const bool workspace = code == -8 || code == -9 || code == -14 || code == -15 || code == -17 || code == -20;
-    const int margin = workspace_percent_ > 0 ? workspace_percent_ : 20;
-    if (!workspace || margin >= 2560)
-      throw NumericalError("eigenvalue counts: the MUMPS factorisation of D - sigma I at sigma = " +
-                           std::to_string(shift) + " failed (INFOG(1) = " + std::to_string(code) + ", INFOG(2) = " +
-                           std::to_string(detail) + ", working space margin " + std::to_string(margin) + " %)");
-    workspace_percent_ = 2 * margin;
+    if (code == -19 || (workspace && memory_megabytes_ > 0))
+      throw NumericalError(failure + ": out of the working memory ICNTL(23) = " + std::to_string(memory_megabytes_) +
+                           " MB per process given by " + option(23) + "; raise it, or leave it unset");
+    if (!workspace) throw NumericalError(failure + " with the working space margin " + margin);
+    if (margin_from_options_)
+      throw NumericalError(failure + ": out of working space with the margin " + margin + " given by " + option(14) +
+                           "; raise it, or leave it unset for jamvib to double it as needed up to " +
+                           std::to_string(settings_.max_workspace_percent) + " %");
+    if (margin_ >= settings_.max_workspace_percent)
+      throw NumericalError(failure + ": out of working space at the largest margin tried, " + margin + "; " +
+                           option(14) + " PERCENT gives a larger one");
+    requested_percent_ = std::min(std::max(2 * margin_, 1), settings_.max_workspace_percent);
     ++reanalyses_;
     analyse();
   }

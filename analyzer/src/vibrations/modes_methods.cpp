@@ -29,7 +29,8 @@ void record_counting_time(ModesWork& work, const InertiaCounter& counter, bool s
   if (counter.reanalyses() > 0)
     work.result.warnings.push_back("MUMPS ran out of its estimated working space (delayed pivots of an indefinite "
                                    "matrix): analysed again " + std::to_string(counter.reanalyses()) +
-                                   " time(s) with a larger margin; the counts are those of complete factorisations");
+                                   " time(s) with a larger margin (ICNTL(14) = " + std::to_string(counter.workspace_percent()) +
+                                   " %); the counts are those of complete factorisations");
   if (solve_includes_counts) work.result.seconds_solve = work.solve_clock.seconds() - work.result.seconds_counts;
 }
 

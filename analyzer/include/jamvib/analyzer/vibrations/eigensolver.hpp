@@ -106,11 +106,24 @@ GatheredMatrix gather_matrix(Mat matrix);
 // Matrix Market coordinate file (1-based, %.17g) written by rank 0, e.g. for SciPy's mmread.
 void write_matrix_market(Mat matrix, const std::string& path);
 
+// The working space of InertiaCounter's MUMPS factorisations. An indefinite LDLᵀ whose
+// delayed pivots outgrow the space MUMPS's analysis estimated fails (INFOG(1) = -8, -9, -14,
+// -15, -17, -20); the counter then analyses again with twice the margin ICNTL(14), from
+// `workspace_percent` up to `max_workspace_percent`, and the failure at that cap is a
+// NumericalError naming INFOG(1) and the option that sets a larger margin. A margin or a
+// memory bound the user gave in the options database (-mat_mumps_icntl_14,
+// -mat_mumps_icntl_23: MUMPS reads them after, and over, the counter's own) is the user's:
+// it is never changed, and a factorisation that outgrows it is an error naming the option.
+struct InertiaSettings {
+  int workspace_percent = 0;         // ICNTL(14) of the first analysis; 0: MUMPS's default (20)
+  int max_workspace_percent = 2560;  // the largest margin tried
+};
+
 // Eigenvalue counts below shifts, one shift at a time, keeping the symbolic factorisation
 // between calls (the shifts may depend on earlier results).
 class InertiaCounter {
  public:
-  explicit InertiaCounter(Mat matrix);
+  explicit InertiaCounter(Mat matrix, const InertiaSettings& settings = {});
   ~InertiaCounter();
   InertiaCounter(const InertiaCounter&) = delete;
   InertiaCounter& operator=(const InertiaCounter&) = delete;
@@ -120,15 +133,23 @@ class InertiaCounter {
   int factorisations() const { return factorisations_; }
   // Analyses redone with a larger working space after a failed factorisation (below()).
   int reanalyses() const { return reanalyses_; }
+  // The margin ICNTL(14) MUMPS uses now, in percent (after any reanalyses).
+  int workspace_percent() const { return margin_; }
 
  private:
   void analyse();
+  std::string option(int icntl) const;  // the options-database key of ICNTL(icntl)
   struct Factor;
   Mat matrix_;
   std::unique_ptr<Factor> factor_;
+  InertiaSettings settings_;
   double seconds_symbolic_ = 0.0, seconds_numeric_ = 0.0;
   int factorisations_ = 0, reanalyses_ = 0;
-  int workspace_percent_ = 0;  // MUMPS ICNTL(14); 0: MUMPS's default (20)
+  int requested_percent_ = 0;         // ICNTL(14) the next analysis sets; 0: MUMPS's default
+  int margin_ = 0;                    // ICNTL(14) in effect, read back from MUMPS
+  int memory_megabytes_ = 0;          // ICNTL(23) in effect (only ever the user's)
+  bool margin_from_options_ = false;  // ICNTL(14) comes from the options database
+  std::string options_prefix_;        // the factor's, under which MUMPS reads its options
 };
 
 }  // namespace jamvib
