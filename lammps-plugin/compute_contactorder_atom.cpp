@@ -227,7 +227,7 @@ void ComputeContactOrderAtom::compute_peratom()
   }
   jamvib_support::refresh_ghosts_if_box_changes(lmp);
   check_reach();
-  neighbor->build_one(list);
+  jamvib_compat::build_occasional_list(neighbor, list);
   if (!wall_ids.empty()) count_wall_contacts();
   if (domain->dimension == 2)
     compute_dimension(orders2);

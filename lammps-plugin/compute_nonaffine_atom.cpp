@@ -493,9 +493,14 @@ void ComputeNonaffineAtom::init()
                                             : "",
                ghost + neighbor->skin, neighbor->skin, need + neighbor->skin);
   list_cutoff = std::max(std::min(need, ghost), std::min(ghost, kImageSafety * half));
+  // Atoms are binned when they are exchanged, and have moved by up to half the skin since
+  // (the reneighbouring criterion): a list requested to list_cutoff + skin holds every
+  // pair now within list_cutoff, as a perpetual list does. Requested to list_cutoff only,
+  // pairs near it are missed (29Sep2021, whose custom cutoffs below the pair cutoff + skin
+  // are kept; later releases then use the pair list's larger cutoff instead).
   jamvib_compat::NeighborListRequest request;
   request.full = true;
-  request.cutoff = list_cutoff;
+  request.cutoff = list_cutoff + neighbor->skin;
   jamvib_compat::request_occasional_list(neighbor, this, instance_me, request);
 }
 
@@ -542,7 +547,7 @@ void ComputeNonaffineAtom::compute_peratom()
                  domain->prd[d], "xyz"[d], built_cutoff);
   jamvib_support::refresh_ghosts_if_box_changes(lmp);
   load_reference();
-  neighbor->build_one(list);
+  jamvib_compat::build_occasional_list(neighbor, list);
   if (domain->dimension == 2)
     compute_dimension<2>(radius_now);
   else

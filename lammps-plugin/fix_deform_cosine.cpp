@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstddef>
 #include <cstring>
 
 #include "jamvib/core/geometry/geometry.hpp"
@@ -21,9 +22,10 @@
 using namespace LAMMPS_NS;
 
 namespace {
-constexpr int kRestartVersion = 1;
+constexpr int kRestartVersion = 2;
 
-// What a restart file keeps of the fix: the profile's origin and the measured phi0.
+// What a restart file keeps of the fix: the profile's origin and the measured phi0
+// (version 1), and the simulation time it was written at (version 2).
 struct RestartRecord {
   int version;
   int dimension;
@@ -32,6 +34,7 @@ struct RestartRecord {
   double phi_initial;
   double length_initial[3];
   double center[3];
+  double written_time;
 };
 }    // namespace
 
@@ -68,6 +71,9 @@ jamvib_detail::ParentArguments::ParentArguments(LAMMPS *lmp, int narg, char **ar
   std::string remap = "x";
   for (int i = 4; i + 1 < narg; i++)
     if (strcmp(arg[i], "remap") == 0) remap = arg[i + 1];
+  // Checked here: FixDeform's own message does not name the keyword in every release.
+  if (remap != "x" && remap != "v" && remap != "none")
+    lmp->error->all(FLERR, "Fix deform/cosine: remap must be x, v or none, got '{}'", remap);
   words.insert(words.end(), {"remap", remap, "units", "box"});
   for (auto &word : words) pointers.push_back(word.data());
 }
@@ -76,7 +82,8 @@ FixDeformCosine::FixDeformCosine(LAMMPS *lmp, int narg, char **arg) :
     jamvib_detail::ParentArguments(lmp, narg, arg),
     FixDeformChild(lmp, static_cast<int>(pointers.size()), pointers.data()), mode(Mode::PackingFraction),
     phi_target(0.0), scale_target(0.0), period(0.0), cycles(1.0), start_time(0.0), definition_time(0.0),
-    phi_initial(0.0), ndeformed(domain->dimension), restored(false)
+    phi_initial(0.0), time_offset(0.0), written_time(0.0), ndeformed(domain->dimension), restored(false),
+    clock_pending(false)
 {
   if (domain->triclinic)
     error->all(FLERR, "Fix deform/cosine: triclinic boxes are not supported (isotropic scaling of an orthogonal box only)");
@@ -217,10 +224,13 @@ void FixDeformCosine::check_target() const
   }
 }
 
-// Absolute simulation time now, continuous across runs and restarts (as thermo's 'time').
+// Absolute simulation time now, continuous across runs and restarts: thermo's 'time',
+// plus what the host lost of it at read_restart (29Sep2021 does not keep the time in
+// restart files and starts it again at 0 when the next run begins; later releases keep
+// it, and the offset is 0).
 double FixDeformCosine::current_time() const
 {
-  return update->atime + static_cast<double>(update->ntimestep - update->atimestep) * update->dt;
+  return update->atime + static_cast<double>(update->ntimestep - update->atimestep) * update->dt + time_offset;
 }
 
 // Sum of particle areas (2d) or volumes (3d) of all atoms over the box area or volume.
@@ -246,6 +256,11 @@ void FixDeformCosine::init()
                "continued across runs by keeping the fix defined, or across restarts by write_restart/read_restart",
                start_time, definition_time);
   if (restored) check_target();    // against the restored L0 and phi0
+  if (clock_pending) {
+    time_offset = 0.0;
+    time_offset = written_time - current_time();
+    clock_pending = false;
+  }
   FixDeform::init();    // one-deform-fix check, kspace flag, rigid bodies, h_rate pointers
   set_targets(current_time());
   check_step_size();
@@ -334,6 +349,7 @@ void FixDeformCosine::write_restart(FILE *fp)
     record.length_initial[i] = length_initial[i];
     record.center[i] = center[i];
   }
+  record.written_time = current_time();
   const int size = sizeof(RestartRecord);
   fwrite(&size, sizeof(int), 1, fp);
   fwrite(&record, sizeof(RestartRecord), 1, fp);
@@ -344,10 +360,11 @@ void FixDeformCosine::write_restart(FILE *fp)
 void FixDeformCosine::restart(char *buf)
 {
   RestartRecord record{};
-  memcpy(&record, buf, sizeof(RestartRecord));
-  if (record.version != kRestartVersion)
-    error->all(FLERR, "Fix deform/cosine: restart record version {} is not {} (written by another jamvib version)",
+  memcpy(&record.version, buf, sizeof(int));
+  if (record.version != 1 && record.version != kRestartVersion)
+    error->all(FLERR, "Fix deform/cosine: restart record version {} is not 1 or {} (written by another jamvib version)",
                record.version, kRestartVersion);
+  memcpy(&record, buf, record.version == 1 ? offsetof(RestartRecord, written_time) : sizeof(RestartRecord));
   if (record.dimension != domain->dimension)
     error->all(FLERR, "Fix deform/cosine: restart was written in {}d, this run is {}d", record.dimension,
                domain->dimension);
@@ -358,6 +375,11 @@ void FixDeformCosine::restart(char *buf)
   start_time = record.start_time;
   phi_initial = record.phi_initial;
   restored = true;
+  // The clock continues from where the record was written: set at the next init(), when
+  // the host's own clock is settled for the run (29Sep2021 restarts it there).
+  time_offset = 0.0;
+  clock_pending = record.version >= 2;
+  written_time = record.written_time;
   for (int i = 0; i < 3; i++) {
     length_initial[i] = record.length_initial[i];
     center[i] = record.center[i];

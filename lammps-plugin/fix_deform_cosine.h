@@ -49,10 +49,13 @@ class FixDeformCosine : private jamvib_detail::ParentArguments, public jamvib_co
   double start_time;        // t0: profile origin in absolute simulation time
   double definition_time;   // when the fix command was given
   double phi_initial;       // phi at t0, measured over all atoms (0 without radii)
+  double time_offset;       // simulation time the host lost at read_restart (see current_time)
+  double written_time;      // the time the restart record was written at
   double length_initial[3]; // L_0 per dimension
   double center[3];         // the box shrinks about its centre
   int ndeformed;            // periodic dimensions driven: d (x, y in 2d; x, y, z in 3d)
   bool restored;            // the origin came from a restart file
+  bool clock_pending;       // time_offset is still to be set (at the next init)
 
   double final_scale() const;
   jamvib::core::CosineProfile profile() const;

@@ -19,8 +19,10 @@
 #include "force.h"
 #include "kspace.h"
 #include "modify.h"
+#include "neigh_list.h"
 #include "neigh_request.h"
 #include "neighbor.h"
+#include "npair.h"
 #include "utils.h"
 
 #include <cstdio>
@@ -192,6 +194,17 @@ inline void request_occasional_list(Neighbor *neighbor, Compute *compute, int in
   }
 #endif
 }
+// An occasional list of the current configuration. 29Sep2021's Neighbor::build_one() keeps
+// a list built on the very step of a later reneighbouring, whose ghost indices that
+// reneighbouring renumbered (a run starting where the last invocation was); later
+// releases reset occasional lists at every reneighbouring. The computes need a fresh list
+// at each invocation anyway, so the rebuild is forced in every release.
+inline void build_occasional_list(Neighbor *neighbor, NeighList *list)
+{
+  if (list->np) list->np->last_build = -1;
+  neighbor->build_one(list);
+}
+
 inline void forward_comm(Comm *comm, Compute *compute)
 {
 #if JAMVIB_LAMMPS_HAS_ADD_REQUEST

@@ -306,7 +306,8 @@ TEST(ComputeNonaffine, CreatedAtomReusingADeletedAtomsIdHasNoReference) {
       lammps.commands({"compute na all nonaffine/atom cutoff 2.5 reference update 100",
                        "thermo_style custom step c_na[5]", "thermo 100", "group victim id " + std::to_string(victim),
                        "delete_atoms group victim compress no"});
-      if (renumber) lammps.command("reset_atoms id");
+      // reset_atoms id is called reset_atom_ids before 2022 (29Sep2021).
+      if (renumber) lammps.command(lammps.has_style("command", "reset_atoms") ? "reset_atoms id" : "reset_atom_ids");
       lammps.commands({"create_atoms 1 single " + std::string(position) + " units box", "run 0"});
       ASSERT_EQ(lammps_get_natoms(lammps.lmp()), natoms);
       before = lammps.per_atom("c_na", columns);

@@ -5,10 +5,13 @@
 // fixes removed by the user; errors that name their real cause. On 1 and 2 MPI ranks.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <memory>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,13 +30,40 @@ constexpr int kChi2d = 10;         // nonaffine/atom in 2d: χ, F (4), tr, dev, 
 constexpr int kChi3d = 15;         // ... in 3d: χ, F (9), tr, dev, neighbours, valid, lost
 
 // 200 bidisperse spheres (diameters 1.4 and 1) at random in a periodic cube of side 8,
-// pair granular hooke, newton on: the scene the deforming-run defect was found on.
+// centres at least 1.2 (large) and 1.0 (small) from every earlier centre, pair granular
+// hooke, newton on: the scene the deforming-run defect was found on. The positions come
+// from the test's own generator, the same in every LAMMPS release (create_atoms random
+// has no overlap keyword before 2022, and its sequence is the release's).
 std::vector<std::string> granular_spheres() {
-  return {"units lj", "dimension 3", "atom_style sphere", "atom_modify map array", "boundary p p p", "newton on",
-          "comm_modify vel yes", "region box block 0 8 0 8 0 8", "create_box 2 box",
-          "create_atoms 1 random 100 4821 NULL overlap 1.2 maxtry 200",
-          "create_atoms 2 random 100 9137 NULL overlap 1.0 maxtry 200", "set type 1 diameter 1.4",
-          "set type 2 diameter 1.0", "set group all density 1.0"};
+  std::vector<std::string> commands = {"units lj", "dimension 3", "atom_style sphere", "atom_modify map array",
+                                       "boundary p p p", "newton on", "comm_modify vel yes",
+                                       "region box block 0 8 0 8 0 8", "create_box 2 box"};
+  std::mt19937_64 random(4821);
+  std::uniform_real_distribution<double> coordinate(0.0, 8.0);
+  std::vector<std::array<double, 3>> centres;
+  for (int type : {1, 2}) {
+    const double overlap = type == 1 ? 1.2 : 1.0;
+    for (int placed = 0; placed < 100;) {
+      const std::array<double, 3> x = {coordinate(random), coordinate(random), coordinate(random)};
+      bool clear = true;
+      for (const auto& y : centres) {
+        double squared = 0.0;
+        for (int d = 0; d < 3; ++d) {
+          const double delta = x[d] - y[d] - 8.0 * std::round((x[d] - y[d]) / 8.0);
+          squared += delta * delta;
+        }
+        clear = clear && squared >= overlap * overlap;
+      }
+      if (!clear) continue;
+      centres.push_back(x);
+      char command[160];
+      std::snprintf(command, sizeof command, "create_atoms %d single %.17g %.17g %.17g units box", type, x[0], x[1], x[2]);
+      commands.emplace_back(command);
+      ++placed;
+    }
+  }
+  commands.insert(commands.end(), {"set type 1 diameter 1.4", "set type 2 diameter 1.0", "set group all density 1.0"});
+  return commands;
 }
 const std::vector<std::string> kGranularPair = {
     "pair_style granular", "pair_coeff * * hooke 500.0 0.5 tangential linear_nohistory 1.0 0.0", "neighbor 0.3 bin"};
