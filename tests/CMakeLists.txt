@@ -41,7 +41,8 @@ gtest_discover_tests(test_core PROPERTIES LABELS core)
 
 if(JAMVIB_BUILD_ANALYZER)
   add_executable(test_analyzer_serial analyzer/parallel/test_stack.cpp analyzer/cli/test_command_line.cpp analyzer/cycle/test_jamming.cpp
-                                      analyzer/cycle/test_alpha_law.cpp analyzer/cycle/test_states.cpp)
+                                      analyzer/cycle/test_alpha_law.cpp analyzer/cycle/test_states.cpp
+                                      analyzer/io/test_tables.cpp)
   target_link_libraries(test_analyzer_serial PRIVATE jamvib::analyzer GTest::gtest_main)
   gtest_discover_tests(test_analyzer_serial PROPERTIES LABELS analyzer)
 

@@ -34,6 +34,8 @@ SUBCOMMANDS = {
     "dos-point": ("dos.point", "one DOS run against the dense histogram",
                   ("sweep", "work", "label", "moments", "probes", "seconds", "reference")),
     "dos-summary": ("dos.summary", "DOS sweep: plot and row text", ("sweep", "plot", "dense_seconds")),
+    "big-table": ("tables.write", "a `jamvib modes` or `structure` table of ROWS frames under TEMPLATE's header",
+                  ("kind", "template", "output", "rows")),
 }
 
 

@@ -8,7 +8,7 @@
 #   on 2 cores; --quick: 3 rounds, shorter MD runs, faster timestep sweep, no 10^6 scaling
 #   point). --only WORD runs one benchmark and appends its row: deform/cosine, hexorder,
 #   contactorder-parts, contact/atom, nonaffine, sq, structure, modes, mainjob, scaling, tolerance, dynmat,
-#   timestep, dos.
+#   timestep, dos, tables.
 # This script builds the inputs, runs and times; the Python side (the numpy/scipy peers,
 # the analysis of what a benchmark leaves in the work directory, the plots) is bench.py.
 set -euo pipefail
@@ -436,6 +436,43 @@ if [[ -z "$only" || "dos" == *"$only"* ]]; then
   printf '| %s | DOS error vs time (L1 of the default log bins against dense, dense solve %.3g s): %s; plot tests/benchmarks/dos_error_vs_time.png | `tests/benchmarks/run.sh%s --only dos` | 3000 | - | %s | - | - | - |\n' \
     "$(date -u +%F)" "$dense_seconds" "$table" "$flag" "$machine" >> "$results"
   echo "DOS error vs time: $table" >&2
+fi
+
+# jamvib jamming, states and alpha on the tables of a 10^6-frame cycle (bench.py big-table:
+# a structure and a modes table of 10^6 rows under the header jamvib writes, taken from
+# its own tables of a 500-disc packing): wall time and peak resident memory of each
+# process (GNU time), median and min–max over the rounds.
+if [[ -z "$only" || "tables" == *"$only"* ]]; then
+  echo "benchmark: jamvib jamming, states, alpha on 10^6-row tables (making them, ~1 min)" >&2
+  rows=1000000
+  small=$(packing 500)
+  "$build/analyzer/jamvib" structure "$small" -o "$work/small_structure.csv" --quiet || die "jamvib structure failed on $small"
+  run_modes "$work/small_modes" "$small" --method inertia --bins 4
+  bench big-table structure "$work/small_structure.csv" "$work/big_structure.csv" "$rows"
+  bench big-table modes "$work/small_modes.csv" "$work/big_modes.csv" "$rows"
+  cp "$work/small_modes.json" "$work/big_modes.json"  # the frames' dimension, for states
+  "$build/analyzer/jamvib" jamming "$work/big_structure.csv" -o "$work/big_jamming.json" >/dev/null \
+    || die "jamvib jamming failed on the $rows-row structure table"
+  declare -A table_commands=(
+    [jamming]="jamming $work/big_structure.csv -o $work/out_jamming.json"
+    [states]="states $work/big_structure.csv $work/big_modes.csv --jamming $work/big_jamming.json -o $work/out_states.json --quiet"
+    [alpha]="alpha $work/big_modes.csv --jamming $work/big_jamming.json -o $work/out_alpha.json")
+  for name in jamming states alpha; do
+    times=() memory=()
+    for ((i = 0; i < (repeats < 3 ? repeats : 3); i++)); do
+      # shellcheck disable=SC2086  # the command's words, none with a space
+      /usr/bin/time -f "%e %M" -o "$work/time" "$build/analyzer/jamvib" ${table_commands[$name]} >/dev/null \
+        || die "jamvib ${table_commands[$name]} failed"
+      read -r seconds kib < "$work/time"
+      times+=("$seconds") memory+=("$(awk -v k="$kib" 'BEGIN {printf "%.0f", k / 1024}')")
+    done
+    read -r m mn mx < <(stats "${times[@]}")
+    read -r mm mmn mmx < <(stats "${memory[@]}")
+    printf '| %s | jamvib %s on the tables of a %s-frame cycle (bench.py big-table, %%.17g, the writers'"'"' header): peak RSS %s [%s–%s] MiB; wall time and peak RSS of the process (GNU time) | `tests/benchmarks/run.sh%s --only tables` | %s rows | - | %s | %.4g [%.4g–%.4g] | - | - |\n' \
+      "$(date -u +%F)" "$name" "$rows" "$mm" "$mmn" "$mmx" "$flag" "$rows" "$machine" "$m" "$mn" "$mx" >> "$results"
+    echo "tables: jamvib $name median $m s, peak $mm MiB" >&2
+  done
+  rm -f "$work"/big_*.csv
 fi
 
 [ -z "$only" ] && mv "$results" "$here/RESULTS.md"

@@ -96,7 +96,7 @@ int run_alpha(const PetscSession& session, const AlphaCommand& command) {
   const AlphaLaw law = command.law == "offset" ? AlphaLaw::Offset : AlphaLaw::Power;
   const CsvTable modes_table = read_modes_table(command.table);
   const AlphaBranches fits = fit_alpha_branches(modes_table, phi_j, phi_uj, law);
-  const std::vector<AlphaSensitivity> sensitivity = alpha_sensitivity(modes_table, choices, law);
+  const std::vector<AlphaSensitivity> sensitivity = alpha_sensitivity(modes_table, choices, law, &fits);
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& row : sensitivity)
     rows.push_back({{"alpha_column", row.column}, {"window", row.window}, {"densities", row.densities},

@@ -212,17 +212,17 @@ JammingReport jamming_from_table(const std::string& csv_path, const std::string&
   const std::vector<std::string> columns = on == "pressure" ? std::vector<std::string>{"pressure"}
                                            : on == "rigid"  ? std::vector<std::string>{"rigid_L", "rigid_S"}
                                                             : std::vector<std::string>{"n_L", "n_S"};
-  std::vector<std::string> required{"phi", "branch"};
-  required.insert(required.end(), columns.begin(), columns.end());
-  const CsvTable table = read_csv(csv_path, required, "a `jamvib structure` table");
+  std::vector<CsvColumn> read{{"phi"}, {"branch", CsvField::Text}};
+  for (const std::string& name : columns) read.push_back({name});
+  const CsvTable table = read_csv(csv_path, read, "a `jamvib structure` table");
   // values[c][branch]: column c (φ first) on the compression (0) or decompression (1) branch.
-  std::vector<std::array<std::vector<double>, 2>> values(required.size() - 1);
-  for (std::size_t row = 0; row < table.rows.size(); ++row) {
-    const std::string& name = table.at(row, "branch");
+  std::vector<std::array<std::vector<double>, 2>> values(columns.size() + 1);
+  for (std::size_t row = 0; row < table.size(); ++row) {
+    const std::string& name = table.text(row, "branch");
     const bool compression = name == core::branch_name(core::Branch::Compression);
     if (!compression && name != core::branch_name(core::Branch::Decompression))
-      throw InputError(csv_path, table.lines[row], "expected 'compression' or 'decompression' in column 'branch', found '" +
-                                                       name + "'");
+      throw InputError(csv_path, table.line(row), "expected 'compression' or 'decompression' in column 'branch', found '" +
+                                                      name + "'");
     const int branch = compression ? 0 : 1;
     // A density or fraction of a `jamvib structure` row: always a finite number there.
     values[0][branch].push_back(table.finite(row, "phi"));

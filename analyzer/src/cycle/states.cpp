@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
+#include <unordered_map>
 #include <numeric>
 #include <vector>
 
@@ -19,20 +19,6 @@ std::string format(const char* pattern, double value) {
   char text[64];
   std::snprintf(text, sizeof text, pattern, value);
   return text;
-}
-
-long long step_of(const CsvTable& table, std::size_t row) {
-  const std::string& field = table.at(row, "step");
-  std::size_t used = 0;
-  long long step = 0;
-  try {
-    step = std::stoll(field, &used);
-  } catch (const std::logic_error&) {
-    used = 0;
-  }
-  if (field.empty() || used != field.size())
-    throw InputError(table.path, table.lines[row], "expected an integer timestep in column 'step', found '" + field + "'");
-  return step;
 }
 
 }  // namespace
@@ -60,25 +46,35 @@ int modes_dimension(const std::string& modes_csv) {
   return dimension;
 }
 
+CsvTable read_states_structure(const std::string& structure_csv) {
+  return read_csv(structure_csv, {{"step", CsvField::Integer}, {"phi"}, {"branch", CsvField::Text}},
+                  "a `jamvib structure` table");
+}
+
+CsvTable read_states_modes(const std::string& modes_csv) {
+  return read_csv(modes_csv, {{"step", CsvField::Integer}, {"phi"}, {"dofs"}, {"zero_modes"}, {"alpha"}},
+                  "a `jamvib modes` table");
+}
+
 ThreeStates choose_states(const CsvTable& structure, const CsvTable& modes, double phi_jamming, double phi_unjamming,
                           int dimension) {
   if (dimension != 2 && dimension != 3) throw OptionError("dimension", "the dimension of the frames", "must be 2 or 3");
-  if (structure.rows.empty()) throw InputError(structure.path, 2, "no frames in the `jamvib structure` table");
+  if (structure.empty()) throw InputError(structure.path, 2, "no frames in the `jamvib structure` table");
   // Rigid with an α, per step (a step listed twice: its last row, as a later run appends).
-  std::map<long long, bool> with_modes;
-  for (std::size_t row = 0; row < modes.rows.size(); ++row)
-    with_modes[step_of(modes, row)] = rigid_network(modes.number(row, "dofs"), modes.number(row, "zero_modes"), dimension) &&
-                                      !std::isnan(modes.number(row, "alpha"));
+  const std::vector<long long>& modes_steps = modes.integers("step");
+  const std::vector<double>&dofs = modes.numbers("dofs"), &zero_modes = modes.numbers("zero_modes"),
+                          &alpha = modes.numbers("alpha");
+  std::unordered_map<long long, bool> with_modes;
+  with_modes.reserve(modes.size());
+  for (std::size_t row = 0; row < modes.size(); ++row)
+    with_modes[modes_steps[row]] = rigid_network(dofs[row], zero_modes[row], dimension) && !std::isnan(alpha[row]);
   const auto rigid = [&](long long step) {
     const auto found = with_modes.find(step);
     return found != with_modes.end() && found->second;
   };
-  std::vector<double> phi(structure.rows.size());
-  std::vector<long long> steps(structure.rows.size());
-  for (std::size_t row = 0; row < structure.rows.size(); ++row) {
-    phi[row] = structure.finite(row, "phi");
-    steps[row] = step_of(structure, row);
-  }
+  std::vector<double> phi(structure.size());
+  for (std::size_t row = 0; row < structure.size(); ++row) phi[row] = structure.finite(row, "phi");
+  const std::vector<long long>& steps = structure.integers("step");
   ThreeStates states;
   states.dimension = dimension;
   states.phi_jamming = phi_jamming;
@@ -92,8 +88,8 @@ ThreeStates choose_states(const CsvTable& structure, const CsvTable& modes, doub
     const double density = jamming ? phi_jamming : phi_unjamming;
     if (std::isnan(density)) throw UsageError("no " + key + " was found on the " + branch + " branch");
     std::vector<std::size_t> pool;
-    for (std::size_t row = 0; row < structure.rows.size(); ++row)
-      if (structure.at(row, "branch") == branch && phi[row] >= density) pool.push_back(row);
+    for (std::size_t row = 0; row < structure.size(); ++row)
+      if (phi[row] >= density && structure.text(row, "branch") == branch) pool.push_back(row);
     std::stable_sort(pool.begin(), pool.end(), [&](std::size_t a, std::size_t b) { return phi[a] < phi[b]; });
     const auto pick = std::find_if(pool.begin(), pool.end(), [&](std::size_t row) { return rigid(steps[row]); });
     const std::string at = key + " = " + format("%.4f", density);
@@ -111,8 +107,8 @@ ThreeStates choose_states(const CsvTable& structure, const CsvTable& modes, doub
   }
   // The drawn frames: the `modes` rows with degrees of freedom, split at their densest.
   std::vector<std::pair<long long, double>> vibrating;  // step, phi
-  for (std::size_t row = 0; row < modes.rows.size(); ++row)
-    if (modes.number(row, "dofs") > 0.0) vibrating.emplace_back(step_of(modes, row), modes.finite(row, "phi"));
+  for (std::size_t row = 0; row < modes.size(); ++row)
+    if (dofs[row] > 0.0) vibrating.emplace_back(modes_steps[row], modes.finite(row, "phi"));
   if (!vibrating.empty()) {
     const std::size_t top = core::densest_frame(vibrating.size(), [&](std::size_t k) { return vibrating[k].second; });
     const auto draw = [&](std::size_t first, std::size_t last, std::vector<long long>& into) {
@@ -150,8 +146,8 @@ ThreeStates choose_states(const std::string& structure_csv, const std::string& m
     // Not found (null): choose_states says so, in the order it takes the branches.
     density[k] = phi.is_null() ? std::nan("") : phi.get<double>();
   }
-  const CsvTable structure = read_csv(structure_csv, {"step", "phi", "branch"}, "a `jamvib structure` table");
-  const CsvTable modes = read_csv(modes_csv, {"step", "phi", "dofs", "zero_modes", "alpha"}, "a `jamvib modes` table");
+  const CsvTable structure = read_states_structure(structure_csv);
+  const CsvTable modes = read_states_modes(modes_csv);
   return choose_states(structure, modes, density[0], density[1], dimension == 0 ? modes_dimension(modes_csv) : dimension);
 }
 

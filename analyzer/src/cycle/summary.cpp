@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <map>
+#include <unordered_map>
 #include <numeric>
 #include <utility>
 
@@ -32,8 +32,12 @@ std::string join(const std::string& folder, const std::string& name) {
   return folder.empty() || folder.back() == '/' ? folder + name : folder + "/" + name;
 }
 
+// The columns near() may ask for beside those the summary reads: a column the table lacks
+// has no median.
 CsvTable structure_table(const std::string& folder) {
-  return read_csv(join(folder, "structure.csv"), {"step", "phi", "branch", "ke_pe"}, "a `jamvib structure` table");
+  return read_csv(join(folder, "structure.csv"),
+                  {{"step", CsvField::Integer}, {"phi"}, {"branch", CsvField::Text}, {"ke_pe"}, {"Z_rigid", CsvField::Number, false}},
+                  "a `jamvib structure` table");
 }
 
 std::string format(const char* pattern, double value) {
@@ -104,16 +108,17 @@ namespace {
 struct RealisationFrames {
   nlohmann::json jam;
   CsvTable structure, modes;
-  std::map<std::string, std::size_t> modes_row;  // a step listed twice: its last row
+  std::unordered_map<long long, std::size_t> modes_row;  // a step listed twice: its last row
   std::vector<double> phi;
 
   explicit RealisationFrames(const std::string& folder)
       : jam(read_json(join(folder, "jamming.json"), "a `jamvib jamming` summary")),
         structure(structure_table(folder)),
-        modes(read_csv(join(folder, "modes.csv"), {"step", "alpha"}, "a `jamvib modes` table")) {
-    if (structure.rows.empty()) throw InputError(structure.path, 2, "no frames in the `jamvib structure` table");
-    for (std::size_t row = 0; row < modes.rows.size(); ++row) modes_row[modes.at(row, "step")] = row;
-    phi.resize(structure.rows.size());
+        modes(read_csv(join(folder, "modes.csv"), {{"step", CsvField::Integer}, {"alpha"}}, "a `jamvib modes` table")) {
+    if (structure.empty()) throw InputError(structure.path, 2, "no frames in the `jamvib structure` table");
+    const std::vector<long long>& steps = modes.integers("step");
+    for (std::size_t row = 0; row < steps.size(); ++row) modes_row[steps[row]] = row;
+    phi.resize(structure.size());
     for (std::size_t row = 0; row < phi.size(); ++row) phi[row] = structure.finite(row, "phi");
   }
 
@@ -122,15 +127,15 @@ struct RealisationFrames {
   double near(const char* key, const char* branch, const char* column, bool from_modes) const {
     const double density = number_in(jam, key, "phi");
     const CsvTable& source = from_modes ? modes : structure;
-    if (std::isnan(density) || source.column.count(column) == 0) return std::nan("");
+    if (std::isnan(density) || !source.has(column)) return std::nan("");
     std::vector<double> values;
     for (std::size_t row = 0; row < phi.size(); ++row) {
-      if (structure.at(row, "branch") != branch || !(kNearTransitionLower <= phi[row] - density && phi[row] - density <= kNearTransitionUpper)) continue;
+      if (structure.text(row, "branch") != branch || !(kNearTransitionLower <= phi[row] - density && phi[row] - density <= kNearTransitionUpper)) continue;
       double value = std::nan("");
       if (!from_modes) {
         value = structure.number(row, column);
       } else {
-        const auto found = modes_row.find(structure.at(row, "step"));
+        const auto found = modes_row.find(structure.integer(row, "step"));
         if (found != modes_row.end()) value = modes.number(found->second, column);
       }
       if (!std::isnan(value)) values.push_back(value);
@@ -147,7 +152,7 @@ nlohmann::json summarise_realisation(const std::string& folder, const std::strin
   const nlohmann::json alpha = read_json(join(folder, "alpha.json"), "a `jamvib alpha` summary");
   const std::vector<double>& phi = frames.phi;
   const std::size_t densest = core::densest_frame(phi.size(), [&](std::size_t k) { return phi[k]; });
-  const auto at_densest = frames.modes_row.find(frames.structure.at(densest, "step"));
+  const auto at_densest = frames.modes_row.find(frames.structure.integer(densest, "step"));
   const double alpha_at_phi_max =
       at_densest != frames.modes_row.end() ? frames.modes.number(at_densest->second, "alpha") : std::nan("");
 
@@ -179,10 +184,11 @@ nlohmann::json summarise_realisation(const std::string& folder, const std::strin
     const nlohmann::json qalpha = read_json(join(quenched, "alpha.json"), "a `jamvib alpha` summary");
     const std::string qmodes_path = join(quenched, "modes.csv");
     const CsvTable qmodes =
-        read_csv(qmodes_path, {"step", "dofs", "zero_modes", "negative_modes"}, "a `jamvib modes` table");
+        read_csv(qmodes_path, {{"step", CsvField::Integer}, {"dofs"}, {"zero_modes"}, {"negative_modes"}},
+                 "a `jamvib modes` table");
     const int dimension = modes_dimension(qmodes_path);
     long long unstable = 0;
-    for (std::size_t row = 0; row < qmodes.rows.size(); ++row)
+    for (std::size_t row = 0; row < qmodes.size(); ++row)
       if (rigid_network(qmodes.number(row, "dofs"), qmodes.number(row, "zero_modes"), dimension) &&
           qmodes.number(row, "negative_modes") > 0.0)
         ++unstable;

@@ -71,8 +71,12 @@ const char* kModes2d =
     "1000,0.841,400,2,0,nan\n"
     "1100,0.80,400,7,0,\n";
 
-jamvib::CsvTable table(const Folder& folder, const std::string& name, const std::string& text) {
-  return jamvib::read_csv(folder.file(name, text), {"step"}, "a test table");
+jamvib::CsvTable structure_table(const Folder& folder, const std::string& name, const std::string& text) {
+  return jamvib::read_states_structure(folder.file(name, text));
+}
+
+jamvib::CsvTable modes_table(const Folder& folder, const std::string& name, const std::string& text) {
+  return jamvib::read_states_modes(folder.file(name, text));
 }
 
 std::string modes_json(int dimension) {
@@ -95,8 +99,8 @@ std::string error_of(const std::function<void()>& call) {
 // alpha; phi_max the densest frame.
 TEST(States, PicksTheLeastDenseRigidFrameAboveEachDensity) {
   Folder folder;
-  const auto structure = table(folder, "structure.csv", kStructure);
-  const auto modes = table(folder, "modes.csv", kModes2d);
+  const auto structure = structure_table(folder, "structure.csv", kStructure);
+  const auto modes = modes_table(folder, "modes.csv", kModes2d);
   const jamvib::ThreeStates states = jamvib::choose_states(structure, modes, 0.83, 0.841, 2);
   EXPECT_EQ(states.phi_max.step, 600);
   EXPECT_DOUBLE_EQ(states.phi_max.phi, 0.90);
@@ -116,8 +120,8 @@ TEST(States, PicksTheLeastDenseRigidFrameAboveEachDensity) {
 // "nan") and frames missing from the modes table are skipped and counted.
 TEST(States, SkipsFloppyFramesAndFramesWithoutModes) {
   Folder folder;
-  const auto structure = table(folder, "structure.csv", kStructure);
-  const auto modes = table(folder, "modes.csv", kModes2d);
+  const auto structure = structure_table(folder, "structure.csv", kStructure);
+  const auto modes = modes_table(folder, "modes.csv", kModes2d);
   const jamvib::ThreeStates states = jamvib::choose_states(structure, modes, 0.83, 0.841, 2);
   EXPECT_EQ(states.phi_J.skipped, 4u);   // 200 floppy, 300 no dofs, 400 no alpha, 450 not in modes.csv
   EXPECT_EQ(states.phi_uJ.skipped, 2u);  // 1000 alpha nan, 900 not in modes.csv
@@ -128,8 +132,8 @@ TEST(States, SkipsFloppyFramesAndFramesWithoutModes) {
 
 TEST(States, NoQualifyingFrameIsAClearError) {
   Folder folder;
-  const auto structure = table(folder, "structure.csv", kStructure);
-  const auto modes = table(folder, "modes.csv", kModes2d);
+  const auto structure = structure_table(folder, "structure.csv", kStructure);
+  const auto modes = modes_table(folder, "modes.csv", kModes2d);
   EXPECT_EQ(error_of([&] { jamvib::choose_states(structure, modes, 0.91, 0.841, 2); }),
             "no compression frame at or above phi_J = 0.9100 has a rigid network with modes");
   EXPECT_EQ(error_of([&] { jamvib::choose_states(structure, modes, 0.83, 0.88, 2); }),
@@ -147,7 +151,7 @@ TEST(States, NoQualifyingFrameIsAClearError) {
   // A structure row without a phi names the file and line.
   const std::string holed = folder.file("holed.csv", "step,phi,branch\n100,0.80,compression\n200,nan,compression\n");
   const std::string message = error_of([&] {
-    jamvib::choose_states(jamvib::read_csv(holed, {"step"}, "a test table"), modes, 0.8, 0.8, 2);
+    jamvib::choose_states(jamvib::read_states_structure(holed), modes, 0.8, 0.8, 2);
   });
   EXPECT_NE(message.find(holed + ":3"), std::string::npos) << message;
 }
@@ -303,8 +307,8 @@ TEST(Summary, RealisationsAndTheirMeanAndSpread) {
 // 800).
 TEST(States, DrawsUpToFourFramesOfEachBranchBesideTheStates) {
   Folder folder;
-  const auto states = jamvib::choose_states(table(folder, "structure.csv", kStructure),
-                                            table(folder, "modes.csv", kModes2d), 0.83, 0.841, 2);
+  const auto states = jamvib::choose_states(structure_table(folder, "structure.csv", kStructure),
+                                            modes_table(folder, "modes.csv", kModes2d), 0.83, 0.841, 2);
   EXPECT_EQ(states.drawn_compression, (std::vector<long long>{100, 200, 400}));
   EXPECT_EQ(states.drawn_decompression, (std::vector<long long>{700, 1000, 1100}));
   EXPECT_EQ(states.dos_steps(), (std::vector<long long>{500, 600, 800, 100, 200, 400, 700, 1000, 1100}));

@@ -43,7 +43,9 @@ TableColumns alpha_branch_columns();
 // decompression. `column` names the α column (and column + "_error" its error).
 AlphaBranches fit_alpha_branches(const std::string& modes_csv, double phi_jamming, double phi_unjamming, AlphaLaw law,
                                  const std::string& column = "alpha");
-// The same on a table read once (read_modes_table), for several fits of one table.
+// The same on a table read once (read_modes_table: step, phi and the α windows' columns
+// with their errors, the shifted windows where the table has them), for several fits of
+// one table.
 CsvTable read_modes_table(const std::string& modes_csv);
 AlphaBranches fit_alpha_branches(const CsvTable& table, double phi_jamming, double phi_unjamming, AlphaLaw law,
                                  const std::string& column = "alpha");
@@ -61,7 +63,9 @@ struct AlphaSensitivity {
   double phi_jamming = 0.0, phi_unjamming = 0.0;
   AlphaLawFit compression, decompression;
 };
+// `central`: fit_alpha_branches of the same table at the first choice, when already made
+// (taken as the central row instead of fitting it again).
 std::vector<AlphaSensitivity> alpha_sensitivity(const CsvTable& table, const std::vector<JammingChoice>& densities,
-                                                AlphaLaw law);
+                                                AlphaLaw law, const AlphaBranches* central = nullptr);
 
 }  // namespace jamvib

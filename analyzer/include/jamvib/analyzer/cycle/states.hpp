@@ -49,6 +49,10 @@ struct ThreeStates {
 // (not found) and a pool without such a frame are UsageErrors saying which.
 ThreeStates choose_states(const CsvTable& structure, const CsvTable& modes, double phi_jamming, double phi_unjamming,
                           int dimension);
+// The two tables with the columns the rule reads (step, phi, branch; step, phi, dofs,
+// zero_modes, alpha).
+CsvTable read_states_structure(const std::string& structure_csv);
+CsvTable read_states_modes(const std::string& modes_csv);
 
 // The same from the files: `jamvib structure` table, `jamvib modes` table and `jamvib
 // jamming` summary; dimension 0 takes it from the modes JSON beside the table

@@ -5,30 +5,76 @@
 #include <nlohmann/json.hpp>
 
 #include <cstddef>
-#include <map>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace jamvib {
 
-// A tidy CSV table as jamvib writes it (header row, comma-separated, no quoting), read back:
-// rows of fields, each row as long as the header. `what` names the table in errors
-// ("a `jamvib structure` table"); missing `required` columns and short rows are
-// InputErrors naming the file and line.
-struct CsvTable {
-  std::string path;
-  std::map<std::string, std::size_t> column;
-  std::vector<std::vector<std::string>> rows;
-  std::vector<long> lines;  // file line of each row
-  const std::string& at(std::size_t row, const std::string& name) const { return rows[row][column.at(name)]; }
-  // The field as a number; "nan" (how jamvib writes an undefined value) and an empty field
-  // are NaN; anything else not a number is an InputError at that line.
-  double number(std::size_t row, const std::string& name) const;
-  // The field as a finite number (a density, a fraction, a count): a missing value ("" or
-  // "nan") is an InputError at that line too.
-  double finite(std::size_t row, const std::string& name) const;
+// A tidy CSV table as jamvib writes it (header row, comma-separated, no quoting), read back
+// column by column: only the columns the caller names are kept, each parsed once as the
+// rows stream past (a table of 10^6 frames costs its columns' values, not its text). `what`
+// names the table in errors ("a `jamvib structure` table"). InputErrors naming the file
+// and line: a column named twice in the header, a required column missing, a row with
+// more or fewer fields than the header, and a field of a kept column that is not of its
+// kind. The columns not named are not read beyond counting their fields.
+//
+// The kinds of field:
+//   Number   a decimal number as jamvib writes it (%.17g: "-0.10000000000000001", "1e-05",
+//            also "12", ".5", "1."), "nan" or an empty field (NaN: undefined), "inf" or
+//            "-inf" (what %.17g makes of an infinity; finite() refuses them). Nothing
+//            else: no "+1", no " 1", no "0x10", "1e", "Inf", "infinity" or "-nan", no
+//            value beyond double's range ("1e400", "1e-400"); the decimal text is
+//            converted correctly rounded (std::from_chars), so parse(%.17g(x)) == x.
+//   Integer  decimal digits with an optional '-' (a timestep, a count): no sign '+', no
+//            space, not empty.
+//   Text     any field (a word such as a branch); the distinct words are kept once.
+enum class CsvField { Number, Integer, Text };
+
+struct CsvColumn {
+  std::string name;
+  CsvField field = CsvField::Number;
+  bool required = true;  // false: kept when the table has it (CsvTable::has), else absent
 };
-CsvTable read_csv(const std::string& path, const std::vector<std::string>& required, const std::string& what);
+
+class CsvTable {
+ public:
+  std::string path;
+
+  std::size_t size() const { return lines_.size(); }
+  bool empty() const { return lines_.empty(); }
+  long line(std::size_t row) const { return lines_[row]; }  // file line of a row
+  // The column was asked for and the table has it.
+  bool has(const std::string& name) const;
+  // A Number field; NaN when undefined ("nan" or empty).
+  double number(std::size_t row, const std::string& name) const { return numbers(name)[row]; }
+  // The same as a finite number (a density, a fraction, a count): a missing value ("" or
+  // "nan") or an infinity is an InputError at that line.
+  double finite(std::size_t row, const std::string& name) const;
+  long long integer(std::size_t row, const std::string& name) const { return integers(name)[row]; }
+  const std::string& text(std::size_t row, const std::string& name) const;
+  // A whole column, one value a row. Asking for a column that was not asked for at reading,
+  // or under another kind, is a std::logic_error (a caller's bug).
+  const std::vector<double>& numbers(const std::string& name) const;
+  const std::vector<long long>& integers(const std::string& name) const;
+
+ private:
+  struct Column {
+    CsvColumn request;
+    std::size_t position = 0;  // field index in the file's rows
+    bool present = false;
+    std::vector<double> numbers;
+    std::vector<long long> integers;
+    std::vector<std::uint32_t> codes;      // Text: index into words
+    std::vector<std::string> words;        // Text: the distinct words, in order of first sight
+    std::vector<std::size_t> empty_rows;   // Number: rows whose field was empty (for messages)
+  };
+  const Column& column(const std::string& name, CsvField field) const;
+  std::vector<Column> columns_;
+  std::vector<long> lines_;
+  friend CsvTable read_csv(const std::string& path, const std::vector<CsvColumn>& columns, const std::string& what);
+};
+CsvTable read_csv(const std::string& path, const std::vector<CsvColumn>& columns, const std::string& what);
 
 // A table's columns: the header name and the unit in words ("1" for a pure number).
 // Each writer keeps one list per table, from which both its CSV header and the "units"
