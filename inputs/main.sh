@@ -111,12 +111,15 @@ esac
 awk -v a="$phi0" -v b="$phi_max" 'BEGIN {exit !(a > 0.3 && b > a && b < 1)}' \
   || die "need 0.3 < phi0 < phi_max < 1 (phi0 = $phi0, phi_max = $phi_max): the cycle compresses from phi0 to phi_max"
 awk -v r="$rate" 'BEGIN {exit !(r > 0 && r < 0.1)}' || die "--rate must lie in (0, 0.1), got $rate"
-# Viscous damping is stable for dt < 2 m_S / gamma (m_S = delta^d, dt = 0.02).
-bound=$(awk -v d="$delta" -v k="$dim" 'BEGIN {printf "%.3g", 2 * d^k / 0.02}')
-awk -v g="$gamma" -v b="$bound" 'BEGIN {exit !(g >= 0 && g < b)}' \
-  || die "--gamma must lie in [0, $bound) (dt = 0.02 needs gamma < 2 m_S/dt, m_S = delta^$dim), got $gamma"
+awk -v g="$gamma" 'BEGIN {exit !(g >= 0)}' || die "--gamma must be >= 0, got $gamma"
 lmp=$(sed -n 's/^LAMMPS_BINARY:FILEPATH=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
 [ -x "$lmp" ] || die "no LAMMPS binary recorded in $build/CMakeCache.txt; build first: cmake --workflow --preset build"
+# The protocol's own check of its timestep against the stability bound of the integration
+# (dt_max of protocol.lmp, one rule), for these species and this damping.
+stability=$("$lmp" -nocite -log none -in "$here/protocol.lmp" -var print_dt_max yes -var dim "$dim" \
+              -var delta "$delta" -var gamma "$gamma" 2>&1) \
+  || die "--gamma $gamma: $(grep -m1 -o "protocol.lmp: .*" <<<"$stability" || echo "$here/protocol.lmp refused it")"
+grep -q "^dt_max = " <<<"$stability" || die "cannot read dt_max from $here/protocol.lmp (with $lmp)"
 [ -f "$build/jamvibplugin.so" ] || die "no $build/jamvibplugin.so; build first: cmake --workflow --preset build"
 jamvib="$build/analyzer/jamvib"
 [ -x "$jamvib" ] || die "no $jamvib; build first: cmake --workflow --preset build"

@@ -34,7 +34,10 @@ expect_error "ranks must be an integer" --build "$build" --ranks 0
 expect_error "dump-format must be text or binary" --build "$build" --dump-format hdf5
 expect_error "dumps must be an integer >= 10" --build "$build" --dumps 3
 expect_error "delta must lie in" --build "$build" --delta 1.4
-expect_error "gamma must lie in \[0, 36.4)" --build "$build" --dim 3 --gamma 40
+# The protocol's own stability bound (dt_max = 0.0181 for 3d spheres at gamma 40, 0.103 in
+# 2d at the default 10): main.sh asks the protocol instead of a bound of its own.
+expect_error "dt = 0.02 must lie in (0, dt_max = 0.01813)" --build "$build" --dim 3 --gamma 40
+expect_error "gamma must be >= 0" --build "$build" --gamma -1
 [ ! -e "$work/bad" ] || [ -z "$(ls -A "$work/bad")" ] || fail "a refused run left output"
 
 bash "$main" --build "$build" --out "$work/results" --system bidisperse --n 200 --quench 2> "$work/log" \
