@@ -65,7 +65,9 @@ function(_jamvib_lammps_feature name headers code)
     string(APPEND _source "#include \"${_header}\"\n")
   endforeach()
   string(APPEND _source "using namespace LAMMPS_NS;\n${code}\nint main() { return 0; }\n")
-  string(MD5 _key "${LAMMPS_SOURCE_DIR}")
+  # Keyed by the source folder and its version.h: a LAMMPS updated in place is checked again.
+  file(READ "${LAMMPS_SOURCE_DIR}/version.h" _version)
+  string(MD5 _key "${LAMMPS_SOURCE_DIR}${_version}")
   set(CMAKE_REQUIRED_INCLUDES ${LAMMPS_SOURCE_DIR})
   set(CMAKE_REQUIRED_DEFINITIONS -DLAMMPS_${_jamvib_sizes})
   set(CMAKE_REQUIRED_LIBRARIES MPI::MPI_CXX)
@@ -89,8 +91,10 @@ _jamvib_lammps_feature(GET_FIX_BY_ID "modify.h"
   "Fix *f(Modify *m) { return m->get_fix_by_id(\"id\"); }")
 _jamvib_lammps_feature(GET_COMPUTE_BY_ID "modify.h"
   "Compute *f(Modify *m) { return m->get_compute_by_id(\"id\"); }")
-_jamvib_lammps_feature(ADD_REQUEST "neighbor.h;neigh_request.h;comm.h;compute.h"
-  "void f(Neighbor *n, Comm *c, Compute *k) { n->add_request(k, NeighConst::REQ_OCCASIONAL)->set_cutoff(1.0); c->forward_comm(k); }")
+_jamvib_lammps_feature(ADD_REQUEST "neighbor.h;neigh_request.h;compute.h"
+  "void f(Neighbor *n, Compute *k) { n->add_request(k, NeighConst::REQ_OCCASIONAL)->set_cutoff(1.0); }")
+_jamvib_lammps_feature(FORWARD_COMM_COMPUTE "comm.h;compute.h"
+  "void f(Comm *c, Compute *k) { c->forward_comm(k); }")
 _jamvib_lammps_feature(UPDATE_DOMAIN "fix_deform.h"
   "struct Child : FixDeform { using FixDeform::FixDeform; void f() { update_domain(); } };")
 message(STATUS "jamvib: LAMMPS features for lammps_compat.h:${_jamvib_lammps_features}")

@@ -260,6 +260,9 @@ void ComputeNonaffineAtom::bind_stores()
                "Compute nonaffine/atom {}: its reference is kept in the internal fixes {} and {}, and {} was "
                "removed (unfix); define the compute again to take a new reference",
                id, id_store, id_box, store ? id_box : id_store);
+  if (atom->nmax > 0 && store->astore == nullptr)    // none on a rank that never held an atom
+    error->all(FLERR, "Compute nonaffine/atom {}: the internal fix {} holds no per-atom array (a store style of "
+               "another LAMMPS release?)", id, id_store);
   if (box_store->nrow < NBOXSLOTS)
     error->all(FLERR,
                "Compute nonaffine/atom {}: the reference box restored from the restart file has {} entries, not {} "

@@ -256,10 +256,14 @@ void FixDeformCosine::init()
                "continued across runs by keeping the fix defined, or across restarts by write_restart/read_restart",
                start_time, definition_time);
   if (restored) check_target();    // against the restored L0 and phi0
+  // The offset from the restored record is taken again at every init until a dynamics run
+  // begins: in 29Sep2021 the host's clock is settled only there (Integrate::init() starts
+  // it again at 0), and commands before the run (write_data, balance, minimize, ...) also
+  // call init(). Each time it makes the fix's clock equal the written time now.
   if (clock_pending) {
     time_offset = 0.0;
     time_offset = written_time - current_time();
-    clock_pending = false;
+    if (update->whichflag == 1) clock_pending = false;
   }
   FixDeform::init();    // one-deform-fix check, kspace flag, rigid bodies, h_rate pointers
   set_targets(current_time());
@@ -300,7 +304,7 @@ void FixDeformCosine::check_step_size()
 void FixDeformCosine::end_of_step()
 {
   set_targets(current_time());
-  update_box(ndeformed);
+  apply_targets(ndeformed);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -375,8 +379,7 @@ void FixDeformCosine::restart(char *buf)
   start_time = record.start_time;
   phi_initial = record.phi_initial;
   restored = true;
-  // The clock continues from where the record was written: set at the next init(), when
-  // the host's own clock is settled for the run (29Sep2021 restarts it there).
+  // The clock continues from where the record was written: set in init() (see there).
   time_offset = 0.0;
   clock_pending = record.version >= 2;
   written_time = record.written_time;

@@ -29,7 +29,7 @@ struct ParentArguments {
 // Derives from FixDeform because Domain::init() treats every fix named deform* as one
 // (it reads remapflag for velocity remapping across periodic images), other box-changing
 // fixes check FixDeform::dimflag for conflicts, and FixDeform's box update already remaps
-// atoms and rigid bodies correctly (reached through jamvib_compat::FixDeformChild).
+// atoms and rigid bodies correctly (reached through jamvib_compat::FixDeformChild::apply_targets).
 class FixDeformCosine : private jamvib_detail::ParentArguments, public jamvib_compat::FixDeformChild {
  public:
   FixDeformCosine(class LAMMPS *, int, char **);

@@ -5,6 +5,7 @@
 #include "lammps.h"
 #include "lammpsplugin.h"
 #include "library.h"
+#include "lmptype.h"
 #include "version.h"
 
 #include <cstdio>
@@ -61,22 +62,34 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   auto register_plugin = (lammpsplugin_regfunc) regfunc;
 
-  // A plugin compiled against another release's headers would run with that release's
-  // class layouts (members were added to Fix, Compute and others): undefined behaviour,
-  // which LAMMPS itself only logs. Refuse before registering anything. Only what every
-  // release has in the same place is used here: lammps_version() of the library
-  // interface, and LAMMPS::error (its second member since before 29Sep2021) with
-  // Error::universe_all(), whose signature has not changed.
+  // A plugin compiled against another release's headers, or with other integer sizes,
+  // would run with other class layouts (members were added to Fix, Compute and others;
+  // LAMMPS_SIZES changes tagint and imageint): undefined behaviour, which LAMMPS itself
+  // only logs. Refuse before registering anything. Only what every release has in the same
+  // place is used: lammps_version() and lammps_extract_setting() of the library interface,
+  // and LAMMPS::error (its second member since before 29Sep2021) with Error::all() on a
+  // message, which throws (or ends the run) as any error of an input command. Stable
+  // updates and development snapshots carry the date of their release and pass unchecked.
   const int built_for = release_number(LAMMPS_VERSION);
   const int loaded_into = lammps_version(lmp);
-  if (built_for != loaded_into) {
-    const std::string message = "jamvib plugin: compiled against LAMMPS " + release_name(built_for) +
-        " but loaded into LAMMPS " + release_name(loaded_into) +
-        "; a plugin only works in the release whose headers it was compiled with. Rebuild it against this "
-        "LAMMPS: cmake -S <jamvib> -B <build> -DLAMMPS_SOURCE_DIR=<this lammps>/src -DLAMMPS_LIBRARY=<its "
-        "liblammps.so> && cmake --build <build> --target jamvibplugin";
-    static_cast<LAMMPS *>(lmp)->error->universe_all(FLERR, message);
-  }
+  std::string mismatch;
+  if (built_for != loaded_into)
+    mismatch = "compiled against LAMMPS " + release_name(built_for) + " but loaded into LAMMPS " +
+        release_name(loaded_into) + "; a plugin only works in the release whose headers it was compiled with";
+  const int sizes[3] = {lammps_extract_setting(lmp, "bigint"), lammps_extract_setting(lmp, "tagint"),
+                        lammps_extract_setting(lmp, "imageint")};
+  const int ours[3] = {static_cast<int>(sizeof(bigint)), static_cast<int>(sizeof(tagint)),
+                       static_cast<int>(sizeof(imageint))};
+  if (mismatch.empty() && (sizes[0] != ours[0] || sizes[1] != ours[1] || sizes[2] != ours[2]))
+    mismatch = "compiled with integer sizes bigint/tagint/imageint of " + std::to_string(ours[0]) + "/" +
+        std::to_string(ours[1]) + "/" + std::to_string(ours[2]) + " bytes, but this LAMMPS has " +
+        std::to_string(sizes[0]) + "/" + std::to_string(sizes[1]) + "/" + std::to_string(sizes[2]) +
+        " (its LAMMPS_SIZES differs)";
+  if (!mismatch.empty())
+    static_cast<LAMMPS *>(lmp)->error->all(
+        FLERR, "jamvib plugin: " + mismatch + ". Rebuild it against this LAMMPS: cmake -S <jamvib> -B <build> "
+               "-DLAMMPS_SOURCE_DIR=<this lammps>/src -DLAMMPS_SIZES=<its sizes> -DLAMMPS_LIBRARY=<its "
+               "liblammps.so> && cmake --build <build> --target jamvibplugin");
 
   lammpsplugin_t plugin;
 

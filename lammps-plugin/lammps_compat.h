@@ -25,8 +25,12 @@
 #include "npair.h"
 #include "utils.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
+
+#include <unistd.h>
 
 // The per-atom and global stores (15Sep2022 split fix STORE into STORE/GLOBAL and
 // STORE/PERATOM; 28Mar2023 renamed STORE/PERATOM to STORE/ATOM with new arguments).
@@ -65,6 +69,9 @@
 #ifndef JAMVIB_LAMMPS_HAS_ADD_REQUEST
 #define JAMVIB_LAMMPS_HAS_ADD_REQUEST 1
 #endif
+#ifndef JAMVIB_LAMMPS_HAS_FORWARD_COMM_COMPUTE
+#define JAMVIB_LAMMPS_HAS_FORWARD_COMM_COMPUTE 1
+#endif
 #ifndef JAMVIB_LAMMPS_HAS_UPDATE_DOMAIN
 #define JAMVIB_LAMMPS_HAS_UPDATE_DOMAIN 1
 #endif
@@ -89,7 +96,7 @@ using PerAtomStore = FixStorePeratom;
 using GlobalStore = FixStoreGlobal;
 inline std::string per_atom_store_style(int columns)
 {
-  return fmt::format("STORE/PERATOM 1 1 {}", columns);    // rflag n1 n2
+  return fmt::format("STORE/PERATOM 1 {}", columns);    // rflag n2 (an array when n2 > 1)
 }
 inline std::string global_store_style(int rows)
 {
@@ -207,7 +214,7 @@ inline void build_occasional_list(Neighbor *neighbor, NeighList *list)
 
 inline void forward_comm(Comm *comm, Compute *compute)
 {
-#if JAMVIB_LAMMPS_HAS_ADD_REQUEST
+#if JAMVIB_LAMMPS_HAS_FORWARD_COMM_COMPUTE
   comm->forward_comm(compute);
 #else
   comm->forward_comm_compute(compute);
@@ -249,6 +256,21 @@ inline const char *decompress_command(const std::string &path)
   if (extension == "lz4") return "lz4 -cdf ";
   return nullptr;
 }
+// Whether the decompressor (the command's first word) is an executable in PATH, as
+// platform::compressed_read checks before it opens the pipe.
+inline bool on_path(const std::string &command)
+{
+  const std::string name = command.substr(0, command.find(' '));
+  const char *path = std::getenv("PATH");
+  std::string folders = path ? path : "";
+  for (std::string::size_type start = 0; start <= folders.size();) {
+    const std::string::size_type end = std::min(folders.find(':', start), folders.size());
+    const std::string candidate = folders.substr(start, end - start) + "/" + name;
+    if (end > start && access(candidate.c_str(), X_OK) == 0) return true;
+    start = end + 1;
+  }
+  return false;
+}
 }    // namespace detail
 inline bool has_compress_extension(const std::string &path)
 {
@@ -257,7 +279,8 @@ inline bool has_compress_extension(const std::string &path)
 inline FILE *compressed_read(const std::string &path)
 {
   const char *command = detail::decompress_command(path);
-  return command ? popen((command + ("\"" + path + "\"")).c_str(), "r") : nullptr;
+  if (!command || !detail::on_path(command)) return nullptr;
+  return popen((command + ("\"" + path + "\"")).c_str(), "r");
 }
 inline int compressed_close(FILE *file)
 {
@@ -280,7 +303,8 @@ class FixDeformChild : public FixDeform {
 
  protected:
   // The box dimensions 0 .. ndeformed-1 are 'scale' dimensions with their targets set.
-  void update_box(int ndeformed)
+  // (Not named update_box: 4Jul2026's FixDeform has a virtual of that name.)
+  void apply_targets(int ndeformed)
   {
 #if JAMVIB_LAMMPS_HAS_UPDATE_DOMAIN
     (void) ndeformed;

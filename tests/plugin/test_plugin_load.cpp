@@ -15,9 +15,10 @@ TEST(PluginLoad, RegistersEveryStyleThroughTheLibrary) {
   jamvib_test::LammpsInstance lammps;
   // In newer releases (4Jul2026, not 4Feb2025) a new instance restores the plugins an
   // earlier instance of the process loaded: the styles are then there before this load.
-  if (lammps_plugin_count() == 0)
+  if (lammps_plugin_count() == 0) {
     for (const auto& [category, name] : kStyles)
       EXPECT_FALSE(lammps_has_style(lammps.lmp(), category, name)) << category << " " << name << " before load";
+  }
   lammps.load_plugin();
   for (const auto& [category, name] : kStyles)
     EXPECT_TRUE(lammps_has_style(lammps.lmp(), category, name)) << category << " " << name << " after load";

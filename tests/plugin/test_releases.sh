@@ -6,6 +6,8 @@
 #     data file, then a deterministic displacement; compute contactorder/atom and
 #     compute nonaffine/atom), run in each release on 1 and 2 ranks, gives the same
 #     per-atom values and fix outputs in every release, to 1e-12 of each column's scale;
+#   - the same squeeze split by write_restart / read_restart ends where the whole run does
+#     (fix deform/cosine's clock across a restart: 29Sep2021 restarts LAMMPS's own time);
 #   - each release's plugin loaded into another release's lmp is refused: either by the
 #     plugin's version guard (an error naming both releases, non-zero exit) or, when the
 #     plugin needs a symbol that release lacks, by the dynamic loader — and then none of
@@ -80,6 +82,24 @@ dump_modify d sort id format float %.17g
 run 0
 EOF
 
+# The squeeze of in.releases split at t = 100 by a restart file.
+sed -n '1,/^run 100/p' "$work/in.releases" | sed 's/^run 100.*/run 50\nwrite_restart ${out}.restart/' > "$work/in.first"
+cat > "$work/in.second" <<'EOF2'
+plugin load ${plugin}
+read_restart ${out}.restart
+timestep 2.0
+fix squeeze all deform/cosine 1 phi 0.85 period 400 start 0
+# write_data initialises LAMMPS before the run (29Sep2021's clock is settled only then)
+write_data ${out}.data
+run 50
+variable phi equal f_squeeze
+variable eps equal f_squeeze[2]
+variable lx equal f_squeeze[4]
+print "deform $(v_phi:%.17g) $(v_eps:%.17g) $(v_lx:%.17g)" file ${out}.fix
+EOF2
+grep -q "^fix squeeze all deform/cosine 1 phi 0.85 period 400 start 0$" "$work/in.releases" \
+  || { echo "FAIL: in.second's fix command is not in.releases' one"; exit 1; }
+
 failed=0
 read -r -a flags <<<"$mpi_flags"
 for k in "${!names[@]}"; do
@@ -89,6 +109,12 @@ for k in "${!names[@]}"; do
          -var data "$work/packing.data" -var plugin "${plugins[$k]}" -var out "$out" >/dev/null 2>&1; then
       echo "FAIL: ${names[$k]} on $ranks ranks did not run the input:"; tail -5 "$out.log"; failed=1
     fi
+    out="$work/${names[$k]}-np$ranks-restart"
+    for part in first second; do
+      "$mpiexec" "${flags[@]}" -np "$ranks" "${lmps[$k]}" -nocite -log "$out.$part.log" -screen none -in "$work/in.$part" \
+        -var data "$work/packing.data" -var plugin "${plugins[$k]}" -var out "$out" >/dev/null 2>&1 \
+        || { echo "FAIL: ${names[$k]} on $ranks ranks, restart leg $part:"; tail -5 "$out.$part.log"; failed=1; }
+    done
   done
 done
 [ "$failed" = 0 ] || exit 1
@@ -121,6 +147,12 @@ for run in runs[1:]:
     worst_fix = max(abs(a - b) / abs(b) for a, b in zip(fix, ref_fix))
     print(f"{run} vs {runs[0]}: per-atom values differ by {worst:.3g}, fix outputs by {worst_fix:.3g} (relative to scale)")
     if worst > 1e-12 or worst_fix > 1e-12: bad += 1
+for run in runs:
+    whole = [float(v) for v in open(f"{work}/{run}.fix").read().split()[1:]]
+    split = [float(v) for v in open(f"{work}/{run}-restart.fix").read().split()[1:]]
+    worst = max(abs(a - b) / abs(b) for a, b in zip(split, whole))
+    print(f"{run}: squeeze split by a restart vs whole: fix outputs differ by {worst:.3g} (relative)")
+    if worst > 1e-12: bad += 1
 z = [row[ref_header.index("c_co[2]")] for row in ref]    # column 2: Z
 if not (2.0 < sum(z) / len(z) < 8.0): print(f"FAIL: mean Z {sum(z)/len(z)} is not that of a squeezed packing"); bad += 1
 sys.exit(1 if bad else 0)
