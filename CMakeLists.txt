@@ -19,6 +19,7 @@ option(JAMVIB_BUILD_ANALYZER "Build the jamvib analyzer (needs PETSc and SLEPc)"
 option(JAMVIB_BUILD_TESTS    "Build the GoogleTest suites" ON)
 option(JAMVIB_FUZZ           "Build the dump-reader fuzz target (clang, libFuzzer; preset fuzz)" OFF)
 option(JAMVIB_SANITIZE       "Build everything with AddressSanitizer and UBSan (preset sanitize)" OFF)
+option(JAMVIB_BUILD_PYTHON   "Build the Python package jamvib (python/; needs the analyzer, pybind11 and numpy)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
@@ -40,6 +41,17 @@ endif()
 if(JAMVIB_BUILD_ANALYZER)
   include(JamvibPetsc)
   add_subdirectory(analyzer)
+endif()
+# The Python package, when asked and possible. Not under the sanitizers: an ASan-instrumented
+# extension cannot be loaded into an uninstrumented python3 (the ASan runtime must come first
+# in the process), nor under the fuzz preset, which builds the dump parser alone.
+set(JAMVIB_PYTHON OFF)
+if(JAMVIB_BUILD_PYTHON AND JAMVIB_BUILD_ANALYZER AND NOT JAMVIB_SANITIZE AND NOT JAMVIB_FUZZ)
+  include(JamvibPython)
+  if(JAMVIB_PYTHON_FOUND)
+    set(JAMVIB_PYTHON ON)
+    add_subdirectory(python)
+  endif()
 endif()
 if(JAMVIB_BUILD_TESTS)
   enable_testing()

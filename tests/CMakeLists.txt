@@ -145,6 +145,13 @@ if(JAMVIB_BUILD_ANALYZER)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/io/test_tables_load.sh $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.tables_load PROPERTIES FIXTURES_REQUIRED packings PROCESSORS 2 LABELS "analyzer;mpi")
+    # The Python package (python/) against the CLI on the same packing, and the docs' example.
+    if(JAMVIB_PYTHON)
+      add_test(NAME python.package
+               COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+      set_tests_properties(python.package PROPERTIES FIXTURES_REQUIRED packings LABELS python
+        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;JAMVIB_CLI=$<TARGET_FILE:jamvib>;JAMVIB_JAMMED_DUMP=${_packings}/jammed.dump;JAMVIB_LAMMPS=${LAMMPS_BINARY};JAMVIB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    endif()
   endif()
 endif()
 

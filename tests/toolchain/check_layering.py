@@ -36,6 +36,16 @@ def check(pattern, levels, prefix):
 check("core/include/jamvib/core/*/*.hpp", core, "core")
 for pattern in ("analyzer/include/jamvib/analyzer/*/*.hpp", "analyzer/src/*/*.cpp", "analyzer/src/*/*.hpp"):
     check(pattern, analyzer, "analyzer")
+# The Python bindings sit above the library, beside the CLI: they include the library's
+# headers, never the CLI's (the command line is not a library).
+for path in glob.glob(os.path.join(root, "python", "src", "*.[ch]pp")):
+    scanned += 1
+    text = open(path, encoding="utf-8").read()
+    for there in re.findall(r'#include "jamvib/analyzer/(\w+)/', text):
+        if there not in analyzer or there == "cli":
+            problems.append(f"{path}: includes unknown folder '{there}'")
+    if re.search(r'#include "[^"]*(cli/|subcommands\.hpp|analyzer/src/)', text):
+        problems.append(f"{path}: the Python bindings include the CLI's sources; call the library instead")
 if scanned < 50:
     problems.append(f"only {scanned} files found under {root}: is it the project's root?")
 for problem in problems:

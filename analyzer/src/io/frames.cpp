@@ -315,22 +315,48 @@ bool FrameStream::next(Frame& frame) {
     throw InputError(file, 0, "the frame at timestep " + std::to_string(frame.timestep) + " is " +
                                   std::to_string(dimension) + "d, earlier frames are " + std::to_string(dimension_) +
                                   "d (use --dim to force one)");
-  std::unordered_set<std::int64_t> seen;
-  seen.reserve(frame.ids.size());
-  for (std::size_t k = 0; k < frame.ids.size(); ++k) {
-    if (!seen.insert(frame.ids[k]).second)
-      throw InputError(file, 0, "atom id " + std::to_string(frame.ids[k]) + " appears twice in the frame at timestep " +
-                                    std::to_string(frame.timestep));
-    for (int d = 0; d < dimension; ++d) {
-      const double s = (frame.positions[k][d] - frame.box.lo[d]) / frame.box.length[d];
-      if (s < -1.0 || s > 2.0)
-        throw InputError(file, 0, "atom " + std::to_string(frame.ids[k]) + " lies more than a box length outside the box");
-    }
-  }
+  check_frame(frame);
   if (precision_warning_.empty() && frame.least_digits <= 8)
     precision_warning_ = file + ": coordinates carry only " + std::to_string(frame.least_digits) +
                          " significant digits; overlaps of 1e-4 are then noise (use dump_modify format float %.17g)";
   return true;
+}
+
+void check_frame(const Frame& frame) {
+  const std::string& file = frame.source;
+  const std::size_t atoms = frame.ids.size();
+  if (frame.dimension != 2 && frame.dimension != 3) throw InputError(file, 0, "the dimension must be 2 or 3");
+  if (atoms == 0) throw InputError(file, 0, "frame at timestep " + std::to_string(frame.timestep) + " has no atoms");
+  if (frame.types.size() != atoms || frame.positions.size() != atoms || frame.radii.size() != atoms ||
+      (!frame.masses.empty() && frame.masses.size() != atoms) ||
+      (!frame.velocities.empty() && frame.velocities.size() != atoms))
+    throw InputError(file, 0, "ids, types, positions, radii (and masses, velocities when given) must have one entry per atom");
+  for (int d = 0; d < frame.dimension; ++d)
+    if (!(frame.box.length[d] > 0.0) || !std::isfinite(frame.box.length[d]) || !std::isfinite(frame.box.lo[d]))
+      throw InputError(file, 0, std::string("the box along ") + "xyz"[d] + " must have a finite lower bound and a "
+                                "positive finite length");
+  std::unordered_set<std::int64_t> seen;
+  seen.reserve(atoms);
+  for (std::size_t k = 0; k < atoms; ++k) {
+    const std::string atom = "atom " + std::to_string(frame.ids[k]);
+    if (frame.ids[k] < 0) throw InputError(file, 0, "negative atom id " + std::to_string(frame.ids[k]));
+    if (!seen.insert(frame.ids[k]).second)
+      throw InputError(file, 0, "atom id " + std::to_string(frame.ids[k]) + " appears twice in the frame at timestep " +
+                                    std::to_string(frame.timestep));
+    if (!(frame.radii[k] > 0.0) || !std::isfinite(frame.radii[k]))
+      throw InputError(file, 0, atom + ": radius must be positive and finite");
+    if (!frame.masses.empty() && (!(frame.masses[k] > 0.0) || !std::isfinite(frame.masses[k])))
+      throw InputError(file, 0, atom + ": mass must be positive and finite");
+    for (int d = 0; d < frame.dimension; ++d) {
+      if (!std::isfinite(frame.positions[k][d])) throw InputError(file, 0, atom + ": non-finite coordinate");
+      const double s = (frame.positions[k][d] - frame.box.lo[d]) / frame.box.length[d];
+      if (s < -1.0 || s > 2.0)
+        throw InputError(file, 0, atom + " lies more than a box length outside the box");
+    }
+    if (!frame.velocities.empty())
+      for (double v : frame.velocities[k])
+        if (!std::isfinite(v)) throw InputError(file, 0, atom + ": non-finite velocity");
+  }
 }
 
 void require_periodic(const Frame& frame, const std::string& analysis) {

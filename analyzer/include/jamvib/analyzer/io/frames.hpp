@@ -64,6 +64,12 @@ struct ReadOptions {
   std::vector<std::string> columns;  // further per-atom columns every frame must have, by header name
 };
 
+// What every analysis relies on, for a frame however it was made (a dump, arrays from
+// Python): one entry per atom in each array, unique ids >= 0, positive finite radii (and
+// masses), finite coordinates no more than a box length outside a box of positive finite
+// lengths. Throws InputError naming frame.source. FrameStream::next calls it on every frame.
+void check_frame(const Frame& frame);
+
 // Refuses a frame whose box is not periodic along each of its d axes, for an analysis
 // (named in the message) defined only there.
 void require_periodic(const Frame& frame, const std::string& analysis);

@@ -1,0 +1,79 @@
+#pragma once
+// The pieces the binding files share: the lazily started PETSc session, the keyword
+// arguments every contact-based object takes, and numpy views of library vectors. The
+// bindings translate between Python and the analyzer library; every rule and default stays
+// in the library (a keyword not given keeps the library's default).
+
+#include <mpi.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "jamvib/analyzer/io/frames.hpp"
+#include "jamvib/analyzer/structure/contact_network.hpp"
+#include "jamvib/core/geometry/species.hpp"
+
+namespace jamvib::python {
+
+namespace py = pybind11;
+
+void bind_errors(py::module_& module);
+void bind_frames(py::module_& module);
+void bind_structure(py::module_& module);
+void bind_vibrations(py::module_& module);
+
+// MPI, PETSc and SLEPc, started on first use (serial: the work runs on PETSC_COMM_SELF)
+// and finished at interpreter exit.
+void ensure_petsc();
+
+// Keyword arguments of an object's constructor: each read at most once; leftovers (a
+// misspelt name) raise jamvib.UsageError naming them and the accepted ones.
+class Keywords {
+ public:
+  Keywords(const std::string& owner, const py::kwargs& given);
+  template <typename T>
+  void get(const char* name, T& target) {
+    if (const py::object* value = find(name)) target = value->cast<T>();
+  }
+  bool has(const char* name) const { return given_.contains(name); }
+  // Raises for every keyword that no get() asked for.
+  void finish() const;
+
+ private:
+  const py::object* find(const char* name);
+  std::string owner_;
+  py::dict given_;
+  std::vector<std::string> accepted_;
+  py::object current_;
+};
+
+// law="hooke"|"hertz"|"hertz/material", kn, youngs_modulus, poisson_ratio, walls (a list of
+// "zlo", "x=1.5", ...: WallPlane::parse), as `jamvib structure` and `jamvib modes` take them.
+ContactModel contact_model(Keywords& keywords);
+// large_types, small_types.
+void species(Keywords& keywords, core::SpeciesTypes& types);
+
+// A read-only numpy view of `size` values at `data`, kept alive by `owner`.
+template <typename T>
+py::array_t<T> view(const T* data, std::vector<py::ssize_t> shape, std::vector<py::ssize_t> strides,
+                    py::handle owner) {
+  py::array_t<T> array(shape, strides, data, owner);
+  py::detail::array_proxy(array.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return array;
+}
+// A numpy copy of a vector.
+template <typename T>
+py::array_t<T> copy(const std::vector<T>& values) {
+  py::array_t<T> array(static_cast<py::ssize_t>(values.size()));
+  std::copy(values.begin(), values.end(), array.mutable_data());
+  return array;
+}
+
+// A nlohmann::json value as Python objects (through the json module: NaN is None).
+py::object to_python(const std::string& json_text);
+
+}  // namespace jamvib::python

@@ -1,0 +1,210 @@
+"""jamvib's Python package against the jamvib CLI on the same frames: the same library
+runs behind both, so Z, Q6, chi, counts and alpha agree bit for bit and eigenvalues to
+1e-12 ||D||; frames from numpy arrays equal frames read from dumps; bad input raises a
+jamvib error with a clear message."""
+import csv
+import gzip
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import scipy.io
+import scipy.sparse
+
+import jamvib
+
+
+def read_csv(path):
+    with open(path, newline="") as handle:
+        return list(csv.DictReader(handle))
+
+
+def read_text_dump(path):
+    """The per-atom columns of a one-frame LAMMPS text dump, by header name, as strings."""
+    with open(path) as handle:
+        lines = handle.read().splitlines()
+    start = next(k for k, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
+    names = lines[start].split()[2:]
+    rows = [line.split() for line in lines[start + 1:] if line.strip()]
+    return {name: [row[k] for row in rows] for k, name in enumerate(names)}
+
+
+def write_text_dump(path, frame, positions, timestep):
+    """A LAMMPS text dump of the frame's atoms at other positions (%.17g)."""
+    lo_hi = frame.box
+    with open(path, "w") as out:
+        out.write(f"ITEM: TIMESTEP\n{timestep}\nITEM: NUMBER OF ATOMS\n{len(frame)}\nITEM: BOX BOUNDS pp pp pp\n")
+        for lo, hi in list(lo_hi) + [(-0.5, 0.5)] * (3 - frame.dimension):
+            out.write(f"{lo!r} {hi!r}\n")
+        out.write("ITEM: ATOMS id type x y radius\n")
+        for i, t, (x, y), r in zip(frame.ids, frame.types, positions, frame.radii):
+            out.write(f"{i} {t} {x!r} {y!r} {r!r}\n")
+
+
+def test_errors_are_one_hierarchy():
+    for name in ("InputError", "UsageError", "OptionError", "NumericalError", "OutputError", "PetscError"):
+        assert issubclass(getattr(jamvib, name), jamvib.Error)
+    assert issubclass(jamvib.OptionError, jamvib.UsageError)
+    assert issubclass(jamvib.InputError, ValueError)
+
+
+def test_frame_from_arrays_equals_dump(jammed, jammed_dump, tmp_path):
+    frame = jammed
+    assert frame.dimension == 2 and len(frame) == 300
+    assert frame.positions.shape == (300, 2) and not frame.positions.flags.writeable
+    built = jamvib.Frame(frame.box, frame.positions.copy(), frame.radii.copy(), types=frame.types.copy(),
+                         ids=frame.ids.copy(), timestep=frame.timestep)
+    for name in ("positions", "radii", "ids", "types", "box", "box_lengths"):
+        np.testing.assert_array_equal(getattr(built, name), getattr(frame, name), err_msg=name)
+    assert built.packing_fraction == frame.packing_fraction
+    assert built.boundary == frame.boundary
+    # gzip: the same reader through zlib.
+    packed = tmp_path / "jammed.dump.gz"
+    with open(jammed_dump, "rb") as source, gzip.open(packed, "wb") as target:
+        shutil.copyfileobj(source, target)
+    (unpacked,) = list(jamvib.read_dump(packed))
+    np.testing.assert_array_equal(unpacked.positions, frame.positions)
+    # and Z from either frame is the same.
+    np.testing.assert_array_equal(jamvib.Contacts().compute(built).coordination,
+                                  jamvib.Contacts().compute(frame).coordination)
+
+
+def test_binary_dump_equals_text(tmp_path):
+    lmp = os.environ.get("JAMVIB_LAMMPS")
+    if not lmp:
+        pytest.skip("no host LAMMPS (JAMVIB_LAMMPS)")
+    script = tmp_path / "in.lmp"
+    script.write_text(f"""units lj
+dimension 2
+atom_style sphere
+region box block 0 12 0 12 -0.5 0.5
+create_box 2 box
+create_atoms 1 random 40 4821 NULL
+create_atoms 2 random 40 9137 NULL
+set type 2 diameter 1.46
+write_dump all custom {tmp_path}/f.dump id type x y radius modify format float %.17g
+write_dump all custom {tmp_path}/f.bin id type x y radius
+""")
+    subprocess.run([lmp, "-nocite", "-log", "none", "-screen", "none", "-in", str(script)], check=True)
+    (text,) = list(jamvib.read_dump(tmp_path / "f.dump"))
+    (binary,) = list(jamvib.read_dump(str(tmp_path / "f.bin")))
+    for name in ("positions", "radii", "ids", "types", "box"):
+        np.testing.assert_array_equal(getattr(binary, name), getattr(text, name), err_msg=name)
+
+
+def test_contacts_and_order_equal_structure_cli(jammed, jammed_dump, cli, tmp_path):
+    cli("structure", jammed_dump, "-o", tmp_path / "s.csv", "--dump", tmp_path / "atoms.dump")
+    (row,) = read_csv(tmp_path / "s.csv")
+    atoms = read_text_dump(tmp_path / "atoms.dump")
+    contacts = jamvib.Contacts().compute(jammed)
+    order = jamvib.ContactOrder(degree=6).compute(jammed)
+    np.testing.assert_array_equal(atoms["id"], [str(i) for i in jammed.ids])
+    np.testing.assert_array_equal(contacts.coordination, np.array(atoms["Coordination"], dtype=float))
+    np.testing.assert_array_equal(contacts.rattler_mask, np.array(atoms["rattler"], dtype=float) != 0)
+    np.testing.assert_array_equal(order.order, np.array(atoms["Q6"], dtype=float))
+    np.testing.assert_array_equal(order.order_same, np.array(atoms["Q6_same"], dtype=float))
+    assert order.Q == float(row["Q6"]) and order.summary["Q_LS"] == float(row["Q6_LS"])
+    assert contacts.summary["Z_mean"] == float(row["Z"]) and contacts.summary["Z_rigid"] == float(row["Z_rigid"])
+    assert contacts.contact_count == int(row["contacts"])
+    assert contacts.pressure == float(row["pressure"]) and contacts.energy == float(row["energy"])
+    # every contact is a pair once, and Z counts each pair from both sides.
+    assert contacts.contact_count == len(contacts.pairs)
+    z = np.bincount(contacts.pairs.ravel(), minlength=len(jammed))
+    np.testing.assert_array_equal(z, contacts.coordination)
+
+
+def test_nonaffine_equals_chi_cli(jammed, jammed_dump, cli, tmp_path):
+    rng = np.random.default_rng(7)
+    moved = jammed.positions @ np.array([[1.0, 0.01], [0.0, 1.0]]).T + 1e-3 * rng.standard_normal(jammed.positions.shape)
+    write_text_dump(tmp_path / "moved.dump", jammed, moved, timestep=jammed.timestep + 100)
+    (frame,) = list(jamvib.read_dump(tmp_path / "moved.dump"))
+    cli("chi", tmp_path / "moved.dump", "--reference", jammed_dump, "-o", tmp_path / "chi.csv",
+        "--per-atom", tmp_path / "chi")
+    per_atom = read_csv(tmp_path / f"chi.{frame.timestep}.csv")
+    (row,) = read_csv(tmp_path / "chi.csv")
+    chi = jamvib.Nonaffine().compute(jammed, frame)
+    np.testing.assert_array_equal(chi.chi, np.array([float(r["chi"]) for r in per_atom]))
+    assert chi.total == float(row["X"]) and chi.large == float(row["X_L"]) and chi.invalid == int(row["invalid"])
+    assert chi.chi.max() > 0
+
+
+def test_dynamical_matrix_equals_export(jammed, jammed_dump, cli, tmp_path):
+    cli("modes", jammed_dump, "-o", tmp_path / "m", "--method", "inertia", "--export-matrix", tmp_path / "mx")
+    exported = scipy.io.mmread(tmp_path / f"mx.{jammed.timestep}.mtx").tocsr()
+    dm = jamvib.DynamicalMatrix().compute(jammed)
+    assert isinstance(dm.matrix, scipy.sparse.csr_matrix)
+    assert dm.matrix.shape == exported.shape == (2 * len(dm.particles), 2 * len(dm.particles))
+    assert (dm.matrix != exported).nnz == 0
+    assert dm.rattler_mask.sum() == len(jammed) - len(dm.particles)
+    np.testing.assert_array_equal(dm.rattler_mask, jamvib.Contacts().compute(jammed).rattler_mask)
+
+
+@pytest.mark.parametrize("method,extra", [("dense", []), ("lowest", ["--nev", "12"])])
+def test_modes_equal_modes_cli(jammed, jammed_dump, cli, tmp_path, method, extra):
+    cli("modes", jammed_dump, "-o", tmp_path / "m", "--method", method, *extra)
+    summary = json.loads((tmp_path / "m.json").read_text())["frames"][0]
+    eigen = read_csv(tmp_path / f"m.{jammed.timestep}.eigenvalues.csv")
+    dos = read_csv(tmp_path / f"m.{jammed.timestep}.dos.csv")
+    modes = jamvib.Modes(method=method, nev=12 if extra else None).compute(jammed)
+    assert modes.method == method
+    cli_lambda = np.array([float(r["lambda"]) for r in eigen])
+    assert modes.eigenvalues.shape == cli_lambda.shape
+    assert np.abs(modes.eigenvalues - cli_lambda).max() <= 1e-12 * modes.matrix_norm
+    assert modes.zero_modes == summary["zero_modes"] and modes.negative_modes == summary["negative_modes"]
+    np.testing.assert_array_equal(modes.dos_counts, [int(r["count"]) for r in dos])
+    if method == "dense":  # the whole spectrum: alpha is defined
+        assert modes.alpha == summary["alpha"]["alpha"] and modes.alpha_error == summary["alpha"]["error"]
+        assert np.isfinite(modes.alpha)
+        assert modes.zero_modes == 2  # the free translations of the periodic box
+    assert set(summary) <= set(modes.diagnostics)
+    assert modes.diagnostics["zero_modes"] == summary["zero_modes"]
+
+
+def test_bad_input_raises(jammed, tmp_path):
+    box, x, r = [10.0, 10.0], np.array([[1.0, 1.0], [3.0, 1.0]]), np.array([1.0, 1.0])
+    jamvib.Frame(box, x, r)
+    cases = [
+        (dict(box=box, positions=np.zeros((2, 4)), radii=r), "positions must be an (N, 2) or (N, 3) array"),
+        (dict(box=box, positions=x, radii=np.ones(3)), "radii must have one value per atom"),
+        (dict(box=box, positions=np.array([[np.nan, 1.0], [3.0, 1.0]]), radii=r), "non-finite coordinate"),
+        (dict(box=box, positions=x, radii=np.array([1.0, -1.0])), "radius must be positive"),
+        (dict(box=[10.0, 0.0], positions=x, radii=r), "positive finite length"),
+        (dict(box=[10.0], positions=x, radii=r), "box must be 2 lengths"),
+        (dict(box=box, positions=x, radii=r, ids=[3, 3]), "appears twice"),
+        (dict(box=box, positions=x, radii=r, boundary="pf"), "is not a LAMMPS boundary"),
+        (dict(box=box, positions="abc", radii=r), "positions must be an array of numbers"),
+    ]
+    for keywords, message in cases:
+        with pytest.raises(jamvib.InputError) as raised:
+            jamvib.Frame(**keywords)
+        assert message in str(raised.value), (keywords, str(raised.value))
+    with pytest.raises(jamvib.InputError, match="no such dump file"):
+        jamvib.read_dump(tmp_path / "missing.dump")
+    (tmp_path / "bad.dump").write_text("ITEM: TIMESTEP\nabc\n")
+    with pytest.raises(jamvib.InputError, match=r"bad.dump:2"):
+        list(jamvib.read_dump(tmp_path / "bad.dump"))
+    with pytest.raises(jamvib.UsageError, match="unknown keyword degre"):
+        jamvib.ContactOrder(degre=6)
+    with pytest.raises(jamvib.UsageError, match="law must be hooke"):
+        jamvib.Contacts(law="linear")
+    with pytest.raises(jamvib.UsageError, match="hertz/material needs"):
+        jamvib.Contacts(law="hertz/material")
+    with pytest.raises(jamvib.OptionError) as raised:
+        jamvib.Modes(bins_per_decade=0)
+    assert raised.value.option == "bins_per_decade"
+    with pytest.raises(jamvib.UsageError):
+        jamvib.Modes(method="fastest")
+    with pytest.raises(jamvib.UsageError, match="compute"):
+        jamvib.Contacts().coordination
+
+
+def test_example_session(jammed_dump, tmp_path):
+    script = os.path.join(os.environ["JAMVIB_SOURCE_DIR"], "docs", "examples", "python_session.py")
+    done = subprocess.run([sys.executable, script, jammed_dump, str(tmp_path / "dos.png")], capture_output=True,
+                          text=True, env={**os.environ, "MPLBACKEND": "Agg"})
+    assert done.returncode == 0, done.stderr
+    assert "alpha" in done.stdout and (tmp_path / "dos.png").stat().st_size > 0
