@@ -9,10 +9,11 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/io/frames.hpp"
 #include "jamvib/analyzer/structure/contact_network.hpp"
 #include "jamvib/core/geometry/species.hpp"
@@ -71,6 +72,31 @@ py::array_t<T> copy(const std::vector<T>& values) {
   py::array_t<T> array(static_cast<py::ssize_t>(values.size()));
   std::copy(values.begin(), values.end(), array.mutable_data());
   return array;
+}
+
+// The result of an object's last compute(); read before one, it raises jamvib.UsageError.
+template <typename Result>
+class Computed {
+ public:
+  void set(Result result) {
+    result_ = std::move(result);
+    computed_ = true;
+  }
+  const Result& get() const {
+    if (!computed_) throw UsageError("no result yet: call compute(...) first");
+    return result_;
+  }
+
+ private:
+  Result result_;
+  bool computed_ = false;
+};
+
+// `work()` with the GIL released (heavy library calls: reading, assembly, solves).
+template <typename Work>
+auto without_gil(Work&& work) {
+  py::gil_scoped_release released;
+  return work();
 }
 
 // A nlohmann::json value as Python objects (through the json module: NaN is None).

@@ -56,28 +56,13 @@ void Keywords::finish() const {
 }
 
 ContactModel contact_model(Keywords& keywords) {
-  std::string law = "hooke";
-  keywords.get("law", law);
-  std::optional<double> kn, youngs, poisson;
-  keywords.get("kn", kn);
-  keywords.get("youngs_modulus", youngs);
-  keywords.get("poisson_ratio", poisson);
+  ContactLawRequest request;
+  keywords.get("law", request.name);
+  keywords.get("kn", request.kn);
+  keywords.get("youngs_modulus", request.youngs_modulus);
+  keywords.get("poisson_ratio", request.poisson_ratio);
   ContactModel model;
-  const bool material = law == "hertz/material";
-  if (law != "hooke" && law != "hertz" && !material)
-    throw UsageError("law must be hooke, hertz or hertz/material, got '" + law + "'");
-  if (material && kn) throw UsageError("law hertz/material takes youngs_modulus and poisson_ratio, not kn");
-  if (material && !(youngs && poisson)) throw UsageError("law hertz/material needs youngs_modulus and poisson_ratio");
-  if (!material && (youngs || poisson))
-    throw UsageError("youngs_modulus and poisson_ratio apply to law hertz/material only (the law is " + law + ")");
-  try {
-    // The laws' own constructors (core/contact_law.hpp); k_n's default is theirs.
-    model.law = material          ? core::ContactLaw::hertz_material(*youngs, *poisson)
-                : law == "hertz" ? core::ContactLaw::hertz(kn ? *kn : core::ContactLaw().normal_stiffness())
-                                 : core::ContactLaw::hooke(kn ? *kn : core::ContactLaw().normal_stiffness());
-  } catch (const std::invalid_argument& error) {
-    throw UsageError(std::string(error.what()) + " (law " + law + ")");
-  }
+  model.law = contact_law(request, [](const std::string& name) { return name; });  // keywords as the library names them
   std::vector<std::string> walls;
   keywords.get("walls", walls);
   for (const std::string& wall : walls) model.walls.push_back(WallPlane::parse(wall));

@@ -14,13 +14,17 @@ namespace {
 
 using FramePtr = std::shared_ptr<Frame>;
 
+// What one analyse_structure leaves: the frame's row, its per-atom values, its contact pairs.
+struct StructureOutcome {
+  StructureResult row;
+  StructurePerAtom per_atom;
+  std::vector<std::array<std::int64_t, 2>> pairs;  // Contacts only
+};
+
 // What Contacts and ContactOrder share: the options of `jamvib structure` and one result.
 struct StructureRun {
   StructureOptions options;
-  FramePtr frame;
-  StructureResult result;
-  StructurePerAtom per_atom;
-  std::vector<std::array<std::int64_t, 2>> pairs;
+  Computed<StructureOutcome> outcome;
 
   StructureRun(const std::string& owner, const py::kwargs& kwargs, bool with_degree) {
     Keywords keywords(owner, kwargs);
@@ -32,36 +36,23 @@ struct StructureRun {
     keywords.finish();
   }
 
-  void compute(const FramePtr& given, bool with_pairs) {
-    if (!given) throw UsageError("compute needs a jamvib.Frame");
-    StructureResult computed;
-    StructurePerAtom atoms;
-    std::vector<std::array<std::int64_t, 2>> found;
-    {
-      py::gil_scoped_release released;
-      computed = analyse_structure(*given, options, &atoms);
-      if (with_pairs) {
-        const auto add = [&](const auto& network) {
-          for (int i = 0; i < network.pairs.owned_count(); ++i)
-            for (auto contact = network.pairs.begin(i); contact != network.pairs.end(i); ++contact)
-              if (contact->neighbor > i) found.push_back({i, contact->neighbor});
-        };
-        if (given->dimension == 2)
-          add(contact_network<2>(*given, options.contacts, options.contact_skin));
-        else
-          add(contact_network<3>(*given, options.contacts, options.contact_skin));
-      }
-    }
-    frame = given;
-    result = computed;
-    per_atom = std::move(atoms);
-    pairs = std::move(found);
+  void compute(const FramePtr& frame, bool with_pairs) {
+    if (!frame) throw UsageError("compute needs a jamvib.Frame");
+    outcome.set(without_gil([&] {
+      StructureOutcome out;
+      out.row = analyse_structure(*frame, options, &out.per_atom);
+      const auto add = [&](const auto& network) {
+        for (int i = 0; i < network.pairs.owned_count(); ++i)
+          for (auto contact = network.pairs.begin(i); contact != network.pairs.end(i); ++contact)
+            if (contact->neighbor > i) out.pairs.push_back({i, contact->neighbor});
+      };
+      if (with_pairs && frame->dimension == 2) add(contact_network<2>(*frame, options.contacts, options.contact_skin));
+      if (with_pairs && frame->dimension == 3) add(contact_network<3>(*frame, options.contacts, options.contact_skin));
+      return out;
+    }));
   }
 
-  const StructureResult& done() const {
-    if (!frame) throw UsageError("no result yet: call compute(frame) first");
-    return result;
-  }
+  const StructureOutcome& done() const { return outcome.get(); }
 };
 
 py::array_t<bool> mask(const std::vector<double>& flags) {
@@ -93,8 +84,7 @@ class ContactOrder : public StructureRun {
 
 struct Nonaffine {
   NonaffineOptions options;
-  NonaffineResult result;
-  bool computed = false;
+  Computed<NonaffineResult> result;
 
   explicit Nonaffine(const py::kwargs& kwargs) {
     Keywords keywords("Nonaffine", kwargs);
@@ -124,19 +114,10 @@ struct Nonaffine {
 
   Nonaffine& compute(const FramePtr& reference, const FramePtr& frame) {
     if (!reference || !frame) throw UsageError("Nonaffine.compute needs a reference frame and a frame");
-    NonaffineResult computed_result;
-    {
-      py::gil_scoped_release released;
-      computed_result = analyse_nonaffine(*reference, *frame, options);
-    }
-    result = std::move(computed_result);
-    computed = true;
+    result.set(without_gil([&] { return analyse_nonaffine(*reference, *frame, options); }));
     return *this;
   }
-  const NonaffineResult& done() const {
-    if (!computed) throw UsageError("no result yet: call compute(reference, frame) first");
-    return result;
-  }
+  const NonaffineResult& done() const { return result.get(); }
 };
 
 template <typename Class>
@@ -147,9 +128,9 @@ void bind_structure_common(py::class_<Class>& cls) {
            return self;
          },
          py::arg("frame"), py::return_value_policy::reference_internal, "Analyses the frame; returns self.")
-      .def_property_readonly("summary", [](const Class& self) { return summary_dict(self.done()); },
+      .def_property_readonly("summary", [](const Class& self) { return summary_dict(self.done().row); },
                              "the frame's row of `jamvib structure` as a dict (Q, Z_mean, contacts, pressure, ...)")
-      .def_property_readonly("rattler_mask", [](const Class& self) { self.done(); return mask(self.per_atom.rattler); },
+      .def_property_readonly("rattler_mask", [](const Class& self) { return mask(self.done().per_atom.rattler); },
                              "(N,) True for a rattler (the k-core rule, contacts/rattlers.hpp)");
 }
 
@@ -172,32 +153,32 @@ void bind_structure(py::module_& module) {
   contacts.def(py::init<const py::kwargs&>());
   bind_structure_common(contacts);
   contacts
-      .def_property_readonly("coordination", [](const Contacts& self) { self.done(); return copy(self.per_atom.contacts); },
+      .def_property_readonly("coordination", [](const Contacts& self) { return copy(self.done().per_atom.contacts); },
                              "(N,) Z per atom, walls included (the dump's Coordination)")
-      .def_property_readonly("contact_count", [](const Contacts& self) { return static_cast<std::int64_t>(self.done().summary.contacts); },
+      .def_property_readonly("contact_count", [](const Contacts& self) { return static_cast<std::int64_t>(self.done().row.summary.contacts); },
                              "contacts, each pair once, walls included")
-      .def_property_readonly("wall_contact_count", [](const Contacts& self) { return static_cast<std::int64_t>(self.done().summary.wall_contacts); })
+      .def_property_readonly("wall_contact_count", [](const Contacts& self) { return static_cast<std::int64_t>(self.done().row.summary.wall_contacts); })
       .def_property_readonly(
           "pairs",
           [](const Contacts& self) {
-            self.done();
-            py::array_t<std::int64_t> out({static_cast<py::ssize_t>(self.pairs.size()), py::ssize_t{2}});
-            for (std::size_t k = 0; k < self.pairs.size(); ++k)
-              out.mutable_at(k, 0) = self.pairs[k][0], out.mutable_at(k, 1) = self.pairs[k][1];
+            const auto& pairs = self.done().pairs;
+            py::array_t<std::int64_t> out({static_cast<py::ssize_t>(pairs.size()), py::ssize_t{2}});
+            for (std::size_t k = 0; k < pairs.size(); ++k)
+              out.mutable_at(k, 0) = pairs[k][0], out.mutable_at(k, 1) = pairs[k][1];
             return out;
           },
           "(M, 2) frame indices i < j of the particle contacts")
-      .def_property_readonly("pressure", [](const Contacts& self) { return self.done().pressure; }, "tr P / d")
-      .def_property_readonly("pressure_tensor", [](const Contacts& self) { return copy(std::vector<double>(self.done().pressure_tensor.begin(), self.done().pressure_tensor.end())); },
+      .def_property_readonly("pressure", [](const Contacts& self) { return self.done().row.pressure; }, "tr P / d")
+      .def_property_readonly("pressure_tensor", [](const Contacts& self) { return copy(std::vector<double>(self.done().row.pressure_tensor.begin(), self.done().row.pressure_tensor.end())); },
                              "(6,) xx yy zz xy xz yz")
-      .def_property_readonly("energy", [](const Contacts& self) { return self.done().energy; }, "elastic energy per particle")
+      .def_property_readonly("energy", [](const Contacts& self) { return self.done().row.energy; }, "elastic energy per particle")
       .def_property_readonly(
           "stress",
           [](const Contacts& self) {
-            self.done();
-            py::array_t<double> out({static_cast<py::ssize_t>(self.per_atom.stress.size()), py::ssize_t{6}});
-            for (std::size_t k = 0; k < self.per_atom.stress.size(); ++k)
-              for (int c = 0; c < 6; ++c) out.mutable_at(k, c) = self.per_atom.stress[k][c];
+            const auto& stress = self.done().per_atom.stress;
+            py::array_t<double> out({static_cast<py::ssize_t>(stress.size()), py::ssize_t{6}});
+            for (std::size_t k = 0; k < stress.size(); ++k)
+              for (int c = 0; c < 6; ++c) out.mutable_at(k, c) = stress[k][c];
             return out;
           },
           "(N, 6) LAMMPS's stress/atom (stress x volume), xx yy zz xy xz yz");
@@ -210,12 +191,12 @@ void bind_structure(py::module_& module) {
   order.def(py::init<const py::kwargs&>());
   bind_structure_common(order);
   order.def_property_readonly("degree", [](const ContactOrder& self) { return self.options.degree; })
-      .def_property_readonly("order", [](const ContactOrder& self) { self.done(); return copy(self.per_atom.order); }, "(N,) Q_L per atom")
-      .def_property_readonly("order_same", [](const ContactOrder& self) { self.done(); return copy(self.per_atom.order_same); },
+      .def_property_readonly("order", [](const ContactOrder& self) { return copy(self.done().per_atom.order); }, "(N,) Q_L per atom")
+      .def_property_readonly("order_same", [](const ContactOrder& self) { return copy(self.done().per_atom.order_same); },
                              "(N,) Q_L over contacts with the same species")
-      .def_property_readonly("order_other", [](const ContactOrder& self) { self.done(); return copy(self.per_atom.order_other); },
+      .def_property_readonly("order_other", [](const ContactOrder& self) { return copy(self.done().per_atom.order_other); },
                              "(N,) Q_L over contacts with the other species")
-      .def_property_readonly("Q", [](const ContactOrder& self) { return self.done().summary.q; }, "(1/N) sum_j Q_j");
+      .def_property_readonly("Q", [](const ContactOrder& self) { return self.done().row.summary.q; }, "(1/N) sum_j Q_j");
 
   py::class_<Nonaffine>(module, "Nonaffine", R"doc(
 chi, the nonaffine displacement of each atom against a reference frame (atoms matched by

@@ -87,8 +87,7 @@ struct PyDynamicalMatrix {
 
 struct Modes {
   ModesOptions options;
-  ModesResult result;
-  bool computed = false;
+  Computed<ModesResult> result;
 
   explicit Modes(const py::kwargs& kwargs) {
     Keywords keywords("Modes", kwargs);
@@ -144,19 +143,10 @@ struct Modes {
     ensure_petsc();
     ModesOptions frame_options = options;
     frame_options.matrix_market = export_matrix;
-    ModesResult computed_result;
-    {
-      py::gil_scoped_release released;
-      computed_result = analyse_modes(PETSC_COMM_SELF, *frame, frame_options);
-    }
-    result = std::move(computed_result);
-    computed = true;
+    result.set(without_gil([&] { return analyse_modes(PETSC_COMM_SELF, *frame, frame_options); }));
     return *this;
   }
-  const ModesResult& done() const {
-    if (!computed) throw UsageError("no result yet: call compute(frame) first");
-    return result;
-  }
+  const ModesResult& done() const { return result.get(); }
 };
 
 py::dict alpha_dict(const AlphaFit& fit) {

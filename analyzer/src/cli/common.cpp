@@ -65,7 +65,7 @@ void add_contact_options(CLI::App& app, ContactOptions& options) {
                  "contact law: hooke (f = kn delta, default), hertz (f = kn sqrt(R_eff delta) delta: pair "
                  "gran/hertz/history kn, pair granular hertz k) or hertz/material (pair granular hertz/material E nu: "
                  "kn = 4/3 E / (2 (1 - nu^2)))")
-      ->check(CLI::IsMember({"hooke", "hertz", "hertz/material"}));
+      ->check(CLI::IsMember(contact_law_names()));
   options.kn_given = app.add_option("--kn", options.kn, "normal stiffness kn of hooke or hertz (default 1)")
                          ->check(kPositive);
   options.youngs_given =
@@ -81,24 +81,12 @@ void add_contact_options(CLI::App& app, ContactOptions& options) {
 
 ContactModel contact_model(const ContactOptions& options) {
   ContactModel model;
-  const bool material = options.law == "hertz/material";
-  const bool kn_given = options.kn_given && options.kn_given->count() > 0;
-  const bool youngs_given = options.youngs_given && options.youngs_given->count() > 0;
-  const bool poisson_given = options.poisson_given && options.poisson_given->count() > 0;
-  if (material && kn_given)
-    throw UsageError("--law hertz/material takes --youngs-modulus and --poisson-ratio, not --kn");
-  if (material && !(youngs_given && poisson_given))
-    throw UsageError("--law hertz/material needs --youngs-modulus E and --poisson-ratio nu");
-  if (!material && (youngs_given || poisson_given))
-    throw UsageError("--youngs-modulus and --poisson-ratio apply to --law hertz/material only (the law is " +
-                     options.law + ")");
-  try {
-    model.law = material           ? core::ContactLaw::hertz_material(options.youngs_modulus, options.poisson_ratio)
-                : options.law == "hertz" ? core::ContactLaw::hertz(options.kn)
-                                         : core::ContactLaw::hooke(options.kn);
-  } catch (const std::invalid_argument& error) {
-    throw UsageError(std::string(error.what()) + " (--law " + options.law + ")");
-  }
+  ContactLawRequest request;
+  request.name = options.law;
+  if (options.kn_given && options.kn_given->count() > 0) request.kn = options.kn;
+  if (options.youngs_given && options.youngs_given->count() > 0) request.youngs_modulus = options.youngs_modulus;
+  if (options.poisson_given && options.poisson_given->count() > 0) request.poisson_ratio = options.poisson_ratio;
+  model.law = contact_law(request, flag_of);
   for (const std::string& wall : options.walls) model.walls.push_back(WallPlane::parse(wall));
   model.wall_fixes = options.wall_fixes;
   for (std::size_t f = 0; f < options.wall_fixes.size(); ++f) {
@@ -135,11 +123,11 @@ std::string flag_of(const std::string& option) {
       {"alpha_window", "--alpha-window"},   {"bin_width", "--bin-width"},
       {"bins_per_decade", "--bins-per-decade"}, {"dimension", "--dim"},
       {"kpm_moments", "--kpm-moments"},     {"kpm_probes", "--kpm-probes"},
-      {"memory_limit", "--memory-limit"},
+      {"memory_limit", "--memory-limit"},   {"poisson_ratio", "--poisson-ratio"},
       {"minimum_contacts", "--zmin"},       {"omega_min", "--omega-min"},
       {"omega_range", "the DOS range (--omega-min, --omega-max)"},
       {"target_omega", "--target-omega"},   {"wall", "--wall"},
-      {"zero_tolerance", "--zero-tol"}};
+      {"youngs_modulus", "--youngs-modulus"}, {"zero_tolerance", "--zero-tol"}};
   const auto found = spelled.find(option);
   return found != spelled.end() ? found->second : "--" + option;
 }

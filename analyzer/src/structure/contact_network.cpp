@@ -10,6 +10,36 @@
 
 namespace jamvib {
 
+const std::vector<std::string>& contact_law_names() {
+  static const std::vector<std::string> names{"hooke", "hertz", "hertz/material"};
+  return names;
+}
+
+core::ContactLaw contact_law(const ContactLawRequest& request,
+                             const std::function<std::string(const std::string&)>& spelled) {
+  const std::string& name = request.name;
+  const std::string law = spelled("law") + " " + name;
+  const std::string youngs = spelled("youngs_modulus"), poisson = spelled("poisson_ratio");
+  const auto& names = contact_law_names();
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    throw UsageError(spelled("law") + " must be hooke, hertz or hertz/material, got '" + name + "'");
+  const bool material = name == "hertz/material";
+  if (material && request.kn) throw UsageError(law + " takes " + youngs + " and " + poisson + ", not " + spelled("kn"));
+  if (material && !(request.youngs_modulus && request.poisson_ratio))
+    throw UsageError(law + " needs " + youngs + " E and " + poisson + " nu");
+  if (!material && (request.youngs_modulus || request.poisson_ratio))
+    throw UsageError(youngs + " and " + poisson + " apply to " + spelled("law") + " hertz/material only (the law is " +
+                     name + ")");
+  const double kn = request.kn ? *request.kn : core::ContactLaw().normal_stiffness();
+  try {
+    return material         ? core::ContactLaw::hertz_material(*request.youngs_modulus, *request.poisson_ratio)
+           : name == "hertz" ? core::ContactLaw::hertz(kn)
+                             : core::ContactLaw::hooke(kn);
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(std::string(error.what()) + " (" + law + ")");
+  }
+}
+
 WallPlane WallPlane::parse(const std::string& text) {
   const auto refuse = [&]() -> WallPlane {
     throw OptionError("wall", "a wall", "'" + text + "' is not AXISlo, AXIShi or AXIS=POSITION (AXIS x, y or z)");

@@ -4,6 +4,8 @@
 // per-atom contacts a LAMMPS fix wall/gran ... contacts wrote into the dump. Structure and
 // the dynamical matrix build their network here, so both count the same contacts.
 
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,19 @@ struct WallPlane {
   static WallPlane parse(const std::string& text);
   std::string text() const;
 };
+
+// A contact law by its name and parameters, as the CLI's --law and Python's law= give it:
+// "hooke" (the default), "hertz" with k_n (the law's own default when not given), or
+// "hertz/material" with Young's modulus and Poisson's ratio. contact_law() checks them
+// together and throws UsageError naming them as `spelled` spells the library's names
+// ("law", "kn", "youngs_modulus", "poisson_ratio"): the CLI's flags, Python's keywords.
+struct ContactLawRequest {
+  std::string name = "hooke";
+  std::optional<double> kn, youngs_modulus, poisson_ratio;
+};
+const std::vector<std::string>& contact_law_names();
+core::ContactLaw contact_law(const ContactLawRequest& request,
+                             const std::function<std::string(const std::string&)>& spelled);
 
 struct ContactModel {
   core::ContactLaw law;
