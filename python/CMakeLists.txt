@@ -13,7 +13,7 @@ target_link_libraries(jamvib_python PRIVATE jamvib::analyzer)
 set(JAMVIB_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/jamvib)
 set_target_properties(jamvib_python PROPERTIES OUTPUT_NAME _jamvib LIBRARY_OUTPUT_DIRECTORY ${JAMVIB_PYTHON_PACKAGE_DIR})
 
-set(_jamvib_python_files jamvib/__init__.py)
+set(_jamvib_python_files jamvib/__init__.py jamvib/_lammps.py)
 foreach(file IN LISTS _jamvib_python_files)
   add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/python/${file}
                      COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/${file}

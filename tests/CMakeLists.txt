@@ -145,12 +145,23 @@ if(JAMVIB_BUILD_ANALYZER)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/io/test_tables_load.sh $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.tables_load PROPERTIES FIXTURES_REQUIRED packings PROCESSORS 2 LABELS "analyzer;mpi")
-    # The Python package (python/) against the CLI on the same packing, and the docs' example.
+    # The Python package (python/) against the CLI on the same packing, and the docs' example;
+    # Frame.from_lammps through the host LAMMPS's Python module (beside its liblammps.so).
     if(JAMVIB_PYTHON)
+      string(REPLACE ";" " " _jamvib_mpiexec_flags "${JAMVIB_MPIEXEC_FLAGS}")
+      set(_jamvib_lammps_python "")
+      if(LAMMPS_LIBRARY)
+        get_filename_component(_jamvib_lammps_lib "${LAMMPS_LIBRARY}" DIRECTORY)
+        get_filename_component(_jamvib_lammps_python_dir "${_jamvib_lammps_lib}/../lammps/python" ABSOLUTE)
+        if(EXISTS "${_jamvib_lammps_python_dir}/lammps")
+          set(_jamvib_lammps_python "JAMVIB_LAMMPS_PYTHON=${_jamvib_lammps_python_dir};LD_LIBRARY_PATH=${_jamvib_lammps_lib}")
+        endif()
+      endif()
       add_test(NAME python.package
-               COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+               COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
       set_tests_properties(python.package PROPERTIES FIXTURES_REQUIRED packings LABELS python
-        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;JAMVIB_CLI=$<TARGET_FILE:jamvib>;JAMVIB_JAMMED_DUMP=${_packings}/jammed.dump;JAMVIB_LAMMPS=${LAMMPS_BINARY};JAMVIB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+        PROCESSORS 2
+        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;JAMVIB_CLI=$<TARGET_FILE:jamvib>;JAMVIB_JAMMED_DUMP=${_packings}/jammed.dump;JAMVIB_LAMMPS=${LAMMPS_BINARY};JAMVIB_SOURCE_DIR=${PROJECT_SOURCE_DIR};JAMVIB_MPIEXEC=${MPIEXEC_EXECUTABLE};JAMVIB_MPIEXEC_FLAGS=${_jamvib_mpiexec_flags};${_jamvib_lammps_python}")
     endif()
   endif()
 endif()

@@ -31,6 +31,10 @@ from ._jamvib import (  # noqa: F401
     read_dump,
 )
 
+from ._lammps import from_lammps as _from_lammps
+
+Frame.from_lammps = staticmethod(_from_lammps)
+
 __all__ = [
     "Frame", "read_dump", "DumpReader", "Contacts", "ContactOrder", "Nonaffine", "DynamicalMatrix", "Modes",
     "Error", "InputError", "UsageError", "OptionError", "NumericalError", "OutputError", "CollectiveError",

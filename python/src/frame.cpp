@@ -19,26 +19,28 @@ std::string shape_text(const py::array& array) {
   return text + (array.ndim() == 1 ? ",)" : ")");
 }
 
-[[noreturn]] void refuse(const std::string& what) { throw InputError(kArrays, 0, what); }
+[[noreturn]] void refuse(const std::string& source, const std::string& what) { throw InputError(source, 0, what); }
 
 template <typename T>
-py::array_t<T, py::array::c_style | py::array::forcecast> as_array(const py::object& value, const char* name) {
+py::array_t<T, py::array::c_style | py::array::forcecast> as_array(const py::object& value, const char* name,
+                                                                  const std::string& source) {
   // ensure() gives a null array (its error cleared) when numpy cannot convert the value.
   auto array = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(value);
-  if (!array) refuse(std::string(name) + " must be an array of numbers");
+  if (!array) refuse(source, std::string(name) + " must be an array of numbers");
   return array;
 }
 
 FramePtr frame_from_arrays(const py::object& box_given, const py::object& positions_given, const py::object& radii_given,
                            const py::object& types_given, const py::object& ids_given, const py::object& boundary,
-                           std::int64_t timestep, const py::object& masses_given, const py::object& velocities_given) {
+                           std::int64_t timestep, const py::object& masses_given, const py::object& velocities_given,
+                           const std::string& source) {
   auto frame = std::make_shared<Frame>();
-  frame->source = kArrays;
+  frame->source = source;
   frame->timestep = timestep;
   frame->time = std::nan("");
-  const auto positions = as_array<double>(positions_given, "positions");
+  const auto positions = as_array<double>(positions_given, "positions", source);
   if (positions.ndim() != 2 || (positions.shape(1) != 2 && positions.shape(1) != 3))
-    refuse("positions must be an (N, 2) or (N, 3) array, got shape " + shape_text(positions));
+    refuse(source, "positions must be an (N, 2) or (N, 3) array, got shape " + shape_text(positions));
   const std::size_t atoms = static_cast<std::size_t>(positions.shape(0));
   const int dimension = static_cast<int>(positions.shape(1));
   frame->dimension = dimension;
@@ -46,11 +48,11 @@ FramePtr frame_from_arrays(const py::object& box_given, const py::object& positi
   frame->box.lo = {0.0, 0.0, -0.5};
   frame->box.length = {1.0, 1.0, 1.0};
   frame->box_hi = {std::nan(""), std::nan(""), std::nan("")};
-  const auto box = as_array<double>(box_given, "box");
+  const auto box = as_array<double>(box_given, "box", source);
   const bool bounds = box.ndim() == 2 && box.shape(0) == dimension && box.shape(1) == 2;
   const bool lengths = box.ndim() == 1 && box.shape(0) == dimension;
   if (!bounds && !lengths)
-    refuse("box must be " + std::to_string(dimension) + " lengths or a (" + std::to_string(dimension) +
+    refuse(source, "box must be " + std::to_string(dimension) + " lengths or a (" + std::to_string(dimension) +
            ", 2) array of [lo, hi] per axis (the positions are " + std::to_string(dimension) + "d), got shape " +
            shape_text(box));
   for (int d = 0; d < dimension; ++d) {
@@ -65,11 +67,11 @@ FramePtr frame_from_arrays(const py::object& box_given, const py::object& positi
   else
     letters = boundary.cast<std::vector<std::string>>();
   if (letters.size() != static_cast<std::size_t>(dimension))
-    refuse("boundary must be one string (every axis) or " + std::to_string(dimension) + " strings such as 'pp'");
+    refuse(source, "boundary must be one string (every axis) or " + std::to_string(dimension) + " strings such as 'pp'");
   for (int d = 0; d < dimension; ++d) {
     const std::string& b = letters[d];
     if (b.size() != 2 || (b == "pp") != (b[0] == 'p' || b[1] == 'p') || b.find_first_not_of("pfsm") != std::string::npos)
-      refuse("boundary '" + b + "' is not a LAMMPS boundary of one axis (pp, ff, fs, sm, ...)");
+      refuse(source, "boundary '" + b + "' is not a LAMMPS boundary of one axis (pp, ff, fs, sm, ...)");
     frame->boundary[d] = b;
     frame->box.periodic[d] = b == "pp";
   }
@@ -78,9 +80,9 @@ FramePtr frame_from_arrays(const py::object& box_given, const py::object& positi
     for (int d = 0; d < dimension; ++d) frame->positions[k][d] = positions.at(k, d);
   const auto per_atom = [&](const py::object& given, const char* name, auto tag) {
     using T = decltype(tag);
-    const auto array = as_array<T>(given, name);
+    const auto array = as_array<T>(given, name, source);
     if (array.ndim() != 1 || static_cast<std::size_t>(array.shape(0)) != atoms)
-      refuse(std::string(name) + " must have one value per atom: shape (" + std::to_string(atoms) + ",), got " +
+      refuse(source, std::string(name) + " must have one value per atom: shape (" + std::to_string(atoms) + ",), got " +
              shape_text(array));
     return std::vector<T>(array.data(), array.data() + atoms);
   };
@@ -97,10 +99,10 @@ FramePtr frame_from_arrays(const py::object& box_given, const py::object& positi
   }
   if (!masses_given.is_none()) frame->masses = per_atom(masses_given, "masses", double());
   if (!velocities_given.is_none()) {
-    const auto velocities = as_array<double>(velocities_given, "velocities");
+    const auto velocities = as_array<double>(velocities_given, "velocities", source);
     if (velocities.ndim() != 2 || static_cast<std::size_t>(velocities.shape(0)) != atoms ||
         velocities.shape(1) != dimension)
-      refuse("velocities must have the shape of positions, (" + std::to_string(atoms) + ", " +
+      refuse(source, "velocities must have the shape of positions, (" + std::to_string(atoms) + ", " +
              std::to_string(dimension) + "), got " + shape_text(velocities));
     frame->velocities.resize(atoms, {0.0, 0.0, 0.0});
     for (std::size_t k = 0; k < atoms; ++k)
@@ -144,7 +146,7 @@ void bind_frames(py::module_& module) {
 One configuration: box, positions, radii, types and ids (the analyzer's Frame).
 
 Frame(box, positions, radii, types=None, ids=None, boundary="pp", timestep=0,
-      masses=None, velocities=None)
+      masses=None, velocities=None, source="arrays")
 
 box         d lengths (lower bounds 0) or a (d, 2) array of [lo, hi] per axis
 positions   (N, d) array, d = 2 or 3
@@ -153,6 +155,7 @@ types       (N,) LAMMPS atom types (default all 1)
 ids         (N,) unique atom ids >= 0 (default 1..N)
 boundary    LAMMPS boundary letters of one axis for all ("pp" periodic, "ff", "fm", ...)
             or one string per axis
+source      what the frame is named in error messages
 Raises jamvib.InputError for a wrong shape, a non-finite coordinate, a radius <= 0,
 a box length <= 0, a repeated id.
 
@@ -160,7 +163,8 @@ Array properties are read-only views of the frame's memory (no copy) where the l
 allows (positions: strided view of N x 3 storage).)doc")
       .def(py::init(&frame_from_arrays), py::arg("box"), py::arg("positions"), py::arg("radii"),
            py::arg("types") = py::none(), py::arg("ids") = py::none(), py::arg("boundary") = "pp",
-           py::arg("timestep") = 0, py::arg("masses") = py::none(), py::arg("velocities") = py::none())
+           py::arg("timestep") = 0, py::arg("masses") = py::none(), py::arg("velocities") = py::none(),
+           py::arg("source") = kArrays)
       .def("__len__", &Frame::size)
       .def_property_readonly("dimension", [](const Frame& f) { return f.dimension; }, "2 or 3")
       .def_property_readonly("timestep", [](const Frame& f) { return f.timestep; })

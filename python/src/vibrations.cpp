@@ -85,6 +85,14 @@ struct PyDynamicalMatrix {
   }
 };
 
+// PETSC_COMM_SELF for None, else an mpi4py communicator (through its Fortran handle, so that
+// no mpi4py header is needed); its ranks must be within PETSC_COMM_WORLD (MPI_COMM_WORLD).
+MPI_Comm communicator(const py::object& comm) {
+  if (comm.is_none()) return PETSC_COMM_SELF;
+  if (!py::hasattr(comm, "py2f")) throw UsageError("comm must be an mpi4py communicator (mpi4py.MPI.Comm) or None");
+  return MPI_Comm_f2c(comm.attr("py2f")().cast<MPI_Fint>());
+}
+
 struct Modes {
   ModesOptions options;
   Computed<ModesResult> result;
@@ -138,12 +146,13 @@ struct Modes {
     check_modes_options(o);
   }
 
-  Modes& compute(const FramePtr& frame, const std::string& export_matrix) {
+  Modes& compute(const FramePtr& frame, const std::string& export_matrix, const py::object& comm) {
     if (!frame) throw UsageError("Modes.compute needs a jamvib.Frame");
     ensure_petsc();
+    const MPI_Comm solve_comm = communicator(comm);
     ModesOptions frame_options = options;
     frame_options.matrix_market = export_matrix;
-    result.set(without_gil([&] { return analyse_modes(PETSC_COMM_SELF, *frame, frame_options); }));
+    result.set(without_gil([&] { return analyse_modes(solve_comm, *frame, frame_options); }));
     return *this;
   }
   const ModesResult& done() const { return result.get(); }
@@ -190,7 +199,7 @@ The vibrational modes of a frame: eigenvalues, the DOS g(omega) on the fixed gri
 of g ~ omega^alpha with its error, zero and negative modes, and the diagnostics of
 `jamvib modes` (the same analyse_modes, serial, PETSc/SLEPc started on first use).
 
-Modes(**keywords).compute(frame, export_matrix="")
+Modes(**keywords).compute(frame, export_matrix="", comm=None)
 
 method      'auto' (default), 'dense', 'lowest', 'window', 'inertia', 'target', 'kpm'
 nev         lowest/target: number of modes (default 100)
@@ -202,9 +211,11 @@ tol, max_it, vectors, memory_limit (GiB), auto_dense_dofs: as the CLI's flags
                              "PETSc/SLEPc options (-eps_*, -st_*) come from the environment variable PETSC_OPTIONS, "
                              "read when PETSc starts.").c_str())
       .def(py::init<const py::kwargs&>())
-      .def("compute", &Modes::compute, py::arg("frame"), py::arg("export_matrix") = "",
+      .def("compute", &Modes::compute, py::arg("frame"), py::arg("export_matrix") = "", py::arg("comm") = py::none(),
            py::return_value_policy::reference_internal,
-           "Solves the frame; export_matrix: also write its matrix there (Matrix Market). Returns self.")
+           "Solves the frame; export_matrix: also write its matrix there (Matrix Market); comm: an mpi4py "
+           "communicator to solve on (every rank calls compute with the same frame, as `mpiexec jamvib modes` "
+           "runs; eigenvectors are on rank 0), default serial. Returns self.")
       .def_property_readonly("method", [](const Modes& s) { return s.done().method; }, "the method that ran")
       .def_property_readonly("eigenvalues", [](const Modes& s) { return copy(s.done().solution.eigenvalues); },
                              "ascending eigenvalues lambda = omega^2 (empty for inertia, kpm)")

@@ -208,3 +208,33 @@ def test_example_session(jammed_dump, tmp_path):
                           text=True, env={**os.environ, "MPLBACKEND": "Agg"})
     assert done.returncode == 0, done.stderr
     assert "alpha" in done.stdout and (tmp_path / "dos.png").stat().st_size > 0
+
+
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_from_lammps_equals_structure_of_its_dump(cli, tmp_path, ranks):
+    """A live LAMMPS instance on 1 and 2 ranks: Frame.from_lammps gives what a dump of the
+    same step gives `jamvib structure` and `jamvib modes` (Z, Q6, rattlers per atom by id;
+    the dense spectrum, with Modes solving on the ranks' communicator)."""
+    if not os.environ.get("JAMVIB_LAMMPS_PYTHON"):
+        pytest.skip("no LAMMPS Python module (JAMVIB_LAMMPS_PYTHON)")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([os.environ["PYTHONPATH"], os.environ["JAMVIB_LAMMPS_PYTHON"]])}
+    script = os.path.join(os.path.dirname(__file__), "lammps_session.py")
+    mpiexec = [os.environ["JAMVIB_MPIEXEC"], "-n", str(ranks), *os.environ.get("JAMVIB_MPIEXEC_FLAGS", "").split()]
+    done = subprocess.run([*mpiexec, sys.executable, script, str(tmp_path)], env=env, capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    ours = np.load(tmp_path / "python.npz")
+    assert int(ours["ranks"]) == ranks
+    cli("structure", tmp_path / "step.dump", "-o", tmp_path / "s.csv", "--dump", tmp_path / "atoms.dump")
+    atoms = read_text_dump(tmp_path / "atoms.dump")
+    by_id = np.argsort(ours["ids"])
+    cli_by_id = np.argsort(np.array(atoms["id"], dtype=np.int64))
+    for ours_name, cli_name in (("coordination", "Coordination"), ("order", "Q6"), ("rattler", "rattler")):
+        np.testing.assert_array_equal(ours[ours_name][by_id].astype(float),
+                                      np.array(atoms[cli_name], dtype=float)[cli_by_id], err_msg=ours_name)
+    cli("modes", tmp_path / "step.dump", "-o", tmp_path / "m", "--method", "dense")
+    summary = json.loads((tmp_path / "m.json").read_text())["frames"][0]
+    eigen = np.array([float(r["lambda"]) for r in read_csv(tmp_path / f"m.{int(ours['timestep'])}.eigenvalues.csv")])
+    assert np.abs(ours["eigenvalues"] - eigen).max() <= 1e-12 * float(ours["norm"])
+    assert int(ours["zero_modes"]) == summary["zero_modes"]
+    assert float(ours["alpha"]) == summary["alpha"]["alpha"] or not summary["alpha"]["valid"]

@@ -1,0 +1,41 @@
+"""Frame.from_lammps: a frame gathered from a live LAMMPS instance (the LAMMPS Python module,
+`lammps.lammps`) through LAMMPS's library interface, as a dump of the same step would hold it."""
+import numpy as np
+
+from ._jamvib import Frame, InputError
+
+
+def _gathered(lmp, name, integer, count):
+    values = lmp.gather_atoms(name, 0 if integer else 1, count)
+    if values is None:
+        raise InputError(f"LAMMPS: cannot gather per-atom '{name}' (atom_style sphere has x, radius, type, id)")
+    return np.ctypeslib.as_array(values).copy()
+
+
+def from_lammps(lmp, velocities=False):
+    """The current configuration of a LAMMPS instance as a jamvib.Frame.
+
+    lmp         a lammps.lammps instance (atom_style sphere: x, radius, type, id; atom ids
+                consecutive 1..N with an atom map, as LAMMPS's gather_atoms needs)
+    velocities  also gather v (kinetic energies in Contacts.summary)
+
+    Every rank of the instance gets the whole frame (LAMMPS gathers on all ranks). An
+    orthogonal box only (a tilted box raises jamvib.InputError); boundary letters are "pp"
+    for a periodic axis and "ff" otherwise (walls at the box bounds stay where LAMMPS has
+    them). Positions are LAMMPS's own (wrapped at the last reneighbouring), the numbers a
+    dump of this step writes."""
+    boxlo, boxhi, xy, yz, xz, periodicity, _ = lmp.extract_box()
+    if xy != 0.0 or yz != 0.0 or xz != 0.0:
+        raise InputError("LAMMPS: a triclinic box (xy, xz, yz tilts) is not supported")
+    dimension = int(lmp.extract_setting("dimension"))
+    atoms = int(lmp.get_natoms())
+    ids = _gathered(lmp, "id", True, 1).astype(np.int64)
+    types = _gathered(lmp, "type", True, 1)
+    positions = _gathered(lmp, "x", False, 3).reshape(atoms, 3)[:, :dimension]
+    radii = _gathered(lmp, "radius", False, 1)
+    box = np.array([[boxlo[d], boxhi[d]] for d in range(dimension)])
+    boundary = ["pp" if periodicity[d] else "ff" for d in range(dimension)]
+    v = _gathered(lmp, "v", False, 3).reshape(atoms, 3)[:, :dimension] if velocities else None
+    timestep = int(lmp.extract_global("ntimestep"))
+    return Frame(box, positions, radii, types=types, ids=ids, boundary=boundary, timestep=timestep, velocities=v,
+                 source="lammps")
