@@ -1,11 +1,11 @@
 """Frame.from_lammps: a frame gathered from a live LAMMPS instance (the LAMMPS Python module,
 `lammps.lammps`) through LAMMPS's library interface, as a dump of the same step would hold it."""
-import numpy as np
-
 from ._jamvib import Frame, InputError
 
 
 def _gathered(lmp, name, integer, count):
+    import numpy as np  # here, so that `import jamvib` works where numpy is not installed
+
     values = lmp.gather_atoms(name, 0 if integer else 1, count)
     if values is None:
         raise InputError(f"LAMMPS: cannot gather per-atom '{name}' (atom_style sphere has x, radius, type, id)")
@@ -27,6 +27,8 @@ def from_lammps(lmp, velocities=False):
     boxlo, boxhi, xy, yz, xz, periodicity, _ = lmp.extract_box()
     if xy != 0.0 or yz != 0.0 or xz != 0.0:
         raise InputError("LAMMPS: a triclinic box (xy, xz, yz tilts) is not supported")
+    import numpy as np
+
     dimension = int(lmp.extract_setting("dimension"))
     atoms = int(lmp.get_natoms())
     ids = _gathered(lmp, "id", True, 1).astype(np.int64)

@@ -100,7 +100,7 @@ struct Modes {
   explicit Modes(const py::kwargs& kwargs) {
     Keywords keywords("Modes", kwargs);
     ModesOptions& o = options;
-    std::string method = "auto", estimator = alpha_estimator_name(o.alpha_estimator);
+    std::string method = method_name(o.method), estimator = alpha_estimator_name(o.alpha_estimator);
     keywords.get("method", method);
     o.method = parse_modes_method(method);
     keywords.get("nev", o.count);

@@ -198,8 +198,28 @@ def test_bad_input_raises(jammed, tmp_path):
     assert raised.value.option == "bins_per_decade"
     with pytest.raises(jamvib.UsageError):
         jamvib.Modes(method="fastest")
+    with pytest.raises(jamvib.OptionError, match="number of modes"):
+        jamvib.Modes(method="lowest", nev=0)
+    with pytest.raises(jamvib.OptionError, match="frequency window"):
+        jamvib.Modes(method="window")
+    with pytest.raises(jamvib.InputError, match="no 'mass' column"):
+        jamvib.Modes(masses="dump").compute(jammed)
     with pytest.raises(jamvib.UsageError, match="compute"):
         jamvib.Contacts().coordination
+
+
+def test_installed_package_imports(tmp_path):
+    """cmake --install puts the package under the prefix's site-packages, importable there."""
+    build = os.environ.get("JAMVIB_BUILD_DIR")
+    if not build:
+        pytest.skip("JAMVIB_BUILD_DIR is not set (ctest sets it)")
+    subprocess.run([os.environ.get("JAMVIB_CMAKE", "cmake"), "--install", build, "--prefix", str(tmp_path)],
+                   check=True, capture_output=True)
+    (site,) = list(tmp_path.glob("lib/python3*/site-packages"))
+    done = subprocess.run([sys.executable, "-c", "import jamvib; print(jamvib.__file__)"], capture_output=True,
+                          text=True, cwd=tmp_path, env={**os.environ, "PYTHONPATH": str(site)})
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith(str(site))
 
 
 def test_example_session(jammed_dump, tmp_path):

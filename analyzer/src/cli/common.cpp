@@ -121,7 +121,7 @@ std::string flag_of(const std::string& option) {
   // Library option names (the fields of the options structs) that the CLI spells otherwise.
   static const std::map<std::string, std::string> spelled{
       {"alpha_window", "--alpha-window"},   {"bin_width", "--bin-width"},
-      {"bins_per_decade", "--bins-per-decade"}, {"dimension", "--dim"},
+      {"bins_per_decade", "--bins-per-decade"}, {"count", "--nev"}, {"dimension", "--dim"},
       {"kpm_moments", "--kpm-moments"},     {"kpm_probes", "--kpm-probes"},
       {"memory_limit", "--memory-limit"},   {"poisson_ratio", "--poisson-ratio"},
       {"minimum_contacts", "--zmin"},       {"omega_min", "--omega-min"},

@@ -198,6 +198,8 @@ void check_modes_options(const ModesOptions& options) {
     throw UsageError("the alpha window [" + std::to_string(options.alpha_lower) + ", " +
                      std::to_string(options.alpha_upper) + "] omega_0 holds no bin of the grid (" +
                      std::to_string(options.bins_per_decade) + " per decade): widen it");
+  if ((options.method == ModesMethod::Lowest || options.method == ModesMethod::Target) && options.count < 1)
+    throw OptionError("count", "the number of modes of the lowest and target methods", "must be >= 1");
   if (!(options.zero_tolerance > 0.0 && options.zero_tolerance < 1e-2))
     throw OptionError("zero_tolerance", "the zero-mode tolerance", "must lie in (0, 1e-2) (a fraction of ||D||)");
   if (options.method == ModesMethod::Target && !(options.target_omega >= 0.0 && std::isfinite(options.target_omega)))
