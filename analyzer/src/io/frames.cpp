@@ -338,24 +338,24 @@ void check_frame(const Frame& frame) {
   std::unordered_set<std::int64_t> seen;
   seen.reserve(atoms);
   for (std::size_t k = 0; k < atoms; ++k) {
-    const std::string atom = "atom " + std::to_string(frame.ids[k]);
+    const auto atom = [&] { return "atom " + std::to_string(frame.ids[k]); };  // only for a message
     if (frame.ids[k] < 0) throw InputError(file, 0, "negative atom id " + std::to_string(frame.ids[k]));
     if (!seen.insert(frame.ids[k]).second)
       throw InputError(file, 0, "atom id " + std::to_string(frame.ids[k]) + " appears twice in the frame at timestep " +
                                     std::to_string(frame.timestep));
     if (!(frame.radii[k] > 0.0) || !std::isfinite(frame.radii[k]))
-      throw InputError(file, 0, atom + ": radius must be positive and finite");
+      throw InputError(file, 0, atom() + ": radius must be positive and finite");
     if (!frame.masses.empty() && (!(frame.masses[k] > 0.0) || !std::isfinite(frame.masses[k])))
-      throw InputError(file, 0, atom + ": mass must be positive and finite");
+      throw InputError(file, 0, atom() + ": mass must be positive and finite");
     for (int d = 0; d < frame.dimension; ++d) {
-      if (!std::isfinite(frame.positions[k][d])) throw InputError(file, 0, atom + ": non-finite coordinate");
+      if (!std::isfinite(frame.positions[k][d])) throw InputError(file, 0, atom() + ": non-finite coordinate");
       const double s = (frame.positions[k][d] - frame.box.lo[d]) / frame.box.length[d];
       if (s < -1.0 || s > 2.0)
-        throw InputError(file, 0, atom + " lies more than a box length outside the box");
+        throw InputError(file, 0, atom() + " lies more than a box length outside the box");
     }
     if (!frame.velocities.empty())
       for (double v : frame.velocities[k])
-        if (!std::isfinite(v)) throw InputError(file, 0, atom + ": non-finite velocity");
+        if (!std::isfinite(v)) throw InputError(file, 0, atom() + ": non-finite velocity");
   }
 }
 
