@@ -27,6 +27,7 @@ from ._jamvib import (  # noqa: F401
     OptionError,
     OutputError,
     PetscError,
+    StructureFactor,
     UsageError,
     read_dump,
 )
@@ -36,7 +37,7 @@ from ._lammps import from_lammps as _from_lammps
 Frame.from_lammps = staticmethod(_from_lammps)
 
 __all__ = [
-    "Frame", "read_dump", "DumpReader", "Contacts", "ContactOrder", "Nonaffine", "DynamicalMatrix", "Modes",
+    "Frame", "read_dump", "DumpReader", "Contacts", "ContactOrder", "Nonaffine", "StructureFactor", "DynamicalMatrix", "Modes",
     "Error", "InputError", "UsageError", "OptionError", "NumericalError", "OutputError", "CollectiveError",
     "PetscError",
 ]

@@ -7,6 +7,7 @@
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/structure/nonaffine.hpp"
 #include "jamvib/analyzer/structure/structure.hpp"
+#include "jamvib/analyzer/structure/structure_factor.hpp"
 
 namespace jamvib::python {
 
@@ -120,6 +121,25 @@ struct Nonaffine {
   const NonaffineResult& done() const { return result.get(); }
 };
 
+struct StructureFactor {
+  StructureFactorOptions options;
+  Computed<StructureFactorResult> result;
+
+  explicit StructureFactor(const py::kwargs& kwargs) {
+    Keywords keywords("StructureFactor", kwargs);
+    keywords.get("qmax", options.q_max);
+    keywords.get("dq", options.bin_width);
+    species(keywords, options.species);
+    keywords.finish();
+  }
+  StructureFactor& compute(const FramePtr& frame) {
+    if (!frame) throw UsageError("StructureFactor.compute needs a jamvib.Frame");
+    result.set(without_gil([&] { return analyse_structure_factor(*frame, options); }));
+    return *this;
+  }
+  const core::StructureFactor& bins() const { return result.get().bins; }
+};
+
 template <typename Class>
 void bind_structure_common(py::class_<Class>& cls) {
   cls.def(
@@ -197,6 +217,29 @@ void bind_structure(py::module_& module) {
       .def_property_readonly("order_other", [](const ContactOrder& self) { return copy(self.done().per_atom.order_other); },
                              "(N,) Q_L over contacts with the other species")
       .def_property_readonly("Q", [](const ContactOrder& self) { return self.done().row.summary.q; }, "(1/N) sum_j Q_j");
+
+  py::class_<StructureFactor>(module, "StructureFactor", R"doc(
+The partial structure factors S_LL, S_SS, S_mix and S(q) of a periodic frame per |q| bin
+([PGS] Supplemental Sec. III; as `jamvib sq`, which writes the bins that hold wavevectors).
+
+StructureFactor(**keywords).compute(frame)
+
+qmax        largest |q| (default 20 / r_L, lowered for a large frame within the cost budget)
+dq          bin width (default 0.05 / r_L)
+large_types, small_types  the species)doc")
+      .def(py::init<const py::kwargs&>())
+      .def("compute", &StructureFactor::compute, py::arg("frame"), py::return_value_policy::reference_internal,
+           "Analyses the frame; returns self.")
+      .def_property_readonly("q_lo", [](const StructureFactor& s) { return copy(s.bins().q_lo); }, "bins' lower edges")
+      .def_property_readonly("q_hi", [](const StructureFactor& s) { return copy(s.bins().q_hi); }, "bins' upper edges")
+      .def_property_readonly("wavevectors", [](const StructureFactor& s) { return copy(s.bins().wavevectors); },
+                             "wavevectors (q and -q) per bin; 0 for an empty bin, whose S is undefined")
+      .def_property_readonly("s_ll", [](const StructureFactor& s) { return copy(s.bins().s_ll); })
+      .def_property_readonly("s_ss", [](const StructureFactor& s) { return copy(s.bins().s_ss); })
+      .def_property_readonly("s_mix", [](const StructureFactor& s) { return copy(s.bins().s_mix); })
+      .def_property_readonly("s", [](const StructureFactor& s) { return copy(s.bins().s_total); }, "S(q)")
+      .def_property_readonly("q_max", [](const StructureFactor& s) { return s.result.get().q_max; }, "as used")
+      .def_property_readonly("bin_width", [](const StructureFactor& s) { return s.result.get().bin_width; }, "as used");
 
   py::class_<Nonaffine>(module, "Nonaffine", R"doc(
 chi, the nonaffine displacement of each atom against a reference frame (atoms matched by

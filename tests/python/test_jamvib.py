@@ -132,6 +132,16 @@ def test_nonaffine_equals_chi_cli(jammed, jammed_dump, cli, tmp_path):
     assert chi.chi.max() > 0
 
 
+def test_structure_factor_equals_sq_cli(jammed, jammed_dump, cli, tmp_path):
+    cli("sq", jammed_dump, "-o", tmp_path / "sq.csv")
+    rows = read_csv(tmp_path / "sq.csv")
+    sq = jamvib.StructureFactor().compute(jammed)
+    held = sq.wavevectors > 0  # the CLI writes the bins that hold wavevectors
+    for ours, theirs in ((sq.q_lo, "q_lo"), (sq.s_ll, "S_LL"), (sq.s_mix, "S_mix"), (sq.s, "S")):
+        np.testing.assert_array_equal(ours[held], [float(r[theirs]) for r in rows], err_msg=theirs)
+    np.testing.assert_array_equal(sq.wavevectors[held], [int(r["wavevectors"]) for r in rows])
+
+
 def test_dynamical_matrix_equals_export(jammed, jammed_dump, cli, tmp_path):
     cli("modes", jammed_dump, "-o", tmp_path / "m", "--method", "inertia", "--export-matrix", tmp_path / "mx")
     exported = scipy.io.mmread(tmp_path / f"mx.{jammed.timestep}.mtx").tocsr()
