@@ -19,6 +19,7 @@ option(JAMVIB_BUILD_ANALYZER "Build the jamvib analyzer (needs PETSc and SLEPc)"
 option(JAMVIB_BUILD_TESTS    "Build the GoogleTest suites" ON)
 option(JAMVIB_FUZZ           "Build the dump-reader fuzz target (clang, libFuzzer; preset fuzz)" OFF)
 option(JAMVIB_SANITIZE       "Build everything with AddressSanitizer and UBSan (preset sanitize)" OFF)
+option(JAMVIB_BUILD_PYTHON   "Build the Python package jamvib (python/; needs the analyzer, pybind11 and numpy)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
@@ -41,14 +42,28 @@ if(JAMVIB_BUILD_ANALYZER)
   include(JamvibPetsc)
   add_subdirectory(analyzer)
 endif()
-# `products`: what a user runs (the analyzer, the plugin), without the test suites; the
-# build workflow builds this, the test workflow everything.
+# The Python package, when asked and possible. Not under the sanitizers: an ASan-instrumented
+# extension cannot be loaded into an uninstrumented python3 (the ASan runtime must come first
+# in the process), nor under the fuzz preset, which builds the dump parser alone.
+set(JAMVIB_PYTHON OFF)
+if(JAMVIB_BUILD_PYTHON AND JAMVIB_BUILD_ANALYZER AND NOT JAMVIB_SANITIZE AND NOT JAMVIB_FUZZ)
+  include(JamvibPython)
+  if(JAMVIB_PYTHON_FOUND)
+    set(JAMVIB_PYTHON ON)
+    add_subdirectory(python)
+  endif()
+endif()
+# `products`: what a user runs (the analyzer, the plugin, the Python package), without the
+# test suites; the build workflow builds this, the test workflow everything.
 add_custom_target(products)
 if(JAMVIB_BUILD_PLUGIN)
   add_dependencies(products jamvibplugin)
 endif()
 if(JAMVIB_BUILD_ANALYZER)
   add_dependencies(products jamvib)
+endif()
+if(JAMVIB_PYTHON)
+  add_dependencies(products jamvib_python)
 endif()
 if(JAMVIB_BUILD_TESTS)
   enable_testing()
