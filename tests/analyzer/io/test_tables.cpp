@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "jamvib/analyzer/errors.hpp"
+#include <unistd.h>
+
 #include "jamvib/analyzer/io/tables.hpp"
 
 namespace {
@@ -24,7 +26,8 @@ namespace {
 using jamvib::CsvColumn;
 using jamvib::CsvField;
 
-const char* const kPath = "csv_table_test.csv";
+// One file per process: ctest runs each test case as a process of its own, side by side.
+const std::string kPath = "csv_table_test." + std::to_string(getpid()) + ".csv";
 
 void write(const std::string& text) { std::ofstream(kPath) << text; }
 
@@ -47,7 +50,7 @@ std::string at(long line, const std::string& message) { return std::string(kPath
 
 class CsvRead : public ::testing::Test {
  protected:
-  void TearDown() override { std::remove(kPath); }
+  void TearDown() override { std::remove(kPath.c_str()); }
 };
 
 }  // namespace
