@@ -16,6 +16,7 @@ add_library(jamvib_analyzer
   src/vibrations/dynamical_matrix.cpp
   src/io/frames.cpp
   src/cycle/jamming.cpp
+  src/mechanics/moduli.cpp
   src/vibrations/kpm.cpp
   src/structure/nonaffine.cpp
   src/io/output.cpp
@@ -45,6 +46,7 @@ add_executable(jamvib
   src/cli/info.cpp
   src/cli/jamming.cpp
   src/cli/modes.cpp
+  src/cli/moduli.cpp
   src/cli/sq.cpp
   src/cli/states.cpp
   src/cli/structure.cpp

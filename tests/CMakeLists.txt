@@ -117,6 +117,14 @@ if(JAMVIB_BUILD_ANALYZER)
     foreach(ranks 1 2)
       set_tests_properties(analyzer.vibrations_jammed.np${ranks} PROPERTIES FIXTURES_REQUIRED packings)
     endforeach()
+    # Elastic constants: closed forms (crystals), invariances on the jammed packing.
+    add_executable(test_moduli analyzer/mechanics/test_moduli.cpp)
+    target_link_libraries(test_moduli PRIVATE jamvib::analyzer jamvib_mpi_gtest_main)
+    target_compile_definitions(test_moduli PRIVATE JAMVIB_JAMMED_DUMP="${_packings}/jammed.dump")
+    jamvib_mpi_test(analyzer.moduli test_moduli RANKS 1 2 LABELS analyzer)
+    foreach(ranks 1 2)
+      set_tests_properties(analyzer.moduli.np${ranks} PROPERTIES FIXTURES_REQUIRED packings)
+    endforeach()
     add_test(NAME analyzer.modes_cli
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/vibrations/test_modes_cli.sh $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})

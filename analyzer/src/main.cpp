@@ -55,8 +55,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const std::vector<jamvib::cli::Subcommand> subcommands{
       jamvib::cli::register_info(app), jamvib::cli::register_structure(app), jamvib::cli::register_chi(app),
-      jamvib::cli::register_sq(app),   jamvib::cli::register_modes(app),     jamvib::cli::register_alpha(app),
-      jamvib::cli::register_jamming(app), jamvib::cli::register_states(app), jamvib::cli::register_summary(app)};
+      jamvib::cli::register_sq(app),   jamvib::cli::register_modes(app),     jamvib::cli::register_moduli(app),
+      jamvib::cli::register_alpha(app), jamvib::cli::register_jamming(app), jamvib::cli::register_states(app),
+      jamvib::cli::register_summary(app)};
 
   std::vector<std::string> own_args(split.own.rbegin(), split.own.rend() - 1);
   try {

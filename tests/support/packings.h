@@ -52,4 +52,28 @@ inline Frame empty_box(double side) {
   return frame;
 }
 
+// An fcc crystal of `cells`³ cubic cells (4 spheres each) of radius `radius` at
+// nearest-neighbour spacing `spacing` (cube edge spacing √2) in a periodic box that fits it
+// exactly. Contacts are the 12 nearest neighbours when spacing < 2r < √2 spacing (the next
+// shell, at √2 spacing, out of reach).
+inline Frame fcc_crystal(int cells, double spacing, double radius) {
+  Frame frame;
+  frame.source = "fcc crystal";
+  const double edge = spacing * std::sqrt(2.0);
+  const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  for (int i = 0; i < cells; ++i)
+    for (int j = 0; j < cells; ++j)
+      for (int k = 0; k < cells; ++k)
+        for (const auto& b : basis) {
+          frame.ids.push_back(static_cast<std::int64_t>(frame.ids.size()) + 1);
+          frame.types.push_back(1);
+          frame.radii.push_back(radius);
+          frame.positions.push_back({edge * (i + b[0]), edge * (j + b[1]), edge * (k + b[2])});
+        }
+  frame.box.length = core::Vector<3>(edge * cells, edge * cells, edge * cells);
+  frame.box.periodic = {true, true, true};
+  frame.dimension = 3;
+  return frame;
+}
+
 }  // namespace jamvib::testing

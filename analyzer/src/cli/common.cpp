@@ -7,6 +7,7 @@
 #include <map>
 
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/parallel/mpi_gather.hpp"
 #include "subcommands.hpp"
 
 namespace jamvib::cli {
@@ -184,5 +185,26 @@ void add_progress_options(CLI::App& app, bool& quiet, bool& progress, bool none)
                "progress on stderr even when it is not a terminal, as whole lines (default: only on a terminal)" +
                    prints);
 }
+
+// The records of every rank on rank 0, in frame order. They travel as CBOR, which keeps
+// every double exactly.
+std::vector<FrameRecord> gather_records(MPI_Comm comm, const std::vector<FrameRecord>& mine) {
+  nlohmann::json packed = nlohmann::json::array();
+  for (const FrameRecord& record : mine) packed.push_back({record.index, record.row, record.summary});
+  const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(packed);
+  std::vector<int> lengths;
+  const std::vector<char> all = gather_on_zero(comm, std::vector<char>(bytes.begin(), bytes.end()), &lengths);
+  std::vector<FrameRecord> records;
+  std::size_t offset = 0;
+  for (int length : lengths) {
+    const auto first = reinterpret_cast<const std::uint8_t*>(all.data() + offset);
+    for (const auto& entry : nlohmann::json::from_cbor(first, first + length))
+      records.push_back({entry[0].get<std::size_t>(), entry[1].get<std::string>(), entry[2]});
+    offset += static_cast<std::size_t>(length);
+  }
+  std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
+  return records;
+}
+
 
 }  // namespace jamvib::cli

@@ -93,32 +93,6 @@ ModesOptions resolve_options(ModesCommand& command) {
 }
 
 // What one frame leaves for the summary: its table row and its JSON, by frame index.
-struct FrameRecord {
-  std::size_t index = 0;
-  std::string row;
-  nlohmann::json summary;
-};
-
-// The records of every rank on rank 0, in frame order. They travel as CBOR, which keeps
-// every double exactly.
-std::vector<FrameRecord> gather_records(MPI_Comm comm, const std::vector<FrameRecord>& mine) {
-  nlohmann::json packed = nlohmann::json::array();
-  for (const FrameRecord& record : mine) packed.push_back({record.index, record.row, record.summary});
-  const std::vector<std::uint8_t> bytes = nlohmann::json::to_cbor(packed);
-  std::vector<int> lengths;
-  const std::vector<char> all = gather_on_zero(comm, std::vector<char>(bytes.begin(), bytes.end()), &lengths);
-  std::vector<FrameRecord> records;
-  std::size_t offset = 0;
-  for (int length : lengths) {
-    const auto first = reinterpret_cast<const std::uint8_t*>(all.data() + offset);
-    for (const auto& entry : nlohmann::json::from_cbor(first, first + length))
-      records.push_back({entry[0].get<std::size_t>(), entry[1].get<std::string>(), entry[2]});
-    offset += static_cast<std::size_t>(length);
-  }
-  std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
-  return records;
-}
-
 // A frame's own tables (DOS, eigenvalues and, when asked, eigenvectors), staged in the
 // checkpoint until the run is complete.
 void write_frame_files(const ModesCommand& command, const ModesOptions& o, const Frame& frame,
@@ -346,7 +320,7 @@ Subcommand register_modes(CLI::App& parent) {
   sub->add_flag("--linear", command->linear, "linear DOS bins (default logarithmic)");
   sub->add_option("--omega-min", o.omega_min, "lowest DOS edge (default 1e-3 omega_max, 0 with --linear)");
   sub->add_option("--omega-max", o.omega_max, "highest DOS edge (default sqrt(||D||_inf): above every mode)");
-  sub->add_option("--zero-tol", o.zero_tolerance, "|lambda| <= tol ||D||_inf is a zero mode (default 1e-10)");
+  sub->add_option("--zero-tol", o.zero_tolerance, "|lambda| <= tol ||D||_inf is a zero mode (default " + default_text(kZeroModeTolerance) + ")");
   sub->add_option("--alpha-window", command->alpha_window,
                   "alpha's window in units of omega_0 = sqrt(k/m_L) (k: k_n for hooke, the mean contact stiffness for hertz), snapped to the grid (default " +
                       default_text(kAlphaWindowLower) + " " + default_text(kAlphaWindowUpper) + ")")

@@ -28,6 +28,7 @@ Subcommand register_structure(CLI::App& parent);
 Subcommand register_chi(CLI::App& parent);
 Subcommand register_sq(CLI::App& parent);
 Subcommand register_modes(CLI::App& parent);
+Subcommand register_moduli(CLI::App& parent);
 Subcommand register_alpha(CLI::App& parent);
 Subcommand register_jamming(CLI::App& parent);
 Subcommand register_states(CLI::App& parent);
@@ -91,5 +92,15 @@ class Progress {
 // --quiet and --progress, as every subcommand that reads frames has them; `none` says
 // that the subcommand prints no progress (the flags are accepted all the same).
 void add_progress_options(CLI::App& app, bool& quiet, bool& progress, bool none = false);
+
+// One frame's result as a multi-frame subcommand keeps it until the end: its row of the
+// table and its entry of the JSON summary.
+struct FrameRecord {
+  std::size_t index = 0;
+  std::string row;
+  nlohmann::json summary;
+};
+// The records of every rank on rank 0, in frame order (as CBOR, which keeps every double).
+std::vector<FrameRecord> gather_records(MPI_Comm comm, const std::vector<FrameRecord>& mine);
 
 }  // namespace jamvib::cli

@@ -21,13 +21,14 @@ namespace {
 // Every stage and event is registered at once, when the session starts (or, for a caller
 // without a session, at the first scope), so that their ids are the same on every rank.
 struct LogRegistry {
-  PetscLogStage stages[static_cast<int>(LogStage::Dense) + 1] = {};
+  PetscLogStage stages[static_cast<int>(LogStage::Moduli) + 1] = {};
   PetscLogEvent events[static_cast<int>(LogEvent::EpsSolve) + 1] = {};
   LogRegistry() {
     for (const auto& [stage, name] : {std::pair{LogStage::Assembly, "jamvib assembly"},
                                       std::pair{LogStage::Counts, "jamvib counts"},
                                       std::pair{LogStage::Eigensolve, "jamvib eigensolve"},
-                                      std::pair{LogStage::Kpm, "jamvib kpm"}, std::pair{LogStage::Dense, "jamvib dense"}})
+                                      std::pair{LogStage::Kpm, "jamvib kpm"}, std::pair{LogStage::Dense, "jamvib dense"},
+                                      std::pair{LogStage::Moduli, "jamvib moduli"}})
       JAMVIB_PETSC_CALL(PetscLogStageRegister(name, &stages[static_cast<int>(stage)]));
     PetscClassId jamvib_class = 0;
     JAMVIB_PETSC_CALL(PetscClassIdRegister("jamvib", &jamvib_class));

@@ -66,6 +66,7 @@ using MatHandle = PetscHandle<Mat, MatDestroy>;
 using IsHandle = PetscHandle<IS, ISDestroy>;
 using ScatterHandle = PetscHandle<VecScatter, VecScatterDestroy>;
 using EpsHandle = PetscHandle<EPS, EPSDestroy>;
+using KspHandle = PetscHandle<KSP, KSPDestroy>;
 
 // PETSc log stages and events of a frame's work, so that -log_view shows where its time
 // goes: stages for the assembly of the dynamical matrix, the eigenvalue counts (MUMPS
@@ -73,7 +74,7 @@ using EpsHandle = PetscHandle<EPS, EPSDestroy>;
 // events for each MUMPS analysis, numeric factorisation, inertia read and SLEPc solve.
 // Registered with PETSc on first use; a scope pushes (begins) on construction and pops
 // (ends) when it closes, also when a check throws inside it.
-enum class LogStage { Assembly, Counts, Eigensolve, Kpm, Dense };
+enum class LogStage { Assembly, Counts, Eigensolve, Kpm, Dense, Moduli };
 enum class LogEvent { MumpsAnalysis, MumpsFactorisation, Inertia, EpsSolve };
 
 class LogStageScope {

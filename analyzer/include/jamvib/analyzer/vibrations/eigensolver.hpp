@@ -77,6 +77,10 @@ struct NearRequest {
 };
 EigenSolution solve_near(Mat matrix, const NearRequest& request);
 
+// An eigenvalue with |λ| ≤ τ ‖A‖_∞ is a zero mode: the default τ of the DOS's counts
+// (vibrations.hpp) and of the elastic moduli's stability check (moduli.hpp).
+inline constexpr double kZeroModeTolerance = 1e-10;
+
 // "lowest" targets σ = −kLowestShiftFraction ‖A‖_∞: below every eigenvalue of a stable
 // packing, so A − σI is positive definite, and close enough to 0 for fast convergence.
 inline constexpr double kLowestShiftFraction = 1e-3;

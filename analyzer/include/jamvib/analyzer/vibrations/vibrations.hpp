@@ -49,7 +49,7 @@ struct ModesOptions {
   bool log_bins = true;
   double omega_min = 0.0;              // 0: 1e-3 ω_max for log bins, 0 for linear
   double omega_max = 0.0;              // 0: √‖D‖_∞ (Gershgorin: no mode above)
-  double zero_tolerance = 1e-10;
+  double zero_tolerance = kZeroModeTolerance;
   // α (alpha_estimator.hpp): the estimator and its window in units of ω_0 = √(k̄/m_L),
   // m_L the median mass of the largest particles. The window's ends are snapped to the grid.
   AlphaEstimator alpha_estimator = AlphaEstimator::Bins;

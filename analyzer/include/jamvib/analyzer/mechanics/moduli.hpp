@@ -1,0 +1,86 @@
+#pragma once
+// The linear elastic constants of a frame (core/mechanics/elasticity.hpp for the
+// definition): the affine part from the contacts, the nonaffine part −(1/V) Ξᵀ H⁺ Ξ from
+// d(d+1)/2 solves H u_J = Ξ_J with one sparse factorisation of the stressed Hessian H (unit
+// masses, rattlers removed as for the DOS), distributed over the ranks of the communicator.
+//
+// H of a periodic network has the d translations as null vectors; Ξ is orthogonal to them,
+// and the first particle of the matrix is held in place (its rows and columns replaced by
+// the identity times the mean diagonal entry), which removes exactly the translations: the
+// held matrix is positive definite if and only if H is positive semidefinite with no null
+// vector but the translations. That is checked first, by the inertia of the held matrix
+// shifted by τ ‖H‖_∞ (τ the DOS's zero tolerance, vibrations.hpp): a frame with eigenvalues
+// at or below it (floppy: zero modes beyond the translations; unstable: negative modes) has
+// no linear elastic response, and its constants are NaN with the reason. A stable frame's
+// held matrix is factorised once (CHOLMOD's LLᵀ on one rank, MUMPS LDLᵀ over several;
+// -moduli_pc_factor_mat_solver_type and any -moduli_* option of the KSP override), and each
+// solve reports its normwise backward error ‖H u − Ξ‖₂ / (‖H‖_∞ ‖u‖₂ + ‖Ξ‖₂) against the
+// unheld H (a relative residual ‖H u − Ξ‖/‖Ξ‖ would measure the conditioning of H instead,
+// and means nothing where Ξ vanishes by symmetry, as in a crystal).
+
+#include <mpi.h>
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "jamvib/analyzer/io/frames.hpp"
+#include "jamvib/analyzer/io/tables.hpp"
+#include "jamvib/analyzer/structure/contact_network.hpp"
+#include "jamvib/analyzer/vibrations/eigensolver.hpp"
+
+namespace jamvib {
+
+struct ModuliOptions {
+  ContactModel contacts;           // the law; walls are refused (a flat wall does not follow the strain)
+  int minimum_contacts = 0;        // rattler threshold; 0: d + 1
+  double zero_tolerance = kZeroModeTolerance;  // τ: eigenvalues of H at or below τ ‖H‖_∞ make a frame floppy
+  InertiaSettings inertia;         // the MUMPS working space of the stability check
+  bool nonaffine = true;           // false: the affine part only (no factorisation)
+};
+
+struct ModuliResult {
+  enum class Status { Stable, Floppy, Unstable, NoNetwork };
+  int dimension = 2;
+  Status status = Status::Stable;
+  std::string reason;              // why the constants are NaN ("" when stable)
+  int voigt = 3;                   // d(d+1)/2
+  // Voigt matrices (row-major, voigt × voigt): C = affine + nonaffine.
+  std::vector<double> total, affine, nonaffine;
+  // Isotropic moduli (core::isotropic_moduli) of each: B, G, and in 2d G_xy and G_pure.
+  struct Isotropic {
+    double bulk = 0.0, shear = 0.0, shear_simple = 0.0, shear_pure = 0.0;
+  } total_moduli, affine_moduli, nonaffine_moduli;
+  std::vector<double> relative_residuals;  // per Voigt strain J: the backward error of H u_J = Ξ_J (above)
+  double asymmetry = 0.0;          // max |Ξ_Iᵀu_J − Ξ_Jᵀu_I| / max |Ξ_Iᵀu_J| (solve accuracy)
+  // The largest net contact force on a particle of the network over the mean contact
+  // force: the constants assume force balance (0).
+  double force_imbalance = 0.0;
+  double pressure = 0.0;           // p = tr P / d of the network's contacts
+  double volume = 0.0;
+  int particles = 0;               // in the network (rattlers removed)
+  int rattlers = 0;
+  std::size_t contacts = 0;        // loaded contacts in the network
+  long long below_tolerance = 0;   // eigenvalues of the held H at or below τ ‖H‖_∞
+  long long negative = 0;          // and below −τ ‖H‖_∞
+  double matrix_norm = 0.0;        // ‖H‖_∞
+  std::string solver;              // the factorisation's package (cholmod, mumps)
+  double seconds_assembly = 0.0, seconds_check = 0.0, seconds_factorisation = 0.0, seconds_solves = 0.0;
+};
+
+const char* status_name(ModuliResult::Status status);
+
+// Every rank of `comm` calls it with the same frame; the result is on every rank.
+// Throws UsageError for a frame that is not periodic along its d axes or with walls.
+ModuliResult elastic_moduli(MPI_Comm comm, const Frame& frame, const ModuliOptions& options);
+
+// `jamvib moduli`'s table: one row per frame. Voigt entries C<I><J> (1-based, all
+// d(d+1)/2 × d(d+1)/2 of them: C is not symmetric under an anisotropic prestress) of the
+// total, then _affine and _nonaffine.
+TableColumns moduli_columns(int dimension);
+std::string moduli_row(const Frame& frame, const ModuliResult& result);
+// The frame's entry of the JSON summary: status and reason, residuals, counts, timings.
+nlohmann::json moduli_json(const Frame& frame, const ModuliResult& result);
+
+}  // namespace jamvib
