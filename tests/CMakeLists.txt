@@ -125,6 +125,24 @@ if(JAMVIB_BUILD_ANALYZER)
     foreach(ranks 1 2)
       set_tests_properties(analyzer.moduli.np${ranks} PROPERTIES FIXTURES_REQUIRED packings)
     endforeach()
+    # Against LAMMPS straining the same packing (finite_strain.py: change_box remap, FIRE,
+    # central differences of compute pressure), 2d and 3d, hooke and hertz, 1 and 2 ranks.
+    # (finite_strain.py needs numpy: the package's Python, else Debian's, which
+    # install-deps.sh gives python3-numpy.)
+    set(_jamvib_numpy_python /usr/bin/python3)
+    if(Python3_EXECUTABLE)
+      set(_jamvib_numpy_python ${Python3_EXECUTABLE})
+    endif()
+    foreach(_case 2:hooke 2:hertz 3:hooke 3:hertz)
+      string(REPLACE ":" ";" _parts "${_case}")
+      list(GET _parts 0 _dim)
+      list(GET _parts 1 _law)
+      add_test(NAME analyzer.moduli_vs_lammps.${_dim}d_${_law}
+               COMMAND ${_jamvib_numpy_python} ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/mechanics/test_moduli_vs_lammps.py
+                       --lammps ${LAMMPS_BINARY} --jamvib $<TARGET_FILE:jamvib> --dim ${_dim} --law ${_law}
+                       --mpiexec ${MPIEXEC_EXECUTABLE} -- ${JAMVIB_MPIEXEC_FLAGS})
+      set_tests_properties(analyzer.moduli_vs_lammps.${_dim}d_${_law} PROPERTIES PROCESSORS 2 LABELS "analyzer;mpi")
+    endforeach()
     add_test(NAME analyzer.modes_cli
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/vibrations/test_modes_cli.sh $<TARGET_FILE:jamvib>
                      ${_packings}/jammed.dump ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})

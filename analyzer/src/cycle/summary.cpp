@@ -12,6 +12,7 @@
 #include "jamvib/core/cycle/branches.hpp"
 #include "jamvib/analyzer/io/tables.hpp"
 #include "jamvib/analyzer/cycle/states.hpp"
+#include "jamvib/analyzer/mechanics/moduli.hpp"
 
 namespace jamvib {
 
@@ -87,7 +88,11 @@ const std::vector<SummaryQuantity>& summary_quantities() {
       {"alpha_at_phi_max", ""},           {"z_rigid_near_phi_J", ""},
       {"quenched/phi_J", ""},             {"quenched/phi_uJ", ""},
       {"quenched/nu_compression", ""},    {"quenched/nu_decompression", ""},
-      {"quenched/alpha_near_phi_J", ""},  {"quenched/z_rigid_near_phi_J", ""}};
+      {"quenched/alpha_near_phi_J", ""},  {"quenched/z_rigid_near_phi_J", ""},
+      {"quenched/G_exponent_compression", "quenched/G_exponent_compression_error"},
+      {"quenched/G_exponent_decompression", "quenched/G_exponent_decompression_error"},
+      {"quenched/B_exponent_compression", "quenched/B_exponent_compression_error"},
+      {"quenched/B_exponent_decompression", "quenched/B_exponent_decompression_error"}};
   return quantities;
 }
 
@@ -97,6 +102,7 @@ std::vector<std::string> realisation_inputs(const std::string& folder) {
     if (base != folder && !std::filesystem::exists(join(base, "alpha.json"))) break;
     for (const char* name : {"jamming.json", "alpha.json", "structure.csv", "modes.csv", "modes.json"})
       files.push_back(join(base, name));
+    if (base != folder && std::filesystem::exists(join(base, "moduli.csv"))) files.push_back(join(base, "moduli.csv"));
   }
   return files;
 }
@@ -199,6 +205,38 @@ nlohmann::json summarise_realisation(const std::string& folder, const std::strin
                        {"alpha_near_phi_J", value_json(qframes.near("phi_J", "compression", "alpha", true))},
                        {"z_rigid_near_phi_J", value_json(qframes.near("phi_J", "compression", "Z_rigid", false))},
                        {"rigid_frames_with_negative_modes", unstable}};
+    // The elastic moduli of the quenched frames (at force balance), when main.sh made them.
+    const std::string moduli_path = join(quenched, "moduli.csv");
+    if (std::filesystem::exists(moduli_path)) {
+      const ModuliScaling scaling = fit_moduli_scaling(moduli_path, number_in(qjam, "phi_J", "phi"),
+                                                       number_in(qjam, "phi_uJ", "phi"));
+      const auto fit_json = [](const PowerLawFit& fit) {
+        return nlohmann::json{{"exponent", value_json(fit.valid ? fit.exponent : std::nan(""))},
+                              {"exponent_error", value_json(fit.valid ? fit.exponent_error : std::nan(""))},
+                              {"amplitude", value_json(fit.valid ? fit.amplitude : std::nan(""))},
+                              {"frames", fit.points},
+                              {"dphi_range", {value_json(fit.dphi_min), value_json(fit.dphi_max)}}};
+      };
+      nlohmann::json& q = run["quenched"];
+      const std::pair<const char*, const PowerLawFit*> fits[] = {
+          {"G_exponent_compression", &scaling.shear_compression},
+          {"G_exponent_decompression", &scaling.shear_decompression},
+          {"B_exponent_compression", &scaling.bulk_compression},
+          {"B_exponent_decompression", &scaling.bulk_decompression}};
+      for (const auto& [key, fit] : fits) {
+        q[key] = value_json(fit->valid ? fit->exponent : std::nan(""));
+        q[std::string(key) + "_error"] = value_json(fit->valid ? fit->exponent_error : std::nan(""));
+      }
+      // The main job's contacts are linear (protocol.lmp: gran/hooke; quench.lmp: harmonic/cut).
+      const ModuliExponents literature = literature_exponents(1.0);
+      q["moduli"] = {{"compression", {{"B", fit_json(scaling.bulk_compression)}, {"G", fit_json(scaling.shear_compression)}}},
+                     {"decompression",
+                      {{"B", fit_json(scaling.bulk_decompression)}, {"G", fit_json(scaling.shear_decompression)}}},
+                     {"literature",
+                      {{"B_exponent", literature.bulk},
+                       {"G_exponent", literature.shear},
+                       {"source", "[OSLN], [vH10]: linear contacts, B ~ dphi^0, G ~ dphi^(1/2)"}}}};
+    }
   }
   return run;
 }
@@ -233,7 +271,10 @@ nlohmann::json summarise_system(const nlohmann::json& runs, const std::string& n
     const nlohmann::json::json_pointer where("/" + quantity.key);
     for (const nlohmann::json& run : runs) {
       values.push_back(run.contains(where) && run[where].is_number() ? run[where].get<double>() : std::nan(""));
-      errors.push_back(quantity.error_key.empty() ? 0.0 : number_in(run, quantity.error_key));
+      const nlohmann::json::json_pointer error_at("/" + quantity.error_key);
+      errors.push_back(quantity.error_key.empty()                                     ? 0.0
+                       : run.contains(error_at) && run[error_at].is_number() ? run[error_at].get<double>()
+                                                                              : std::nan(""));
     }
     const Estimate estimate = mean_and_spread(values, errors);
     if (estimate.count > 0)
@@ -252,6 +293,12 @@ nlohmann::json summarise_system(const nlohmann::json& runs, const std::string& n
 }
 
 std::string summary_line(const std::string& name, const nlohmann::json& entry) {
+  const auto show_at = [&](const char* pointer) -> std::string {
+    const nlohmann::json::json_pointer where(pointer);
+    if (!entry.contains(where)) return "n/a";
+    const double mean = number_in(entry[where], "mean"), spread = number_in(entry[where], "spread");
+    return format("%.3g", mean) + (std::isnan(spread) ? std::string() : " +- " + format("%.2g", spread));
+  };
   const auto show = [&](const char* key) -> std::string {
     if (!entry.contains(key)) return "n/a";
     const double mean = number_in(entry, key, "mean"), spread = number_in(entry, key, "spread");
@@ -260,7 +307,12 @@ std::string summary_line(const std::string& name, const nlohmann::json& entry) {
   return name + ": phi_J " + show("phi_J") + ", phi_uJ " + show("phi_uJ") + ", nu " + show("nu_compression") + " / " +
          show("nu_decompression") + "; alpha near phi_J " + show("alpha_near_phi_J") + ", at phi_max " +
          show("alpha_at_phi_max") + "; KE/PE near phi_J " + show("ke_pe_near_phi_J") + ", near phi_uJ " +
-         show("ke_pe_near_phi_uJ");
+         show("ke_pe_near_phi_uJ") +
+         (entry.contains(nlohmann::json::json_pointer("/quenched/G_exponent_compression"))
+              ? "; quenched G ~ dphi^" + show_at("/quenched/G_exponent_compression") + " / " +
+                    show_at("/quenched/G_exponent_decompression") + ", B ~ dphi^" +
+                    show_at("/quenched/B_exponent_compression") + " / " + show_at("/quenched/B_exponent_decompression")
+              : std::string());
 }
 
 }  // namespace jamvib

@@ -9,6 +9,7 @@
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/parallel/petsc_handles.hpp"
 #include "jamvib/analyzer/vibrations/dynamical_matrix.hpp"
+#include "jamvib/core/cycle/branches.hpp"
 #include "jamvib/core/mechanics/elasticity.hpp"
 
 namespace jamvib {
@@ -362,5 +363,66 @@ nlohmann::json moduli_json(const Frame& frame, const ModuliResult& result) {
             {"factorisation", result.seconds_factorisation},
             {"solves", result.seconds_solves}}}};
 }
+
+}  // namespace jamvib
+
+namespace jamvib {
+
+ModuliScaling fit_moduli_scaling(const std::string& moduli_csv, double phi_jamming, double phi_unjamming) {
+  const CsvTable table = read_csv(moduli_csv,
+                                  {{"step", CsvField::Integer}, {"phi"}, {"status", CsvField::Text}, {"B"}, {"G"}},
+                                  "a `jamvib moduli` table");
+  const std::size_t densest = core::densest_frame(table.size(), [&](std::size_t k) { return table.finite(k, "phi"); });
+  std::vector<double> dphi[2], bulk[2], shear[2];
+  for (std::size_t row = 0; row < table.size(); ++row) {
+    if (table.text(row, "status") != status_name(ModuliResult::Status::Stable)) continue;
+    const int branch = core::branch_of(row, densest) == core::Branch::Compression ? 0 : 1;
+    const double distance = table.finite(row, "phi") - (branch == 0 ? phi_jamming : phi_unjamming);
+    if (!(distance > 0.0)) continue;
+    dphi[branch].push_back(distance);
+    bulk[branch].push_back(table.number(row, "B"));
+    shear[branch].push_back(table.number(row, "G"));
+  }
+  return {fit_power_law(dphi[0], bulk[0]), fit_power_law(dphi[0], shear[0]), fit_power_law(dphi[1], bulk[1]),
+          fit_power_law(dphi[1], shear[1])};
+}
+
+PowerLawFit fit_power_law(const std::vector<double>& dphi, const std::vector<double>& values) {
+  PowerLawFit fit;
+  std::vector<double> x, y;
+  for (std::size_t k = 0; k < dphi.size() && k < values.size(); ++k)
+    if (dphi[k] > 0.0 && values[k] > 0.0 && std::isfinite(dphi[k]) && std::isfinite(values[k])) {
+      x.push_back(std::log(dphi[k]));
+      y.push_back(std::log(values[k]));
+    }
+  fit.points = static_cast<int>(x.size());
+  if (fit.points < 3) return fit;
+  const double n = fit.points;
+  double mean_x = 0.0, mean_y = 0.0;
+  for (int k = 0; k < fit.points; ++k) {
+    mean_x += x[k] / n;
+    mean_y += y[k] / n;
+  }
+  double sxx = 0.0, sxy = 0.0;
+  for (int k = 0; k < fit.points; ++k) {
+    sxx += (x[k] - mean_x) * (x[k] - mean_x);
+    sxy += (x[k] - mean_x) * (y[k] - mean_y);
+  }
+  if (!(sxx > 0.0)) return fit;
+  fit.exponent = sxy / sxx;
+  double squares = 0.0;
+  for (int k = 0; k < fit.points; ++k) {
+    const double r = y[k] - mean_y - fit.exponent * (x[k] - mean_x);
+    squares += r * r;
+  }
+  fit.exponent_error = std::sqrt(squares / (n - 2.0) / sxx);
+  fit.amplitude = std::exp(mean_y - fit.exponent * mean_x);
+  fit.dphi_min = std::exp(*std::min_element(x.begin(), x.end()));
+  fit.dphi_max = std::exp(*std::max_element(x.begin(), x.end()));
+  fit.valid = true;
+  return fit;
+}
+
+ModuliExponents literature_exponents(double force_exponent) { return {force_exponent - 1.0, force_exponent - 0.5}; }
 
 }  // namespace jamvib

@@ -83,4 +83,27 @@ std::string moduli_row(const Frame& frame, const ModuliResult& result);
 // The frame's entry of the JSON summary: status and reason, residuals, counts, timings.
 nlohmann::json moduli_json(const Frame& frame, const ModuliResult& result);
 
+// How B and G scale with the distance from jamming, per branch of a cycle ([vH10]: for
+// linear contacts G ∝ Δφ^½ and B ∝ Δφ^0 near φ_J): the power law y0 Δφ^ν fitted to the
+// stable frames of a `jamvib moduli` table (in cycle order: the densest frame splits the
+// branches) as a straight line in log y against log Δφ (least squares; the exponent's error
+// is its standard error from the scatter about the line), Δφ = φ − φ_J on compression,
+// φ − φ_uJ on decompression, frames with Δφ > 0 and y > 0 only. A fit needs 3 frames.
+struct PowerLawFit {
+  bool valid = false;
+  double exponent = 0.0, exponent_error = 0.0, amplitude = 0.0;
+  int points = 0;
+  double dphi_min = 0.0, dphi_max = 0.0;
+};
+struct ModuliScaling {
+  PowerLawFit bulk_compression, shear_compression, bulk_decompression, shear_decompression;
+};
+PowerLawFit fit_power_law(const std::vector<double>& dphi, const std::vector<double>& values);
+ModuliScaling fit_moduli_scaling(const std::string& moduli_csv, double phi_jamming, double phi_unjamming);
+// The exponents [vH10] gives for a contact law of force ∝ δ^a: B ∝ Δφ^{a−1}, G ∝ Δφ^{a−½}.
+struct ModuliExponents {
+  double bulk = 0.0, shear = 0.5;
+};
+ModuliExponents literature_exponents(double force_exponent);
+
 }  // namespace jamvib

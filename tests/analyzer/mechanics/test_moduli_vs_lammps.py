@@ -1,0 +1,88 @@
+#!/usr/bin/python3
+"""`jamvib moduli` against LAMMPS straining the same packing (finite_strain.py, LAMMPS only).
+
+    test_moduli_vs_lammps.py --lammps LMP --jamvib JAMVIB --dim 2|3 --law hooke|hertz
+                             [--mpiexec MPIEXEC [-- MPIEXEC_FLAGS...]]
+
+finite_strain.py makes a force-balanced packing in LAMMPS (max |f| <= 1e-12 k_n r_L),
+strains the box by +-eps per Voigt component (change_box ... remap, FIRE again) and turns
+the central differences of `compute pressure` into the stress-strain coefficients C_IJ,
+with its own estimate of the finite-difference error at the best eps (truncation from the
+larger eps, rounding from the smaller; reference.json "error_estimate_relative_per_strain",
+relative to max |C|). jamvib reads the packing's dump and must give every C_IJ (all
+d(d+1)/2 x d(d+1)/2 entries: C is not symmetric under the packing's anisotropic prestress)
+to within 3 x that error, on 1 rank and on 2. Measured with LAMMPS 4Feb2025 (the default
+seed), the difference over the FD error estimate: 2d hooke 1.3, 2d hertz 1.0, 3d hooke
+0.8, 3d hertz 1.0, i.e. jamvib equals LAMMPS to the finite-difference error (4e-9, 5e-8,
+5e-9, 1.3e-6 of max |C|). The frame must be stable (no floppy or negative modes) and its
+contacts unchanged at the best eps.
+"""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def read_tensor(path, voigt):
+    with open(path) as handle:
+        rows = list(csv.DictReader(handle))
+    assert len(rows) == 1, f"{path}: {len(rows)} rows, expected one frame"
+    row = rows[0]
+    return row, [[float(row[f"C{i + 1}{j + 1}"]) for j in range(voigt)] for i in range(voigt)]
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--lammps", required=True)
+    parser.add_argument("--jamvib", required=True)
+    parser.add_argument("--dim", type=int, choices=(2, 3), required=True)
+    parser.add_argument("--law", choices=("hooke", "hertz"), required=True)
+    parser.add_argument("--mpiexec", default="")
+    parser.add_argument("mpiexec_flags", nargs="*", help="after --: flags for mpiexec")
+    args = parser.parse_args()
+    voigt = args.dim * (args.dim + 1) // 2
+    with tempfile.TemporaryDirectory(prefix="jamvib-moduli-") as work:
+        oracle = os.path.join(work, "oracle")
+        subprocess.run([sys.executable, os.path.join(HERE, "finite_strain.py"), "--lammps", args.lammps, "--dim",
+                        str(args.dim), "--law", args.law, "--out", oracle, "--quiet"], check=True)
+        with open(os.path.join(oracle, "reference.json")) as handle:
+            reference = json.load(handle)
+        best = reference["best_strain"]
+        key = next(k for k in reference["error_estimate_relative_per_strain"] if float(k) == best)
+        relative_error = reference["error_estimate_relative_per_strain"][key]
+        assert reference["contacts_changed_per_strain"][key] == 0, "the contacts changed at the best strain"
+        expected = reference["C"]
+        scale = max(abs(x) for row in expected for x in row)
+        tolerance = 3.0 * relative_error * scale
+        runs = [("1 rank", [])]
+        if args.mpiexec:
+            runs.append(("2 ranks", [args.mpiexec, "-n", "2", *args.mpiexec_flags]))
+        failures = 0
+        for name, launcher in runs:
+            table = os.path.join(work, f"moduli.{len(launcher)}.csv")
+            subprocess.run([*launcher, args.jamvib, "moduli", os.path.join(oracle, "packing.dump"), "-o", table,
+                            "--law", args.law, "--kn", str(reference["k_n"]), "--quiet"], check=True)
+            row, got = read_tensor(table, voigt)
+            if row["status"] != "stable":
+                print(f"{name}: status {row['status']}, expected stable")
+                failures += 1
+                continue
+            worst = max(abs(got[i][j] - expected[i][j]) for i in range(voigt) for j in range(voigt))
+            print(f"{args.dim}d {args.law}, {name}: max |C_jamvib - C_LAMMPS| = {worst / scale:.3g} of max |C| "
+                  f"(finite-difference error {relative_error:.3g}, tolerance {tolerance / scale:.3g}); "
+                  f"residual {row['residual']}, force imbalance {row['force_imbalance']}")
+            for i in range(voigt):
+                for j in range(voigt):
+                    if abs(got[i][j] - expected[i][j]) > tolerance:
+                        print(f"  C{i + 1}{j + 1}: jamvib {got[i][j]!r}, LAMMPS {expected[i][j]!r}")
+                        failures += 1
+        return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
