@@ -3,9 +3,10 @@ S(q), from the tables `inputs/main.sh` writes under RESULTS/<system>/.
 
     python3 inputs/figures.py RESULTS
 
-Writes RESULTS/fig1_structure.png, fig3_dos.png, fig4_alpha.png, fig5_modes.png and
-figS_sq.png (PNG via matplotlib's Agg backend; Debian's python3-matplotlib). A system
-whose tables are missing is left out of every figure, with a note on stderr.
+Writes RESULTS/fig1_structure.png, fig3_dos.png, fig4_alpha.png, fig5_modes.png,
+figS_sq.png and, with the quenched frames (main.sh --quench), figM_moduli.png (PNG via
+matplotlib's Agg backend; Debian's python3-matplotlib). A system whose tables are missing
+is left out of every figure, with a note on stderr.
 """
 import csv
 import functools
@@ -372,6 +373,65 @@ def fig_sq(results, systems):
     save(fig, results, "figS_sq.png")
 
 
+def fig_moduli(results, systems):
+    """B, G (top) and G/B (bottom) of the quenched frames against the distance from their
+    jamming densities, with the power laws `jamvib moduli --jamming` fitted and the
+    literature's exponents (from its JSON: [OSLN], [vH10])."""
+    chosen = [(name, label) for name, label in systems
+              if os.path.exists(os.path.join(results, name, "quenched", "moduli.json"))]
+    if not chosen:
+        print("figures: no quenched moduli (main.sh --quench); figM_moduli.png not drawn", file=sys.stderr)
+        return
+    fig, axes = plt.subplots(2, len(chosen), figsize=(7 * len(chosen), 9), squeeze=False)
+    for col, (name, label) in enumerate(chosen):
+        folder = os.path.join(results, name, "quenched")
+        rows = table(os.path.join(folder, "moduli.csv"))
+        scaling = json.load(open(os.path.join(folder, "moduli.json")))["scaling"]
+        literature = scaling["literature"]
+        densest = max(range(len(rows)), key=lambda k: number(rows[k]["phi"]))
+        top, bottom = axes[0][col], axes[1][col]
+        for branch, style in BRANCH_STYLE.items():
+            density = scaling["phi_J" if branch == "compression" else "phi_uJ"]
+            if density is None:
+                continue
+            part = [r for k, r in enumerate(rows) if (k <= densest) == (branch == "compression")
+                    and r["status"] == "stable" and number(r["phi"]) - density > 0]
+            x = [number(r["phi"]) - density for r in part]
+            for modulus, face in (("B", "none"), ("G", style["color"])):
+                y = [number(r[modulus]) for r in part]
+                top.plot(x, y, ls="none", ms=4, **dict(style, mfc=face), label=f"{modulus}, {branch}")
+                fit = scaling[branch][modulus]
+                if fit["exponent"] is not None:
+                    lo, hi = fit["dphi_range"]
+                    grid = [lo * (hi / lo) ** (k / 40) for k in range(41)]
+                    top.plot(grid, [fit["amplitude"] * v ** fit["exponent"] for v in grid], color=style["color"],
+                             lw=1.0, ls="-" if modulus == "G" else ":",
+                             label=f"{modulus} ~ Δφ^{fit['exponent']:.2f} ± {fit['exponent_error']:.2f}")
+            bottom.plot(x, [number(r["G_over_B"]) for r in part], ls="none", ms=4, **style, label=f"G/B, {branch}")
+        # The literature's G/B ~ Δφ^(G_exponent − B_exponent), over the frames' range of Δφ,
+        # through the median point.
+        points = sorted((x, y) for line in bottom.get_lines() for x, y in zip(line.get_xdata(), line.get_ydata())
+                        if x > 0 and y > 0)
+        if points:
+            slope = literature["G_exponent"] - literature["B_exponent"]
+            anchor_x, anchor = points[len(points) // 2]
+            lo, hi = points[0][0], points[-1][0]
+            grid = [lo * (hi / lo) ** (k / 40) for k in range(41)]
+            bottom.plot(grid, [anchor * (v / anchor_x) ** slope for v in grid], color="grey", lw=1.0, ls="--",
+                        label=f"literature: G/B ~ Δφ^{slope:g}")
+        for ax in (top, bottom):
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel("Δφ = φ − φ_J (compression), φ − φ_uJ (decompression), quenched frames")
+            ax.legend(fontsize=7)
+        top.set_ylabel("modulus  [k_n / r_L^(d−2)]")
+        top.set_title(f"{label}: bulk B and shear G (literature: B ~ Δφ^{literature['B_exponent']:g}, "
+                      f"G ~ Δφ^{literature['G_exponent']:g})", fontsize=10)
+        bottom.set_ylabel("G / B")
+        bottom.set_title(f"{label}: G/B → 0 at jamming", fontsize=10)
+    save(fig, results, "figM_moduli.png")
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit("usage: figures.py RESULTS")
@@ -379,7 +439,7 @@ def main():
     systems = present(results)
     if not systems:
         sys.exit(f"figures: no system tables under {results}")
-    for draw in (fig1, fig3, fig4, fig5, fig_sq):
+    for draw in (fig1, fig3, fig4, fig5, fig_sq, fig_moduli):
         draw(results, systems)
     print("figures: " + ", ".join(sorted(os.path.basename(p) for p in glob.glob(os.path.join(results, "*.png")))),
           file=sys.stderr)

@@ -22,7 +22,8 @@
 # --dumps: frames over the cycle (default 200). --dump-format: text (%.17g) or binary
 #          (LAMMPS's .bin: exact, a third of the disk); default binary from N = 20000.
 # --quench: also every frame quenched to force balance (inputs/quench.lmp, FIRE), with its
-#          own structure, pressure-onset densities, DOS and alpha, in DIR/<system>/quenched.
+#          own structure, pressure-onset densities, DOS, alpha and elastic moduli (B, G: they need
+#          force balance, so only the quenched frames have them), in DIR/<system>/quenched.
 # --ranks: MPI ranks of each realisation's LAMMPS run and analyses (default 1).
 # --jobs: realisations (and systems) run side by side, J at a time (default: the number
 #          of cores / --ranks); 1 runs them one after the other.
@@ -232,6 +233,9 @@ run_system() {
       --resume --quiet || die "jamvib modes (quenched) failed"
     "$jamvib" alpha "$dir/quenched/modes.csv" --jamming "$dir/quenched/jamming.json" --law "$law" \
       -o "$dir/quenched/alpha.json" >/dev/null || die "jamvib alpha (quenched) failed"
+    # The elastic moduli need force balance: the quenched frames only.
+    "${jv[@]}" quenched_moduli "${mpi[@]}" "$jamvib" moduli "$dir/quenched/cycle.*.dump" -o "$dir/quenched/moduli.csv" \
+      --jamming "$dir/quenched/jamming.json" --quiet || die "jamvib moduli (quenched) failed"
     quenched_jamming=(--quenched-jamming "$dir/quenched/jamming.json")
   fi
   # Per frame only what alpha and the rigidity test need (the counts in alpha's windows and

@@ -27,7 +27,9 @@ FIGURES = [("fig1_structure.png", "Fig. 1: rigid fraction, ⟨Z_q⟩, Q6, nonaff
            ("fig3_dos.png", "Fig. 3: density of states along the cycle"),
            ("fig4_alpha.png", "Fig. 4: low-frequency exponent α against the distance from jamming, with fits"),
            ("fig5_modes.png", "Fig. 5: modes near ω = 0.05 at the three states, coloured by χ_i"),
-           ("figS_sq.png", "Supplemental: structure factors at the three states")]
+           ("figS_sq.png", "Supplemental: structure factors at the three states"),
+           ("figM_moduli.png", "Beyond the paper: bulk and shear moduli B, G and G/B of the quenched frames "
+                               "against the distance from jamming, with power-law fits")]
 TABLE_SUFFIXES = (".csv", ".json", ".mtx")
 
 # 3d spheres: the literature's values for frictionless soft spheres at jamming.
@@ -118,6 +120,36 @@ def section_3d(summary):
     return parts
 
 
+def section_moduli(summary):
+    """The elastic moduli of the quenched frames (main.sh --quench): each system's fitted
+    exponents of B and G per branch, beside the literature's (from the analyzer's JSON)."""
+    rows = []
+    for name, entry in summary.get("systems", {}).items():
+        quenched = entry.get("quenched", {})
+        runs = entry.get("realisations", [])
+        literature = next((r["quenched"]["moduli"]["literature"] for r in runs
+                           if "moduli" in r.get("quenched", {})), None)
+        if literature is None:
+            continue
+        for modulus in ("G", "B"):
+            for branch in ("compression", "decompression"):
+                key = f"{modulus}_exponent_{branch}"
+                rows.append(f'<tr><td class="name">{html.escape(name)}</td><td class="name">{modulus} ~ Δφ^x, '
+                            f"{branch}</td><td>{number(quenched.get(key))}</td>"
+                            f"<td>{number(literature[modulus + '_exponent'])}</td></tr>")
+    if not rows:
+        return ["<h2>Elastic moduli</h2><p>Not computed: the moduli need force balance, which only the quenched "
+                "frames have (<code>inputs/main.sh --quench</code>).</p>"]
+    return (["<h2>Elastic moduli beside the literature</h2>",
+             "<p><code>jamvib moduli</code> on the quenched frames: the exponent x of a straight-line fit of "
+             "log B and log G against log Δφ over the stable frames above the branch's density (mean ± "
+             "spread, with one realisation ± the fit's standard error). The literature's values [OSLN], "
+             "[vH10] hold as Δφ → 0 and N → ∞; a small system over 0.002 &lt; Δφ &lt; 0.1 mixes in "
+             "the corrections of larger Δφ and of finite size.</p>",
+             "<table><tr><th>system</th><th>quantity</th><th>jamvib</th><th>literature</th></tr>"] + rows +
+            ["</table>"])
+
+
 def stage_tables(results):
     """Each realisation's stages.csv (main.sh): wall seconds and peak memory per stage."""
     parts = []
@@ -157,6 +189,7 @@ def page(results, parameters):
     parts.append("</table>")
     if scene.get("dim") == 3:
         parts += section_3d(summary)
+    parts += section_moduli(summary)
     parts.append("<h2>Figures</h2>")
     for file, caption in FIGURES:
         if os.path.exists(os.path.join(results, file)):

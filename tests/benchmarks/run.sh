@@ -7,8 +7,8 @@
 #   Without --only, every benchmark runs and RESULTS.md is written afresh (about an hour
 #   on 2 cores; --quick: 3 rounds, shorter MD runs, faster timestep sweep, no 10^6 scaling
 #   point). --only WORD runs one benchmark and appends its row: deform/cosine, hexorder,
-#   contactorder-parts, contact/atom, nonaffine, sq, structure, modes, mainjob, scaling, tolerance, dynmat,
-#   timestep, dos, tables.
+#   contactorder-parts, contact/atom, nonaffine, sq, structure, modes, moduli, mainjob, scaling, tolerance,
+#   dynmat, timestep, dos, tables.
 # This script builds the inputs, runs and times; the Python side (the numpy/scipy peers,
 # the analysis of what a benchmark leaves in the work directory, the plots) is bench.py.
 set -euo pipefail
@@ -230,6 +230,31 @@ if [[ -z "$only" || "modes" == *"$only"* ]]; then
   printf '| %s | jamvib modes --method inertia (default bins, exact counts, no alpha) vs --method dense; bin counts %s; solve + counts timers of each | `tests/benchmarks/run.sh%s --only modes` | 3000 | - | %s | %.4g [%.4g–%.4g] | %.4g (last dense run) | %s |\n' \
     "$(date -u +%F)" "$same" "$flag" "$machine" "$im" "$imin" "$imax" "$dense_solve" "$ratio" >> "$results"
   echo "inertia vs dense: ratio $ratio, bins $same" >&2
+fi
+
+# The elastic moduli of a frame (one stability check, one factorisation, d(d+1)/2 solves)
+# against what `modes --no-dos` costs on the same frame (alpha's exact counts): the
+# analyzer's own timers of each (assembly included), alternated; the 3000-disc packing and
+# a 10^5-disc one (2·10^5 dofs), both at force balance.
+if [[ -z "$only" || "moduli" == *"$only"* ]]; then
+  for n_moduli in 3000 100000; do
+    jammed_moduli=$(packing "$n_moduli")
+    ours=() theirs=()
+    for ((i = 0; i < repeats; i++)); do
+      rm -f "$work/moduli".*
+      "$build/analyzer/jamvib" moduli "$jammed_moduli" -o "$work/moduli.csv" --quiet || die "jamvib moduli failed"
+      ours+=("$(/usr/bin/python3 -c 'import json, sys; f = json.load(open(sys.argv[1]))["frames"][0]; assert f["status"] == "stable", f["reason"]; print(sum(f["seconds"].values()))' "$work/moduli.json")")
+      run_modes "$work/ours" "$jammed_moduli" --no-dos
+      theirs+=("$(awk -v a="$(column "$work/ours.csv" seconds_assembly)" -v b="$(seconds "$work/ours")" 'BEGIN {print a + b}')")
+    done
+    residual=$(column "$work/moduli.csv" residual)
+    read -r om omin omax < <(stats "${ours[@]}")
+    read -r pm pmin pmax < <(stats "${theirs[@]}")
+    ratio=$(awk -v a="$om" -v b="$pm" 'BEGIN {printf "%.3f", a/b}')
+    printf '| %s | jamvib moduli (stability check, one factorisation, 3 solves; largest backward error %s) vs jamvib modes --no-dos on the same jammed frame; the analyzer'"'"'s timers of each, assembly included | `tests/benchmarks/run.sh%s --only moduli` | %s | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
+      "$(date -u +%F)" "$residual" "$flag" "$n_moduli" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
+    echo "moduli vs modes --no-dos, N = $n_moduli: ratio $ratio (medians $om s vs $pm s)" >&2
+  done
 fi
 
 # Scaling of the analyzer's stages with N on a jittered crystal (rigid: only the d

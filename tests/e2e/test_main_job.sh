@@ -7,7 +7,8 @@
 # and 5 are jammed (2 zero modes, an α, modes at ω = 0.05); the DOS at φ_max has d = 2 zero
 # modes; α at φ_max exceeds α near jamming; the quenched frames are at force balance
 # (residual force below 1e-9 k_n r_L, no negative mode where the network is rigid) and their pressure onset lies within
-# 0.02 of φ_J; the PNGs decode. Bad arguments fail with a clear message before any long work.
+# 0.02 of φ_J; their elastic moduli are defined exactly where modes finds them rigid, positive,
+# with G/B growing away from jamming; the PNGs decode. Bad arguments fail with a clear message before any long work.
 set -euo pipefail
 root=$1 build=$2
 work=$(mktemp -d)
@@ -95,6 +96,22 @@ assert len(rigid_q) > len(qmodes) / 2, (len(rigid_q), len(qmodes))
 assert all(int(r["negative_modes"]) == 0 for r in rigid_q), "a rigid quenched frame has negative modes"
 qjam = json.load(open(f"{d}/quenched/jamming.json"))
 assert qjam["on"] == "pressure" and abs(qjam["phi_J"]["phi"] - phi_j) < 0.02, (qjam["phi_J"], phi_j)
+# Their elastic moduli: jamvib moduli's stability check (inertia of the held Hessian) and
+# jamvib modes' zero-mode count are two paths to one rigidity: they must agree frame by frame.
+# A stable frame has B, G > 0 and is at force balance; G/B grows away from jamming.
+moduli = {r["step"]: r for r in csv.DictReader(open(f"{d}/quenched/moduli.csv"))}
+assert len(moduli) == len(qmodes), (len(moduli), len(qmodes))
+for r in qmodes:
+    rigid = int(r["dofs"]) > 0 and int(r["zero_modes"]) == 2 and int(r["negative_modes"]) == 0
+    assert (moduli[r["step"]]["status"] == "stable") == rigid, (r["step"], moduli[r["step"]]["status"], r["zero_modes"])
+stable = sorted((m for m in moduli.values() if m["status"] == "stable"), key=lambda m: float(m["phi"]))
+assert all(float(m["B"]) > 0 and float(m["G"]) > 0 and float(m["force_imbalance"]) < 1e-6 for m in stable)
+assert all(float(m["residual"]) < 1e-12 for m in stable), max(float(m["residual"]) for m in stable)
+low = sorted(float(m["G_over_B"]) for m in stable[:5])[2]
+high = sorted(float(m["G_over_B"]) for m in stable[-5:])[2]
+assert low < high, (low, high)
+scaling = json.load(open(f"{d}/quenched/moduli.json"))["scaling"]
+assert scaling["compression"]["G"]["exponent"] > 0 and scaling["literature"]["G_exponent"] == 0.5, scaling
 alpha = json.load(open(f"{d}/alpha.json"))
 assert len(alpha["sensitivity"]) == 9, len(alpha["sensitivity"])  # 3 windows x (peak, half-rise, quenched)
 assert alpha["nu_range"]["compression"][0] <= alpha["compression"]["nu"] <= alpha["nu_range"]["compression"][1]
@@ -107,7 +124,7 @@ near_rows = sorted((modes[s] for s in order[:densest] if defined(modes[s]["alpha
 assert len(near_rows) >= 3 and defined(top["alpha"]), (len(near_rows), top["alpha"])
 near_alpha = sum(float(r["alpha"]) for r in near_rows) / len(near_rows)
 assert float(top["alpha"]) > near_alpha, (top["alpha"], near_alpha)
-for png in ("fig1_structure", "fig3_dos", "fig4_alpha", "fig5_modes", "figS_sq"):
+for png in ("fig1_structure", "fig3_dos", "fig4_alpha", "fig5_modes", "figS_sq", "figM_moduli"):
     path = f"{results}/{png}.png"
     image = matplotlib.image.imread(path)
     assert image.shape[0] > 300 and image.shape[1] > 300, (png, image.shape)
@@ -116,6 +133,7 @@ for png in ("fig1_structure", "fig3_dos", "fig4_alpha", "fig5_modes", "figS_sq")
     assert os.path.getsize(path) > 20000, (png, os.path.getsize(path))
 summary = json.load(open(f"{results}/summary.json"))
 assert summary["systems"]["bidisperse"]["phi_J"]["mean"] == phi_j
+assert summary["systems"]["bidisperse"]["quenched"]["G_exponent_compression"]["mean"] == scaling["compression"]["G"]["exponent"]
 print("main job: phi_J %.4f, phi_uJ %.4f, alpha %.2f near phi_J, %.2f at phi_max" %
       (phi_j, phi_uj, near_alpha, float(top["alpha"])))
 PY

@@ -3,6 +3,7 @@
 // ranks (one distributed factorisation) or one frame per rank.
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <sstream>
 
@@ -24,6 +25,7 @@ struct ModuliCommand {
   std::string summary;
   std::vector<long long> steps;
   std::string distribute = "matrix";
+  std::string jamming;  // a `jamvib jamming` summary: fit B, G against the distance from its densities
   int dimension = 0;
   ContactOptions contacts;
   bool quiet = false, progress = false;
@@ -40,7 +42,19 @@ int run_moduli(const PetscSession& session, ModuliCommand& command) {
   const bool writer = by_frames || session.rank() == 0;
   FrameStream stream(command.dumps, ReadOptions{command.dimension, command.options.contacts.columns()});
   const std::string summary_path = command.summary.empty() ? with_extension(command.output, ".json") : command.summary;
-  check_output_paths({command.output, summary_path}, stream.files());
+  std::vector<std::string> inputs = stream.files();
+  double phi_jamming = std::nan(""), phi_unjamming = std::nan("");
+  if (!command.jamming.empty()) {
+    const nlohmann::json jam = read_json(command.jamming, "a `jamvib jamming` summary");
+    const auto density = [&](const char* key) {
+      const nlohmann::json* value = jam.contains(key) && jam[key].is_object() && jam[key].contains("phi") ? &jam[key]["phi"] : nullptr;
+      return value && value->is_number() ? value->get<double>() : std::nan("");
+    };
+    phi_jamming = density("phi_J");
+    phi_unjamming = density("phi_uJ");
+    inputs.push_back(command.jamming);
+  }
+  check_output_paths({command.output, summary_path}, inputs);
   std::vector<FrameRecord> mine;
   int dimension = 0;
   Progress progress(command.quiet, command.progress, writer);
@@ -79,7 +93,7 @@ int run_moduli(const PetscSession& session, ModuliCommand& command) {
     frames_json.push_back(record.summary);
   }
   write_file_atomically(command.output, table);
-  const nlohmann::json summary = {
+  nlohmann::json summary = {
       {"command", "moduli"},
       {"inputs", stream.files()},
       {"definition",
@@ -98,6 +112,9 @@ int run_moduli(const PetscSession& session, ModuliCommand& command) {
       {"seconds", {{"total", started.seconds()}}},
       {"units", csv_units(moduli_columns(dimension))},
       {"warnings", warnings_json(stream)}};
+  if (!command.jamming.empty())
+    summary["scaling"] = moduli_scaling_json(fit_moduli_scaling(command.output, phi_jamming, phi_unjamming),
+                                             command.options.contacts.law.exponent(), phi_jamming, phi_unjamming);
   write_file_atomically(summary_path, summary.dump(2) + "\n");
   return 0;
 }
@@ -122,6 +139,9 @@ Subcommand register_moduli(CLI::App& parent) {
                   "an eigenvalue of the Hessian (one particle held) <= tol ||H||_inf makes the frame floppy "
                   "(default " + default_text(ModuliOptions{}.zero_tolerance) + ")")
       ->check(CLI::Range(0.0, 1.0));
+  app->add_option("--jamming", command->jamming,
+                  "a `jamvib jamming` JSON: also fit B and G ~ dphi^x per branch (dphi from its phi_J, phi_uJ) into "
+                  "the JSON's \"scaling\"");
   app->add_option("--step", command->steps, "analyse only these timesteps (repeatable)");
   app->add_option("--distribute", command->distribute,
                   "matrix: every frame over all ranks (default); frames: one frame per rank at a time")

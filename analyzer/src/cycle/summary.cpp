@@ -12,7 +12,6 @@
 #include "jamvib/core/cycle/branches.hpp"
 #include "jamvib/analyzer/io/tables.hpp"
 #include "jamvib/analyzer/cycle/states.hpp"
-#include "jamvib/analyzer/mechanics/moduli.hpp"
 
 namespace jamvib {
 
@@ -102,7 +101,7 @@ std::vector<std::string> realisation_inputs(const std::string& folder) {
     if (base != folder && !std::filesystem::exists(join(base, "alpha.json"))) break;
     for (const char* name : {"jamming.json", "alpha.json", "structure.csv", "modes.csv", "modes.json"})
       files.push_back(join(base, name));
-    if (base != folder && std::filesystem::exists(join(base, "moduli.csv"))) files.push_back(join(base, "moduli.csv"));
+    if (base != folder && std::filesystem::exists(join(base, "moduli.json"))) files.push_back(join(base, "moduli.json"));
   }
   return files;
 }
@@ -205,37 +204,23 @@ nlohmann::json summarise_realisation(const std::string& folder, const std::strin
                        {"alpha_near_phi_J", value_json(qframes.near("phi_J", "compression", "alpha", true))},
                        {"z_rigid_near_phi_J", value_json(qframes.near("phi_J", "compression", "Z_rigid", false))},
                        {"rigid_frames_with_negative_modes", unstable}};
-    // The elastic moduli of the quenched frames (at force balance), when main.sh made them.
-    const std::string moduli_path = join(quenched, "moduli.csv");
+    // The elastic moduli's fits (`jamvib moduli --jamming`) of the quenched frames (at force
+    // balance), when main.sh made them.
+    const std::string moduli_path = join(quenched, "moduli.json");
     if (std::filesystem::exists(moduli_path)) {
-      const ModuliScaling scaling = fit_moduli_scaling(moduli_path, number_in(qjam, "phi_J", "phi"),
-                                                       number_in(qjam, "phi_uJ", "phi"));
-      const auto fit_json = [](const PowerLawFit& fit) {
-        return nlohmann::json{{"exponent", value_json(fit.valid ? fit.exponent : std::nan(""))},
-                              {"exponent_error", value_json(fit.valid ? fit.exponent_error : std::nan(""))},
-                              {"amplitude", value_json(fit.valid ? fit.amplitude : std::nan(""))},
-                              {"frames", fit.points},
-                              {"dphi_range", {value_json(fit.dphi_min), value_json(fit.dphi_max)}}};
-      };
+      const nlohmann::json moduli = read_json(moduli_path, "a `jamvib moduli` summary");
+      if (!moduli.contains("scaling"))
+        throw InputError(moduli_path, 0, "no \"scaling\": the table was made without --jamming");
+      const nlohmann::json& scaling = moduli["scaling"];
       nlohmann::json& q = run["quenched"];
-      const std::pair<const char*, const PowerLawFit*> fits[] = {
-          {"G_exponent_compression", &scaling.shear_compression},
-          {"G_exponent_decompression", &scaling.shear_decompression},
-          {"B_exponent_compression", &scaling.bulk_compression},
-          {"B_exponent_decompression", &scaling.bulk_decompression}};
-      for (const auto& [key, fit] : fits) {
-        q[key] = value_json(fit->valid ? fit->exponent : std::nan(""));
-        q[std::string(key) + "_error"] = value_json(fit->valid ? fit->exponent_error : std::nan(""));
-      }
-      // The main job's contacts are linear (protocol.lmp: gran/hooke; quench.lmp: harmonic/cut).
-      const ModuliExponents literature = literature_exponents(1.0);
-      q["moduli"] = {{"compression", {{"B", fit_json(scaling.bulk_compression)}, {"G", fit_json(scaling.shear_compression)}}},
-                     {"decompression",
-                      {{"B", fit_json(scaling.bulk_decompression)}, {"G", fit_json(scaling.shear_decompression)}}},
-                     {"literature",
-                      {{"B_exponent", literature.bulk},
-                       {"G_exponent", literature.shear},
-                       {"source", "[OSLN], [vH10]: linear contacts, B ~ dphi^0, G ~ dphi^(1/2)"}}}};
+      for (const char* branch : {"compression", "decompression"})
+        for (const char* modulus : {"B", "G"}) {
+          const std::string key = std::string(modulus) + "_exponent_" + branch;
+          const nlohmann::json& fit = scaling.contains(branch) ? scaling[branch] : nlohmann::json::object();
+          q[key] = value_json(number_in(fit, modulus, "exponent"));
+          q[key + "_error"] = value_json(number_in(fit, modulus, "exponent_error"));
+        }
+      q["moduli"] = scaling;
     }
   }
   return run;

@@ -425,4 +425,27 @@ PowerLawFit fit_power_law(const std::vector<double>& dphi, const std::vector<dou
 
 ModuliExponents literature_exponents(double force_exponent) { return {force_exponent - 1.0, force_exponent - 0.5}; }
 
+nlohmann::json moduli_scaling_json(const ModuliScaling& scaling, double force_exponent, double phi_jamming,
+                                   double phi_unjamming) {
+  const auto number = [](bool valid, double value) {
+    return valid && std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+  };
+  const auto fit_json = [&](const PowerLawFit& fit) {
+    return nlohmann::json{{"exponent", number(fit.valid, fit.exponent)},
+                          {"exponent_error", number(fit.valid, fit.exponent_error)},
+                          {"amplitude", number(fit.valid, fit.amplitude)},
+                          {"frames", fit.points},
+                          {"dphi_range", {number(fit.valid, fit.dphi_min), number(fit.valid, fit.dphi_max)}}};
+  };
+  const ModuliExponents literature = literature_exponents(force_exponent);
+  return {{"phi_J", number(true, phi_jamming)},
+          {"phi_uJ", number(true, phi_unjamming)},
+          {"compression", {{"B", fit_json(scaling.bulk_compression)}, {"G", fit_json(scaling.shear_compression)}}},
+          {"decompression", {{"B", fit_json(scaling.bulk_decompression)}, {"G", fit_json(scaling.shear_decompression)}}},
+          {"literature",
+           {{"B_exponent", literature.bulk},
+            {"G_exponent", literature.shear},
+            {"source", "[OSLN], [vH10]: contact force ~ overlap^a gives B ~ dphi^(a-1), G ~ dphi^(a-1/2)"}}}};
+}
+
 }  // namespace jamvib

@@ -105,5 +105,10 @@ struct ModuliExponents {
   double bulk = 0.0, shear = 0.5;
 };
 ModuliExponents literature_exponents(double force_exponent);
+// The fits as `jamvib moduli --jamming` writes them under "scaling": per branch B and G
+// ({exponent, exponent_error, amplitude, frames, dphi_range}; null where no fit), and the
+// literature's exponents for the law (f ∝ δ^force_exponent).
+nlohmann::json moduli_scaling_json(const ModuliScaling& scaling, double force_exponent, double phi_jamming,
+                                   double phi_unjamming);
 
 }  // namespace jamvib
