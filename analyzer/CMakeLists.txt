@@ -7,6 +7,7 @@ find_package(LAPACK REQUIRED)  # Debian's liblapack.so.3 alternative, OpenBLAS b
 
 add_library(jamvib_analyzer
   src/parallel/petsc_session.cpp
+  src/parallel/interruption.cpp
   src/cycle/alpha_law.cpp
   src/vibrations/alpha_estimator.cpp
   src/structure/contact_network.cpp

@@ -3,6 +3,7 @@
 # <build>/python/jamvib (PYTHONPATH=<build>/python) and installed beside the other
 # site packages of the prefix.
 pybind11_add_module(jamvib_python MODULE NO_EXTRAS  # no LTO: a link of minutes on 2 cores
+  src/cycle.cpp
   src/errors.cpp
   src/frame.cpp
   src/module.cpp

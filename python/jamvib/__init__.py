@@ -21,6 +21,7 @@ from ._jamvib import (  # noqa: F401
     Error,
     Frame,
     InputError,
+    Jamming,
     Modes,
     Nonaffine,
     NumericalError,
@@ -37,7 +38,7 @@ from ._lammps import from_lammps as _from_lammps
 Frame.from_lammps = staticmethod(_from_lammps)
 
 __all__ = [
-    "Frame", "read_dump", "DumpReader", "Contacts", "ContactOrder", "Nonaffine", "StructureFactor", "DynamicalMatrix", "Modes",
+    "Frame", "read_dump", "DumpReader", "Contacts", "ContactOrder", "Nonaffine", "StructureFactor", "DynamicalMatrix", "Modes", "Jamming",
     "Error", "InputError", "UsageError", "OptionError", "NumericalError", "OutputError", "CollectiveError",
     "PetscError",
 ]

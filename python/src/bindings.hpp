@@ -15,6 +15,7 @@
 
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/io/frames.hpp"
+#include "jamvib/analyzer/parallel/interruption.hpp"
 #include "jamvib/analyzer/structure/contact_network.hpp"
 #include "jamvib/core/geometry/species.hpp"
 
@@ -26,6 +27,7 @@ void bind_errors(py::module_& module);
 void bind_frames(py::module_& module);
 void bind_structure(py::module_& module);
 void bind_vibrations(py::module_& module);
+void bind_cycle(py::module_& module);
 
 // MPI, PETSc and SLEPc, started on first use (serial: the work runs on PETSC_COMM_SELF)
 // and finished at interpreter exit.
@@ -97,6 +99,29 @@ template <typename Work>
 auto without_gil(Work&& work) {
   py::gil_scoped_release released;
   return work();
+}
+
+// The InterruptCheck of a call from Python: takes the GIL and runs Python's signal handlers
+// (PyErr_CheckSignals); when one raised (SIGINT: KeyboardInterrupt) it keeps that exception
+// for raise_pending_signal and asks the library to stop.
+bool python_signal_raised();
+// Sets the exception python_signal_raised kept (KeyboardInterrupt when none was kept: another
+// rank was interrupted).
+void raise_pending_signal();
+
+// `work()` with the GIL released and Ctrl-C watched (the library's interruption points,
+// parallel/interruption.hpp): on SIGINT the library stops at its next point, freeing what it
+// held, and the KeyboardInterrupt comes out of here; without one nothing changes.
+template <typename Work>
+auto interruptible(Work&& work) {
+  const InterruptScope scope(&python_signal_raised);
+  try {
+    py::gil_scoped_release released;
+    return work();
+  } catch (const Interrupted&) {  // the GIL is back: `released` is gone
+    raise_pending_signal();
+    throw py::error_already_set();
+  }
 }
 
 // A nlohmann::json value as Python objects (through the json module: NaN is None).

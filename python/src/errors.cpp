@@ -79,6 +79,8 @@ void bind_errors(py::module_& module) {
       raise(classes->output, e.what(), attributes);
     } catch (const CollectiveError& e) {
       raise(classes->collective, e.what());
+    } catch (const Interrupted&) {  // stopped by a check outside interruptible(): Ctrl-C
+      PyErr_SetNone(PyExc_KeyboardInterrupt);
     } catch (const PetscFailure& e) {
       py::dict attributes;
       attributes["code"] = e.code();

@@ -77,6 +77,27 @@ void species(Keywords& keywords, core::SpeciesTypes& types) {
                      " is in both large_types and small_types; a type belongs to one species");
 }
 
+namespace {
+thread_local PyObject *signal_type = nullptr, *signal_value = nullptr, *signal_traceback = nullptr;
+}
+
+bool python_signal_raised() {
+  py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() == 0) return false;
+  Py_XDECREF(signal_type), Py_XDECREF(signal_value), Py_XDECREF(signal_traceback);
+  PyErr_Fetch(&signal_type, &signal_value, &signal_traceback);
+  return true;
+}
+
+void raise_pending_signal() {
+  if (!signal_type) {
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    return;
+  }
+  PyErr_Restore(signal_type, signal_value, signal_traceback);  // hands the references over
+  signal_type = signal_value = signal_traceback = nullptr;
+}
+
 py::object to_python(const std::string& json_text) { return py::module_::import("json").attr("loads")(json_text); }
 
 }  // namespace jamvib::python
@@ -88,4 +109,5 @@ PYBIND11_MODULE(_jamvib, module) {
   jamvib::python::bind_frames(module);
   jamvib::python::bind_structure(module);
   jamvib::python::bind_vibrations(module);
+  jamvib::python::bind_cycle(module);
 }

@@ -152,7 +152,7 @@ struct Modes {
     const MPI_Comm solve_comm = communicator(comm);
     ModesOptions frame_options = options;
     frame_options.matrix_market = export_matrix;
-    result.set(without_gil([&] { return analyse_modes(solve_comm, *frame, frame_options); }));
+    result.set(interruptible([&] { return analyse_modes(solve_comm, *frame, frame_options); }));
     return *this;
   }
   const ModesResult& done() const { return result.get(); }
@@ -231,6 +231,22 @@ tol, max_it, vectors, memory_limit (GiB), auto_dense_dofs: as the CLI's flags
             return std::move(out);
           },
           "(K, dofs) eigenvectors (with vectors=True or method 'target'), None otherwise")
+      .def_property_readonly(
+          "vectors_by_atom",
+          [](const Modes& s) -> py::object {
+            const ModesResult& r = s.done();
+            if (r.solution.vectors.empty()) return py::none();
+            const auto modes = static_cast<py::ssize_t>(r.solution.vectors.size());
+            const auto atoms = static_cast<py::ssize_t>(r.particles), d = static_cast<py::ssize_t>(r.dimension);
+            py::array_t<double> out({modes, atoms, d});
+            for (py::ssize_t k = 0; k < modes; ++k) {
+              const std::vector<double> by_atom = mode_vector_by_atom(r, static_cast<std::size_t>(k), r.particles);
+              std::copy(by_atom.begin(), by_atom.end(), out.mutable_data() + k * atoms * d);
+            }
+            return std::move(out);
+          },
+          "(K, N, d) eigenvectors per atom of the frame (vectors[k, d*j + a] at atom particles[j], axis a); "
+          "rattlers, which are not in the matrix, are 0 (as in `jamvib modes --vectors`'s tables); None without vectors")
       .def_property_readonly("dos_edges", [](const Modes& s) { return copy(s.done().dos.edges); }, "bins + 1 frequencies")
       .def_property_readonly("dos_counts", [](const Modes& s) { return copy(s.done().dos.counts); }, "nonzero modes per bin")
       .def_property_readonly(

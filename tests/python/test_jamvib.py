@@ -268,3 +268,188 @@ def test_from_lammps_equals_structure_of_its_dump(cli, tmp_path, ranks):
     assert np.abs(ours["eigenvalues"] - eigen).max() <= 1e-12 * float(ours["norm"])
     assert int(ours["zero_modes"]) == summary["zero_modes"]
     assert float(ours["alpha"]) == summary["alpha"]["alpha"] or not summary["alpha"]["valid"]
+
+
+def write_cycle_table(path):
+    """A `jamvib structure` table of one compression-decompression cycle, made here: smooth
+    rise of the rigid and contact fractions and a pressure onset, on uneven phi steps."""
+    up = 0.80 + 0.10 * np.sin(np.linspace(0.0, np.pi / 2, 61)) ** 2
+    down = up[::-1]
+    phi = np.concatenate([up, down])
+    branch = ["compression"] * len(up) + ["decompression"] * len(down)
+    shift = np.concatenate([np.full(len(up), 0.842), np.full(len(down), 0.838)])
+    rise = lambda width, offset: 1.0 / (1.0 + np.exp(-(phi - shift - offset) / width))  # noqa: E731
+    columns = {"step": np.arange(len(phi)) * 1000, "phi": phi, "branch": branch,
+               "n_L": rise(0.006, -0.01), "n_S": rise(0.006, -0.008), "rigid_L": rise(0.003, 0.0),
+               "rigid_S": rise(0.003, 0.001), "pressure": np.maximum(phi - shift, 0.0) * 0.7}
+    with open(path, "w", newline="") as out:
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow(columns)
+        for row in range(len(phi)):
+            writer.writerow([repr(v) if isinstance(v, float) else v
+                             for v in (columns[name][row] for name in columns)])
+    return path
+
+
+@pytest.mark.parametrize("on,bin_width", [(None, None), ("contact", None), ("rigid", 0.0), ("pressure", None)])
+def test_jamming_equals_jamming_cli(tmp_path, on, bin_width):
+    """jamvib.Jamming on the table, and on its columns as arrays, gives what `jamvib jamming`
+    prints for that table, every number bit for bit."""
+    table = write_cycle_table(tmp_path / "s.csv")
+    flags = (["--on", on] if on else []) + (["--bin-width", repr(bin_width)] if bin_width is not None else [])
+    done = subprocess.run([os.environ["JAMVIB_CLI"], "jamming", str(table), *flags], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    printed = json.loads(done.stdout)
+    jamming = jamvib.Jamming(on=on, bin_width=bin_width).compute(table)
+    assert jamming.summary == printed
+    assert jamming.phi_J == printed["phi_J"]["phi"] and jamming.phi_uJ == printed["phi_uJ"]["phi"]
+    assert jamming.phi_J_uncertainty == printed["phi_J"]["uncertainty"]
+    assert jamming.jamming == printed["phi_J"] and jamming.unjamming == printed["phi_uJ"]
+    assert jamming.on == printed["on"] and jamming.bin_width == printed["bin_width"]
+    assert 0.82 < jamming.phi_J < 0.86 and 0.82 < jamming.phi_uJ < 0.86
+    rows = read_csv(table)
+    names = {"rigid": ["rigid_L", "rigid_S"], "contact": ["n_L", "n_S"], "pressure": ["pressure"]}[on or "rigid"]
+    arrays = jamvib.Jamming(on=on, bin_width=bin_width).compute(
+        phi=np.array([float(r["phi"]) for r in rows]), branch=[r["branch"] for r in rows],
+        **{name: np.array([float(r[name]) for r in rows]) for name in names})
+    assert arrays.summary == {**printed, "table": None}
+
+
+def test_jamming_refuses_bad_input(tmp_path):
+    phi = np.linspace(0.80, 0.90, 10)
+    branch = ["compression"] * 5 + ["decompression"] * 5
+    rigid = np.linspace(0.0, 1.0, 10)
+    jamming = jamvib.Jamming()
+    jamming.compute(phi=phi, branch=branch, rigid_L=rigid, rigid_S=rigid)
+    with pytest.raises(jamvib.InputError, match=r"column 'rigid_S' has 9 values and 'phi' 10"):
+        jamming.compute(phi=phi, branch=branch, rigid_L=rigid, rigid_S=rigid[:9])
+    with pytest.raises(jamvib.InputError, match=r"column 'branch' has 11 values"):
+        jamming.compute(phi=phi, branch=branch + ["compression"], rigid_L=rigid, rigid_S=rigid)
+    holed = phi.copy()
+    holed[3] = np.nan
+    with pytest.raises(jamvib.InputError, match=r"'phi' must be a finite number, found nan \(at index 3\)"):
+        jamming.compute(phi=holed, branch=branch, rigid_L=rigid, rigid_S=rigid)
+    with pytest.raises(jamvib.InputError, match=r"'rigid_L' must be a finite number, found inf"):
+        jamming.compute(phi=phi, branch=branch, rigid_L=np.where(phi > 0.85, np.inf, rigid), rigid_S=rigid)
+    with pytest.raises(jamvib.InputError, match="expected 'compression' or 'decompression'"):
+        jamming.compute(phi=phi, branch=["up"] * 10, rigid_L=rigid, rigid_S=rigid)
+    with pytest.raises(jamvib.InputError, match="the decompression branch has 2 frames"):
+        jamming.compute(phi=phi, branch=["compression"] * 8 + ["decompression"] * 2, rigid_L=rigid, rigid_S=rigid)
+    with pytest.raises(jamvib.InputError, match="'phi' must be one value per frame"):
+        jamming.compute(phi=np.zeros((2, 5)), branch=branch, rigid_L=rigid, rigid_S=rigid)
+    with pytest.raises(jamvib.UsageError, match="needs the column"):
+        jamming.compute(phi=phi, branch=branch, rigid_L=rigid)
+    with pytest.raises(jamvib.UsageError, match="unknown column n_L"):
+        jamming.compute(phi=phi, branch=branch, rigid_L=rigid, rigid_S=rigid, n_L=rigid)
+    with pytest.raises(jamvib.UsageError, match="not both"):
+        jamming.compute(tmp_path / "s.csv", phi=phi, branch=branch)
+    with pytest.raises(jamvib.OptionError) as raised:
+        jamvib.Jamming(on="volume")
+    assert raised.value.option == "on" and "must be 'rigid', 'contact' or 'pressure'" in str(raised.value)
+    with pytest.raises(jamvib.OptionError) as raised:
+        jamvib.Jamming(bin_width=-1.0)
+    assert raised.value.option == "bin_width"
+    with pytest.raises(jamvib.InputError, match="cannot open"):
+        jamming.compute(tmp_path / "missing.csv")
+    with pytest.raises(jamvib.UsageError, match="compute"):
+        jamvib.Jamming().phi_J
+
+
+def test_vectors_by_atom_follow_the_dof_map(jammed, cli, tmp_path):
+    """Modes.vectors_by_atom is Modes.vectors put on the frame's atoms through the dof map
+    `particles`, zeros on rattlers: equal to the flat vectors, and to the per-atom table of
+    `jamvib modes --vectors` on the same frame (the jammed packing with three discs shrunk
+    into rattlers)."""
+    radii = jammed.radii.copy()
+    radii[[5, 50, 150]] *= 0.3
+    shrunk = jamvib.Frame(jammed.box, jammed.positions.copy(), radii, types=jammed.types.copy(), ids=jammed.ids.copy(),
+                          timestep=jammed.timestep)
+    write_text_dump(tmp_path / "shrunk.dump", shrunk, shrunk.positions, timestep=jammed.timestep)
+    (frame,) = list(jamvib.read_dump(tmp_path / "shrunk.dump"))
+    modes = jamvib.Modes(method="dense", vectors=True).compute(frame)
+    flat, by_atom = modes.vectors, modes.vectors_by_atom
+    d = frame.dimension
+    assert by_atom.shape == (flat.shape[0], len(frame), d)
+    np.testing.assert_array_equal(by_atom[:, modes.particles, :], flat.reshape(flat.shape[0], -1, d))
+    rattlers = np.ones(len(frame), dtype=bool)
+    rattlers[modes.particles] = False
+    assert rattlers.sum() == modes.rattlers >= 3
+    np.testing.assert_array_equal(rattlers, jamvib.Contacts().compute(frame).rattler_mask)
+    assert not by_atom[:, rattlers, :].any()
+    cli("modes", tmp_path / "shrunk.dump", "-o", tmp_path / "m", "--method", "dense", "--vectors", "--nev", "5")
+    rows = read_csv(tmp_path / f"m.{frame.timestep}.modes.csv")
+    index_of_id = {int(i): k for k, i in enumerate(frame.ids)}
+    assert len(rows) == 5 * len(frame)
+    for row in rows:
+        atom = index_of_id[int(row["id"])]
+        assert by_atom[int(row["mode"]), atom, 0] == float(row["e_x"])
+        assert by_atom[int(row["mode"]), atom, 1] == float(row["e_y"])
+        assert (row["rattler"] == "1") == rattlers[atom]
+    assert jamvib.Modes(method="dense").compute(frame).vectors_by_atom is None
+
+
+TRICLINIC_SESSION = """
+import sys
+from lammps import lammps
+import jamvib
+lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+lmp.commands_string('''
+units lj
+dimension 2
+atom_style sphere
+region box prism 0 10 0 10 -0.5 0.5 1.5 0 0
+create_box 1 box
+create_atoms 1 random 20 4821 NULL
+''')
+try:
+    jamvib.Frame.from_lammps(lmp)
+except jamvib.InputError as error:
+    print("InputError:", error, "|", error.file, error.line)
+    sys.exit(0)
+sys.exit("no error for a triclinic box")
+"""
+
+
+def test_from_lammps_refuses_a_triclinic_box(tmp_path):
+    """The analyzer's frames are orthogonal boxes (the dump readers refuse tilted boxes too):
+    a tilted LAMMPS box is a clear jamvib.InputError, not a frame with the wrong geometry."""
+    if not os.environ.get("JAMVIB_LAMMPS_PYTHON"):
+        pytest.skip("no LAMMPS Python module (JAMVIB_LAMMPS_PYTHON)")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([os.environ["PYTHONPATH"], os.environ["JAMVIB_LAMMPS_PYTHON"]])}
+    script = tmp_path / "triclinic.py"
+    script.write_text(TRICLINIC_SESSION)
+    done = subprocess.run([sys.executable, str(script)], env=env, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "InputError: lammps: a triclinic box (xy = 1.5, xz = 0, yz = 0) is not supported" in done.stdout
+    assert "| lammps 0" in done.stdout
+
+
+def test_keyboard_interrupt_stops_a_long_solve(jammed_dump, cli, tmp_path):
+    """SIGINT about 1 s into a lowest-mode solve of a 20000-disc packing (50 modes: about 10 s
+    uninterrupted on 2 cores, Krylov-Schur restarts every few tenths of a second):
+    Modes.compute raises KeyboardInterrupt within a few seconds, unfinished (no result kept),
+    and the next solve in the same process equals the one before it and the CLI's."""
+    import signal
+    import time
+
+    script = os.path.join(os.path.dirname(__file__), "interrupt_session.py")
+    session = subprocess.Popen([sys.executable, script, jammed_dump, "20000", "50", str(tmp_path / "after.npz")],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert session.stdout.readline().strip() == "solving"
+        time.sleep(1.0)
+        signalled = time.monotonic()
+        session.send_signal(signal.SIGINT)
+        stdout, stderr = session.communicate(timeout=30)
+    finally:
+        session.kill()
+    assert session.returncode == 0, stderr
+    report = json.loads(stdout.strip().splitlines()[-1])
+    assert report["outcome"] == "interrupted" and not report["kept_result"], report
+    assert report["stopped"] - signalled < 3.0, report["stopped"] - signalled
+    ours = np.load(tmp_path / "after.npz")
+    np.testing.assert_array_equal(ours["after"], ours["before"])
+    cli("modes", jammed_dump, "-o", tmp_path / "m", "--method", "lowest", "--nev", "12")
+    (step,) = {name.split(".")[1] for name in os.listdir(tmp_path) if name.endswith(".eigenvalues.csv")}
+    eigen = np.array([float(r["lambda"]) for r in read_csv(tmp_path / f"m.{step}.eigenvalues.csv")])
+    assert np.abs(ours["after"] - eigen).max() <= 1e-12 * float(ours["norm"])

@@ -13,37 +13,15 @@ namespace jamvib::cli {
 namespace {
 
 struct JammingCommand {
-  std::string table, on = "rigid", output;
+  std::string table, on = kDefaultJammingOn, output;
   double bin_width = kDefaultJammingBinWidth;
 };
-
-nlohmann::json density_json(const BranchDensity& density) {
-  auto point = [](const JammingPoint& p) {
-    return p.found ? nlohmann::json{{"phi", p.phi}, {"peak_slope", p.peak_slope}, {"grid_spacing", p.grid_spacing}}
-                   : nlohmann::json(nullptr);
-  };
-  return {{"phi", density.found ? nlohmann::json(density.phi) : nlohmann::json(nullptr)},
-          {"uncertainty", density.uncertainty},
-          {"half_rise_phi", std::isfinite(density.midpoint) ? nlohmann::json(density.midpoint) : nlohmann::json(nullptr)},
-          {"large", point(density.large)},
-          {"small", point(density.small)}};
-}
-
-const char* detected_on(const std::string& on) {
-  return on == "rigid"     ? "rigid (non-rattler) fraction"
-         : on == "contact" ? "fraction with a contact"
-                           : "pressure of quenched frames, extrapolated to 0";
-}
 
 int run_jamming(const PetscSession& session, const JammingCommand& command) {
   if (!command.output.empty()) check_output_paths({command.output}, {command.table});
   const JammingReport report = jamming_from_table(command.table, command.on, command.bin_width);
-  const nlohmann::json out = {{"table", command.table},
-                              {"on", report.on},
-                              {"detected_on", detected_on(report.on)},
-                              {"bin_width", report.bin_width},
-                              {"phi_J", density_json(report.jamming)},
-                              {"phi_uJ", density_json(report.unjamming)}};
+  nlohmann::json out = jamming_json(report);
+  out["table"] = command.table;
   if (session.rank() != 0) return 0;
   std::cout << out.dump(2) << '\n';
   if (!command.output.empty()) write_file_atomically(command.output, out.dump(2) + "\n");

@@ -205,28 +205,69 @@ BranchDensity pressure_onset(const std::vector<double>& phi, const std::vector<d
   return density;
 }
 
+std::vector<std::string> jamming_columns(const std::string& on) {
+  if (on == "pressure") return {"pressure"};
+  if (on == "rigid") return {"rigid_L", "rigid_S"};
+  if (on == "contact") return {"n_L", "n_S"};
+  throw OptionError("on", "the fraction to detect on", "must be 'rigid', 'contact' or 'pressure', got '" + on + "'");
+}
+
 JammingReport jamming_from_table(const std::string& csv_path, const std::string& on, double bin_width) {
-  if (on != "rigid" && on != "contact" && on != "pressure")
-    throw OptionError("on", "the fraction to detect on", "must be 'rigid', 'contact' or 'pressure', got '" + on + "'");
+  const std::vector<std::string> names = jamming_columns(on);
   if (!(bin_width >= 0.0)) throw OptionError("bin_width", "the packing-fraction bin width", "must be >= 0");
-  const std::vector<std::string> columns = on == "pressure" ? std::vector<std::string>{"pressure"}
-                                           : on == "rigid"  ? std::vector<std::string>{"rigid_L", "rigid_S"}
-                                                            : std::vector<std::string>{"n_L", "n_S"};
   std::vector<CsvColumn> read{{"phi"}, {"branch", CsvField::Text}};
-  for (const std::string& name : columns) read.push_back({name});
+  for (const std::string& name : names) read.push_back({name});
   const CsvTable table = read_csv(csv_path, read, "a `jamvib structure` table");
-  // values[c][branch]: column c (φ first) on the compression (0) or decompression (1) branch.
-  std::vector<std::array<std::vector<double>, 2>> values(columns.size() + 1);
+  JammingColumns columns;
+  columns.source = csv_path;
+  columns.values.resize(names.size());
   for (std::size_t row = 0; row < table.size(); ++row) {
-    const std::string& name = table.text(row, "branch");
+    columns.lines.push_back(table.line(row));
+    columns.branch.push_back(table.text(row, "branch"));
+    // A density or fraction of a `jamvib structure` row: always a finite number there.
+    columns.phi.push_back(table.finite(row, "phi"));
+    for (std::size_t c = 0; c < names.size(); ++c) columns.values[c].push_back(table.finite(row, names[c]));
+  }
+  return jamming_from_columns(columns, on, bin_width);
+}
+
+JammingReport jamming_from_columns(const JammingColumns& columns, const std::string& on, double bin_width) {
+  const std::vector<std::string> names = jamming_columns(on);
+  if (!(bin_width >= 0.0)) throw OptionError("bin_width", "the packing-fraction bin width", "must be >= 0");
+  const std::string& source = columns.source;
+  const std::size_t frames = columns.phi.size();
+  const auto length = [&](const std::string& name, std::size_t size) {
+    if (size != frames)
+      throw InputError(source, 0, "column '" + name + "' has " + std::to_string(size) + " values and 'phi' " +
+                                      std::to_string(frames) + ": one value per frame in every column");
+  };
+  length("branch", columns.branch.size());
+  if (columns.values.size() != names.size())
+    throw UsageError("jamming on " + on + " reads " + std::to_string(names.size()) + " columns besides phi and branch, got " +
+                     std::to_string(columns.values.size()));
+  for (std::size_t c = 0; c < names.size(); ++c) length(names[c], columns.values[c].size());
+  if (!columns.lines.empty()) length("(line numbers)", columns.lines.size());
+  const auto line = [&](std::size_t row) { return columns.lines.empty() ? 0L : columns.lines[row]; };
+  const auto where = [&](std::size_t row) { return columns.lines.empty() ? " (at index " + std::to_string(row) + ")" : std::string(); };
+  const auto finite = [&](const std::string& name, double value, std::size_t row) {
+    if (!std::isfinite(value))
+      throw InputError(source, line(row), "'" + name + "' must be a finite number, found " +
+                                              (std::isnan(value) ? std::string("nan") : value > 0 ? "inf" : "-inf") +
+                                              where(row));
+    return value;
+  };
+  // values[c][branch]: column c (φ first) on the compression (0) or decompression (1) branch.
+  std::vector<std::array<std::vector<double>, 2>> values(names.size() + 1);
+  for (std::size_t row = 0; row < frames; ++row) {
+    const std::string& name = columns.branch[row];
     const bool compression = name == core::branch_name(core::Branch::Compression);
     if (!compression && name != core::branch_name(core::Branch::Decompression))
-      throw InputError(csv_path, table.line(row), "expected 'compression' or 'decompression' in column 'branch', found '" +
-                                                      name + "'");
+      throw InputError(source, line(row), "expected 'compression' or 'decompression' in column 'branch', found '" +
+                                              name + "'" + where(row));
     const int branch = compression ? 0 : 1;
-    // A density or fraction of a `jamvib structure` row: always a finite number there.
-    values[0][branch].push_back(table.finite(row, "phi"));
-    for (std::size_t c = 0; c < columns.size(); ++c) values[c + 1][branch].push_back(table.finite(row, columns[c]));
+    values[0][branch].push_back(finite("phi", columns.phi[row], row));
+    for (std::size_t c = 0; c < names.size(); ++c)
+      values[c + 1][branch].push_back(finite(names[c], columns.values[c][row], row));
   }
   // Each branch needs the frames its estimator reads: the five-point derivative 5, the
   // pressure extrapolation 3. Fewer is a table that is not a cycle, not a missing
@@ -234,7 +275,7 @@ JammingReport jamming_from_table(const std::string& csv_path, const std::string&
   const std::size_t needed = on == "pressure" ? 3 : 5;
   for (int branch : {0, 1})
     if (values[0][branch].size() < needed)
-      throw InputError(csv_path, 0, "the " + std::string(core::branch_name(static_cast<core::Branch>(branch))) +
+      throw InputError(source, 0, "the " + std::string(core::branch_name(static_cast<core::Branch>(branch))) +
                                         " branch has " + std::to_string(values[0][branch].size()) + " frames; " +
                                         (on == "pressure" ? "the pressure onset" : "the five-point derivative") +
                                         " needs at least " + std::to_string(needed) +
@@ -251,6 +292,36 @@ JammingReport jamming_from_table(const std::string& csv_path, const std::string&
   report.jamming = branch_density(values[0][0], values[1][0], values[2][0], bin_width);
   report.unjamming = branch_density(values[0][1], values[1][1], values[2][1], bin_width);
   return report;
+}
+
+namespace {
+
+nlohmann::json density_json(const BranchDensity& density) {
+  auto point = [](const JammingPoint& p) {
+    return p.found ? nlohmann::json{{"phi", p.phi}, {"peak_slope", p.peak_slope}, {"grid_spacing", p.grid_spacing}}
+                   : nlohmann::json(nullptr);
+  };
+  return {{"phi", density.found ? nlohmann::json(density.phi) : nlohmann::json(nullptr)},
+          {"uncertainty", density.uncertainty},
+          {"half_rise_phi", std::isfinite(density.midpoint) ? nlohmann::json(density.midpoint) : nlohmann::json(nullptr)},
+          {"large", point(density.large)},
+          {"small", point(density.small)}};
+}
+
+const char* detected_on(const std::string& on) {
+  return on == "rigid"     ? "rigid (non-rattler) fraction"
+         : on == "contact" ? "fraction with a contact"
+                           : "pressure of quenched frames, extrapolated to 0";
+}
+
+}  // namespace
+
+nlohmann::json jamming_json(const JammingReport& report) {
+  return {{"on", report.on},
+          {"detected_on", detected_on(report.on)},
+          {"bin_width", report.bin_width},
+          {"phi_J", density_json(report.jamming)},
+          {"phi_uJ", density_json(report.unjamming)}};
 }
 
 }  // namespace jamvib

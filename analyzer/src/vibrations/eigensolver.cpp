@@ -12,6 +12,7 @@
 #include <string>
 
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/parallel/interruption.hpp"
 #include "jamvib/analyzer/parallel/petsc_handles.hpp"
 #include "matrix_queries.hpp"
 
@@ -176,7 +177,7 @@ EigenSolution solve_near(Mat matrix, const NearRequest& request) {
   {
     const LogStageScope stage(LogStage::Eigensolve);
     const LogEventScope event(LogEvent::EpsSolve);
-    JAMVIB_PETSC_CALL(EPSSolve(eps.get()));
+    solve_interruptibly(eps.get());
   }
   collect_pairs(eps.get(), matrix, request.count, request.settings.vectors, solution);
   solution.seconds = started.seconds();
@@ -234,7 +235,7 @@ EigenSolution solve_window(Mat matrix, double lower, double upper, const SolverS
   {
     const LogStageScope stage(LogStage::Eigensolve);
     const LogEventScope event(LogEvent::EpsSolve);
-    JAMVIB_PETSC_CALL(EPSSolve(eps.get()));
+    solve_interruptibly(eps.get());
   }
   collect_pairs(eps.get(), matrix, 0, settings.vectors, solution);
   solution.seconds = started.seconds();
@@ -297,6 +298,7 @@ InertiaCounter::~InertiaCounter() = default;
 
 std::int64_t InertiaCounter::below(double shift) {
   if (!std::isfinite(shift)) throw UsageError("eigenvalue counts: a shift is not finite");
+  throw_if_interrupted(communicator(matrix_), "before a factorisation of the eigenvalue counts");
   const Stopwatch started;
   const LogStageScope stage(LogStage::Counts);
   JAMVIB_PETSC_CALL(MatCopy(matrix_, factor_->shifted.get(), SAME_NONZERO_PATTERN));

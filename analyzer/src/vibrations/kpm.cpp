@@ -6,6 +6,7 @@
 #include <string>
 
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/parallel/interruption.hpp"
 #include "jamvib/analyzer/parallel/petsc_handles.hpp"
 
 namespace jamvib {
@@ -100,6 +101,7 @@ KpmMoments kpm_moments(Mat matrix, const KpmRequest& request) {
   JAMVIB_PETSC_CALL(VecGetOwnershipRange(current, &first, &last));
   const int half_moments = request.moments / 2;
   for (int probe = 0; probe < request.probes; ++probe) {
+    throw_if_interrupted(PetscObjectComm(reinterpret_cast<PetscObject>(matrix)), "before a KPM probe");
     PetscScalar* values = nullptr;
     JAMVIB_PETSC_CALL(VecGetArray(previous, &values));
     for (PetscInt i = first; i < last; ++i) values[i - first] = rademacher(request.seed, probe, i);

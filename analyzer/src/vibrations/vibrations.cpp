@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "jamvib/analyzer/errors.hpp"
+#include "jamvib/analyzer/parallel/interruption.hpp"
 #include "jamvib/analyzer/vibrations/kpm.hpp"
 #include "jamvib/core/contacts/rattlers.hpp"
 #include "modes_work.hpp"
@@ -294,7 +295,9 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
 
   modes::ModesWork work{frame,  options, dynamical, result, matrix, norm, threshold, grid, window,
                         octave, add_lowest, modes::ModeCounts(threshold), {}, Stopwatch()};
+  throw_if_interrupted(comm, "after the assembly of the dynamical matrix");
   entry_of(method).run(work);
+  throw_if_interrupted(comm, "after the solve");
   invalidate_alpha_of_unstable_frame(result);
   add_spectrum_warnings(options, method, dynamical.translations().size(), result);
   return result;

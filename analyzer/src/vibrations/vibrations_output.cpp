@@ -202,6 +202,16 @@ TableColumns mode_vectors_columns(int dimension) {
   return columns;
 }
 
+// The one place rattlers get e = 0: the per-atom table, the per-atom dump and the Python package.
+std::vector<double> mode_vector_by_atom(const ModesResult& r, std::size_t mode, std::size_t atoms) {
+  const auto d = static_cast<std::size_t>(r.dimension);
+  const std::vector<double>& v = r.solution.vectors.at(mode);
+  std::vector<double> by_atom(atoms * d, 0.0);
+  for (std::size_t row = 0; row < r.rows_particle.size(); ++row)
+    for (std::size_t a = 0; a < d; ++a) by_atom.at(static_cast<std::size_t>(r.rows_particle[row]) * d + a) = v[row * d + a];
+  return by_atom;
+}
+
 std::string mode_vectors_csv(const ModesResult& r, const Frame& frame, const std::vector<std::size_t>& modes) {
   const int d = r.dimension;
   const TableColumns columns = mode_vectors_columns(d);
@@ -210,6 +220,7 @@ std::string mode_vectors_csv(const ModesResult& r, const Frame& frame, const std
   for (std::size_t row = 0; row < r.rows_particle.size(); ++row) row_of[r.rows_particle[row]] = static_cast<int>(row);
   for (std::size_t mode : modes) {
     const std::vector<double>& v = r.solution.vectors.at(mode);
+    const std::vector<double> by_atom = mode_vector_by_atom(r, mode, frame.size());
     const double lambda = r.solution.eigenvalues.at(mode);
     const std::vector<std::string> head{std::to_string(mode), number(lambda), number(lambda > 0.0 ? std::sqrt(lambda) : 0.0),
                                         number(participation_ratio(v, d))};
@@ -221,7 +232,7 @@ std::string mode_vectors_csv(const ModesResult& r, const Frame& frame, const std
       fields.push_back(number(frame.radii[i]));
       double e2 = 0.0;
       for (int a = 0; a < d; ++a) {
-        const double e = row_of[i] >= 0 ? v[static_cast<std::size_t>(row_of[i]) * d + a] : 0.0;
+        const double e = by_atom[i * d + a];
         e2 += e * e;
         fields.push_back(number(e));
       }
@@ -240,7 +251,7 @@ std::vector<DumpColumn> mode_vector_columns(const ModesResult& r, const Frame& f
   for (std::size_t row = 0; row < r.rows_particle.size(); ++row) row_of[r.rows_particle[row]] = static_cast<int>(row);
   std::vector<DumpColumn> columns;
   for (std::size_t mode : modes) {
-    const std::vector<double>& v = r.solution.vectors.at(mode);
+    const std::vector<double> by_atom = mode_vector_by_atom(r, mode, frame.size());
     const std::string name = "e" + std::to_string(mode);
     std::vector<DumpColumn> parts;
     for (int a = 0; a < d; ++a) parts.push_back({name + "_" + "xyz"[a], std::vector<double>(frame.size(), 0.0)});
@@ -248,7 +259,7 @@ std::vector<DumpColumn> mode_vector_columns(const ModesResult& r, const Frame& f
     for (std::size_t i = 0; i < frame.size(); ++i) {
       double e2 = 0.0;  // summed as mode_vectors_csv sums it: the same bits
       for (int a = 0; a < d; ++a) {
-        const double e = row_of[i] >= 0 ? v[static_cast<std::size_t>(row_of[i]) * d + a] : 0.0;
+        const double e = by_atom[i * d + a];
         e2 += e * e;
         parts[a].values[i] = e;
       }

@@ -78,6 +78,12 @@ class CollectiveError : public std::runtime_error {
   std::string message_, prefix_, option_, problem_;
 };
 
+// Long work stopped from outside (parallel/interruption.hpp: a host's check, such as the
+// Python package's Ctrl-C), on every rank together; what it held was freed on the way out.
+class Interrupted : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // PETSc or SLEPc reported an error; carries PETSc's own message and the failing call.
 class PetscFailure : public std::runtime_error {
  public:

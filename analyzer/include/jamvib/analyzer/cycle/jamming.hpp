@@ -4,6 +4,8 @@
 // O(Δφ⁴) (Fornberg's weights, so uneven φ steps are exact to the same order), refined
 // between grid points by the parabola through the peak and its neighbours.
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
 
@@ -66,6 +68,7 @@ BranchDensity pressure_onset(const std::vector<double>& phi, const std::vector<d
 // fraction with any contact jumps at the start of a dynamic compression, long before the
 // packing is rigid), "contact" (n_L, n_S, [PGS]'s n_q) or "pressure" (quenched
 // frames only: pressure_onset).
+inline constexpr const char* kDefaultJammingOn = "rigid";
 struct JammingReport {
   std::string on;
   double bin_width = 0.0;
@@ -73,5 +76,29 @@ struct JammingReport {
 };
 JammingReport jamming_from_table(const std::string& csv_path, const std::string& on,
                                  double bin_width = kDefaultJammingBinWidth);
+
+// The columns of the table that `on` reads besides phi and branch: rigid_L, rigid_S
+// (rigid), n_L, n_S (contact) or pressure. Throws OptionError for another `on`.
+std::vector<std::string> jamming_columns(const std::string& on);
+
+// The same analysis on columns held in memory, one value per frame (what jamming_from_table
+// does after reading the table): phi, the branch of each frame ("compression" or
+// "decompression"), and `values[c]` the column jamming_columns(on)[c]. `lines` (the table
+// line of each frame, or empty) and `source` (the file, or what the columns are) name a bad
+// value in the InputError: columns of unequal lengths, a value that is not finite, a branch
+// of another name, a branch with too few frames.
+struct JammingColumns {
+  std::string source;
+  std::vector<double> phi;
+  std::vector<std::string> branch;
+  std::vector<std::vector<double>> values;
+  std::vector<long> lines;
+};
+JammingReport jamming_from_columns(const JammingColumns& columns, const std::string& on,
+                                   double bin_width = kDefaultJammingBinWidth);
+
+// The report as `jamvib jamming` writes it (on, detected_on, bin_width, phi_J, phi_uJ: phi,
+// uncertainty, half_rise_phi, and each species' peak; null for what was not found).
+nlohmann::json jamming_json(const JammingReport& report);
 
 }  // namespace jamvib

@@ -146,6 +146,9 @@ TableColumns dos_columns();
 std::string dos_csv(const ModesResult& result);             // bins: edges, centre, count, g, complete
 // Per-atom eigenvectors of the chosen modes (indices into result.solution) over the
 // frame's particles; rattlers, which are not in the matrix, have e = 0 and rattler = 1.
+// Mode `mode` of result.solution over the frame's `atoms` particles, atom-major (atom i,
+// axis a at i d + a): rattlers, which are not in the matrix, have e = 0.
+std::vector<double> mode_vector_by_atom(const ModesResult& result, std::size_t mode, std::size_t atoms);
 TableColumns mode_vectors_columns(int dimension);
 std::string mode_vectors_csv(const ModesResult& result, const Frame& frame, const std::vector<std::size_t>& modes);
 // The same eigenvectors as per-atom dump columns (per_atom_dump.hpp): for each mode k
