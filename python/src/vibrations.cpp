@@ -209,7 +209,9 @@ alpha_estimator ('bins', 'cumulative', 'none'), bootstrap, kpm_moments, kpm_prob
 tol, max_it, vectors, memory_limit (GiB), auto_dense_dofs: as the CLI's flags
 )doc") + matrix_keywords +
                              "PETSc/SLEPc options (-eps_*, -st_*) come from the environment variable PETSC_OPTIONS, "
-                             "read when PETSc starts.").c_str())
+                             "read when PETSc starts.\n\nCtrl-C during compute raises KeyboardInterrupt at the solver's "
+                             "next restart or factorisation (dense and window: when their one library call returns); "
+                             "the object keeps its previous result and the next compute runs normally.").c_str())
       .def(py::init<const py::kwargs&>())
       .def("compute", &Modes::compute, py::arg("frame"), py::arg("export_matrix") = "", py::arg("comm") = py::none(),
            py::return_value_policy::reference_internal,

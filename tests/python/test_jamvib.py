@@ -436,7 +436,8 @@ def test_keyboard_interrupt_stops_a_long_solve(jammed_dump, cli, tmp_path):
     session = subprocess.Popen([sys.executable, script, jammed_dump, "20000", "50", str(tmp_path / "after.npz")],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        assert session.stdout.readline().strip() == "solving"
+        if session.stdout.readline().strip() != "solving":
+            pytest.fail(f"the session did not start its solve: {session.communicate(timeout=30)[1]}")
         time.sleep(1.0)
         signalled = time.monotonic()
         session.send_signal(signal.SIGINT)
