@@ -6,6 +6,7 @@ pybind11_add_module(jamvib_python MODULE NO_EXTRAS  # no LTO: a link of minutes 
   src/cycle.cpp
   src/errors.cpp
   src/frame.cpp
+  src/mechanics.cpp
   src/module.cpp
   src/structure.cpp
   src/vibrations.cpp

@@ -22,6 +22,7 @@ from ._jamvib import (  # noqa: F401
     Frame,
     InputError,
     Jamming,
+    Moduli,
     Modes,
     Nonaffine,
     NumericalError,
@@ -38,7 +39,7 @@ from ._lammps import from_lammps as _from_lammps
 Frame.from_lammps = staticmethod(_from_lammps)
 
 __all__ = [
-    "Frame", "read_dump", "DumpReader", "Contacts", "ContactOrder", "Nonaffine", "StructureFactor", "DynamicalMatrix", "Modes", "Jamming",
+    "Frame", "read_dump", "DumpReader", "Contacts", "ContactOrder", "Nonaffine", "StructureFactor", "DynamicalMatrix", "Modes", "Moduli", "Jamming",
     "Error", "InputError", "UsageError", "OptionError", "NumericalError", "OutputError", "CollectiveError",
     "PetscError",
 ]

@@ -28,6 +28,7 @@ void bind_frames(py::module_& module);
 void bind_structure(py::module_& module);
 void bind_vibrations(py::module_& module);
 void bind_cycle(py::module_& module);
+void bind_mechanics(py::module_& module);
 
 // MPI, PETSc and SLEPc, started on first use (serial: the work runs on PETSC_COMM_SELF)
 // and finished at interpreter exit.
@@ -59,6 +60,9 @@ class Keywords {
 ContactModel contact_model(Keywords& keywords);
 // large_types, small_types.
 void species(Keywords& keywords, core::SpeciesTypes& types);
+
+// PETSC_COMM_SELF for None, else an mpi4py communicator (its ranks within MPI_COMM_WORLD).
+MPI_Comm communicator(const py::object& comm);
 
 // A read-only numpy view of `size` values at `data`, kept alive by `owner`.
 template <typename T>

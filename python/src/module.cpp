@@ -110,4 +110,5 @@ PYBIND11_MODULE(_jamvib, module) {
   jamvib::python::bind_structure(module);
   jamvib::python::bind_vibrations(module);
   jamvib::python::bind_cycle(module);
+  jamvib::python::bind_mechanics(module);
 }

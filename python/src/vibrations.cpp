@@ -11,6 +11,14 @@
 
 namespace jamvib::python {
 
+// PETSC_COMM_SELF for None, else an mpi4py communicator (through its Fortran handle, so that
+// no mpi4py header is needed); its ranks must be within PETSC_COMM_WORLD (MPI_COMM_WORLD).
+MPI_Comm communicator(const py::object& comm) {
+  if (comm.is_none()) return PETSC_COMM_SELF;
+  if (!py::hasattr(comm, "py2f")) throw UsageError("comm must be an mpi4py communicator (mpi4py.MPI.Comm) or None");
+  return MPI_Comm_f2c(comm.attr("py2f")().cast<MPI_Fint>());
+}
+
 namespace {
 
 using FramePtr = std::shared_ptr<Frame>;
@@ -84,14 +92,6 @@ struct PyDynamicalMatrix {
     if (matrix.is_none()) throw UsageError("no result yet: call compute(frame) first");
   }
 };
-
-// PETSC_COMM_SELF for None, else an mpi4py communicator (through its Fortran handle, so that
-// no mpi4py header is needed); its ranks must be within PETSC_COMM_WORLD (MPI_COMM_WORLD).
-MPI_Comm communicator(const py::object& comm) {
-  if (comm.is_none()) return PETSC_COMM_SELF;
-  if (!py::hasattr(comm, "py2f")) throw UsageError("comm must be an mpi4py communicator (mpi4py.MPI.Comm) or None");
-  return MPI_Comm_f2c(comm.attr("py2f")().cast<MPI_Fint>());
-}
 
 struct Modes {
   ModesOptions options;

@@ -105,7 +105,15 @@ for r in qmodes:
     rigid = int(r["dofs"]) > 0 and int(r["zero_modes"]) == 2 and int(r["negative_modes"]) == 0
     assert (moduli[r["step"]]["status"] == "stable") == rigid, (r["step"], moduli[r["step"]]["status"], r["zero_modes"])
 stable = sorted((m for m in moduli.values() if m["status"] == "stable"), key=lambda m: float(m["phi"]))
-assert all(float(m["B"]) > 0 and float(m["G"]) > 0 and float(m["force_imbalance"]) < 1e-6 for m in stable)
+# B > 0 always; G of a frame stable at fixed box may still be negative (unstable to shear,
+# [DTSHvH12]: a few percent of these frames, as LAMMPS straining them confirms), but only
+# where the symmetrised tensor has a negative eigenvalue (G, G_xy, G_pure are quadratic
+# forms of it), and in most frames it is positive.
+assert all(float(m["B"]) > 0 and float(m["force_imbalance"]) < 1e-6 for m in stable)
+for m in stable:
+    if float(m["C_min_eigenvalue"]) > 0:
+        assert min(float(m["G"]), float(m["G_xy"]), float(m["G_pure"])) > 0, m["step"]
+assert sum(float(m["G"]) > 0 for m in stable) >= 0.8 * len(stable), [m["G"] for m in stable]
 assert all(float(m["residual"]) < 1e-12 for m in stable), max(float(m["residual"]) for m in stable)
 low = sorted(float(m["G_over_B"]) for m in stable[:5])[2]
 high = sorted(float(m["G_over_B"]) for m in stable[-5:])[2]

@@ -85,7 +85,23 @@ near_rows = sorted((modes[s] for s in order[:densest] if defined(modes[s]["alpha
 assert len(near_rows) >= 3, len(near_rows)
 near_alpha = sum(float(r["alpha"]) for r in near_rows) / len(near_rows)
 assert float(top["alpha"]) > near_alpha, (top["alpha"], near_alpha)
-for png in ("fig1_structure", "fig3_dos", "fig4_alpha", "fig5_modes", "figS_sq"):
+# The quenched spheres' elastic moduli: defined exactly where modes finds the network rigid
+# (3 zero modes), positive, G/B growing away from jamming; the isotropic B, G of the 6x6
+# tensor.
+qmodes = list(csv.DictReader(open(f"{d}/quenched/modes.csv")))
+moduli = {r["step"]: r for r in csv.DictReader(open(f"{d}/quenched/moduli.csv"))}
+assert "C66" in next(iter(moduli.values())), "no 6x6 tensor"
+for r in qmodes:
+    rigid = int(r["dofs"]) > 0 and int(r["zero_modes"]) == 3 and int(r["negative_modes"]) == 0
+    assert (moduli[r["step"]]["status"] == "stable") == rigid, (r["step"], moduli[r["step"]]["status"], r["zero_modes"])
+stable = sorted((m for m in moduli.values() if m["status"] == "stable"), key=lambda m: float(m["phi"]))
+# B > 0; G > 0 wherever the symmetrised tensor is positive definite (a frame stable at fixed
+# box may be unstable to shear, [DTSHvH12]), and in most frames.
+assert len(stable) > 20 and all(float(m["B"]) > 0 for m in stable), len(stable)
+assert all(float(m["G"]) > 0 for m in stable if float(m["C_min_eigenvalue"]) > 0)
+assert sum(float(m["G"]) > 0 for m in stable) >= 0.8 * len(stable), [m["G"] for m in stable]
+assert sorted(float(m["G_over_B"]) for m in stable[:5])[2] < sorted(float(m["G_over_B"]) for m in stable[-5:])[2]
+for png in ("fig1_structure", "fig3_dos", "fig4_alpha", "fig5_modes", "figS_sq", "figM_moduli"):
     image = matplotlib.image.imread(f"{results}/{png}.png")
     assert image.shape[0] > 300 and image.shape[1] > 300, (png, image.shape)
 summary = json.load(open(f"{results}/summary.json"))["systems"]["bidisperse"]

@@ -454,3 +454,37 @@ def test_keyboard_interrupt_stops_a_long_solve(jammed_dump, cli, tmp_path):
     (step,) = {name.split(".")[1] for name in os.listdir(tmp_path) if name.endswith(".eigenvalues.csv")}
     eigen = np.array([float(r["lambda"]) for r in read_csv(tmp_path / f"m.{step}.eigenvalues.csv")])
     assert np.abs(ours["after"] - eigen).max() <= 1e-12 * float(ours["norm"])
+
+
+@pytest.mark.parametrize("law", ["hooke", "hertz"])
+def test_moduli_equal_moduli_cli(jammed, jammed_dump, cli, tmp_path, law):
+    # The same library call as `jamvib moduli`: the table's row and every number bit for bit.
+    cli("moduli", jammed_dump, "-o", tmp_path / "m.csv", "--law", law)
+    (row,) = read_csv(tmp_path / "m.csv")
+    moduli = jamvib.Moduli(law=law).compute(jammed)
+    header = (tmp_path / "m.csv").read_text().splitlines()[0]
+    assert moduli.row == (tmp_path / "m.csv").read_text().splitlines()[1] + "\n"
+    assert moduli.status == row["status"] == "stable"
+    assert moduli.tensor.shape == (3, 3) and header.count(",C") >= 27
+    for i in range(3):
+        for j in range(3):
+            assert moduli.tensor[i, j] == float(row[f"C{i + 1}{j + 1}"])
+            assert moduli.nonaffine[i, j] == float(row[f"C{i + 1}{j + 1}_nonaffine"])
+    assert moduli.bulk == float(row["B"]) and moduli.shear == float(row["G"])
+    assert moduli.moduli["affine"]["G_xy"] == float(row["G_xy_affine"])
+    np.testing.assert_allclose(moduli.tensor, moduli.affine + moduli.nonaffine, rtol=0, atol=1e-15 * abs(moduli.tensor).max())
+    assert max(moduli.relative_residuals) == float(row["residual"])
+    summary = json.loads((tmp_path / "m.json").read_text())["frames"][0]
+    assert moduli.diagnostics["relative_residuals"] == summary["relative_residuals"]
+
+
+def test_moduli_of_a_floppy_or_walled_frame(jammed):
+    # Shrunk by half, the discs touch nothing: no network, NaN constants with the reason.
+    loose = jamvib.Frame(jammed.box, jammed.positions, 0.5 * jammed.radii, types=jammed.types, ids=jammed.ids)
+    moduli = jamvib.Moduli().compute(loose)
+    assert moduli.status == "no_network" and "no rigid network" in moduli.reason
+    assert np.isnan(moduli.tensor).all() and np.isnan(moduli.shear)
+    with pytest.raises(jamvib.UsageError, match="wall"):
+        jamvib.Moduli(walls=["ylo"]).compute(jammed)
+    with pytest.raises(jamvib.UsageError, match="misspelt|not a keyword|unknown|accepted"):
+        jamvib.Moduli(kn_=2.0)

@@ -2,6 +2,8 @@
 
 #include <petscksp.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -50,6 +52,7 @@ void not_a_number(ModuliResult& out, ModuliResult::Status status, const std::str
   const core::VoigtMatrix<Dim> nan = core::VoigtMatrix<Dim>::Constant(kNaN);
   out.nonaffine = out.total = flat<Dim>(nan);
   out.nonaffine_moduli = out.total_moduli = isotropic<Dim>(nan);
+  out.smallest_eigenvalue = kNaN;
 }
 
 // The direct solver of the held (positive definite) matrix: CHOLMOD's LLᵀ on one rank when
@@ -256,8 +259,13 @@ ModuliResult moduli(MPI_Comm comm, const Frame& frame, const ModuliOptions& opti
   const core::VoigtMatrix<Dim> nonaffine = -0.5 * (work + work.transpose()) / out.volume;
   out.nonaffine = flat<Dim>(nonaffine);
   out.nonaffine_moduli = isotropic<Dim>(nonaffine);
-  out.total = flat<Dim>(core::VoigtMatrix<Dim>(affine + nonaffine));
-  out.total_moduli = isotropic<Dim>(affine + nonaffine);
+  const core::VoigtMatrix<Dim> total = affine + nonaffine;
+  out.total = flat<Dim>(total);
+  out.total_moduli = isotropic<Dim>(total);
+  const core::VoigtMatrix<Dim> symmetric = 0.5 * (total + total.transpose());
+  out.smallest_eigenvalue = Eigen::SelfAdjointEigenSolver<core::VoigtMatrix<Dim>>(symmetric, Eigen::EigenvaluesOnly)
+                                .eigenvalues()
+                                .minCoeff();
   return out;
 }
 
@@ -313,6 +321,8 @@ TableColumns moduli_columns(int dimension) {
   for (const std::string part : {"", "_affine", "_nonaffine"})
     for (const std::string& name : isotropic_names(dimension, part)) columns.push_back({name, modulus});
   columns.push_back({"G_over_B", "1"});
+  columns.push_back({"C_min_eigenvalue", modulus + "; the smallest eigenvalue of (C + C^T)/2: negative when the box is "
+                                                   "unstable to some homogeneous strain (e.g. to shear)"});
   const int voigt = dimension * (dimension + 1) / 2;
   for (const std::string part : {"", "_affine", "_nonaffine"})
     for (int row = 1; row <= voigt; ++row)
@@ -333,6 +343,7 @@ std::string moduli_row(const Frame& frame, const ModuliResult& result) {
   push_isotropic(fields, dimension, result.affine_moduli);
   push_isotropic(fields, dimension, result.nonaffine_moduli);
   fields.push_back(csv_number(result.total_moduli.shear / result.total_moduli.bulk));
+  fields.push_back(csv_number(result.smallest_eigenvalue));
   for (const std::vector<double>* part : {&result.total, &result.affine, &result.nonaffine})
     for (double value : *part) fields.push_back(csv_number(value));
   const double residual = result.relative_residuals.empty()

@@ -38,6 +38,10 @@ OPTIONS = {
               "--target-omega": EXTREME, "--window": ["0 1", "1 0", "nan 2", "0.1 0.2"], "--wall": WALLS},
     "chi": {"--radius": EXTREME, "--cutoff": EXTREME, "--zmin": ["0", "2", "3", "50", "-1"],
             "--large-types": ["1", "2", "1 2", "-4", "0"], "--small-types": ["2", "1", "3"]},
+    "moduli": {"--kn": POSITIVE + EXTREME, "--law": ["hooke", "hertz", "hertz/material"], "--zmin": ["0", "2", "3", "9"],
+               "--youngs-modulus": POSITIVE, "--poisson-ratio": ["0.3", "0.5", "nan"], "--zero-tol": EXTREME,
+               "--wall": WALLS, "--distribute": ["matrix", "frames", "both"], "--jamming": ["none.json", "p.dump"],
+               "--step": ["0", "-1", "99999999999999999999"]},
     "sq": {"--qmax": EXTREME, "--dq": EXTREME, "--large-types": ["1", "2"], "--small-types": ["2", "1"]},
 }
 

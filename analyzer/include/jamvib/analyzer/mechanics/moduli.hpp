@@ -52,6 +52,11 @@ struct ModuliResult {
   struct Isotropic {
     double bulk = 0.0, shear = 0.0, shear_simple = 0.0, shear_pure = 0.0;
   } total_moduli, affine_moduli, nonaffine_moduli;
+  // The smallest eigenvalue of the symmetrised Voigt matrix (C + Cᵀ)/2: the box is stable
+  // against every homogeneous strain when it is positive. A frame stable at fixed box (the
+  // status) may still be unstable to shear: finite packings at low pressure often are
+  // [DTSHvH12]; its G, or G_xy or G_pure, is then negative.
+  double smallest_eigenvalue = 0.0;
   std::vector<double> relative_residuals;  // per Voigt strain J: the backward error of H u_J = Ξ_J (above)
   double asymmetry = 0.0;          // max |Ξ_Iᵀu_J − Ξ_Jᵀu_I| / max |Ξ_Iᵀu_J| (solve accuracy)
   // The largest net contact force on a particle of the network over the mean contact
