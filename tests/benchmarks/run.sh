@@ -59,10 +59,23 @@ run_modes() {
 seconds() {  # OUT -> solve + counts seconds of the run written to OUT.csv
   awk -v a="$(column "$1.csv" seconds_solve)" -v b="$(column "$1.csv" seconds_counts)" 'BEGIN {print a + b}'
 }
+# Packings are kept between runs (FIRE on 10^5 discs takes tens of minutes on 2 cores), under
+# the cache folder of the LAMMPS build, keyed by the script and the LAMMPS binary.
+packings="${XDG_CACHE_HOME:-$HOME/.cache}/jamvib/benchmark-packings/$(cat "$root/tests/analyzer/jammed_packing.lmp" "$lmp" | md5sum | cut -c1-12)"
 packing() {  # N -> a jammed packing of N discs at force balance (FIRE), made once
-  local file="$work/jammed$1.dump"
-  [ -f "$file" ] || (cd "$work" && "$lmp" -nocite -screen none -log none -in "$root/tests/analyzer/jammed_packing.lmp" \
-    -var n "$1" -var out "jammed$1.dump" >/dev/null) || die "making the $1-disc packing failed"
+  local file="$packings/jammed$1.dump"
+  if [ ! -f "$file" ]; then
+    mkdir -p "$packings"
+    (cd "$work" && "$lmp" -nocite -screen none -log none -in "$root/tests/analyzer/jammed_packing.lmp" \
+      -var n "$1" -var out "jammed$1.dump" >/dev/null) || die "making the $1-disc packing failed"
+    mv "$work/jammed$1.dump" "$file.partial" && mv "$file.partial" "$file"
+  fi
+  echo "$file"
+}
+crystal() {  # N DIM -> path of a jittered crystal dump (crystal.lmp; made once)
+  local file="$work/crystal$1d$2.dump"
+  [ -f "$file" ] || (cd "$work" && "$lmp" -nocite -screen none -log none -in "$here/crystal.lmp" -var N "$1" \
+    -var dim "$2" -var out "crystal$1d$2" >/dev/null) || die "making the $1-site crystal failed"
   echo "$file"
 }
 dense_reference() {  # -> prefix of the dense solve of the 3000-disc packing, made once
@@ -234,11 +247,12 @@ fi
 
 # The elastic moduli of a frame (one stability check, one factorisation, d(d+1)/2 solves)
 # against what `modes --no-dos` costs on the same frame (alpha's exact counts): the
-# analyzer's own timers of each (assembly included), alternated; the 3000-disc packing and
-# a 10^5-disc one (2·10^5 dofs), both at force balance.
+# analyzer's own timers of each (assembly included), alternated; the 3000-disc packing at
+# force balance, and a jittered 10^5-site crystal (2·10^5 dofs; FIRE does not bring 10^5
+# discs to force balance within its 2·10^5 iterations, and the cost does not need it).
 if [[ -z "$only" || "moduli" == *"$only"* ]]; then
-  for n_moduli in 3000 100000; do
-    jammed_moduli=$(packing "$n_moduli")
+  for frame_moduli in "3000 jammed packing:$(packing 3000)" "100000-site crystal:$(crystal 100000 2)"; do
+    what=${frame_moduli%%:*} jammed_moduli=${frame_moduli#*:}
     ours=() theirs=()
     for ((i = 0; i < repeats; i++)); do
       rm -f "$work/moduli".*
@@ -248,15 +262,15 @@ if [[ -z "$only" || "moduli" == *"$only"* ]]; then
       theirs+=("$(awk -v a="$(column "$work/ours.csv" seconds_assembly)" -v b="$(seconds "$work/ours")" 'BEGIN {print a + b}')")
     done
     residual=$(column "$work/moduli.csv" residual)
+    dofs=$(column "$work/ours.csv" dofs)
     read -r om omin omax < <(stats "${ours[@]}")
     read -r pm pmin pmax < <(stats "${theirs[@]}")
     ratio=$(awk -v a="$om" -v b="$pm" 'BEGIN {printf "%.3f", a/b}')
-    printf '| %s | jamvib moduli (stability check, one factorisation, 3 solves; largest backward error %s) vs jamvib modes --no-dos on the same jammed frame; the analyzer'"'"'s timers of each, assembly included | `tests/benchmarks/run.sh%s --only moduli` | %s | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
-      "$(date -u +%F)" "$residual" "$flag" "$n_moduli" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
-    echo "moduli vs modes --no-dos, N = $n_moduli: ratio $ratio (medians $om s vs $pm s)" >&2
+    printf '| %s | jamvib moduli (stability check, one factorisation, 3 solves; largest backward error %s) vs jamvib modes --no-dos on the same frame (%s, %s dofs); the analyzer'"'"'s timers of each, assembly included | `tests/benchmarks/run.sh%s --only moduli` | %s | - | %s | %.4g [%.4g–%.4g] | %.4g [%.4g–%.4g] | %s |\n' \
+      "$(date -u +%F)" "$residual" "$what" "$dofs" "$flag" "${what%% *}" "$machine" "$om" "$omin" "$omax" "$pm" "$pmin" "$pmax" "$ratio" >> "$results"
+    echo "moduli vs modes --no-dos, $what: ratio $ratio (medians $om s vs $pm s)" >&2
   done
 fi
-
 # Scaling of the analyzer's stages with N on a jittered crystal (rigid: only the d
 # translations are zero modes), on 1 and 2 ranks: 2d at N = 10^3 … 10^5 (--quick) or
 # … 10^6, and one 3d point (fcc, N = 10976; at 32000 inertia and lowest take ~2 minutes
@@ -268,12 +282,6 @@ if [[ -z "$only" || "scaling" == *"$only"* ]]; then
   sizes=(1000 10000 100000)
   [ "$repeats" -ge 5 ] && sizes+=(1000000)
   mpiexec=$(sed -n 's/^MPIEXEC_EXECUTABLE:FILEPATH=//p' "$build/CMakeCache.txt")
-  crystal() {  # N DIM -> path of the crystal dump (made once)
-    local file="$work/crystal$1d$2.dump"
-    [ -f "$file" ] || (cd "$work" && "$lmp" -nocite -screen none -log none -in "$here/crystal.lmp" -var N "$1" \
-      -var dim "$2" -var out "crystal$1d$2" >/dev/null) || die "making the $1-site crystal failed"
-    echo "$file"
-  }
   scale_run() {  # METHOD RANKS DUMP -> "dofs assembly solve wall peak_MiB_per_rank"
     rm -f "$work/rss" "$work"/scale.*
     "$mpiexec" -n "$2" --oversubscribe --allow-run-as-root /usr/bin/time -f "%e %M" -a -o "$work/rss" \
@@ -368,19 +376,19 @@ fi
 # 1000-disc packing at force balance, with their agreement.
 if [[ -z "$only" || "dynmat" == *"$only"* ]]; then
   echo "benchmark: dynamical matrix vs LAMMPS dynamical_matrix" >&2
-  packing 1000 > /dev/null
-  step=$(sed -n 2p "$work/jammed1000.dump")
+  jammed1000=$(packing 1000)
+  step=$(sed -n 2p "$jammed1000")
   ours=() peer=()
   for ((i = 0; i < repeats; i++)); do
-    run_modes "$work/dm" "$work/jammed1000.dump" --method inertia --bins 1 --keep-rattlers --alpha-estimator none
+    run_modes "$work/dm" "$jammed1000" --method inertia --bins 1 --keep-rattlers --alpha-estimator none
     ours+=("$(column "$work/dm.csv" seconds_assembly)")
     start=$(date +%s.%N)
-    (cd "$work" && "$lmp" -nocite -in "$root/tests/analyzer/dynmat_lammps.lmp" -var in jammed1000.dump -var step "$step" \
+    (cd "$work" && "$lmp" -nocite -in "$root/tests/analyzer/vibrations/dynmat_lammps.lmp" -var in "$jammed1000" -var step "$step" \
        -var out dynmat.bin -log none -screen none) || die "LAMMPS dynamical_matrix failed"
     peer+=("$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN {print b - a}')")
   done
-  agreement=$(bash "$root/tests/analyzer/test_dynmat_vs_lammps.sh" "$lmp" "$build/analyzer/jamvib" "$work/jammed1000.dump" \
-    "$root/tests/analyzer/dynmat_lammps.lmp" | sed -n 's/.*max |difference| \/ max |D| = \([^ ]*\).*/\1/p')
+  agreement=$(bash "$root/tests/analyzer/vibrations/test_dynmat_vs_lammps.sh" "$lmp" "$build/analyzer/jamvib" "$jammed1000" \
+    "$root/tests/analyzer/vibrations/dynmat_lammps.lmp" | sed -n 's/.*max |difference| \/ max |D| = \([^ ]*\).*/\1/p')
   read -r om omin omax < <(stats "${ours[@]}")
   read -r pm pmin pmax < <(stats "${peer[@]}")
   ratio=$(awk -v a="$om" -v b="$pm" 'BEGIN {printf "%.4f", a/b}')

@@ -207,4 +207,8 @@ std::vector<FrameRecord> gather_records(MPI_Comm comm, const std::vector<FrameRe
 }
 
 
+bool step_selected(const std::vector<long long>& steps, const Frame& frame) {
+  return steps.empty() || std::find(steps.begin(), steps.end(), static_cast<long long>(frame.timestep)) != steps.end();
+}
+
 }  // namespace jamvib::cli

@@ -217,11 +217,7 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
   const FrameCheckpoint checkpoint(session.comm(), command.output, checkpoint_run(command, o, stream), command.resume);
   std::vector<FrameRecord> mine;
   Progress progress(command.quiet, command.progress, writer);
-  auto selected = [&](const Frame& frame) {
-    return command.steps.empty() ||
-           std::find(command.steps.begin(), command.steps.end(), static_cast<long long>(frame.timestep)) !=
-               command.steps.end();
-  };
+  auto selected = [&](const Frame& frame) { return step_selected(command.steps, frame); };
   auto analyse = [&](std::size_t index, const Frame& frame) {
     if (checkpoint.done(index)) {  // finished by an earlier run: its files are written
       const nlohmann::json& saved = checkpoint.resume(index, frame);

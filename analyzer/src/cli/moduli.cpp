@@ -58,11 +58,7 @@ int run_moduli(const PetscSession& session, ModuliCommand& command) {
   std::vector<FrameRecord> mine;
   int dimension = 0;
   Progress progress(command.quiet, command.progress, writer);
-  auto selected = [&](const Frame& frame) {
-    return command.steps.empty() ||
-           std::find(command.steps.begin(), command.steps.end(), static_cast<long long>(frame.timestep)) !=
-               command.steps.end();
-  };
+  auto selected = [&](const Frame& frame) { return step_selected(command.steps, frame); };
   auto analyse = [&](std::size_t index, const Frame& frame) {
     const Stopwatch frame_clock;
     const ModuliResult result = elastic_moduli(solve_comm, frame, command.options);

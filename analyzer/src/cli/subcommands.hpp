@@ -62,6 +62,9 @@ void check_species(const core::SpeciesTypes& species);
 // A default value as the help text shows it (%g: 1.2, 0.02, 1e-06), from the rule that holds it.
 std::string default_text(double value);
 
+// --step as modes and moduli take it: whether the frame is among the steps (all when none).
+bool step_selected(const std::vector<long long>& steps, const Frame& frame);
+
 // The frame with this timestep (the first when step < 0), or a UsageError naming `what`.
 Frame require_frame(FrameStream& stream, long long step, const std::string& what);
 

@@ -109,6 +109,16 @@ TEST_P(CrystalModuli, FccEqualsTheClosedForm) {
 
 INSTANTIATE_TEST_SUITE_P(Laws, CrystalModuli, ::testing::Values(0, 1));
 
+// C ∝ k_n L^{2−d} for the linear law: in 3d, doubling every length (exact in binary) halves
+// the constants.
+TEST(Moduli, ThreeDimensionalConstantsScaleAsOneOverLength) {
+  const ModuliResult base = moduli_of(jamvib::testing::fcc_crystal(3, 0.96, 0.5), ContactLaw::hooke(1.0));
+  const ModuliResult doubled = moduli_of(jamvib::testing::fcc_crystal(3, 1.92, 1.0), ContactLaw::hooke(1.0));
+  std::vector<double> half(base.total);
+  for (double& v : half) v *= 0.5;
+  expect_tensor(doubled.total, half, 1e-13 * largest(base.total));
+}
+
 TEST(Moduli, ARattlerChangesNothing) {
   jamvib::Frame crystal = jamvib::testing::triangular_crystal(6, 0.97, 0.5);
   const ModuliResult alone = moduli_of(crystal, ContactLaw::hooke(1.0));

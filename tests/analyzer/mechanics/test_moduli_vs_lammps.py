@@ -11,7 +11,8 @@ with its own estimate of the finite-difference error at the best eps (truncation
 larger eps, rounding from the smaller; reference.json "error_estimate_relative_per_strain",
 relative to max |C|). jamvib reads the packing's dump and must give every C_IJ (all
 d(d+1)/2 x d(d+1)/2 entries: C is not symmetric under the packing's anisotropic prestress)
-to within 3 x that error, on 1 rank and on 2. Measured with LAMMPS 4Feb2025 (the default
+to within 3 x that error, on 1 rank, on 2 (one distributed factorisation) and on 2 with
+--distribute frames. Measured with LAMMPS 4Feb2025 (the default
 seed), the difference over the FD error estimate: 2d hooke 1.3, 2d hertz 1.0, 3d hooke
 0.8, 3d hertz 1.0, i.e. jamvib equals LAMMPS to the finite-difference error (4e-9, 5e-8,
 5e-9, 1.3e-6 of max |C|). The frame must be stable (no floppy or negative modes) and its
@@ -62,11 +63,13 @@ def main():
         runs = [("1 rank", [])]
         if args.mpiexec:
             runs.append(("2 ranks", [args.mpiexec, "-n", "2", *args.mpiexec_flags]))
+            runs.append(("2 ranks, --distribute frames", [args.mpiexec, "-n", "2", *args.mpiexec_flags]))
         failures = 0
         for name, launcher in runs:
-            table = os.path.join(work, f"moduli.{len(launcher)}.csv")
+            table = os.path.join(work, f"moduli.{len(runs)}.{name.replace(' ', '_').replace(',', '')}.csv")
+            extra = ["--distribute", "frames"] if "frames" in name else []
             subprocess.run([*launcher, args.jamvib, "moduli", os.path.join(oracle, "packing.dump"), "-o", table,
-                            "--law", args.law, "--kn", str(reference["k_n"]), "--quiet"], check=True)
+                            "--law", args.law, "--kn", str(reference["k_n"]), "--quiet", *extra], check=True)
             row, got = read_tensor(table, voigt)
             if row["status"] != "stable":
                 print(f"{name}: status {row['status']}, expected stable")
