@@ -74,7 +74,10 @@ def number(value, digits=4):
         mean, spread = value.get("mean"), value.get("spread")
         if mean is None:
             return "–"
-        return f"{mean:.{digits}g} ± {spread:.2g}" if spread is not None else f"{mean:.{digits}g}"
+        # One realisation without an uncertainty of its own has no spread to show (not ± 0).
+        if spread is None or (spread == 0 and value.get("n") == 1):
+            return f"{mean:.{digits}g}" + (" (one realisation)" if value.get("n") == 1 else "")
+        return f"{mean:.{digits}g} ± {spread:.2g}"
     return f"{value:.{digits}g}" if isinstance(value, (int, float)) else html.escape(str(value))
 
 
@@ -179,7 +182,9 @@ def page(results, parameters):
     parts.append("<p>The compression–decompression protocol of [PGS] and its analyses "
                  "(<code>inputs/main.sh</code>). Values are mean ± spread over the realisations "
                  "(with one realisation: ± the estimate's own uncertainty).</p>")
-    parts.append("<h2>Headline numbers beside the paper's</h2><table><tr><th>system</th><th>quantity</th>"
+    parts.append("<h2>Headline numbers beside the paper's</h2><p>Where they differ (the monodisperse φ_J, ν), "
+                 "<code>docs/results.md</code> in jamvib's source says why: the cycle, the system size and the "
+                 "definitions each play a part.</p><table><tr><th>system</th><th>quantity</th>"
                  "<th>jamvib</th><th>[PGS]</th></tr>")
     for name, entry in summary.get("systems", {}).items():
         for key, label in HEADLINES:
@@ -211,10 +216,16 @@ def page(results, parameters):
     for key, value in sorted(stack.items()):
         text = json.dumps(value) if isinstance(value, (dict, list)) else str(value)
         parts.append(f'<tr><td class="name">{html.escape(key)}</td><td class="name">{html.escape(text)}</td></tr>')
-    parts.append("</table><h2>Tables</h2><ul class=\"tables\">")
+    parts.append("</table><h2>Tables</h2><p>Every table and JSON summary, by folder (each CSV's units are in "
+                 "the JSON beside it, under \"units\").</p>")
+    by_folder = {}
     for path in tables(results):
-        parts.append(f'<li><a href="{html.escape(path)}">{html.escape(path)}</a></li>')
-    parts.append("</ul>")
+        by_folder.setdefault(os.path.dirname(path) or ".", []).append(path)
+    for folder, paths in by_folder.items():
+        parts.append(f"<details><summary>{html.escape(folder)} ({len(paths)} files)</summary><ul class=\"tables\">")
+        for path in paths:
+            parts.append(f'<li><a href="{html.escape(path)}">{html.escape(os.path.basename(path))}</a></li>')
+        parts.append("</ul></details>")
     parts.append(CHECK)
     parts.append("</body></html>")
     return "\n".join(parts) + "\n"
