@@ -388,15 +388,12 @@ def fig_moduli(results, systems):
         rows = table(os.path.join(folder, "moduli.csv"))
         scaling = json.load(open(os.path.join(folder, "moduli.json")))["scaling"]
         literature = scaling["literature"]
-        densest = max(range(len(rows)), key=lambda k: number(rows[k]["phi"]))
+        by_step = {r["step"]: r for r in rows}
         top, bottom = axes[0][col], axes[1][col]
         for branch, style in BRANCH_STYLE.items():
-            density = scaling["phi_J" if branch == "compression" else "phi_uJ"]
-            if density is None:
-                continue
-            part = [r for k, r in enumerate(rows) if (k <= densest) == (branch == "compression")
-                    and r["status"] == "stable" and number(r["phi"]) - density > 0]
-            x = [number(r["phi"]) - density for r in part]
+            # The frames the analyzer's fits drew from (stable, above the branch's density).
+            part = [by_step[str(step)] for step in scaling[branch]["steps"]]
+            x = scaling[branch]["dphi"]
             for modulus, face in (("B", "none"), ("G", style["color"])):
                 y = [number(r[modulus]) for r in part]
                 top.plot(x, y, ls="none", ms=4, **dict(style, mfc=face), label=f"{modulus}, {branch}")

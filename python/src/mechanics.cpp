@@ -62,8 +62,8 @@ strains; Cauchy stress, tension positive) = affine (Born + prestress) + nonaffin
 (-Xi^T H^+ Xi / V), from one factorisation of the Hessian (rattlers removed).
 
 Keywords: law, kn, youngs_modulus, poisson_ratio (as Contacts; walls are refused), zmin
-(rattlers have fewer contacts, default d + 1), zero_tol (an eigenvalue of the held Hessian
-<= zero_tol ||H||_inf makes the frame floppy).
+(rattlers have fewer contacts, default d + 1), zero_tol (more than d eigenvalues of the Hessian
+below zero_tol ||H||_inf make the frame floppy).
 
 A floppy or unstable frame is not an error: `status` says so, `reason` why, and the
 constants are NaN. comm: an mpi4py communicator to solve on (every rank calls compute with

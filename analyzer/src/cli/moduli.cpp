@@ -35,6 +35,7 @@ struct ModuliCommand {
 int run_moduli(const PetscSession& session, ModuliCommand& command) {
   const Stopwatch started;
   command.options.contacts = contact_model(command.contacts);
+  check_moduli_options(command.options);
   const bool by_frames = command.distribute == "frames" && session.size() > 1;
   const FrameDistribution distribution(
       session.comm(), by_frames ? FrameDistribution::Mode::OneRankPerFrame : FrameDistribution::Mode::AllRanksPerFrame);
@@ -121,8 +122,9 @@ Subcommand register_moduli(CLI::App& parent) {
   auto command = std::make_shared<ModuliCommand>();
   CLI::App* app = parent.add_subcommand(
       "moduli",
-      "per frame: the elastic constants C_IJ (Voigt), bulk and shear moduli and their affine and nonaffine parts, "
-      "from one factorisation of the Hessian (periodic boxes) as CSV");
+      "per frame: the elastic constants C_IJ (Voigt), bulk and shear moduli and their affine and nonaffine parts "
+      "(periodic boxes, no walls; one factorisation of the Hessian serves every strain, after an inertia check) as "
+      "CSV");
   app->add_option("dumps", command->dumps, "LAMMPS dumps (text, .gz or binary; globs allowed), in timestep order")
       ->required();
   app->add_option("-o,--output", command->output, "CSV table to write (one row per frame)")->required();
@@ -132,9 +134,8 @@ Subcommand register_moduli(CLI::App& parent) {
   app->add_option("--zmin", command->options.minimum_contacts, "rattlers have fewer contacts (default d + 1)")
       ->check(kNonNegative);
   app->add_option("--zero-tol", command->options.zero_tolerance,
-                  "an eigenvalue of the Hessian (one particle held) <= tol ||H||_inf makes the frame floppy "
-                  "(default " + default_text(ModuliOptions{}.zero_tolerance) + ")")
-      ->check(CLI::Range(0.0, 1.0));
+                  "in (0, 1): more than d eigenvalues of the Hessian below tol ||H||_inf make the frame floppy, as "
+                  "for modes' zero modes (default " + default_text(ModuliOptions{}.zero_tolerance) + ")");
   app->add_option("--jamming", command->jamming,
                   "a `jamvib jamming` JSON: also fit B and G ~ dphi^x per branch (dphi from its phi_J, phi_uJ) into "
                   "the JSON's \"scaling\"");

@@ -182,33 +182,34 @@ ModuliResult moduli(MPI_Comm comm, const Frame& frame, const ModuliOptions& opti
   JAMVIB_PETSC_CALL(MatSetOption(held, MAT_SYMMETRIC, PETSC_TRUE));
   out.seconds_assembly = assembly.seconds();
 
-  // Stability: no eigenvalue of the held matrix at or below τ ‖H‖.
+  // Stability, by the DOS's rule on H itself: d eigenvalues (the translations) below τ ‖H‖
+  // and none below −τ ‖H‖.
+  const LogStageScope stage(LogStage::Moduli);
   {
     const Stopwatch check;
     const double threshold = options.zero_tolerance * out.matrix_norm;
-    InertiaCounter counter(held, options.inertia);
+    InertiaCounter counter(H, options.inertia);
     out.below_tolerance = counter.below(threshold);
-    if (out.below_tolerance > 0) out.negative = counter.below(-threshold);
+    if (out.below_tolerance != Dim) out.negative = counter.below(-threshold);
     out.seconds_check = check.seconds();
-    if (out.below_tolerance > 0) {
-      const long long zero = out.below_tolerance - out.negative;
+    if (out.below_tolerance != Dim) {
+      const long long zero = out.below_tolerance - out.negative - Dim;
+      const std::string tolerance = std::to_string(options.zero_tolerance) + " ||H||";
       if (out.negative > 0)
         not_a_number<Dim>(out, ModuliResult::Status::Unstable,
-                          std::to_string(out.negative) + " negative eigenvalues (below -" +
-                              std::to_string(options.zero_tolerance) + " ||H||) of the Hessian with one particle held" +
-                              (zero > 0 ? " and " + std::to_string(zero) + " zero modes beyond the translations" : "") +
+                          std::to_string(out.negative) + " negative eigenvalues of the Hessian (below -" + tolerance +
+                              ")" + (zero > 0 ? " and " + std::to_string(zero) + " zero modes beyond the translations" : "") +
                               ": not a stable energy minimum");
       else
         not_a_number<Dim>(out, ModuliResult::Status::Floppy,
-                          std::to_string(zero) + " zero modes beyond the translations (eigenvalues within " +
-                              std::to_string(options.zero_tolerance) +
-                              " ||H||): the network is floppy, its shear response is not defined");
+                          std::to_string(zero) + " zero modes beyond the " + std::to_string(Dim) +
+                              " translations (eigenvalues within " + tolerance +
+                              "): the network is floppy, its shear response is not defined");
       return out;
     }
   }
 
   // One factorisation, d(d+1)/2 solves.
-  const LogStageScope stage(LogStage::Moduli);
   KspHandle ksp;
   JAMVIB_PETSC_CALL(KSPCreate(comm, ksp.out()));
   JAMVIB_PETSC_CALL(KSPSetOptionsPrefix(ksp, "moduli_"));
@@ -271,13 +272,17 @@ ModuliResult moduli(MPI_Comm comm, const Frame& frame, const ModuliOptions& opti
 
 }  // namespace
 
-ModuliResult elastic_moduli(MPI_Comm comm, const Frame& frame, const ModuliOptions& options) {
-  require_periodic(frame, "the elastic moduli");
+void check_moduli_options(const ModuliOptions& options) {
   if (!options.contacts.walls.empty() || !options.contacts.wall_fixes.empty())
     throw UsageError("elastic moduli: walls were given, but the elastic constants are those of a periodic box under a "
                      "homogeneous strain, which a flat wall does not follow");
   if (!(options.zero_tolerance > 0.0 && options.zero_tolerance < 1.0))
     throw OptionError("zero_tolerance", "the zero-mode tolerance", "must be in (0, 1)");
+}
+
+ModuliResult elastic_moduli(MPI_Comm comm, const Frame& frame, const ModuliOptions& options) {
+  check_moduli_options(options);
+  require_periodic(frame, "the elastic moduli");
   return frame.dimension == 2 ? moduli<2>(comm, frame, options) : moduli<3>(comm, frame, options);
 }
 
@@ -313,7 +318,8 @@ TableColumns moduli_columns(int dimension) {
   TableColumns columns{{"step", "LAMMPS timestep"},
                        {"time", "LAMMPS time (the dump's TIME header; undefined without it)"},
                        {"phi", "1 (packing fraction)"},
-                       {"status", "text: stable, floppy, unstable or no_network (then every modulus is nan)"},
+                       {"status", "text: stable, floppy, unstable (then the total and nonaffine parts are nan) or "
+                                  "no_network (every modulus nan)"},
                        {"particles", "count (the rigid network: rattlers removed)"},
                        {"rattlers", "count"},
                        {"contacts", "count (loaded contacts of the network)"},
@@ -385,6 +391,7 @@ ModuliScaling fit_moduli_scaling(const std::string& moduli_csv, double phi_jammi
                                   "a `jamvib moduli` table");
   const std::size_t densest = core::densest_frame(table.size(), [&](std::size_t k) { return table.finite(k, "phi"); });
   std::vector<double> dphi[2], bulk[2], shear[2];
+  std::vector<long long> steps[2];
   for (std::size_t row = 0; row < table.size(); ++row) {
     if (table.text(row, "status") != status_name(ModuliResult::Status::Stable)) continue;
     const int branch = core::branch_of(row, densest) == core::Branch::Compression ? 0 : 1;
@@ -393,19 +400,29 @@ ModuliScaling fit_moduli_scaling(const std::string& moduli_csv, double phi_jammi
     dphi[branch].push_back(distance);
     bulk[branch].push_back(table.number(row, "B"));
     shear[branch].push_back(table.number(row, "G"));
+    steps[branch].push_back(table.integer(row, "step"));
   }
-  return {fit_power_law(dphi[0], bulk[0]), fit_power_law(dphi[0], shear[0]), fit_power_law(dphi[1], bulk[1]),
-          fit_power_law(dphi[1], shear[1])};
+  ModuliScaling scaling{fit_power_law(dphi[0], bulk[0]), fit_power_law(dphi[0], shear[0]), fit_power_law(dphi[1], bulk[1]),
+                        fit_power_law(dphi[1], shear[1])};
+  for (int branch = 0; branch < 2; ++branch) {
+    scaling.steps[branch] = steps[branch];
+    scaling.dphi[branch] = dphi[branch];
+  }
+  return scaling;
 }
 
 PowerLawFit fit_power_law(const std::vector<double>& dphi, const std::vector<double>& values) {
   PowerLawFit fit;
   std::vector<double> x, y;
-  for (std::size_t k = 0; k < dphi.size() && k < values.size(); ++k)
-    if (dphi[k] > 0.0 && values[k] > 0.0 && std::isfinite(dphi[k]) && std::isfinite(values[k])) {
-      x.push_back(std::log(dphi[k]));
-      y.push_back(std::log(values[k]));
+  for (std::size_t k = 0; k < dphi.size() && k < values.size(); ++k) {
+    if (!(dphi[k] > 0.0 && std::isfinite(dphi[k]) && std::isfinite(values[k]))) continue;
+    if (!(values[k] > 0.0)) {
+      ++fit.left_out;
+      continue;
     }
+    x.push_back(std::log(dphi[k]));
+    y.push_back(std::log(values[k]));
+  }
   fit.points = static_cast<int>(x.size());
   if (fit.points < 3) return fit;
   const double n = fit.points;
@@ -446,13 +463,22 @@ nlohmann::json moduli_scaling_json(const ModuliScaling& scaling, double force_ex
                           {"exponent_error", number(fit.valid, fit.exponent_error)},
                           {"amplitude", number(fit.valid, fit.amplitude)},
                           {"frames", fit.points},
+                          {"frames_left_out_nonpositive", fit.left_out},
                           {"dphi_range", {number(fit.valid, fit.dphi_min), number(fit.valid, fit.dphi_max)}}};
   };
   const ModuliExponents literature = literature_exponents(force_exponent);
   return {{"phi_J", number(true, phi_jamming)},
           {"phi_uJ", number(true, phi_unjamming)},
-          {"compression", {{"B", fit_json(scaling.bulk_compression)}, {"G", fit_json(scaling.shear_compression)}}},
-          {"decompression", {{"B", fit_json(scaling.bulk_decompression)}, {"G", fit_json(scaling.shear_decompression)}}},
+          {"compression",
+           {{"B", fit_json(scaling.bulk_compression)},
+            {"G", fit_json(scaling.shear_compression)},
+            {"steps", scaling.steps[0]},
+            {"dphi", scaling.dphi[0]}}},
+          {"decompression",
+           {{"B", fit_json(scaling.bulk_decompression)},
+            {"G", fit_json(scaling.shear_decompression)},
+            {"steps", scaling.steps[1]},
+            {"dphi", scaling.dphi[1]}}},
           {"literature",
            {{"B_exponent", literature.bulk},
             {"G_exponent", literature.shear},

@@ -13,7 +13,9 @@
 // network's known B = √3 k/2, G = √3 k/4). The compressed square lattice is unstable (its
 // contacts push sideways with no spring to resist) and must say so with NaN.
 //
-// Invariances on a disordered packing at force balance (LAMMPS FIRE, the packings fixture):
+// Invariances on a disordered packing at force balance (LAMMPS FIRE, the packings fixture;
+// a periodic box cannot be rotated by a general angle, so the reflections and the swap stand
+// for rotations, and LAMMPS's shears in test_moduli_vs_lammps.py for the rest):
 // reflecting x and swapping x ↔ y transform the tensor exactly (C13, C23 change sign; C11 ↔
 // C22 and C13 ↔ C23); doubling every length and tripling k_n multiplies C by 3 (C ∝ k_n
 // L^{2−d}); a rattler changes nothing; the nonaffine part is negative semidefinite

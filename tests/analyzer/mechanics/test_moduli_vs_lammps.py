@@ -15,8 +15,10 @@ to within 3 x that error, on 1 rank, on 2 (one distributed factorisation) and on
 --distribute frames. Measured with LAMMPS 4Feb2025 (the default
 seed), the difference over the FD error estimate: 2d hooke 1.3, 2d hertz 1.0, 3d hooke
 0.8, 3d hertz 1.0, i.e. jamvib equals LAMMPS to the finite-difference error (4e-9, 5e-8,
-5e-9, 1.3e-6 of max |C|). The frame must be stable (no floppy or negative modes) and its
-contacts unchanged at the best eps.
+5e-9, 1.3e-6 of max |C|). B and G (2d: G_xy, G_pure) must equal their definitions applied
+to LAMMPS's tensor (the shear moduli read its symmetric part: C is not symmetric under
+the packings' ~10 % anisotropic stress, so this checks that too). The frame must be stable
+(no floppy or negative modes) and its contacts unchanged at the best eps.
 """
 import argparse
 import csv
@@ -29,12 +31,25 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
-def read_tensor(path, voigt):
+def read_tensor(path, voigt, frames):
     with open(path) as handle:
         rows = list(csv.DictReader(handle))
-    assert len(rows) == 1, f"{path}: {len(rows)} rows, expected one frame"
-    row = rows[0]
-    return row, [[float(row[f"C{i + 1}{j + 1}"]) for j in range(voigt)] for i in range(voigt)]
+    assert len(rows) == frames, f"{path}: {len(rows)} rows, expected {frames}"
+    return rows, [[float(rows[0][f"C{i + 1}{j + 1}"]) for j in range(voigt)] for i in range(voigt)]
+
+
+def isotropic(c, dim):
+    """B and the shear moduli from a Voigt tensor by their definitions: B = (1/d^2) sum of the
+    normal block; shear moduli are quadratic forms, of the symmetric part."""
+    v = len(c)
+    s = [[0.5 * (c[i][j] + c[j][i]) for j in range(v)] for i in range(v)]
+    bulk = sum(c[i][j] for i in range(dim) for j in range(dim)) / dim ** 2
+    if dim == 2:
+        simple = s[2][2]
+        pure = 0.25 * (s[0][0] + s[1][1] - 2 * s[0][1])  # eps = e diag(1, -1): sigma_xx - sigma_yy over 4e
+        return {"B": bulk, "G_xy": simple, "G_pure": pure, "G": 0.5 * (simple + pure)}
+    shear = (sum(s[i][i] for i in range(3)) - (s[0][1] + s[0][2] + s[1][2]) + 3 * sum(s[i][i] for i in range(3, 6))) / 15
+    return {"B": bulk, "G": shear}
 
 
 def main():
@@ -57,6 +72,9 @@ def main():
         key = next(k for k in reference["error_estimate_relative_per_strain"] if float(k) == best)
         relative_error = reference["error_estimate_relative_per_strain"][key]
         assert reference["contacts_changed_per_strain"][key] == 0, "the contacts changed at the best strain"
+        # The oracle itself must be sharp (measured worst 1.3e-6, 3d hertz), or the tolerance
+        # built on it could not fail.
+        assert relative_error < 1e-5, f"the finite-difference error {relative_error} is too large to test against"
         expected = reference["C"]
         scale = max(abs(x) for row in expected for x in row)
         tolerance = 3.0 * relative_error * scale
@@ -64,13 +82,27 @@ def main():
         if args.mpiexec:
             runs.append(("2 ranks", [args.mpiexec, "-n", "2", *args.mpiexec_flags]))
             runs.append(("2 ranks, --distribute frames", [args.mpiexec, "-n", "2", *args.mpiexec_flags]))
+        # The same packing under a second timestep, so that --distribute frames gives each
+        # rank a frame.
+        packing = os.path.join(oracle, "packing.dump")
+        with open(packing) as handle:
+            lines = handle.read().split("\n")
+        step_at = lines.index("ITEM: TIMESTEP") + 1
+        lines[step_at] = str(int(lines[step_at]) + 1)
+        second = os.path.join(work, "second.dump")
+        with open(second, "w") as handle:
+            handle.write("\n".join(lines))
         failures = 0
         for name, launcher in runs:
             table = os.path.join(work, f"moduli.{len(runs)}.{name.replace(' ', '_').replace(',', '')}.csv")
-            extra = ["--distribute", "frames"] if "frames" in name else []
-            subprocess.run([*launcher, args.jamvib, "moduli", os.path.join(oracle, "packing.dump"), "-o", table,
-                            "--law", args.law, "--kn", str(reference["k_n"]), "--quiet", *extra], check=True)
-            row, got = read_tensor(table, voigt)
+            extra = ["--distribute", "frames", second] if "frames" in name else []
+            subprocess.run([*launcher, args.jamvib, "moduli", packing, *extra, "-o", table, "--law", args.law,
+                            "--kn", str(reference["k_n"]), "--quiet"], check=True)
+            rows, got = read_tensor(table, voigt, 2 if extra else 1)
+            if extra and rows[0] != {**rows[1], "step": rows[0]["step"]}:
+                print(f"{name}: the two frames of one packing differ")
+                failures += 1
+            row = rows[0]
             if row["status"] != "stable":
                 print(f"{name}: status {row['status']}, expected stable")
                 failures += 1
@@ -84,6 +116,12 @@ def main():
                     if abs(got[i][j] - expected[i][j]) > tolerance:
                         print(f"  C{i + 1}{j + 1}: jamvib {got[i][j]!r}, LAMMPS {expected[i][j]!r}")
                         failures += 1
+            # B and G as jamvib reports them, against their definitions applied to LAMMPS's
+            # tensor (a linear map of it: the same tolerance, times the map's norm <= 2).
+            for modulus, value in isotropic(expected, args.dim).items():
+                if abs(float(row[modulus]) - value) > 2 * tolerance:
+                    print(f"  {modulus}: jamvib {row[modulus]}, from LAMMPS's tensor {value!r}")
+                    failures += 1
         return 1 if failures else 0
 
 

@@ -8,11 +8,13 @@
 // and the first particle of the matrix is held in place (its rows and columns replaced by
 // the identity times the mean diagonal entry), which removes exactly the translations: the
 // held matrix is positive definite if and only if H is positive semidefinite with no null
-// vector but the translations. That is checked first, by the inertia of the held matrix
-// shifted by τ ‖H‖_∞ (τ the DOS's zero tolerance, vibrations.hpp): a frame with eigenvalues
-// at or below it (floppy: zero modes beyond the translations; unstable: negative modes) has
-// no linear elastic response, and its constants are NaN with the reason. A stable frame's
-// held matrix is factorised once (CHOLMOD's LLᵀ on one rank, MUMPS LDLᵀ over several;
+// vector but the translations. That is checked first, by the DOS's rule for zero and
+// negative modes (τ = kZeroModeTolerance, eigensolver.hpp) on H itself: the inertia of
+// H − τ‖H‖_∞ I and, when that finds more than the d translations, of H + τ‖H‖_∞ I. A frame
+// with more eigenvalues below τ‖H‖_∞ (floppy: zero modes beyond the translations; unstable:
+// negative modes below −τ‖H‖_∞) has no linear elastic response, and its total and nonaffine
+// constants are NaN with the reason. A stable frame's held matrix is factorised once for
+// all d(d+1)/2 solves (CHOLMOD's LLᵀ on one rank, MUMPS LDLᵀ over several;
 // -moduli_pc_factor_mat_solver_type and any -moduli_* option of the KSP override), and each
 // solve reports its normwise backward error ‖H u − Ξ‖₂ / (‖H‖_∞ ‖u‖₂ + ‖Ξ‖₂) against the
 // unheld H (a relative residual ‖H u − Ξ‖/‖Ξ‖ would measure the conditioning of H instead,
@@ -35,9 +37,8 @@ namespace jamvib {
 struct ModuliOptions {
   ContactModel contacts;           // the law; walls are refused (a flat wall does not follow the strain)
   int minimum_contacts = 0;        // rattler threshold; 0: d + 1
-  double zero_tolerance = kZeroModeTolerance;  // τ: eigenvalues of H at or below τ ‖H‖_∞ make a frame floppy
+  double zero_tolerance = kZeroModeTolerance;  // τ: more eigenvalues of H below τ ‖H‖_∞ than d make a frame floppy
   InertiaSettings inertia;         // the MUMPS working space of the stability check
-  bool nonaffine = true;           // false: the affine part only (no factorisation)
 };
 
 struct ModuliResult {
@@ -67,14 +68,18 @@ struct ModuliResult {
   int particles = 0;               // in the network (rattlers removed)
   int rattlers = 0;
   std::size_t contacts = 0;        // loaded contacts in the network
-  long long below_tolerance = 0;   // eigenvalues of the held H at or below τ ‖H‖_∞
-  long long negative = 0;          // and below −τ ‖H‖_∞
+  long long below_tolerance = 0;   // eigenvalues of H below τ ‖H‖_∞ (d translations for a stable frame)
+  long long negative = 0;          // eigenvalues of H below −τ ‖H‖_∞
   double matrix_norm = 0.0;        // ‖H‖_∞
   std::string solver;              // the factorisation's package (cholmod, mumps)
   double seconds_assembly = 0.0, seconds_check = 0.0, seconds_factorisation = 0.0, seconds_solves = 0.0;
 };
 
 const char* status_name(ModuliResult::Status status);
+
+// The options' own checks (τ in (0, 1), no walls: a flat wall does not follow the strain),
+// which elastic_moduli makes too; a command checks them before it reads any frame.
+void check_moduli_options(const ModuliOptions& options);
 
 // Every rank of `comm` calls it with the same frame; the result is on every rank.
 // Throws UsageError for a frame that is not periodic along its d axes or with walls.
@@ -96,12 +101,16 @@ nlohmann::json moduli_json(const Frame& frame, const ModuliResult& result);
 // φ − φ_uJ on decompression, frames with Δφ > 0 and y > 0 only. A fit needs 3 frames.
 struct PowerLawFit {
   bool valid = false;
+  int left_out = 0;  // frames with Δφ > 0 but y ≤ 0 (a negative G: unstable to shear), not fitted
   double exponent = 0.0, exponent_error = 0.0, amplitude = 0.0;
   int points = 0;
   double dphi_min = 0.0, dphi_max = 0.0;
 };
 struct ModuliScaling {
   PowerLawFit bulk_compression, shear_compression, bulk_decompression, shear_decompression;
+  // The frames the fits drew from, per branch (0 compression, 1 decompression): step and Δφ.
+  std::vector<long long> steps[2];
+  std::vector<double> dphi[2];
 };
 PowerLawFit fit_power_law(const std::vector<double>& dphi, const std::vector<double>& values);
 ModuliScaling fit_moduli_scaling(const std::string& moduli_csv, double phi_jamming, double phi_unjamming);

@@ -149,10 +149,13 @@ Vector<Dim> net_force(const ContactGraph<Dim>& graph, const ContactLaw& law, con
 }
 
 // The isotropic moduli of a tensor. B = (1/d²) Σ_αβ C_ααββ, the response of the mean stress
-// to a volume strain (−V dp/dV). Shear: in 2d the two independent responses, G_xy = C_33
-// (simple shear) and G_pure = (C_11 + C_22 − 2 C_12)/4 (pure shear along the axes), and
-// their mean, which is the average of the shear modulus over the directions of shear;
-// in 3d the Voigt average G = [Σ C_ii − Σ_{i<j≤3} C_ij + 3 Σ_{i≥4} C_ii]/15 [Hill52].
+// to a volume strain (−V dp/dV). Shear moduli are responses to traceless strains, quadratic
+// forms of the tensor, so they read its symmetric part S = (C + Cᵀ)/2 (C itself is not
+// symmetric under an anisotropic prestress: C12 − C21 = σ_yy − σ_xx): in 2d the two
+// independent responses, G_xy = S_33 (simple shear) and G_pure = (S_11 + S_22 − 2 S_12)/4
+// (pure shear along the axes), and their mean, which is the average of the shear modulus
+// over the directions of shear; in 3d the Voigt average
+// G = [Σ_{i≤3} S_ii − Σ_{i<j≤3} S_ij + 3 Σ_{i≥4} S_ii]/15 [Hill52].
 struct IsotropicModuli {
   double bulk = 0.0;
   double shear = 0.0;
@@ -161,7 +164,8 @@ struct IsotropicModuli {
 };
 
 template <int Dim>
-IsotropicModuli isotropic_moduli(const VoigtMatrix<Dim>& moduli) {
+IsotropicModuli isotropic_moduli(const VoigtMatrix<Dim>& tensor) {
+  const VoigtMatrix<Dim> moduli = 0.5 * (tensor + tensor.transpose());
   IsotropicModuli out;
   double normal = 0.0;
   for (int a = 0; a < Dim; ++a)
