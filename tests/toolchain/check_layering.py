@@ -9,9 +9,10 @@ import sys
 
 root = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "..")
 # Folders on one level may not include each other: structure, nonaffine and mechanics all
-# read contacts, none reads another.
+# read contacts, none reads another; in the analyzer, mechanics (the elastic moduli, from the
+# Hessian and its factorisations) and cycle (the main job's tables) both read vibrations.
 core = {"dump": 0, "geometry": 1, "contacts": 2, "structure": 3, "nonaffine": 3, "mechanics": 3, "cycle": 4}
-analyzer = {"parallel": 0, "io": 1, "structure": 2, "vibrations": 3, "cycle": 4, "cli": 5}
+analyzer = {"parallel": 0, "io": 1, "structure": 2, "vibrations": 3, "mechanics": 4, "cycle": 4, "cli": 5}
 problems = []
 
 
