@@ -211,4 +211,20 @@ bool step_selected(const std::vector<long long>& steps, const Frame& frame) {
   return steps.empty() || std::find(steps.begin(), steps.end(), static_cast<long long>(frame.timestep)) != steps.end();
 }
 
+void add_distribute_option(CLI::App& app, std::string& distribute) {
+  app.add_option("--distribute", distribute,
+                 "matrix: every frame over all ranks (default); frames: one frame per rank at a time")
+      ->check(CLI::IsMember({"matrix", "frames"}));
+}
+
+SolveLayout solve_layout(const PetscSession& session, const std::string& distribute) {
+  const bool by_frames = distribute == "frames" && session.size() > 1;
+  // With frames over ranks each rank solves alone until the gather; otherwise every solve
+  // is collective and only the writes are rank 0's own, agreed on per frame.
+  return {by_frames,
+          FrameDistribution(session.comm(), by_frames ? FrameDistribution::Mode::OneRankPerFrame
+                                                      : FrameDistribution::Mode::AllRanksPerFrame),
+          by_frames ? PETSC_COMM_SELF : session.comm(), by_frames || session.rank() == 0};
+}
+
 }  // namespace jamvib::cli

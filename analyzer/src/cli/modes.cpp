@@ -198,13 +198,10 @@ nlohmann::json frame_tables_json(const ModesCommand& command, const ModesOptions
 int run_modes(const PetscSession& session, ModesCommand& command) {
   const Stopwatch started;
   const ModesOptions o = resolve_options(command);
-  const bool by_frames = command.distribute == "frames" && session.size() > 1;
-  // With frames over ranks each rank solves alone until the gather; otherwise every solve
-  // is collective and only the writes are rank 0's own, agreed on per frame.
-  const FrameDistribution distribution(
-      session.comm(), by_frames ? FrameDistribution::Mode::OneRankPerFrame : FrameDistribution::Mode::AllRanksPerFrame);
-  const MPI_Comm solve_comm = by_frames ? PETSC_COMM_SELF : session.comm();
-  const bool writer = by_frames || session.rank() == 0;
+  const SolveLayout layout = solve_layout(session, command.distribute);
+  const bool by_frames = layout.by_frames, writer = layout.writer;
+  const FrameDistribution& distribution = layout.distribution;
+  const MPI_Comm solve_comm = layout.solve_comm;
   FrameStream stream(command.dumps, ReadOptions{command.dimension, o.matrix.contacts.columns()});
   check_output_paths({command.output + ".csv", command.output + ".json"}, stream.files());
   if (command.resume && !command.dump.empty())
@@ -351,9 +348,7 @@ Subcommand register_modes(CLI::App& parent) {
   sub->add_option("--step", command->steps, "analyse only these timesteps (repeatable)");
   sub->add_option("--export-matrix", command->export_matrix,
                   "also write each frame's dynamical matrix as Matrix Market: PREFIX.<step>.mtx (give the PREFIX)");
-  sub->add_option("--distribute", command->distribute,
-                  "matrix: every frame over all ranks (default); frames: one frame per rank at a time")
-      ->check(CLI::IsMember({"matrix", "frames"}));
+  add_distribute_option(*sub, command->distribute);
   add_dimension_option(*sub, command->dimension);
   add_resume_option(*sub, command->resume);
   add_progress_options(*sub, command->quiet, command->progress);

@@ -36,11 +36,10 @@ int run_moduli(const PetscSession& session, ModuliCommand& command) {
   const Stopwatch started;
   command.options.contacts = contact_model(command.contacts);
   check_moduli_options(command.options);
-  const bool by_frames = command.distribute == "frames" && session.size() > 1;
-  const FrameDistribution distribution(
-      session.comm(), by_frames ? FrameDistribution::Mode::OneRankPerFrame : FrameDistribution::Mode::AllRanksPerFrame);
-  const MPI_Comm solve_comm = by_frames ? PETSC_COMM_SELF : session.comm();
-  const bool writer = by_frames || session.rank() == 0;
+  const SolveLayout layout = solve_layout(session, command.distribute);
+  const bool by_frames = layout.by_frames, writer = layout.writer;
+  const FrameDistribution& distribution = layout.distribution;
+  const MPI_Comm solve_comm = layout.solve_comm;
   FrameStream stream(command.dumps, ReadOptions{command.dimension, command.options.contacts.columns()});
   const std::string summary_path = command.summary.empty() ? with_extension(command.output, ".json") : command.summary;
   std::vector<std::string> inputs = stream.files();
@@ -140,9 +139,7 @@ Subcommand register_moduli(CLI::App& parent) {
                   "a `jamvib jamming` JSON: also fit B and G ~ dphi^x per branch (dphi from its phi_J, phi_uJ) into "
                   "the JSON's \"scaling\"");
   app->add_option("--step", command->steps, "analyse only these timesteps (repeatable)");
-  app->add_option("--distribute", command->distribute,
-                  "matrix: every frame over all ranks (default); frames: one frame per rank at a time")
-      ->check(CLI::IsMember({"matrix", "frames"}));
+  add_distribute_option(*app, command->distribute);
   add_progress_options(*app, command->quiet, command->progress);
   return {app, [command](const PetscSession& session) { return run_moduli(session, *command); }};
 }

@@ -12,6 +12,7 @@
 
 #include "jamvib/analyzer/structure/contact_network.hpp"
 #include "jamvib/analyzer/io/frames.hpp"
+#include "jamvib/analyzer/io/frames_over_ranks.hpp"
 #include "jamvib/analyzer/parallel/petsc_session.hpp"
 #include "jamvib/core/geometry/species.hpp"
 
@@ -61,6 +62,19 @@ nlohmann::json contact_model_json(const ContactOptions& options, const ContactMo
 void check_species(const core::SpeciesTypes& species);
 // A default value as the help text shows it (%g: 1.2, 0.02, 1e-06), from the rule that holds it.
 std::string default_text(double value);
+
+// --distribute as modes and moduli take it ("matrix": every frame solved over all ranks;
+// "frames": one frame per rank, each solved alone), and what it makes of the session: the
+// distribution of the frames, the communicator of each solve, and whether this rank writes
+// its frames' results (every rank with frames over ranks; otherwise rank 0).
+void add_distribute_option(CLI::App& app, std::string& distribute);
+struct SolveLayout {
+  bool by_frames;
+  FrameDistribution distribution;
+  MPI_Comm solve_comm;
+  bool writer;
+};
+SolveLayout solve_layout(const PetscSession& session, const std::string& distribute);
 
 // --step as modes and moduli take it: whether the frame is among the steps (all when none).
 bool step_selected(const std::vector<long long>& steps, const Frame& frame);

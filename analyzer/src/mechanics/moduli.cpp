@@ -111,14 +111,7 @@ ModuliResult moduli(MPI_Comm comm, const Frame& frame, const ModuliOptions& opti
   }
   out.contacts = loaded;
   out.force_imbalance = loaded > 0 ? largest_imbalance / (force_sum / loaded) : 0.0;
-  JAMVIB_PETSC_CALL(MatNorm(H, NORM_INFINITY, &out.matrix_norm));
-  if (!(out.matrix_norm <= kLargestMatrixNorm)) {
-    DynamicalMatrixOptions unit_matrix = matrix_options;
-    unit_matrix.contacts.law = law.unit();
-    PetscReal unit_norm = 0.0;
-    JAMVIB_PETSC_CALL(MatNorm(DynamicalMatrix(comm, frame, unit_matrix).matrix(), NORM_INFINITY, &unit_norm));
-    options.contacts.refuse_overflow(frame, "Hessian's norm ||H||_inf", out.matrix_norm, kLargestMatrixNorm, unit_norm);
-  }
+  out.matrix_norm = checked_matrix_norm(comm, frame, matrix_options, hessian, "Hessian's norm ||H||_inf");
   if (out.particles < 2 || loaded == 0 || out.matrix_norm == 0.0) {
     not_a_number<Dim>(out, ModuliResult::Status::NoNetwork,
                       "no rigid network: " + std::to_string(out.particles) + " particles with " +
@@ -402,8 +395,11 @@ ModuliScaling fit_moduli_scaling(const std::string& moduli_csv, double phi_jammi
     shear[branch].push_back(table.number(row, "G"));
     steps[branch].push_back(table.integer(row, "step"));
   }
-  ModuliScaling scaling{fit_power_law(dphi[0], bulk[0]), fit_power_law(dphi[0], shear[0]), fit_power_law(dphi[1], bulk[1]),
-                        fit_power_law(dphi[1], shear[1])};
+  ModuliScaling scaling;
+  scaling.bulk_compression = fit_power_law(dphi[0], bulk[0]);
+  scaling.shear_compression = fit_power_law(dphi[0], shear[0]);
+  scaling.bulk_decompression = fit_power_law(dphi[1], bulk[1]);
+  scaling.shear_decompression = fit_power_law(dphi[1], shear[1]);
   for (int branch = 0; branch < 2; ++branch) {
     scaling.steps[branch] = steps[branch];
     scaling.dphi[branch] = dphi[branch];

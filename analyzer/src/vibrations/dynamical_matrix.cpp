@@ -139,6 +139,20 @@ DynamicalMatrix::DynamicalMatrix(MPI_Comm comm, const Frame& frame, const Dynami
   free_axes_ = std::move(assembled.free_axes);
 }
 
+double checked_matrix_norm(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& options,
+                           const DynamicalMatrix& matrix, const std::string& quantity) {
+  PetscReal norm = 0.0;
+  JAMVIB_PETSC_CALL(MatNorm(matrix.matrix(), NORM_INFINITY, &norm));
+  if (!(norm <= kLargestMatrixNorm)) {
+    DynamicalMatrixOptions unit = options;
+    unit.contacts.law = options.contacts.law.unit();
+    PetscReal unit_norm = 0.0;
+    JAMVIB_PETSC_CALL(MatNorm(DynamicalMatrix(comm, frame, unit).matrix(), NORM_INFINITY, &unit_norm));
+    options.contacts.refuse_overflow(frame, quantity, norm, kLargestMatrixNorm, unit_norm);
+  }
+  return norm;
+}
+
 const std::vector<Vec>& DynamicalMatrix::translations() const {
   if (!translations_.empty() || particles_.empty()) return translations_;
   PetscInt first = 0, last = 0;

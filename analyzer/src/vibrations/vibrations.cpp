@@ -258,19 +258,7 @@ ModesResult analyse_modes(MPI_Comm comm, const Frame& frame, const ModesOptions&
                      "contacts: give the walls, or a smaller --zmin";
     return result;
   }
-  PetscReal norm = 0.0;
-  JAMVIB_PETSC_CALL(MatNorm(matrix, NORM_INFINITY, &norm));
-  // No solver starts on a matrix whose norm, or the squares of its entries in the norms
-  // of the residuals, double precision cannot hold (MatNorm is collective: every rank
-  // refuses alike).
-  if (!(norm <= kLargestMatrixNorm)) {
-    DynamicalMatrixOptions unit = options.matrix;
-    unit.contacts.law = options.matrix.contacts.law.unit();
-    PetscReal unit_norm = 0.0;
-    JAMVIB_PETSC_CALL(MatNorm(DynamicalMatrix(comm, frame, unit).matrix(), NORM_INFINITY, &unit_norm));
-    options.matrix.contacts.refuse_overflow(frame, "dynamical matrix's norm ||D||_inf", norm, kLargestMatrixNorm,
-                                            unit_norm);
-  }
+  const double norm = checked_matrix_norm(comm, frame, options.matrix, dynamical, "dynamical matrix's norm ||D||_inf");
   result.matrix_norm = norm;
   if (norm == 0.0) {
     result.method = "none";

@@ -7,6 +7,7 @@
 
 #include <petscmat.h>
 
+#include <string>
 #include <vector>
 
 #include "jamvib/analyzer/structure/contact_network.hpp"
@@ -28,6 +29,15 @@ struct DynamicalMatrixOptions {
 // The largest ‖D‖_∞ a frame's solvers take: the norms of residuals and vectors sum squares
 // of D's entries, which must stay below double precision's 1.8e308.
 inline constexpr double kLargestMatrixNorm = 1e150;
+
+class DynamicalMatrix;
+// ‖D‖_∞ of a frame's assembled matrix (collective), or the NumericalError of
+// ContactModel::refuse_overflow, naming `quantity` and the largest k_n that fits, when it
+// exceeds kLargestMatrixNorm: no solver starts on a matrix whose norm, or the squares of
+// its entries in the norms of the residuals, double precision cannot hold. Every rank
+// refuses alike.
+double checked_matrix_norm(MPI_Comm comm, const Frame& frame, const DynamicalMatrixOptions& options,
+                           const DynamicalMatrix& matrix, const std::string& quantity);
 
 class DynamicalMatrix {
  public:
