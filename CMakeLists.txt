@@ -27,6 +27,11 @@ set(MPI_CXX_SKIP_MPICXX TRUE)
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# Installed programs keep the run paths of the libraries they link outside the build (PETSc's
+# and SLEPc's folders, the host LAMMPS's lib/), as the build tree has them (set before any
+# target: it is each target's default).
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
+
 add_compile_options(-Wall -Wextra)
 if(JAMVIB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
@@ -65,6 +70,7 @@ endif()
 if(JAMVIB_PYTHON)
   add_dependencies(products jamvib_python)
 endif()
+include(JamvibInstall)
 if(JAMVIB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

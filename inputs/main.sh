@@ -30,15 +30,22 @@
 # Per realisation, stages.csv has every stage's wall seconds and peak memory per rank.
 # Stages whose inputs and parameters did not change are skipped (--force reruns them); an
 # interrupted analysis resumes from the frames it had written (jamvib --resume).
-# Expects a build made by `cmake --workflow --preset build` (build/ by default).
+# Runs from the sources with a build made by `cmake --workflow --preset build` (build/, or
+# --build DIR; results in results/ beside inputs/), or from an installed prefix P as
+# P/share/jamvib/inputs/main.sh (`cmake --install build`: P/bin/jamvib, P/lib/jamvib and the
+# LAMMPS of P/bin/jamvib-env.sh; results in ./results).
 set -euo pipefail
 # The whole script is one compound command, read before it runs: editing main.sh during a
 # run cannot change what the run does.
 {
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
+prefix=$(cd "$here/../../.." && pwd)
+installed=0
+[ ! -f "$root/CMakeLists.txt" ] && [ -f "$prefix/bin/jamvib-env.sh" ] && installed=1
 out="$root/results"
 build="$root/build"
+[ "$installed" = 1 ] && out="$PWD/results"
 system=both n=500 dim=2 delta= xs= realisations=1 phi0= phi_max= rate=1e-4 gamma=10 quench=0 force=0 jobs=
 ranks=1 dumps=200 dump_format=
 extra=()
@@ -67,9 +74,9 @@ while [ $# -gt 0 ]; do
     --jobs) jobs=${2:-}; shift 2 ;;
     --force) force=1; shift ;;
     --out) out=$2; shift 2 ;;
-    --build) build=$2; shift 2 ;;
+    --build) build=$2; installed=0; shift 2 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,32p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,36p' "$0"; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
@@ -113,16 +120,25 @@ awk -v a="$phi0" -v b="$phi_max" 'BEGIN {exit !(a > 0.3 && b > a && b < 1)}' \
   || die "need 0.3 < phi0 < phi_max < 1 (phi0 = $phi0, phi_max = $phi_max): the cycle compresses from phi0 to phi_max"
 awk -v r="$rate" 'BEGIN {exit !(r > 0 && r < 0.1)}' || die "--rate must lie in (0, 0.1), got $rate"
 awk -v g="$gamma" 'BEGIN {exit !(g >= 0)}' || die "--gamma must be >= 0, got $gamma"
-lmp=$(sed -n 's/^LAMMPS_BINARY:FILEPATH=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
-[ -x "$lmp" ] || die "no LAMMPS binary recorded in $build/CMakeCache.txt; build first: cmake --workflow --preset build"
+if [ "$installed" = 1 ]; then
+  . "$prefix/bin/jamvib-env.sh"
+  lmp=${JAMVIB_LMP:-}
+  [ -x "$lmp" ] || die "no LAMMPS binary in $prefix/bin/jamvib-env.sh (JAMVIB_LMP='$lmp'): install from a build with LAMMPS_BINARY set"
+  plugin_dir="$prefix/lib/jamvib"
+  jamvib="$prefix/bin/jamvib"
+else
+  lmp=$(sed -n 's/^LAMMPS_BINARY:FILEPATH=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
+  [ -x "$lmp" ] || die "no LAMMPS binary recorded in $build/CMakeCache.txt; build first: cmake --workflow --preset build"
+  plugin_dir="$build"
+  jamvib="$build/analyzer/jamvib"
+fi
 # The protocol's own check of its timestep against the stability bound of the integration
 # (dt_max of protocol.lmp, one rule), for these species and this damping.
 stability=$("$lmp" -nocite -log none -in "$here/protocol.lmp" -var print_dt_max yes -var dim "$dim" \
               -var delta "$delta" -var gamma "$gamma" 2>&1) \
   || die "--gamma $gamma: $(grep -m1 -o "protocol.lmp: .*" <<<"$stability" || echo "$here/protocol.lmp refused it")"
 grep -q "^dt_max = " <<<"$stability" || die "cannot read dt_max from $here/protocol.lmp (with $lmp)"
-[ -f "$build/jamvibplugin.so" ] || die "no $build/jamvibplugin.so; build first: cmake --workflow --preset build"
-jamvib="$build/analyzer/jamvib"
+[ -f "$plugin_dir/jamvibplugin.so" ] || die "no $plugin_dir/jamvibplugin.so; build first: cmake --workflow --preset build"
 [ -x "$jamvib" ] || die "no $jamvib; build first: cmake --workflow --preset build"
 py=/usr/bin/python3
 [ -x "$py" ] || py=python3
@@ -187,7 +203,7 @@ run_system() {
     rm -rf "$dir.partial"
     mkdir -p "$dir.partial"
     local start=$SECONDS
-    (cd "$dir.partial" && timed .md.stages md env LAMMPS_PLUGIN_PATH="$build" "${mpi[@]}" "$lmp" -nocite \
+    (cd "$dir.partial" && timed .md.stages md env LAMMPS_PLUGIN_PATH="$plugin_dir" "${mpi[@]}" "$lmp" -nocite \
        -in "$inputs/protocol.lmp" -var out . -var dim "$dim" -var N "$n" -var delta "$delta" -var XS "$xs" \
        -var seed "$seed" -var phi0 "$phi0" -var phi_max "$phi_max" -var rate "$rate" -var gamma "$gamma" \
        -var dumps "$dumps" -var format "$ext" "${extra[@]}" -log log.lammps -screen none) \

@@ -15,4 +15,5 @@ if(LAMMPS_LIBRARY)
   get_filename_component(_jamvib_lammps_libdir "${LAMMPS_LIBRARY}" DIRECTORY)
   set_target_properties(jamvibplugin PROPERTIES INSTALL_RPATH "${_jamvib_lammps_libdir}")
 endif()
-install(TARGETS jamvibplugin LIBRARY DESTINATION lib/lammps/plugins)
+# P/lib/jamvib: the folder P/bin/jamvib-env.sh puts in LAMMPS_PLUGIN_PATH.
+install(TARGETS jamvibplugin LIBRARY DESTINATION lib/jamvib)

@@ -109,6 +109,11 @@ if(JAMVIB_BUILD_ANALYZER)
                '${LAMMPS_BINARY}' -in '${CMAKE_CURRENT_SOURCE_DIR}/analyzer/jammed_packing.lmp' -log none -screen none -var out jammed.dump
                '${LAMMPS_BINARY}' -in '${CMAKE_CURRENT_SOURCE_DIR}/analyzer/jammed_packing.lmp' -log none -screen none -var out floppy.dump -var phi 0.80 -var steps 300")
     set_tests_properties(analyzer.make_packings PROPERTIES FIXTURES_SETUP packings LABELS analyzer)
+    # The README's "Analyse your own dump" session, verbatim, from an install.
+    add_test(NAME e2e.readme_session
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_readme_session.sh ${PROJECT_SOURCE_DIR}
+                     ${PROJECT_BINARY_DIR} ${CMAKE_COMMAND} ${_packings})
+    set_tests_properties(e2e.readme_session PROPERTIES FIXTURES_REQUIRED packings LABELS e2e)
     add_executable(test_vibrations_jammed analyzer/vibrations/test_vibrations_jammed.cpp)
     target_link_libraries(test_vibrations_jammed PRIVATE jamvib::analyzer jamvib_mpi_gtest_main)
     target_compile_definitions(test_vibrations_jammed PRIVATE
@@ -227,7 +232,7 @@ endif()
 # The main job end to end on a tiny scene (needs the plugin, the analyzer and the host LAMMPS).
 if(JAMVIB_BUILD_PLUGIN AND JAMVIB_BUILD_ANALYZER AND LAMMPS_BINARY)
   add_test(NAME e2e.main_job COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_main_job.sh ${PROJECT_SOURCE_DIR}
-                                     ${PROJECT_BINARY_DIR})
+                                     ${PROJECT_BINARY_DIR} ${CMAKE_COMMAND})
   set_tests_properties(e2e.main_job PROPERTIES LABELS e2e PROCESSORS 2)
   # The same in 3d (--dim 3): spheres, checked against O'Hern et al. 2003 and Silbert et al. 2005.
   add_test(NAME e2e.main_job_3d COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_main_job_3d.sh ${PROJECT_SOURCE_DIR}
@@ -237,7 +242,7 @@ if(JAMVIB_BUILD_PLUGIN AND JAMVIB_BUILD_ANALYZER AND LAMMPS_BINARY)
   add_test(NAME e2e.cluster_recipe COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_cluster_recipe.sh
                                            ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
   set_tests_properties(e2e.cluster_recipe PROPERTIES LABELS "e2e;mpi" PROCESSORS 2)
-  # LAMMPS's examples/pour/in.pour.2d analysed as the README's "Analyse your own granular run".
+  # LAMMPS's examples/pour/in.pour.2d analysed as docs/analyzer.md's "Analyse your own granular run".
   add_test(NAME e2e.pour_analysis
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_pour_analysis.sh ${LAMMPS_BINARY} $<TARGET_FILE:jamvib>
                    ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
@@ -254,6 +259,9 @@ add_test(NAME toolchain.build_lammps_errors
                  ${PROJECT_SOURCE_DIR}/cmake/build-lammps.sh)
 set_tests_properties(toolchain.build_lammps_errors PROPERTIES LABELS toolchain)
 # The concept folders include only themselves and the folders before them in the data flow.
+add_test(NAME toolchain.doc_links
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/toolchain/check_doc_links.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(toolchain.doc_links PROPERTIES LABELS toolchain)
 add_test(NAME toolchain.include_layering
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/toolchain/check_layering.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(toolchain.include_layering PROPERTIES LABELS toolchain)

@@ -56,7 +56,7 @@ void bind_mechanics(py::module_& module) {
 Moduli(**keywords).compute(frame, comm=None)
 
 The linear elastic constants of a periodic frame at force balance, as `jamvib moduli`
-computes them (README, "Elastic moduli"): the stress-strain (Birch) coefficients
+computes them (docs/analyzer.md, "Elastic moduli"): the stress-strain (Birch) coefficients
 C_IJ = d sigma_I / d epsilon_J (Voigt: 2d xx yy xy, 3d xx yy zz yz xz xy; engineering shear
 strains; Cauchy stress, tension positive) = affine (Born + prestress) + nonaffine
 (-Xi^T H^+ Xi / V), from one factorisation of the Hessian (rattlers removed).

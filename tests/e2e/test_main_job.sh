@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job end to end on a tiny scene (N = 200 bidisperse discs at the paper's strain
-# rate, with the quench): LAMMPS with the plugin, every analysis and the figures, checked for
+# rate, with the quench), run from an installed prefix outside the sources (cmake --install,
+# jamvib-env.sh): LAMMPS with the plugin, every analysis and the figures, checked for
 # physics — φ reaches φ_max; the rigid fraction goes from < 0.2 below jamming to > 0.9 above
 # on both branches; φ_J and φ_uJ lie in [0.80, 0.87] away from the branch ends; KE/PE near
 # both transitions lies within a factor 10 of [PGS]'s 1e-4; the three states of Figs. 3
@@ -10,7 +11,7 @@
 # 0.02 of φ_J; their elastic moduli are defined exactly where modes finds them rigid, positive,
 # with G/B growing away from jamming; the PNGs decode. Bad arguments fail with a clear message before any long work.
 set -euo pipefail
-root=$1 build=$2
+root=$1 build=$2 cmake=$3
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -41,9 +42,21 @@ expect_error "dt = 0.02 must lie in (0, dt_max = 0.01813)" --build "$build" --di
 expect_error "gamma must be >= 0" --build "$build" --gamma -1
 [ ! -e "$work/bad" ] || [ -z "$(ls -A "$work/bad")" ] || fail "a refused run left output"
 
-bash "$main" --build "$build" --out "$work/results" --system bidisperse --n 200 --quench 2> "$work/log" \
-  || { cat "$work/log" >&2; fail "main.sh failed"; }
-/usr/bin/python3 - "$work/results" <<'PY'
+# The run itself as a user of the installed package runs it: cmake --install into a prefix
+# outside the sources, its jamvib-env.sh sourced (jamvib on PATH, the plugin loaded by
+# LAMMPS_PLUGIN_PATH), P/share/jamvib/inputs/main.sh started in another folder (results in
+# ./results).
+"$cmake" --install "$build" --prefix "$work/prefix" > "$work/install.log" 2>&1 \
+  || { cat "$work/install.log" >&2; fail "cmake --install failed"; }
+mkdir "$work/run"
+installed_main() {
+  (cd "$work/run" && . "$work/prefix/bin/jamvib-env.sh" &&
+   { [ "$(command -v jamvib)" = "$work/prefix/bin/jamvib" ] || fail "jamvib-env.sh: jamvib is $(command -v jamvib)"; } &&
+   bash "$work/prefix/share/jamvib/inputs/main.sh" --system bidisperse --n 200 --quench)
+}
+installed_main 2> "$work/log" || { cat "$work/log" >&2; fail "main.sh (installed) failed"; }
+results="$work/run/results"
+/usr/bin/python3 - "$results" <<'PY'
 import csv, json, sys
 import matplotlib.image
 results = sys.argv[1]
@@ -146,9 +159,40 @@ print("main job: phi_J %.4f, phi_uJ %.4f, alpha %.2f near phi_J, %.2f at phi_max
       (phi_j, phi_uj, near_alpha, float(top["alpha"])))
 PY
 # The results page: every figure shown and no broken link in headless chromium.
-/usr/bin/python3 "$root/tests/e2e/check_results_page.py" "$work/results" || fail "the results page"
+/usr/bin/python3 "$root/tests/e2e/check_results_page.py" "$results" || fail "the results page"
+# The README's claim about numpy, on every table the main job wrote: genfromtxt(names=True,
+# dtype=None) reads each with its header's names and every row (the csv module's count);
+# loadtxt(skiprows=1) each table none of whose fields is text.
+/usr/bin/python3 - "$results" <<'PY' || fail "a table numpy does not read as the README says"
+import csv, glob, sys, warnings
+import numpy as np
+tables = sorted(glob.glob(f"{sys.argv[1]}/**/*.csv", recursive=True))
+assert len(tables) > 50, len(tables)
+numeric = 0
+for path in tables:
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # "Empty input file" or a ragged row is a failure too
+        data = np.atleast_1d(np.genfromtxt(path, delimiter=",", names=True, dtype=None, encoding=None)) if body else None
+    if body:
+        assert list(data.dtype.names) == header, (path, data.dtype.names, header)
+        assert len(data) == len(body), (path, len(data), len(body))
+    def number(field):
+        try:
+            float(field)
+            return True
+        except ValueError:
+            return False
+    if body and all(number(x) for row in body for x in row):
+        table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        assert table.shape == (len(body), len(header)), (path, table.shape)
+        numeric += 1
+print(f"numpy: {len(tables)} tables read by genfromtxt, {numeric} of them by loadtxt")
+PY
 # A rerun with nothing changed skips every stage.
-bash "$main" --build "$build" --out "$work/results" --system bidisperse --n 200 --quench 2> "$work/log2"
+installed_main 2> "$work/log2"
 grep -q "protocol up to date, skipped" "$work/log2" || fail "the rerun repeated the MD"
 grep -q "analyses up to date, skipped" "$work/log2" || fail "the rerun repeated the analyses"
 echo "main job: all checks passed"

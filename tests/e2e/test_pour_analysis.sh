@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # LAMMPS's own examples/pour/in.pour.2d (gran/hertz/history k_n = 4000, fix wall/gran side
 # walls and floor, boundary f fm p, gravity, a poured pile) analysed end to end with jamvib,
-# as the README's "Analyse your own granular run" describes:
+# as docs/analyzer.md's "Analyse your own granular run" describes:
 #   1. as shipped (frictional), the wall fixes given `contacts`: `jamvib structure` with the
 #      Hertzian law and both wall fixes gives per atom Z = stock contact/atom + the fixes'
 #      contact flags exactly; walls hold many more discs in the rigid network than without

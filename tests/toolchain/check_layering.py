@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The concept folders read top-down as the data flows: a header or source in one folder
-includes only its own folder and those above it (README, Folders). Exits 1 naming every
+includes only its own folder and those above it (docs/development.md, Folders). Exits 1 naming every
 include that climbs back up, or a folder the order does not know."""
 import glob
 import os
