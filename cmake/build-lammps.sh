@@ -2,7 +2,10 @@
 # Builds a host LAMMPS that jamvib's plugin is loaded into, from Debian's own source
 # package of that release, with PLUGIN and the packages our peers live in.
 #
-#   cmake/build-lammps.sh [--version 20220106|20250204|20260704] [--print-prefix]
+#   cmake/build-lammps.sh [--version 20220106|20250204|20260704] [--print-prefix] [--download-only]
+#
+# --download-only fetches and checks the source tarball into the cache and stops: it needs
+# apt and sha256sum only, so install-deps.sh runs it while apt installs the compilers.
 #
 # The default is 20250204 (LAMMPS 4Feb2025, trixie's source), the release jamvib's default
 # build and the main job use. The others are the oldest and newest releases the plugin is
@@ -25,12 +28,14 @@ say() { echo "build-lammps: $*" >&2; }
 
 release=20250204
 print_prefix=no
+download_only=no
 while [ $# -gt 0 ]; do
   case "$1" in
     --print-prefix) print_prefix=yes ;;
+    --download-only) download_only=yes ;;
     --version) [ $# -ge 2 ] || die "--version needs a release: 20220106, 20250204 or 20260704"; release=$2; shift ;;
     --version=*) release=${1#--version=} ;;
-    *) die "unknown argument '$1' (expected --version 20220106|20250204|20260704 and/or --print-prefix)" ;;
+    *) die "unknown argument '$1' (expected --version 20220106|20250204|20260704, --print-prefix, --download-only)" ;;
   esac
   shift
 done
@@ -72,7 +77,9 @@ if [ -f "$prefix/.complete" ] && "$prefix/bin/lmp" -h >/dev/null 2>&1; then
   exit 0
 fi
 
-for tool in cmake make "${CXX:-g++}" mpicxx xz sha256sum apt-get apt-cache; do
+tools=(sha256sum apt-get apt-cache)
+[ "$download_only" = yes ] || tools+=(cmake make "${CXX:-g++}" mpicxx xz)
+for tool in "${tools[@]}"; do
   command -v "$tool" >/dev/null || die "missing '$tool' (a C++ compiler, CMake, MPI, xz and apt are needed): run cmake/install-deps.sh first"
 done
 
@@ -140,6 +147,10 @@ fi
 actual_sha=$(sha256sum "$tarball" | cut -d' ' -f1)
 [ "$actual_sha" = "$expected_sha" ] \
   || die "checksum mismatch for $tarball: got $actual_sha, apt's source index lists $expected_sha"
+if [ "$download_only" = yes ]; then
+  say "lammps $lammps_version source in $tarball"
+  exit 0
+fi
 
 # Earlier recipes' builds of this release are of no further use: drop them with this
 # one's leftovers (other releases' builds stay).

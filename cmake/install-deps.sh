@@ -40,6 +40,16 @@ if [ "$(id -u)" != 0 ]; then
   SUDO=sudo
 fi
 
+# The host LAMMPS's source downloads while apt installs (it needs apt and sha256sum only, and
+# a private apt state of its own): on a fresh machine the two overlap.
+lammps_prefix=$("$here/build-lammps.sh" --print-prefix)
+download_pid=""
+if [ ! -f "$lammps_prefix/.complete" ]; then
+  download_log=$(mktemp)
+  "$here/build-lammps.sh" --download-only >"$download_log" 2>&1 &
+  download_pid=$!
+fi
+
 if [ ${#missing[@]} -gt 0 ]; then
   echo "install-deps: installing ${#missing[@]} Debian packages: ${missing[*]}" >&2
   export DEBIAN_FRONTEND=noninteractive
@@ -64,4 +74,9 @@ done
 command -v mpicxx >/dev/null || die "mpicxx not found after installing libopenmpi-dev"
 pkg-config --exists slepc || pkg-config --exists SLEPc || die "pkg-config cannot find SLEPc"
 
+# A failed download is retried (and reported) by the build itself.
+if [ -n "$download_pid" ]; then
+  wait "$download_pid" || cat "$download_log" >&2
+  rm -f "$download_log"
+fi
 "$here/build-lammps.sh"
