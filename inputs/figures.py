@@ -20,6 +20,9 @@ import textwrap
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.collections  # noqa: E402
+import matplotlib.lines  # noqa: E402
+import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 
 SYSTEMS = ["monodisperse", "bidisperse"]
@@ -120,8 +123,13 @@ def states(results, name):
 
 
 def fig1(results, systems):
-    fig, axes = plt.subplots(len(systems), 5, figsize=(21, 4 * len(systems)), squeeze=False)
+    """Per system, the five panels in two rows of three, the sixth cell a legend that every
+    panel shares (colour: branch; marker: species), so that no legend covers data."""
+    fig, axes = plt.subplots(2 * len(systems), 3, figsize=(16, 8.4 * len(systems)), squeeze=False)
+    dim = scene(results)["dim"]
+    kind = "spheres" if dim == 3 else "discs"
     for row, (name, label) in enumerate(systems):
+        panel = [axes[2 * row + k // 3][k % 3] for k in range(6)]
         rows = table(os.path.join(results, name, "structure.csv"))
         chi_path = os.path.join(results, name, "chi.csv")
         chi = {r["step"]: r for r in table(chi_path)} if os.path.exists(chi_path) else {}
@@ -134,42 +142,53 @@ def fig1(results, systems):
             x = [number(r["phi_hat"]) for r in part]
             kw = dict(ls="-", ms=3, lw=0.8, color=style["color"])
             for q, marker, face in species:
-                axes[row][0].plot(x, [number(r["rigid_" + q]) for r in part], marker=marker, mfc=face,
-                                  label=f"rigid {q}, {branch}", **kw)
-                axes[row][1].plot(x, [number(r["Z_" + q]) for r in part], marker=marker, mfc=face,
-                                  label=f"⟨Z_{q}⟩, {branch}", **kw)
-            axes[row][2].plot(x, [number(r["Q6"]) for r in part], marker="o", label=f"Q6, {branch}", **kw)
+                panel[0].plot(x, [number(r["rigid_" + q]) for r in part], marker=marker, mfc=face, **kw)
+                panel[1].plot(x, [number(r["Z_" + q]) for r in part], marker=marker, mfc=face, **kw)
+            panel[2].plot(x, [number(r["Q6"]) for r in part], marker="o", **kw)
             if len(species) == 2:
-                axes[row][2].plot(x, [number(r["Q6_LL"]) for r in part], marker="^", mfc="none", label=f"Q6 LL, {branch}", **kw)
-                axes[row][2].plot(x, [number(r["Q6_SS"]) for r in part], marker="v", mfc="none", label=f"Q6 SS, {branch}", **kw)
+                panel[2].plot(x, [number(r["Q6_LL"]) for r in part], marker="^", mfc="none", **kw)
+                panel[2].plot(x, [number(r["Q6_SS"]) for r in part], marker="v", mfc="none", **kw)
             ratio = [(number(r["phi_hat"]), number(r.get("ke_pe", ""))) for r in part]
             ratio = [(a, b) for a, b in ratio if b > 0]
-            axes[row][4].plot([a for a, _ in ratio], [b for _, b in ratio], marker="o", label=f"KE/PE, {branch}", **kw)
+            panel[4].plot([a for a, _ in ratio], [b for _, b in ratio], marker="o", **kw)
             if chi:
                 pick = [r for r in part if r["step"] in chi]
                 for q, marker, face in species:
                     points = [(number(r["phi_hat"]), number(chi[r["step"]]["X_" + q])) for r in pick]
                     points = [(a, b) for a, b in points if b > 0]
-                    axes[row][3].plot([a for a, _ in points], [b for _, b in points], marker=marker, mfc=face,
-                                      label=f"X_{q}, {branch}", **kw)
+                    panel[3].plot([a for a, _ in points], [b for _, b in points], marker=marker, mfc=face, **kw)
         titles = ["rigid (non-rattler) fraction n_q", "mean contact number ⟨Z_q⟩", "contact orientational order Q6",
-                  "nonaffine X_q against the φ_max frame", "kinetic / elastic energy (paper: ~1e-4 near φ_J, φ_uJ)"]
-        for col, ax in enumerate(axes[row]):
-            ax.set_xlabel("φ̂  (φ − φ_max < 0: compression; φ_max − φ > 0: decompression)", fontsize=8)
+                  "nonaffine X_q against the φ_max frame", "kinetic / elastic energy KE/PE"]
+        for col, ax in enumerate(panel[:5]):
+            ax.set_xlabel("φ̂  (φ − φ_max < 0: compression; φ_max − φ > 0: decompression)", fontsize=9)
             ax.set_title(f"{label}: {titles[col]}", fontsize=10)
             ax.axvline(0.0, color="gray", lw=0.5)
-            ax.legend(fontsize=7)
-        dim = scene(results)["dim"]
-        axes[row][1].axhline(2 * dim, color="gray", lw=0.8, ls=":", label=f"Z_iso = 2d = {2 * dim}")
-        axes[row][1].legend(fontsize=7)
-        axes[row][3].set_yscale("log")
-        axes[row][4].set_yscale("log")
-        axes[row][4].axhline(1e-4, color="gray", lw=0.5, ls="--")
+        panel[1].axhline(2 * dim, color="gray", lw=0.8, ls=":")
+        panel[3].set_yscale("log")
+        panel[4].set_yscale("log")
+        panel[4].axhline(1e-4, color="gray", lw=0.8, ls="--")
+        # The shared legend: proxies, one entry per colour, marker and reference line.
+        grey = dict(color="dimgray", ls="none", ms=6)
+        entries = [(dict(color=BRANCH_STYLE["compression"]["color"], lw=2), "compression (φ̂ < 0)"),
+                   (dict(color=BRANCH_STYLE["decompression"]["color"], lw=2), "decompression (φ̂ > 0)")]
+        if len(species) == 2:
+            entries += [(dict(grey, marker="o"), f"L: large {kind} (Q6: all contacts)"),
+                        (dict(grey, marker="s", mfc="none"), f"S: small {kind}"),
+                        (dict(grey, marker="^", mfc="none"), "Q6 of the L–L contacts"),
+                        (dict(grey, marker="v", mfc="none"), "Q6 of the S–S contacts")]
+        else:
+            entries += [(dict(grey, marker="o"), f"L: all {kind} (one size)")]
+        entries += [(dict(color="gray", lw=0.8, ls=":"), f"Z_iso = 2d = {2 * dim}, in the ⟨Z_q⟩ panel"),
+                    (dict(color="gray", lw=0.8, ls="--"), "KE/PE = 1e-4: the paper's, near φ_J and φ_uJ")]
+        panel[5].axis("off")
+        panel[5].legend([matplotlib.lines.Line2D([], [], **kw) for kw, _ in entries], [text for _, text in entries],
+                        loc="center", fontsize=10, title=f"{label}: legend of every panel", title_fontsize=10,
+                        frameon=False)
     save(fig, results, "fig1_structure.png")
 
 
 def fig3(results, systems):
-    fig, axes = columns(systems, 5.5)
+    fig, axes = columns(systems, 6.5)
     for col, (name, label) in enumerate(systems):
         ax = axes[0][col]
         modes_path = os.path.join(results, name, "modes.csv")
@@ -183,9 +202,17 @@ def fig3(results, systems):
         # A few intermediate frames on each branch, as `jamvib states` chose them (main.sh
         # computes the DOS of these frames only, into dos.<step>.dos.csv).
         drawn = chosen.get("drawn", {})
+        branch_of = {}
         for branch, colour in (("compression", "salmon"), ("decompression", "lightblue")):
+            branch_of[colour] = branch
             for step in drawn.get(branch, []):
                 marked.setdefault(str(step), (None, colour, "."))
+        # One legend entry per branch for its intermediate frames (a short legend).
+        phi_of = {r["step"]: number(r["phi"]) for r in rows}
+        between = {}
+        for step, (text, colour, _) in marked.items():
+            if not text and os.path.exists(os.path.join(results, name, f"dos.{step}.dos.csv")):
+                between.setdefault(colour, []).append(phi_of.get(step, math.nan))
         debye_drawn = False
         slope = scene(results)["dim"] - 1  # Debye: g ~ ω^(d-1)
         # The quenched frames (main.sh --quench) of the three states, dashed beside the dynamic ones.
@@ -199,9 +226,15 @@ def fig3(results, systems):
             bins = [b for b in table(path) if float(b["count"]) > 0 and b["complete"] == "1"]
             omega = [number(b["omega"]) for b in bins]
             g = [number(b["g"]) for b in bins]
-            phi = next((number(r["phi"]) for r in rows if r["step"] == step), math.nan)
+            phi = phi_of.get(step, math.nan)
+            if text:
+                legend = f"{text}, φ = {phi:.3f}"
+            elif colour in between:
+                legend = f"other {branch_of[colour]} frames, φ = " + ", ".join(f"{v:.3f}" for v in between.pop(colour))
+            else:
+                legend = "_nolegend_"
             ax.loglog(omega, g, marker=marker, color=colour, ls=line, ms=5 if text else 3, lw=1.2 if text else 0.6,
-                      label=f"{text}, φ = {phi:.3f}" if text else f"φ = {phi:.3f}")
+                      label=legend)
             if text == "φ_max" and omega and not debye_drawn:
                 w0 = omega[len(omega) // 3]
                 g0 = g[len(g) // 3]
@@ -211,7 +244,8 @@ def fig3(results, systems):
         ax.set_xlabel("ω  [√(k_n/m)]")
         ax.set_ylabel("g(ω)  (normalised over nonzero modes)")
         ax.set_title(f"{label}: density of states", fontsize=10)
-        ax.legend(fontsize=7)
+        # Below the axes: the curves fill the panel from corner to corner.
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
     save(fig, results, "fig3_dos.png")
 
 
@@ -295,6 +329,15 @@ def shown_atoms(atoms):
     return atoms, where
 
 
+# χ_i's classes in Fig. 5: fill colour and legend text.
+CHI_CLASSES = {"high": ("tab:red", "χ_i > 5"), "mid": ("lightskyblue", "1 ≤ χ_i ≤ 5"),
+               "low": ("0.93", "χ_i < 1"), "none": ("white", "no χ_i")}
+
+
+def chi_class(value):
+    return "high" if value > 5 else "mid" if value >= 1 else "low" if value == value else "none"
+
+
 def fig5(results, systems):
     panels = []
     for name, label in systems:
@@ -325,27 +368,33 @@ def fig5(results, systems):
         chi_path = os.path.join(results, name, f"chi_atoms.{step}.csv")
         chi = {r["id"]: number(r["chi"]) for r in table(chi_path)} if os.path.exists(chi_path) else {}
         atoms, where = shown_atoms(atoms)
-        for a in atoms:
-            ax.add_patch(plt.Circle((number(a["x"]), number(a["y"])), a["shown_radius"], fill=False, lw=0.3,
-                                    color="lightgray"))
         xs = [number(a["x"]) for a in atoms]
         ys = [number(a["y"]) for a in atoms]
+        # Each particle a disc of its drawn radius in data units, filled by its χ class.
+        classes = [chi_class(chi.get(a["id"], math.nan)) for a in atoms]
+        diameters = [2 * a["shown_radius"] for a in atoms]
+        ax.add_collection(matplotlib.collections.EllipseCollection(
+            diameters, diameters, [0.0] * len(atoms), units="xy", offsets=list(zip(xs, ys)),
+            offset_transform=ax.transData, facecolors=[CHI_CLASSES[c][0] for c in classes], edgecolors="gray",
+            linewidths=0.4))
         ex = [number(a["e_x"]) for a in atoms]
         ey = [number(a["e_y"]) for a in atoms]
-        colours = []
-        for a in atoms:
-            c = chi.get(a["id"], math.nan)
-            colours.append("red" if c > 5 else "blue" if c >= 1 else "black" if c == c else "gray")
-        ax.quiver(xs, ys, ex, ey, color=colours, angles="xy", scale_units="xy",
+        ax.quiver(xs, ys, ex, ey, color="black", angles="xy", scale_units="xy",
                   scale=max(1e-12, max(math.hypot(u, v) for u, v in zip(ex, ey))) / 2.0, width=0.004)
         omega = number(atoms[0]["omega"])
         pr = number(atoms[0]["participation"])
         ax.set_aspect("equal")
-        ax.set_title(f"{label}, {text}: mode ω = {omega:.3f} (PR {pr:.2f}){where}\narrows: eigenvector; χ_i > 5 "
-                     "red, 1–5 blue, < 1 black", fontsize=9)
+        ax.set_title(f"{label}, {text}: mode ω = {omega:.3f} (PR {pr:.2f}){where}\narrows: eigenvector; discs: "
+                     "nonaffine χ_i against the φ_max frame", fontsize=9)
+        shown = [c for c in CHI_CLASSES if c != "none" or c in classes]  # the same key in every panel
+        ax.legend([matplotlib.patches.Patch(facecolor=CHI_CLASSES[c][0], edgecolor="gray") for c in shown],
+                  [CHI_CLASSES[c][1] for c in shown], loc="upper center", bbox_to_anchor=(0.5, -0.09),
+                  ncol=len(shown), fontsize=11, handlelength=1.2, columnspacing=1.2)
         ax.set_xlabel("x [r_L]")
         ax.set_ylabel("y [r_L]")
-        ax.autoscale_view()
+        reach = max(a["shown_radius"] for a in atoms)
+        ax.set_xlim(min(xs) - reach, max(xs) + reach)
+        ax.set_ylim(min(ys) - reach, max(ys) + reach)
     for k in range(len(panels), rows_n * columns):
         axes[k // columns][k % columns].axis("off")
     save(fig, results, "fig5_modes.png")

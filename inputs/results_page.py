@@ -11,22 +11,53 @@ data-figures-* attributes), which the end-to-end test reads in a headless browse
 """
 import html
 import json
+import math
 import os
 import sys
 
-# [PGS]'s values (main text and Fig. 3/4 captions): jamming and unjamming densities, and
-# the exponent ν of α(Δφ) on each branch.
+# [PGS]'s values (main text and Fig. 3/4 captions): jamming and unjamming densities, the
+# exponent ν of α(Δφ) on each branch, and α and KE/PE as docs/results.md reads them from
+# the text (a number after ≈, → or ~ is compared with ours; words alone are not).
 PAPER = {
-    "monodisperse": {"phi_J": 0.87, "phi_uJ": 0.88, "nu_compression": 0.60, "nu_decompression": 0.59},
-    "bidisperse": {"phi_J": 0.83, "phi_uJ": 0.84, "nu_compression": 0.62, "nu_decompression": 0.67},
+    "monodisperse": {"phi_J": 0.87, "phi_uJ": 0.88, "nu_compression": 0.60, "nu_decompression": 0.59,
+                     "alpha_near_phi_J": "low, nonzero", "alpha_at_phi_max": "→ 1", "ke_pe_near_phi_J": "~1e-4"},
+    "bidisperse": {"phi_J": 0.83, "phi_uJ": 0.84, "nu_compression": 0.62, "nu_decompression": 0.67,
+                   "alpha_near_phi_J": "≈ 0", "alpha_at_phi_max": "≈ 0.8", "ke_pe_near_phi_J": "~1e-4"},
 }
+# Where ours differs noticeably from [PGS] (|ours − paper| above the tolerance; KE/PE: more
+# than a factor 3), the reason in one line, from docs/results.md ("Where we differ, and
+# why"; "Where we agree").
+TOLERANCE = {"phi_J": 0.015, "phi_uJ": 0.015, "nu_compression": 0.1, "nu_decompression": 0.1,
+             "alpha_near_phi_J": 0.1, "alpha_at_phi_max": 0.1}
+LAG = "the overdamped cycle (γ = 10) lags the box and jams early; quenched frames jam at the paper's φ"
+REASONS = {
+    ("bidisperse", "phi_J"): LAG + " (N = 3000: 0.841)",
+    ("monodisperse", "phi_J"): LAG + " (N = 3000: 0.870)",
+    ("bidisperse", "phi_uJ"): LAG + " (N = 3000: 0.841)",
+    ("monodisperse", "phi_uJ"): LAG + " (N = 3000: 0.869)",
+    ("bidisperse", "nu_compression"): "ν moves with the fit window and the φ_J chosen (the paper gives neither); "
+                                      "quenched, N = 3000: 0.48 (0.27–0.50)",
+    ("monodisperse", "nu_compression"): "α0 + A Δφ^ν fits one kinked curve with three parameters: ν not robust "
+                                        "(quenched: 0.01–0.44 by window)",
+    ("bidisperse", "alpha_near_phi_J"): "low, as the paper's: α falls near jamming (N = 3000: 0.22, quenched 0.14), "
+                                        "the same on both branches",
+    ("bidisperse", "alpha_at_phi_max"): "the fit window's top (1.12 ω_0) reaches g(ω)'s bend to its peak; an octave "
+                                        "lower: 0.57, quenched 0.75",
+    ("monodisperse", "alpha_at_phi_max"): "dynamic frames; the quenched ones reach 0.86 at φ_max (N = 3000), the "
+                                          "paper's \"→ 1\"",
+    ("bidisperse", "ke_pe_near_phi_J"): "set by the background damping: 0.1–0.2 in an inertial cycle (γ = 0.05), "
+                                        "~1e-4 at the default γ = 10",
+}
+REASONS[("bidisperse", "nu_decompression")] = REASONS[("bidisperse", "nu_compression")]
+REASONS[("monodisperse", "nu_decompression")] = REASONS[("monodisperse", "nu_compression")]
+REASONS[("monodisperse", "ke_pe_near_phi_J")] = REASONS[("bidisperse", "ke_pe_near_phi_J")]
 HEADLINES = [("phi_J", "φ_J"), ("phi_uJ", "φ_uJ"), ("nu_compression", "ν (compression)"),
              ("nu_decompression", "ν (decompression)"), ("alpha_near_phi_J", "α near φ_J"),
              ("alpha_at_phi_max", "α at φ_max"), ("ke_pe_near_phi_J", "KE/PE near φ_J")]
 FIGURES = [("fig1_structure.png", "Fig. 1: rigid fraction, ⟨Z_q⟩, Q6, nonaffine X_q and KE/PE along the cycle"),
            ("fig3_dos.png", "Fig. 3: density of states along the cycle"),
            ("fig4_alpha.png", "Fig. 4: low-frequency exponent α against the distance from jamming, with fits"),
-           ("fig5_modes.png", "Fig. 5: modes near ω = 0.05 at the three states, coloured by χ_i"),
+           ("fig5_modes.png", "Fig. 5: modes near ω = 0.05 at the three states, the discs coloured by χ_i"),
            ("figS_sq.png", "Supplemental: structure factors at the three states"),
            ("figM_moduli.png", "Beyond the paper: bulk and shear moduli B, G and G/B of the quenched frames "
                                "against the distance from jamming, with power-law fits")]
@@ -62,6 +93,8 @@ body { font-family: sans-serif; margin: 2em; max-width: 1400px; }
 table { border-collapse: collapse; margin: 1em 0; }
 td, th { border: 1px solid #bbb; padding: 0.2em 0.6em; text-align: right; }
 th { background: #eee; } td.name { text-align: left; }
+table.headline td, table.headline th { white-space: nowrap; }
+table.headline .why { white-space: normal; text-align: left; font-size: 0.9em; }
 figure { margin: 1.5em 0; } img.figure { max-width: 100%; border: 1px solid #ddd; }
 ul.tables { columns: 3; font-size: 0.9em; }
 </style>"""
@@ -79,6 +112,29 @@ def number(value, digits=4):
             return f"{mean:.{digits}g}" + (" (one realisation)" if value.get("n") == 1 else "")
         return f"{mean:.{digits}g} ± {spread:.2g}"
     return f"{value:.{digits}g}" if isinstance(value, (int, float)) else html.escape(str(value))
+
+
+def reference(paper):
+    """The number in one of PAPER's values ("≈ 0.8" → 0.8), or None (words only)."""
+    if isinstance(paper, (int, float)):
+        return paper
+    try:
+        return float(str(paper).lstrip("≈→~ "))
+    except ValueError:
+        return None
+
+
+def reason(name, key, ours, paper):
+    """REASONS' line for a headline where ours differs noticeably from the paper's, else ""."""
+    mean = ours.get("mean") if isinstance(ours, dict) else None
+    value = reference(paper)
+    if mean is None or value is None or (name, key) not in REASONS:
+        return ""
+    if key.startswith("ke_pe"):
+        far = mean <= 0 or abs(math.log10(mean / value)) > math.log10(3)
+    else:
+        far = abs(mean - value) > TOLERANCE[key]
+    return REASONS[(name, key)] if far else ""
 
 
 def load(path):
@@ -182,15 +238,31 @@ def page(results, parameters):
     parts.append("<p>The compression–decompression protocol of [PGS] and its analyses "
                  "(<code>inputs/main.sh</code>). Values are mean ± spread over the realisations "
                  "(with one realisation: ± the estimate's own uncertainty).</p>")
-    parts.append("<h2>Headline numbers beside the paper's</h2><p>Where they differ (the monodisperse φ_J, ν), "
-                 "<code>docs/results.md</code> in jamvib's source says why: the cycle, the system size and the "
-                 "definitions each play a part.</p><table><tr><th>system</th><th>quantity</th>"
-                 "<th>jamvib</th><th>[PGS]</th></tr>")
+    discs = scene.get("dim", 2) == 2  # [PGS] is 2d: spheres are set beside the literature below
+    if discs:
+        parts.append("<h2>Headline numbers beside the paper's</h2><p>Dynamic frames. Where ours differs noticeably "
+                     "from [PGS]'s, the last column says why in one line; <code>docs/results.md</code> in jamvib's "
+                     "source (\"Where we differ, and why\") has the measurements behind each line: the cycle, the "
+                     "system size and the definitions each play a part. Numbers in parentheses are the paper "
+                     "preset's (N = 3000, <code>--paper --quench</code>).</p><table class=\"headline\"><tr>"
+                     "<th>system</th><th>quantity</th><th>jamvib</th><th>[PGS]</th>"
+                     "<th class=\"why\">why ours differs (docs/results.md)</th></tr>")
+    else:
+        parts.append("<h2>Headline numbers</h2><p>Dynamic frames. [PGS] studied discs; the spheres' numbers are set "
+                     "beside the literature in the next section.</p><table class=\"headline\"><tr><th>system</th>"
+                     "<th>quantity</th><th>jamvib</th></tr>")
     for name, entry in summary.get("systems", {}).items():
         for key, label in HEADLINES:
-            paper = PAPER.get(name, {}).get(key) if scene.get("dim", 2) == 2 else None  # [PGS] is 2d
-            parts.append(f'<tr><td class="name">{html.escape(name)}</td><td class="name">{label}</td>'
-                         f"<td>{number(entry.get(key))}</td><td>{number(paper)}</td></tr>")
+            row = (f'<tr><td class="name">{html.escape(name)}</td><td class="name">{label}</td>'
+                   f"<td>{number(entry.get(key))}</td>")
+            if discs:
+                paper = PAPER.get(name, {}).get(key)
+                why = reason(name, key, entry.get(key), paper)
+                quenched = entry.get("quenched", {}).get(key)
+                if why and quenched and quenched.get("mean") is not None:
+                    why += f"; quenched here: {quenched['mean']:.3g}"
+                row += f'<td>{number(paper)}</td><td class="why">{html.escape(why)}</td>'
+            parts.append(row + "</tr>")
     parts.append("</table>")
     if scene.get("dim") == 3:
         parts += section_3d(summary)
