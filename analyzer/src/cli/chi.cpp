@@ -18,7 +18,7 @@ namespace {
 
 struct ChiCommand {
   std::vector<std::string> dumps;
-  std::string reference, output, per_atom, dump;
+  std::string reference, output, per_atom, dump, dump_style = "ovito";
   long long reference_step = -1;
   double cutoff = 0.0, radius_factor = core::kDefaultRadiusFactor;
   bool contacts = false, current = false, quiet = false, progress = false;
@@ -94,7 +94,8 @@ int run_chi(const PetscSession& session, ChiCommand& command) {
   std::unique_ptr<PerAtomDumpWriter> dump;
   if (!command.dump.empty())
     dump = std::make_unique<PerAtomDumpWriter>(session.comm(), command.dump, inputs,
-                                               std::vector<std::string>{command.output, summary_path});
+                                               std::vector<std::string>{command.output, summary_path},
+                                               dump_style(command.dump_style));
   std::vector<ChiRow> rows;
   const FrameDistribution distribution(session.comm(), FrameDistribution::Mode::OneRankPerFrame);
   Progress progress(command.quiet, command.progress, session.rank() == 0);
@@ -155,7 +156,9 @@ int run_chi(const PetscSession& session, ChiCommand& command) {
                                      {"units", csv_units(per_atom_columns(reference.dimension))}};
   if (dump)
     summary["tables"]["per_atom_dump"] = {
-        {"files", command.dump}, {"units", {{"chi", std::string(kChiUnit) + " (0 when invalid)"}}}};
+        {"files", command.dump},
+        {"style", command.dump_style},
+        {"units", {{"chi", std::string(kChiUnit) + " (0 when invalid)"}}}};
   write_file_atomically(summary_path, summary.dump(2) + "\n");
   return 0;
 }
@@ -182,9 +185,12 @@ Subcommand register_chi(CLI::App& parent) {
   radius->excludes(contacts);
   add_progress_options(*app, command->quiet, command->progress);
   app->add_option("--per-atom", command->per_atom, "also write chi per atom: PREFIX.<step>.csv (id, type, x, y, chi)");
-  app->add_option("--dump", command->dump,
-                  "also write chi per atom as a LAMMPS text dump (OVITO, read_dump, rerun): id type x y z radius chi; "
-                  "PATH with * for one file per frame (* = timestep), else every frame in one file; .gz compresses");
+  CLI::Option* dump = app->add_option(
+      "--dump", command->dump,
+      "also write chi per atom as a LAMMPS text dump (OVITO, read_dump, rerun): id type x y z radius chi (--dump-style "
+      "portable: c_radius c_chi); PATH with * for one file per frame (* = timestep), else every frame in one file; .gz "
+      "compresses");
+  add_dump_style_option(*app, dump, command->dump_style);
   app->add_flag("--current", command->current, "choose neighbours in the current frame, not the reference");
   app->add_flag("--normalize", command->options.normalize, "divide chi by the number of neighbours");
   add_dimension_option(*app, command->dimension);

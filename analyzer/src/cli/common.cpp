@@ -217,6 +217,18 @@ void add_distribute_option(CLI::App& app, std::string& distribute) {
       ->check(CLI::IsMember({"matrix", "frames"}));
 }
 
+void add_dump_style_option(CLI::App& app, CLI::Option* dump, std::string& style) {
+  app.add_option("--dump-style", style,
+                 "names in the --dump: ovito (OVITO's names: radius, Coordination, ...; ITEM: TIME when the input "
+                 "had a time; default) or portable (c_ before every column beyond id type x y z, no ITEM: TIME: for "
+                 "ASE, which keeps every column, and MDAnalysis, which reads ids, types, positions, box; "
+                 "docs/outputs.md)")
+      ->check(CLI::IsMember({"ovito", "portable"}))
+      ->needs(dump);
+}
+
+DumpStyle dump_style(const std::string& style) { return style == "portable" ? DumpStyle::Portable : DumpStyle::Ovito; }
+
 SolveLayout solve_layout(const PetscSession& session, const std::string& distribute) {
   const bool by_frames = distribute == "frames" && session.size() > 1;
   // With frames over ranks each rank solves alone until the gather; otherwise every solve

@@ -37,6 +37,7 @@ struct ModesCommand {
   std::string distribute = "matrix";
   std::string export_matrix;
   std::string dump;  // eigenvectors per atom as a LAMMPS dump (per_atom_dump.hpp)
+  std::string dump_style = "ovito";
   int dimension = 0;
   ContactOptions contacts;
   CLI::Option* nev_given = nullptr;
@@ -210,7 +211,8 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
   std::unique_ptr<PerAtomDumpWriter> dump;
   if (!command.dump.empty())
     dump = std::make_unique<PerAtomDumpWriter>(session.comm(), command.dump, stream.files(),
-                                               std::vector<std::string>{command.output + ".csv", command.output + ".json"});
+                                               std::vector<std::string>{command.output + ".csv", command.output + ".json"},
+                                               dump_style(command.dump_style));
   const FrameCheckpoint checkpoint(session.comm(), command.output, checkpoint_run(command, o, stream), command.resume);
   std::vector<FrameRecord> mine;
   Progress progress(command.quiet, command.progress, writer);
@@ -267,6 +269,7 @@ int run_modes(const PetscSession& session, ModesCommand& command) {
   if (dump)
     summary["tables"]["per_atom_dump"] = {
         {"files", command.dump},
+        {"style", command.dump_style},
         {"columns", "per mode k (the mode column of PREFIX.<step>.modes.csv): e<k>_x e<k>_y [e<k>_z] (1: the eigenvector's "
                     "components on the atom, as in modes.csv) and e<k>_2 = |e|^2 (1); then rattler (flag: 1 for a rattler, "
                     "whose e = 0)"}};
@@ -328,10 +331,12 @@ Subcommand register_modes(CLI::App& parent) {
   sub->add_option("--max-it", o.settings.max_iterations, "eigensolver iteration limit (default SLEPc's)")
       ->check(kNonNegative);
   sub->add_flag("--vectors", command->vectors, "write eigenvectors per atom (the --nev modes nearest --target-omega)");
-  sub->add_option("--dump", command->dump,
+  CLI::Option* dump = sub->add_option("--dump", command->dump,
                   "with --vectors or --method target: also write those eigenvectors as a LAMMPS text dump (OVITO, "
                   "read_dump, rerun): id type x y z radius, per mode k e<k>_x e<k>_y [e<k>_z] e<k>_2, rattler; PATH "
-                  "with * for one file per frame (* = timestep), else every frame in one file; .gz compresses");
+                  "with * for one file per frame (* = timestep), else every frame in one file; .gz compresses; "
+                  "--dump-style portable: c_ before every name beyond id type x y z");
+  add_dump_style_option(*sub, dump, command->dump_style);
   add_contact_options(*sub, command->contacts);
   sub->add_flag("--unstressed", command->unstressed, "drop the (f/r)(I - nn) stress term");
   sub->add_flag("--keep-rattlers", command->keep_rattlers, "keep rattlers in the matrix (their zero modes included)");

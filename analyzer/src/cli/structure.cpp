@@ -22,6 +22,7 @@ struct StructureCommand {
   std::string output;
   std::string summary;
   std::string dump;  // per-atom results as a LAMMPS dump (per_atom_dump.hpp)
+  std::string dump_style = "ovito";
   int dimension = 0;
   ContactOptions contacts;
   bool quiet = false, progress = false, resume = false;
@@ -87,7 +88,8 @@ int run_structure(const PetscSession& session, StructureCommand& command) {
   std::unique_ptr<PerAtomDumpWriter> dump;
   if (!command.dump.empty())
     dump = std::make_unique<PerAtomDumpWriter>(session.comm(), command.dump, stream.files(),
-                                               std::vector<std::string>{command.output, summary_path});
+                                               std::vector<std::string>{command.output, summary_path},
+                                               dump_style(command.dump_style));
   if (command.resume && !command.dump.empty())
     throw UsageError("--resume cannot go on with --dump: the per-atom dump is written from every frame's atoms in "
                      "one pass, and a resumed frame's are not kept");
@@ -141,6 +143,7 @@ int run_structure(const PetscSession& session, StructureCommand& command) {
   summary["units"] = csv_units(structure_columns(dimension));
   if (dump)
     summary["tables"]["per_atom_dump"] = {{"files", command.dump},
+                                          {"style", command.dump_style},
                                           {"units", csv_units(structure_dump_layout(dimension, command.options.degree))}};
   write_file_atomically(summary_path, summary.dump(2) + "\n");
   checkpoint.finish();
@@ -165,11 +168,12 @@ Subcommand register_structure(CLI::App& parent) {
   app->add_option("--contact-skin", command->options.contact_skin, "extra distance counted as contact")
       ->check(kNonNegative);
   add_contact_options(*app, command->contacts);
-  app->add_option("--dump", command->dump,
+  CLI::Option* dump = app->add_option("--dump", command->dump,
                   "also write per atom, as a LAMMPS text dump (OVITO, read_dump, rerun): id type x y z radius "
                   "Coordination rattler Q<L> Q<L>_same Q<L>_other c_stress[k] (LAMMPS's stress/atom: 1 2 4 in 2d, "
                   "1-6 in 3d); PATH with * for one file per frame (* = timestep), else every frame in one file; .gz "
-                  "compresses");
+                  "compresses; --dump-style portable: c_ before every name beyond id type x y z");
+  add_dump_style_option(*app, dump, command->dump_style);
   add_species_options(*app, command->options.species);
   add_resume_option(*app, command->resume);
   add_progress_options(*app, command->quiet, command->progress);

@@ -13,6 +13,7 @@
 #include "jamvib/analyzer/structure/contact_network.hpp"
 #include "jamvib/analyzer/io/frames.hpp"
 #include "jamvib/analyzer/io/frames_over_ranks.hpp"
+#include "jamvib/analyzer/io/per_atom_dump.hpp"
 #include "jamvib/analyzer/parallel/petsc_session.hpp"
 #include "jamvib/core/geometry/species.hpp"
 
@@ -75,6 +76,11 @@ struct SolveLayout {
   bool writer;
 };
 SolveLayout solve_layout(const PetscSession& session, const std::string& distribute);
+
+// --dump-style as every subcommand with a per-atom --dump has it (per_atom_dump.hpp): ovito
+// (default) or portable; it needs --dump (CLI11 refuses it alone). dump_style() reads it.
+void add_dump_style_option(CLI::App& app, CLI::Option* dump, std::string& style);
+DumpStyle dump_style(const std::string& style);
 
 // --step as modes and moduli take it: whether the frame is among the steps (all when none).
 bool step_selected(const std::vector<long long>& steps, const Frame& frame);

@@ -49,9 +49,18 @@ std::string boundary_letters(const Frame& frame, int axis) {
   return valid ? letters : frame.box.periodic[axis] ? "pp" : "ff";
 }
 
+// A column's name in the style: portable gives LAMMPS's compute prefix to a name without
+// one of c_ f_ v_ (ASE keeps only those).
+std::string column_name(const std::string& name, DumpStyle style) {
+  if (style == DumpStyle::Ovito) return name;
+  for (const char* prefix : {"c_", "f_", "v_"})
+    if (name.compare(0, 2, prefix) == 0) return name;
+  return "c_" + name;
+}
+
 }  // namespace
 
-std::string per_atom_dump_text(const Frame& frame, const std::vector<DumpColumn>& columns) {
+std::string per_atom_dump_text(const Frame& frame, const std::vector<DumpColumn>& columns, DumpStyle style) {
   const std::size_t n = frame.size();
   if (frame.types.size() != n || frame.positions.size() != n || frame.radii.size() != n)
     throw std::invalid_argument("per_atom_dump_text: the frame's types, positions and radii are not one per atom");
@@ -65,8 +74,8 @@ std::string per_atom_dump_text(const Frame& frame, const std::vector<DumpColumn>
   std::string out;
   out.reserve(256 + n * (48 + 24 * (4 + columns.size())));
   // LAMMPS puts TIME before TIMESTEP (DumpCustom::header_item); it writes %.16g there, we
-  // keep all 17 digits.
-  if (!std::isnan(frame.time)) {
+  // keep all 17 digits. The portable style has none (MDAnalysis reads no TIME).
+  if (style == DumpStyle::Ovito && !std::isnan(frame.time)) {
     out += "ITEM: TIME\n";
     append_real(out, frame.time);
     out += '\n';
@@ -89,8 +98,8 @@ std::string per_atom_dump_text(const Frame& frame, const std::vector<DumpColumn>
     append_real(out, hi);
     out += '\n';
   }
-  out += "ITEM: ATOMS id type x y z radius";
-  for (const DumpColumn& column : columns) out += ' ' + column.name;
+  out += "ITEM: ATOMS id type x y z " + column_name("radius", style);
+  for (const DumpColumn& column : columns) out += ' ' + column_name(column.name, style);
   out += '\n';
   for (std::size_t i = 0; i < n; ++i) {
     out += std::to_string(static_cast<long long>(frame.ids[i]));
@@ -155,8 +164,12 @@ struct PerAtomDumpWriter::Output {
 };
 
 PerAtomDumpWriter::PerAtomDumpWriter(MPI_Comm comm, std::string path, std::vector<std::string> inputs,
-                                     std::vector<std::string> other_outputs)
-    : comm_(comm), path_(std::move(path)), inputs_(std::move(inputs)), other_outputs_(std::move(other_outputs)) {
+                                     std::vector<std::string> other_outputs, DumpStyle style)
+    : comm_(comm),
+      path_(std::move(path)),
+      inputs_(std::move(inputs)),
+      other_outputs_(std::move(other_outputs)),
+      style_(style) {
   MPI_Comm_rank(comm_, &rank_);
   per_frame_ = path_.find('*') != std::string::npos;
   gzip_ = ends_with(path_, ".gz");
@@ -208,7 +221,7 @@ void PerAtomDumpWriter::append(const std::string& text) {
 }
 
 void PerAtomDumpWriter::write(std::size_t index, const Frame& frame, const std::vector<DumpColumn>& columns) {
-  const std::string text = per_atom_dump_text(frame, columns);
+  const std::string text = per_atom_dump_text(frame, columns, style_);
   if (per_frame_) {
     const std::string file = file_of(frame.timestep);
     std::vector<std::string> outputs = other_outputs_;

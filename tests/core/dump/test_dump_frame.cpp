@@ -46,6 +46,19 @@ TEST(DumpFrame, ReadsScaledAndDiameterColumns) {
   EXPECT_FALSE(reader.next(frame));
 }
 
+// jamvib's portable per-atom dumps name the radius c_radius; radius wins when both are there.
+TEST(DumpFrame, ReadsTheRadiusOfAPortableDump) {
+  std::istringstream in(std::string(kHead) + "1\n" + kBox + "ITEM: ATOMS id type x y z c_radius\n3 1 1 2 0 0.73\n" +
+                        "ITEM: TIMESTEP\n8\nITEM: NUMBER OF ATOMS\n1\n" + kBox +
+                        "ITEM: ATOMS id type x y z c_radius radius\n3 1 1 2 0 0.73 0.5\n");
+  DumpFrameReader reader(in);
+  DumpFrame frame;
+  ASSERT_TRUE(reader.next(frame));
+  EXPECT_EQ(frame.radii, std::vector<double>{0.73});
+  ASSERT_TRUE(reader.next(frame));
+  EXPECT_EQ(frame.radii, std::vector<double>{0.5});
+}
+
 TEST(DumpFrame, ReadsTheTimeItem) {
   std::istringstream in(std::string("ITEM: TIME\n12.5\n") + kHead + "1\n" + kBox + "ITEM: ATOMS id x y\n3 1 2\n" +
                         "ITEM: TIMESTEP\n8\nITEM: NUMBER OF ATOMS\n1\n" + kBox + "ITEM: ATOMS id x y\n3 1 2\n");

@@ -23,6 +23,17 @@
 // contact number column is `Coordination`, never `Z`, which OVITO would take for the z
 // coordinate.
 //
+// Two styles (DumpStyle, the CLI's --dump-style; docs/outputs.md says who reads what):
+//   - ovito (the default): the layout above, OVITO's names, ITEM: TIME when the frame had
+//     a time;
+//   - portable: for readers that know fewer names. Every column beyond id type x y z gets
+//     LAMMPS's compute prefix c_ unless it has one of c_ f_ v_ already (radius ->
+//     c_radius, Coordination -> c_Coordination, c_stress[1] stays): ASE's lammps-dump-text
+//     reader keeps only c_/f_/v_ columns besides its own names (and drops radius). No ITEM:
+//     TIME: MDAnalysis's LAMMPSDUMP reader takes every frame for TIMESTEP, NUMBER OF ATOMS,
+//     BOX BOUNDS and ATOMS alone. LAMMPS (read_dump, rerun: x y z) and jamvib (c_radius is
+//     a radius) read it as they read the ovito style; the time is lost.
+//
 // Where frames go: a path with `*` gives one file per frame, the first `*` replaced by the
 // timestep (as LAMMPS's dump does); any other path gets every frame of the run, in frame
 // order. A name ending in .gz is gzip-compressed.
@@ -40,6 +51,8 @@
 
 namespace jamvib {
 
+enum class DumpStyle { Ovito, Portable };
+
 // A named per-atom column, one value per atom in frame order.
 struct DumpColumn {
   std::string name;
@@ -48,7 +61,8 @@ struct DumpColumn {
 
 // One frame's text. A column that is not one value per atom, or a name that is empty or
 // holds a blank, is a std::invalid_argument (a caller's bug).
-std::string per_atom_dump_text(const Frame& frame, const std::vector<DumpColumn>& columns);
+std::string per_atom_dump_text(const Frame& frame, const std::vector<DumpColumn>& columns,
+                               DumpStyle style = DumpStyle::Ovito);
 
 // gzip (RFC 1952, zlib's default level, no name or time in the header: the same text
 // gives the same bytes) of a whole text.
@@ -68,9 +82,9 @@ class PerAtomDumpWriter {
  public:
   // Collective over `comm`. Refuses (UsageError, on every rank alike) a one-file path that
   // check_output_paths refuses against `inputs` and `other_outputs` (a directory, a device,
-  // an input), or a path that names a folder ("dir/").
+  // an input), or a path that names a folder ("dir/"). Every frame is written in `style`.
   PerAtomDumpWriter(MPI_Comm comm, std::string path, std::vector<std::string> inputs,
-                    std::vector<std::string> other_outputs);
+                    std::vector<std::string> other_outputs, DumpStyle style = DumpStyle::Ovito);
   ~PerAtomDumpWriter();
   PerAtomDumpWriter(const PerAtomDumpWriter&) = delete;
   PerAtomDumpWriter& operator=(const PerAtomDumpWriter&) = delete;
@@ -98,6 +112,7 @@ class PerAtomDumpWriter {
   std::string path_;
   std::vector<std::string> inputs_, other_outputs_;
   bool per_frame_ = false, gzip_ = false;
+  DumpStyle style_ = DumpStyle::Ovito;
   std::string token_;                   // rank 0's process id: names the temporaries
   std::size_t next_ = 0;                // rank 0: the next frame the one file needs
   std::unique_ptr<Output> output_;      // rank 0: the open temporary of the one file

@@ -64,7 +64,8 @@ struct DumpFrame {
 
 // Where each quantity sits among a dump's columns (-1: absent), found by name as the
 // text and the binary reader both need it: id; x y z, or scaled xs ys zs, or unwrapped
-// xu yu zu; type; radius, or diameter; mass; vx vy [vz]; and the requested columns.
+// xu yu zu; type; radius (or c_radius, as jamvib's portable per-atom dumps name it), or
+// diameter; mass; vx vy [vz]; and the requested columns.
 struct DumpColumnLayout {
   int id = -1, type = -1, radius = -1, diameter = -1, mass = -1;
   int axis[3] = {-1, -1, -1};
@@ -116,7 +117,7 @@ struct DumpColumnLayout {
       return layout;
     }
     layout.type = find({"type"});
-    layout.radius = find({"radius"});
+    layout.radius = find({"radius", "c_radius"});
     layout.diameter = layout.radius < 0 ? find({"diameter"}) : -1;
     layout.mass = find({"mass"});
     for (int d = 0; d < 3; ++d) layout.velocity[d] = find({std::string("v") + "xyz"[d]});
