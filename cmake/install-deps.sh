@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs everything jamvib needs on Debian bookworm: the toolchain, Open MPI, PETSc,
 # SLEPc, Eigen, OpenBLAS (selected as the system BLAS/LAPACK), GoogleTest, the analyzer's
-# libraries, the plotting stack, pybind11, pytest and mpi4py (the Python package jamvib and its
+# libraries, the plotting stack, ASE and MDAnalysis (the tests that read the per-atom dumps with
+# them), pybind11, pytest and mpi4py (the Python package jamvib and its
 # tests), GNU time (the benchmarks' peak memory), clang with libFuzzer
 # (the dump-parser fuzz target), chromium (the end-to-end test opens the results page in it,
 # headless), and then the host LAMMPS (cmake/build-lammps.sh).
@@ -19,6 +20,7 @@ packages=(
   libgtest-dev libgmock-dev zlib1g-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev
   python3-numpy python3-scipy python3-matplotlib
+  python3-ase python3-mdanalysis
   python3-dev pybind11-dev python3-pytest python3-mpi4py
   time
   clang libclang-rt-14-dev

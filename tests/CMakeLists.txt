@@ -77,6 +77,14 @@ if(JAMVIB_BUILD_ANALYZER)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/io/test_per_atom_dump.sh ${LAMMPS_BINARY}
                      $<TARGET_FILE:jamvib> ${MPIEXEC_EXECUTABLE} ${JAMVIB_MPIEXEC_FLAGS})
     set_tests_properties(analyzer.per_atom_dump PROPERTIES PROCESSORS 2 LABELS "analyzer;mpi")
+    # The portable style (--dump-style portable) read by ASE, MDAnalysis, LAMMPS and jamvib
+    # against the ovito style's numbers; skipped without ASE or MDAnalysis (Debian's
+    # python3-ase and python3-mdanalysis, which install-deps.sh gives /usr/bin/python3).
+    add_test(NAME analyzer.dump_readers
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/io/test_dump_readers.py
+                     --lammps ${LAMMPS_BINARY} --jamvib $<TARGET_FILE:jamvib>
+                     --docs ${PROJECT_SOURCE_DIR}/docs/outputs.md)
+    set_tests_properties(analyzer.dump_readers PROPERTIES SKIP_RETURN_CODE 77 LABELS analyzer)
 
     # Dynamical matrix, pressure tensor, stress/atom and Z against LAMMPS's own for every
     # contact law, with fix wall/gran walls (LAMMPS through its library API).
