@@ -6,8 +6,9 @@
 #   P/share/jamvib/inputs/     the protocol's LAMMPS inputs, the figures and the main job,
 #                              which runs from there (inputs/main.sh finds P from its place)
 #   P/share/doc/jamvib/        README.md, docs/ and CITATION.cff
-# The default prefix is the configure preset's installDir, ~/.local: Debian's login shells put
-# ~/.local/bin on PATH and Python's user site is ~/.local/lib/python3.X/site-packages.
+# The default prefix is the configure preset's installDir, ~/.local: Python's user site is
+# ~/.local/lib/python3.X/site-packages, and Debian's ~/.profile puts ~/.local/bin on PATH
+# when it exists at login (jamvib-env.sh does it at once).
 
 if(NOT DEFINED JAMVIB_PYTHON_INSTALL_DIR)  # no Python package in this build
   set(JAMVIB_PYTHON_INSTALL_DIR "lib/python3/site-packages")
@@ -26,8 +27,12 @@ if(JAMVIB_BUILD_PLUGIN)
     set(JAMVIB_ENV_LAMMPS_PYTHON "${_jamvib_lammps_python}")
   endif()
 endif()
-configure_file(${PROJECT_SOURCE_DIR}/cmake/jamvib-env.sh.in ${PROJECT_BINARY_DIR}/jamvib-env.sh @ONLY)
-install(PROGRAMS ${PROJECT_BINARY_DIR}/jamvib-env.sh DESTINATION bin)
+# The LAMMPS settings now; the prefix when installing (--prefix may differ from the configured one).
+set(JAMVIB_ENV_PREFIX "@JAMVIB_ENV_PREFIX@")
+configure_file(${PROJECT_SOURCE_DIR}/cmake/jamvib-env.sh.in ${PROJECT_BINARY_DIR}/jamvib-env.sh.in @ONLY)
+install(CODE "set(JAMVIB_ENV_PREFIX \"\${CMAKE_INSTALL_PREFIX}\")
+  configure_file(\"${PROJECT_BINARY_DIR}/jamvib-env.sh.in\" \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/bin/jamvib-env.sh\" @ONLY)
+  message(STATUS \"Installing: \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/bin/jamvib-env.sh\")")
 
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/inputs/main.sh DESTINATION share/jamvib/inputs)
 install(FILES ${PROJECT_SOURCE_DIR}/inputs/protocol.lmp ${PROJECT_SOURCE_DIR}/inputs/quench.lmp
@@ -35,4 +40,7 @@ install(FILES ${PROJECT_SOURCE_DIR}/inputs/protocol.lmp ${PROJECT_SOURCE_DIR}/in
               ${PROJECT_SOURCE_DIR}/inputs/cluster.sbatch
         DESTINATION share/jamvib/inputs)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/CITATION.cff DESTINATION share/doc/jamvib)
+# The pages and the style and method references they link, at the same relative places.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION share/doc/jamvib/docs)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/lammps-plugin/doc/ DESTINATION share/doc/jamvib/lammps-plugin/doc)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/analyzer/doc/ DESTINATION share/doc/jamvib/analyzer/doc)

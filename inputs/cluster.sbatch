@@ -32,9 +32,13 @@
 # resubmitted skips the finished MD and resumes the analyses from the frames written.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-# Under sbatch the script runs from a copy in Slurm's spool: find main.sh from the submit folder.
+# Under sbatch the script runs from a copy in Slurm's spool: find main.sh from the submit folder
+# (the jamvib sources), else from the installed jamvib on PATH (P/share/jamvib/inputs).
 [ -f "$here/main.sh" ] || here="${SLURM_SUBMIT_DIR:-$PWD}/inputs"
-[ -f "$here/main.sh" ] || { echo "cluster.sbatch: cannot find inputs/main.sh (submit from the jamvib folder)" >&2; exit 1; }
+if [ ! -f "$here/main.sh" ] && command -v jamvib >/dev/null; then
+  here="$(dirname "$(command -v jamvib)")/../share/jamvib/inputs"
+fi
+[ -f "$here/main.sh" ] || { echo "cluster.sbatch: cannot find inputs/main.sh (submit from the jamvib folder, or source P/bin/jamvib-env.sh of an install)" >&2; exit 1; }
 ranks=${SLURM_NTASKS:-$(nproc)}
 export MPIEXEC=${MPIEXEC:-mpiexec}
 # One BLAS thread per rank: the ranks already fill the cores.

@@ -126,20 +126,22 @@ if [ "$installed" = 1 ]; then
   [ -x "$lmp" ] || die "no LAMMPS binary in $prefix/bin/jamvib-env.sh (JAMVIB_LMP='$lmp'): install from a build with LAMMPS_BINARY set"
   plugin_dir="$prefix/lib/jamvib"
   jamvib="$prefix/bin/jamvib"
+  missing="the install in $prefix is incomplete; install again: cmake --install <build> --prefix $prefix"
 else
   lmp=$(sed -n 's/^LAMMPS_BINARY:FILEPATH=//p' "$build/CMakeCache.txt" 2>/dev/null || true)
   [ -x "$lmp" ] || die "no LAMMPS binary recorded in $build/CMakeCache.txt; build first: cmake --workflow --preset build"
   plugin_dir="$build"
   jamvib="$build/analyzer/jamvib"
+  missing="build first: cmake --workflow --preset build"
 fi
 # The protocol's own check of its timestep against the stability bound of the integration
 # (dt_max of protocol.lmp, one rule), for these species and this damping.
-stability=$("$lmp" -nocite -log none -in "$here/protocol.lmp" -var print_dt_max yes -var dim "$dim" \
+stability=$(LAMMPS_PLUGIN_PATH="$plugin_dir" "$lmp" -nocite -log none -in "$here/protocol.lmp" -var print_dt_max yes -var dim "$dim" \
               -var delta "$delta" -var gamma "$gamma" 2>&1) \
   || die "--gamma $gamma: $(grep -m1 -o "protocol.lmp: .*" <<<"$stability" || echo "$here/protocol.lmp refused it")"
 grep -q "^dt_max = " <<<"$stability" || die "cannot read dt_max from $here/protocol.lmp (with $lmp)"
-[ -f "$plugin_dir/jamvibplugin.so" ] || die "no $plugin_dir/jamvibplugin.so; build first: cmake --workflow --preset build"
-[ -x "$jamvib" ] || die "no $jamvib; build first: cmake --workflow --preset build"
+[ -f "$plugin_dir/jamvibplugin.so" ] || die "no $plugin_dir/jamvibplugin.so; $missing"
+[ -x "$jamvib" ] || die "no $jamvib; $missing"
 py=/usr/bin/python3
 [ -x "$py" ] || py=python3
 "$py" -c "import matplotlib" 2>/dev/null || die "$py has no matplotlib (Debian: apt-get install python3-matplotlib)"
@@ -238,7 +240,7 @@ run_system() {
     say "3/$stages" "$label: every frame quenched to force balance (FIRE; log: $dir/quenched/log.lammps)"
     rm -rf "$dir/quenched" && mkdir -p "$dir/quenched"
     ls "$dir"/cycle.*."$ext" | sed 's/.*cycle\.\([0-9]*\)\.[a-z]*$/\1/' | sort -n > "$dir/quenched/steps.txt"
-    (cd "$dir/quenched" && "${jv[@]}" quench "${mpi[@]}" "$lmp" -nocite -in "$inputs/quench.lmp" -var in "$dir" \
+    (cd "$dir/quenched" && "${jv[@]}" quench env LAMMPS_PLUGIN_PATH="$plugin_dir" "${mpi[@]}" "$lmp" -nocite -in "$inputs/quench.lmp" -var in "$dir" \
        -var list steps.txt -var out . -var dim "$dim" -var format "$ext" -var delta "$delta" -log log.lammps -screen none) \
       || die "the quench failed; see $dir/quenched/log.lammps"
     "${mpi[@]}" "$jamvib" structure "$dir/quenched/cycle.*.dump" -o "$dir/quenched/structure.csv" --quiet \

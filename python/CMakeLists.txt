@@ -26,7 +26,9 @@ endforeach()
 add_custom_target(jamvib_python_files ALL DEPENDS ${_jamvib_python_outputs})
 add_dependencies(jamvib_python jamvib_python_files)
 
-# lib/python3.X/site-packages under the prefix (Debian's /usr/local reads it).
+# lib/python3.X/site-packages under the prefix: Python's user site for the default prefix
+# ~/.local; elsewhere (Debian's python3 reads /usr/local/lib/python3/dist-packages, not
+# site-packages) P/bin/jamvib-env.sh puts it on PYTHONPATH.
 set(JAMVIB_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
     CACHE STRING "Where cmake --install puts the jamvib package, relative to the prefix")
 install(TARGETS jamvib_python LIBRARY DESTINATION ${JAMVIB_PYTHON_INSTALL_DIR}/jamvib)

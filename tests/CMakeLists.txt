@@ -12,6 +12,10 @@ endif()
 # Under JAMVIB_SANITIZE the plugin is instrumented but the host lmp is not: processes that
 # load it need the ASan runtime first in their library list (LD_PRELOAD).
 set(JAMVIB_TEST_ENVIRONMENT "")
+# A LAMMPS_PLUGIN_PATH of the user's (jamvib-env.sh sets one) would have every LAMMPS of the
+# tests load that plugin at start, and LAMMPS ignores a later `plugin load` of the same
+# styles: the tests run without it and load the build's plugin themselves.
+set(JAMVIB_TEST_ENVIRONMENT_MODIFICATION "LAMMPS_PLUGIN_PATH=unset:")
 if(JAMVIB_SANITIZE)
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
                   OUTPUT_VARIABLE _jamvib_libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
@@ -52,7 +56,8 @@ if(JAMVIB_BUILD_ANALYZER)
     target_compile_definitions(test_analyzer_frames PRIVATE
       JAMVIB_PLUGIN_FILE="$<TARGET_FILE:jamvibplugin>" JAMVIB_LAMMPS_BINARY="${LAMMPS_BINARY}")
     add_dependencies(test_analyzer_frames jamvibplugin)
-    gtest_discover_tests(test_analyzer_frames PROPERTIES LABELS analyzer ENVIRONMENT "${JAMVIB_TEST_ENVIRONMENT}")
+    gtest_discover_tests(test_analyzer_frames PROPERTIES LABELS analyzer ENVIRONMENT "${JAMVIB_TEST_ENVIRONMENT}"
+                         ENVIRONMENT_MODIFICATION "${JAMVIB_TEST_ENVIRONMENT_MODIFICATION}")
 
     add_test(NAME analyzer.hostile_inputs
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyzer/cli/test_hostile_inputs.sh $<TARGET_FILE:jamvib>
@@ -121,7 +126,7 @@ if(JAMVIB_BUILD_ANALYZER)
     add_test(NAME e2e.readme_session
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_readme_session.sh ${PROJECT_SOURCE_DIR}
                      ${PROJECT_BINARY_DIR} ${CMAKE_COMMAND} ${_packings})
-    set_tests_properties(e2e.readme_session PROPERTIES FIXTURES_REQUIRED packings LABELS e2e)
+    set_tests_properties(e2e.readme_session PROPERTIES FIXTURES_REQUIRED packings LABELS e2e RESOURCE_LOCK install_manifest)
     add_executable(test_vibrations_jammed analyzer/vibrations/test_vibrations_jammed.cpp)
     target_link_libraries(test_vibrations_jammed PRIVATE jamvib::analyzer jamvib_mpi_gtest_main)
     target_compile_definitions(test_vibrations_jammed PRIVATE
@@ -198,7 +203,7 @@ if(JAMVIB_BUILD_ANALYZER)
       endif()
       add_test(NAME python.package
                COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-      set_tests_properties(python.package PROPERTIES FIXTURES_REQUIRED packings LABELS python
+      set_tests_properties(python.package PROPERTIES FIXTURES_REQUIRED packings LABELS python RESOURCE_LOCK install_manifest
         PROCESSORS 2
         ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;JAMVIB_CLI=$<TARGET_FILE:jamvib>;JAMVIB_JAMMED_DUMP=${_packings}/jammed.dump;JAMVIB_LAMMPS=${LAMMPS_BINARY};JAMVIB_SOURCE_DIR=${PROJECT_SOURCE_DIR};JAMVIB_BUILD_DIR=${PROJECT_BINARY_DIR};JAMVIB_CMAKE=${CMAKE_COMMAND};JAMVIB_MPIEXEC=${MPIEXEC_EXECUTABLE};JAMVIB_MPIEXEC_FLAGS=${_jamvib_mpiexec_flags};${_jamvib_lammps_python}")
     endif()
@@ -233,7 +238,8 @@ if(JAMVIB_BUILD_PLUGIN)
       JAMVIB_PLUGIN_FILE="$<TARGET_FILE:jamvibplugin>" JAMVIB_LAMMPS_BINARY="${LAMMPS_BINARY}"
       JAMVIB_LAMMPS_LIBRARY="${LAMMPS_LIBRARY}")
     add_dependencies(test_plugin_host jamvibplugin)
-    gtest_discover_tests(test_plugin_host PROPERTIES LABELS plugin ENVIRONMENT "${JAMVIB_TEST_ENVIRONMENT}")
+    gtest_discover_tests(test_plugin_host PROPERTIES LABELS plugin ENVIRONMENT "${JAMVIB_TEST_ENVIRONMENT}"
+                         ENVIRONMENT_MODIFICATION "${JAMVIB_TEST_ENVIRONMENT_MODIFICATION}")
   endif()
 endif()
 
@@ -241,7 +247,7 @@ endif()
 if(JAMVIB_BUILD_PLUGIN AND JAMVIB_BUILD_ANALYZER AND LAMMPS_BINARY)
   add_test(NAME e2e.main_job COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_main_job.sh ${PROJECT_SOURCE_DIR}
                                      ${PROJECT_BINARY_DIR} ${CMAKE_COMMAND})
-  set_tests_properties(e2e.main_job PROPERTIES LABELS e2e PROCESSORS 2)
+  set_tests_properties(e2e.main_job PROPERTIES LABELS e2e PROCESSORS 2 RESOURCE_LOCK install_manifest)
   # The same in 3d (--dim 3): spheres, checked against O'Hern et al. 2003 and Silbert et al. 2005.
   add_test(NAME e2e.main_job_3d COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/test_main_job_3d.sh ${PROJECT_SOURCE_DIR}
                                         ${PROJECT_BINARY_DIR})
@@ -280,7 +286,8 @@ target_link_libraries(bench_structure_factor PRIVATE jamvib::core)
 
 # Every test added here (not the discovered GoogleTest cases, set above) gets the
 # sanitizer environment.
+get_property(_jamvib_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${_jamvib_tests} PROPERTIES ENVIRONMENT_MODIFICATION "${JAMVIB_TEST_ENVIRONMENT_MODIFICATION}")
 if(JAMVIB_TEST_ENVIRONMENT)
-  get_property(_jamvib_tests DIRECTORY PROPERTY TESTS)
   set_tests_properties(${_jamvib_tests} PROPERTIES ENVIRONMENT "${JAMVIB_TEST_ENVIRONMENT}")
 endif()

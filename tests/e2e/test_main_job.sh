@@ -46,7 +46,7 @@ expect_error "gamma must be >= 0" --build "$build" --gamma -1
 # outside the sources, its jamvib-env.sh sourced (jamvib on PATH, the plugin loaded by
 # LAMMPS_PLUGIN_PATH), P/share/jamvib/inputs/main.sh started in another folder (results in
 # ./results).
-"$cmake" --install "$build" --prefix "$work/prefix" > "$work/install.log" 2>&1 \
+env -u LD_PRELOAD "$cmake" --install "$build" --prefix "$work/prefix" > "$work/install.log" 2>&1 \
   || { cat "$work/install.log" >&2; fail "cmake --install failed"; }
 mkdir "$work/run"
 installed_main() {

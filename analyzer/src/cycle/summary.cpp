@@ -62,7 +62,7 @@ Estimate mean_and_spread(const std::vector<double>& values, const std::vector<do
     if (!std::isnan(values[k])) {
       ++estimate.count;
       sum += values[k];
-      own_error = k < own_errors.size() ? own_errors[k] : 0.0;
+      own_error = k < own_errors.size() ? own_errors[k] : std::nan("");
     }
   if (estimate.count == 0) return {0, std::nan(""), std::nan("")};
   estimate.mean = sum / static_cast<double>(estimate.count);
@@ -257,7 +257,7 @@ nlohmann::json summarise_system(const nlohmann::json& runs, const std::string& n
     for (const nlohmann::json& run : runs) {
       values.push_back(run.contains(where) && run[where].is_number() ? run[where].get<double>() : std::nan(""));
       const nlohmann::json::json_pointer error_at("/" + quantity.error_key);
-      errors.push_back(quantity.error_key.empty()                                     ? 0.0
+      errors.push_back(quantity.error_key.empty()                                     ? std::nan("")
                        : run.contains(error_at) && run[error_at].is_number() ? run[error_at].get<double>()
                                                                               : std::nan(""));
     }

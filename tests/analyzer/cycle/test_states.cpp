@@ -195,12 +195,13 @@ TEST(Summary, MeanAndSampleSpreadLeaveMissingValuesOut) {
   EXPECT_EQ(three.count, 3u);
   EXPECT_NEAR(three.mean, 0.84, 1e-15);
   EXPECT_NEAR(three.spread, 0.02, 1e-15);  // sample standard deviation: sqrt((4 + 0 + 4) e-4 / 2)
-  // One value: its own uncertainty (that realisation's, not the first's), or 0 without one.
+  // One value: its own uncertainty (that realisation's, not the first's), or unknown (NaN)
+  // without one: a single realisation has no spread to show.
   const jamvib::Estimate one = jamvib::mean_and_spread({nan, 0.83}, {0.5, 0.004});
   EXPECT_EQ(one.count, 1u);
   EXPECT_DOUBLE_EQ(one.mean, 0.83);
   EXPECT_DOUBLE_EQ(one.spread, 0.004);
-  EXPECT_DOUBLE_EQ(jamvib::mean_and_spread({0.83}).spread, 0.0);
+  EXPECT_TRUE(std::isnan(jamvib::mean_and_spread({0.83}).spread));
   EXPECT_TRUE(std::isnan(jamvib::mean_and_spread({0.83}, {nan}).spread));
   EXPECT_EQ(jamvib::mean_and_spread({nan, nan}).count, 0u);
   EXPECT_DOUBLE_EQ(jamvib::median({3.0, 1.0, 2.0}), 2.0);
@@ -281,14 +282,17 @@ TEST(Summary, RealisationsAndTheirMeanAndSpread) {
   EXPECT_DOUBLE_EQ(entry["phi_uJ"]["spread"].get<double>(), 0.002);
   EXPECT_FALSE(entry.contains("nu_decompression"));
   EXPECT_FALSE(entry.contains("alpha_near_phi_J"));
-  EXPECT_DOUBLE_EQ(entry["alpha_at_phi_max"]["spread"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(entry["alpha_at_phi_max"]["spread"].get<double>(), 0.0);  // two equal values
+  // One value without an own error: no spread (null), and the line shows none.
+  EXPECT_EQ(entry["ke_pe_near_phi_uJ"]["n"], 1);
+  EXPECT_TRUE(entry["ke_pe_near_phi_uJ"]["spread"].is_null());
   // Nested quantities average as the top-level ones: one realisation has them.
   EXPECT_DOUBLE_EQ(entry["quenched"]["phi_J"]["mean"].get<double>(), 0.831);
   EXPECT_EQ(entry["quenched"]["z_rigid_near_phi_J"]["n"], 1);
   EXPECT_FALSE(entry.contains("z_rigid_near_phi_J"));
   EXPECT_EQ(jamvib::summary_line("bidisperse", entry),
             "bidisperse: phi_J 0.8425 +- 0.014, phi_uJ 0.8395 +- 0.002, nu 0.6 +- 0 / n/a; alpha near phi_J n/a, "
-            "at phi_max 1.5 +- 0; KE/PE near phi_J 0.0004 +- 0, near phi_uJ 0.00075 +- 0");
+            "at phi_max 1.5 +- 0; KE/PE near phi_J 0.0004 +- 0, near phi_uJ 0.00075");
   // A system none of whose realisations has phi_uJ (a header-only or one-branch table) has
   // no headline density: refused, naming the system and the branch.
   const nlohmann::json without = nlohmann::json::array({runs[1]});

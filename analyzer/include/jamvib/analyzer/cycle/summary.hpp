@@ -25,7 +25,8 @@ double median(std::vector<double> values);
 // Mean and spread of one quantity over realisations. NaN values (missing in that
 // realisation) are left out. The spread is the sample standard deviation (n − 1) of the
 // values present when there are two or more; with one, that value's own uncertainty
-// (own_errors at its index; NaN: unknown). own_errors may be empty: then 0.
+// (own_errors at its index; NaN: unknown). own_errors may be empty: then the spread of
+// one value is unknown (NaN, null in the JSON), never a fake 0.
 struct Estimate {
   std::size_t count = 0;
   double mean = 0.0, spread = 0.0;
