@@ -2,11 +2,11 @@
 // window and to the choice of φ_J, φ_uJ.
 
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "jamvib/analyzer/cycle/alpha_law.hpp"
+#include "jamvib/analyzer/cycle/jamming.hpp"
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/io/output.hpp"
 #include "jamvib/analyzer/io/tables.hpp"
@@ -20,35 +20,19 @@ struct AlphaCommand {
   std::string table, jamming, quenched, law = "power", output;
 };
 
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open the jamming summary");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& error) {
-    throw InputError(path, 0, std::string("not JSON: ") + error.what());
-  }
-}
-
-// The density of one branch under `field` ("phi" or "half_rise_phi"); NaN when absent.
-double density(const nlohmann::json& jam, const char* key, const char* field) {
-  return jam.contains(key) && jam[key].contains(field) && jam[key][field].is_number() ? jam[key][field].get<double>()
-                                                                                      : std::nan("");
-}
-
 // The choices of (φ_J, φ_uJ) to fit against: the peak of dn/dφ (required), its half-rise
 // (when found) and the quenched pressure onset (when given).
 std::vector<JammingChoice> jamming_choices(const AlphaCommand& command) {
-  const nlohmann::json jam = read_json(command.jamming);
-  const double phi_j = density(jam, "phi_J", "phi"), phi_uj = density(jam, "phi_uJ", "phi");
+  const JammingDensities jam = read_jamming_densities(command.jamming);
+  const double phi_j = jam.jamming.phi, phi_uj = jam.unjamming.phi;
   if (!std::isfinite(phi_j) || !std::isfinite(phi_uj))
     throw InputError(command.jamming, 0, "no phi_J.phi or phi_uJ.phi (was the density found?)");
   std::vector<JammingChoice> choices{{"peak of dn/dphi", phi_j, phi_uj}};
-  const double half_j = density(jam, "phi_J", "half_rise_phi"), half_uj = density(jam, "phi_uJ", "half_rise_phi");
+  const double half_j = jam.jamming.half_rise_phi, half_uj = jam.unjamming.half_rise_phi;
   if (std::isfinite(half_j) && std::isfinite(half_uj)) choices.push_back({"half-rise", half_j, half_uj});
   if (!command.quenched.empty()) {
-    const nlohmann::json quenched = read_json(command.quenched);
-    const double q_j = density(quenched, "phi_J", "phi"), q_uj = density(quenched, "phi_uJ", "phi");
+    const JammingDensities quenched = read_jamming_densities(command.quenched);
+    const double q_j = quenched.jamming.phi, q_uj = quenched.unjamming.phi;
     if (!std::isfinite(q_j) || !std::isfinite(q_uj)) throw InputError(command.quenched, 0, "no phi_J.phi or phi_uJ.phi");
     choices.push_back({"quenched pressure -> 0", q_j, q_uj});
   }

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "jamvib/analyzer/cycle/jamming.hpp"
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/analyzer/io/frames_over_ranks.hpp"
 #include "jamvib/analyzer/io/output.hpp"
@@ -45,13 +46,9 @@ int run_moduli(const PetscSession& session, ModuliCommand& command) {
   std::vector<std::string> inputs = stream.files();
   double phi_jamming = std::nan(""), phi_unjamming = std::nan("");
   if (!command.jamming.empty()) {
-    const nlohmann::json jam = read_json(command.jamming, "a `jamvib jamming` summary");
-    const auto density = [&](const char* key) {
-      const nlohmann::json* value = jam.contains(key) && jam[key].is_object() && jam[key].contains("phi") ? &jam[key]["phi"] : nullptr;
-      return value && value->is_number() ? value->get<double>() : std::nan("");
-    };
-    phi_jamming = density("phi_J");
-    phi_unjamming = density("phi_uJ");
+    const JammingDensities jam = read_jamming_densities(command.jamming);
+    phi_jamming = jam.jamming.phi;
+    phi_unjamming = jam.unjamming.phi;
     inputs.push_back(command.jamming);
   }
   check_output_paths({command.output, summary_path}, inputs);

@@ -324,4 +324,20 @@ nlohmann::json jamming_json(const JammingReport& report) {
           {"phi_uJ", density_json(report.unjamming)}};
 }
 
+JammingDensities jamming_densities(const nlohmann::json& report) {
+  const auto transition = [&](const char* key) {
+    const auto field = [&](const char* name) {
+      const bool present = report.is_object() && report.contains(key) && report[key].is_object() &&
+                           report[key].contains(name) && report[key][name].is_number();
+      return present ? report[key][name].get<double>() : std::nan("");
+    };
+    return TransitionDensities{field("phi"), field("uncertainty"), field("half_rise_phi")};
+  };
+  return {transition("phi_J"), transition("phi_uJ")};
+}
+
+JammingDensities read_jamming_densities(const std::string& path) {
+  return jamming_densities(read_json(path, "a `jamvib jamming` summary"));
+}
+
 }  // namespace jamvib

@@ -11,6 +11,7 @@
 #include "jamvib/analyzer/errors.hpp"
 #include "jamvib/core/cycle/branches.hpp"
 #include "jamvib/analyzer/io/tables.hpp"
+#include "jamvib/analyzer/cycle/jamming.hpp"
 #include "jamvib/analyzer/cycle/states.hpp"
 
 namespace jamvib {
@@ -111,13 +112,13 @@ namespace {
 // A realisation's frames, dynamic or quenched: its jamming densities, structure and modes
 // tables, and the medians over the frames near a transition.
 struct RealisationFrames {
-  nlohmann::json jam;
+  JammingDensities jam;
   CsvTable structure, modes;
   std::unordered_map<long long, std::size_t> modes_row;  // a step listed twice: its last row
   std::vector<double> phi;
 
   explicit RealisationFrames(const std::string& folder)
-      : jam(read_json(join(folder, "jamming.json"), "a `jamvib jamming` summary")),
+      : jam(read_jamming_densities(join(folder, "jamming.json"))),
         structure(structure_table(folder)),
         modes(read_csv(join(folder, "modes.csv"), {{"step", CsvField::Integer}, {"alpha"}}, "a `jamvib modes` table")) {
     if (structure.empty()) throw InputError(structure.path, 2, "no frames in the `jamvib structure` table");
@@ -129,8 +130,7 @@ struct RealisationFrames {
 
   // Median over the frames near the transition (kNearTransitionLower/Upper). A column the
   // table lacks has no median.
-  double near(const char* key, const char* branch, const char* column, bool from_modes) const {
-    const double density = number_in(jam, key, "phi");
+  double near(double density, const char* branch, const char* column, bool from_modes) const {
     const CsvTable& source = from_modes ? modes : structure;
     if (std::isnan(density) || !source.has(column)) return std::nan("");
     std::vector<double> values;
@@ -153,7 +153,7 @@ struct RealisationFrames {
 
 nlohmann::json summarise_realisation(const std::string& folder, const std::string& label) {
   const RealisationFrames frames(folder);
-  const nlohmann::json& jam = frames.jam;
+  const JammingDensities& jam = frames.jam;
   const nlohmann::json alpha = read_json(join(folder, "alpha.json"), "a `jamvib alpha` summary");
   const std::vector<double>& phi = frames.phi;
   const std::size_t densest = core::densest_frame(phi.size(), [&](std::size_t k) { return phi[k]; });
@@ -163,29 +163,29 @@ nlohmann::json summarise_realisation(const std::string& folder, const std::strin
 
   nlohmann::json run = {
       {"folder", label},
-      {"phi_J", value_json(number_in(jam, "phi_J", "phi"))},
-      {"phi_J_error", value_json(number_in(jam, "phi_J", "uncertainty"))},
-      {"phi_uJ", value_json(number_in(jam, "phi_uJ", "phi"))},
-      {"phi_uJ_error", value_json(number_in(jam, "phi_uJ", "uncertainty"))},
+      {"phi_J", value_json(jam.jamming.phi)},
+      {"phi_J_error", value_json(jam.jamming.uncertainty)},
+      {"phi_uJ", value_json(jam.unjamming.phi)},
+      {"phi_uJ_error", value_json(jam.unjamming.uncertainty)},
       {"phi_max_frame", phi[densest]},
-      {"phi_J_half_rise", value_json(number_in(jam, "phi_J", "half_rise_phi"))},
-      {"phi_uJ_half_rise", value_json(number_in(jam, "phi_uJ", "half_rise_phi"))},
+      {"phi_J_half_rise", value_json(jam.jamming.half_rise_phi)},
+      {"phi_uJ_half_rise", value_json(jam.unjamming.half_rise_phi)},
       {"nu_compression", value_json(number_in(alpha, "compression", "nu"))},
       {"nu_compression_error", value_json(number_in(alpha, "compression", "nu_error"))},
       {"nu_decompression", value_json(number_in(alpha, "decompression", "nu"))},
       {"nu_decompression_error", value_json(number_in(alpha, "decompression", "nu_error"))},
       {"nu_range", alpha.is_object() && alpha.contains("nu_range") ? alpha["nu_range"] : nlohmann::json(nullptr)},
-      {"ke_pe_near_phi_J", value_json(frames.near("phi_J", "compression", "ke_pe", false))},
-      {"ke_pe_near_phi_uJ", value_json(frames.near("phi_uJ", "decompression", "ke_pe", false))},
-      {"alpha_near_phi_J", value_json(frames.near("phi_J", "compression", "alpha", true))},
-      {"alpha_near_phi_uJ", value_json(frames.near("phi_uJ", "decompression", "alpha", true))},
+      {"ke_pe_near_phi_J", value_json(frames.near(jam.jamming.phi, "compression", "ke_pe", false))},
+      {"ke_pe_near_phi_uJ", value_json(frames.near(jam.unjamming.phi, "decompression", "ke_pe", false))},
+      {"alpha_near_phi_J", value_json(frames.near(jam.jamming.phi, "compression", "alpha", true))},
+      {"alpha_near_phi_uJ", value_json(frames.near(jam.unjamming.phi, "decompression", "alpha", true))},
       {"alpha_at_phi_max", value_json(alpha_at_phi_max)},
-      {"z_rigid_near_phi_J", value_json(frames.near("phi_J", "compression", "Z_rigid", false))}};
+      {"z_rigid_near_phi_J", value_json(frames.near(jam.jamming.phi, "compression", "Z_rigid", false))}};
 
   const std::string quenched = join(folder, "quenched");
   if (std::filesystem::exists(join(quenched, "alpha.json"))) {
     const RealisationFrames qframes(quenched);
-    const nlohmann::json& qjam = qframes.jam;
+    const JammingDensities& qjam = qframes.jam;
     const nlohmann::json qalpha = read_json(join(quenched, "alpha.json"), "a `jamvib alpha` summary");
     const std::string qmodes_path = join(quenched, "modes.csv");
     const CsvTable qmodes =
@@ -197,12 +197,12 @@ nlohmann::json summarise_realisation(const std::string& folder, const std::strin
       if (rigid_network(qmodes.number(row, "dofs"), qmodes.number(row, "zero_modes"), dimension) &&
           qmodes.number(row, "negative_modes") > 0.0)
         ++unstable;
-    run["quenched"] = {{"phi_J", value_json(number_in(qjam, "phi_J", "phi"))},
-                       {"phi_uJ", value_json(number_in(qjam, "phi_uJ", "phi"))},
+    run["quenched"] = {{"phi_J", value_json(qjam.jamming.phi)},
+                       {"phi_uJ", value_json(qjam.unjamming.phi)},
                        {"nu_compression", value_json(number_in(qalpha, "compression", "nu"))},
                        {"nu_decompression", value_json(number_in(qalpha, "decompression", "nu"))},
-                       {"alpha_near_phi_J", value_json(qframes.near("phi_J", "compression", "alpha", true))},
-                       {"z_rigid_near_phi_J", value_json(qframes.near("phi_J", "compression", "Z_rigid", false))},
+                       {"alpha_near_phi_J", value_json(qframes.near(qjam.jamming.phi, "compression", "alpha", true))},
+                       {"z_rigid_near_phi_J", value_json(qframes.near(qjam.jamming.phi, "compression", "Z_rigid", false))},
                        {"rigid_frames_with_negative_modes", unstable}};
     // The elastic moduli's fits (`jamvib moduli --jamming`) of the quenched frames (at force
     // balance), when main.sh made them.

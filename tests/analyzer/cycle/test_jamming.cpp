@@ -156,3 +156,36 @@ TEST(Jamming, NonFiniteDensitiesNeitherHangNorPass) {
     std::remove(path.c_str());
   }
 }
+
+// What `jamvib jamming` writes, the other commands read back (jamming_densities, the one
+// reader alpha, moduli and summary share): each transition's phi, uncertainty and half-rise
+// exactly; a transition not found (null in the JSON), a missing key, or a file that is not
+// JSON: NaN, or an InputError naming the file.
+TEST(Jamming, DensitiesReadBackWhatTheReportWrote) {
+  jamvib::JammingReport report;
+  report.on = "rigid";
+  report.bin_width = 0.002;
+  report.jamming.found = true;
+  report.jamming.phi = 0.8137;
+  report.jamming.uncertainty = 0.0012;
+  report.jamming.midpoint = 0.8121;
+  report.unjamming.found = false;
+  report.unjamming.midpoint = std::nan("");
+  const jamvib::JammingDensities read = jamvib::jamming_densities(jamvib::jamming_json(report));
+  EXPECT_EQ(read.jamming.phi, 0.8137);
+  EXPECT_EQ(read.jamming.uncertainty, 0.0012);
+  EXPECT_EQ(read.jamming.half_rise_phi, 0.8121);
+  EXPECT_TRUE(std::isnan(read.unjamming.phi));
+  EXPECT_TRUE(std::isnan(read.unjamming.half_rise_phi));
+  const jamvib::JammingDensities empty = jamvib::jamming_densities(nlohmann::json::object());
+  EXPECT_TRUE(std::isnan(empty.jamming.phi) && std::isnan(empty.unjamming.uncertainty));
+  const std::string path = "jamming_densities_not_json.json";
+  std::ofstream(path) << "{\"phi_J\": ";
+  try {
+    jamvib::read_jamming_densities(path);
+    ADD_FAILURE() << "a cut JSON was read";
+  } catch (const jamvib::InputError& error) {
+    EXPECT_NE(std::string(error.what()).find(path), std::string::npos) << error.what();
+  }
+  std::remove(path.c_str());
+}

@@ -101,4 +101,17 @@ JammingReport jamming_from_columns(const JammingColumns& columns, const std::str
 // uncertainty, half_rise_phi, and each species' peak; null for what was not found).
 nlohmann::json jamming_json(const JammingReport& report);
 
+// The densities of such a report read back, as every command that takes one (alpha, moduli,
+// summary) reads them: per transition its phi, uncertainty and half_rise_phi; NaN for what
+// the report does not have (not found: null; or absent).
+struct TransitionDensities {
+  double phi, uncertainty, half_rise_phi;
+};
+struct JammingDensities {
+  TransitionDensities jamming, unjamming;  // "phi_J", "phi_uJ"
+};
+JammingDensities jamming_densities(const nlohmann::json& report);
+// The same from a file; InputError (naming it) when it cannot be read or is not JSON.
+JammingDensities read_jamming_densities(const std::string& path);
+
 }  // namespace jamvib
