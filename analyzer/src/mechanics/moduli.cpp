@@ -316,7 +316,9 @@ TableColumns moduli_columns(int dimension) {
                        {"particles", "count (the rigid network: rattlers removed)"},
                        {"rattlers", "count"},
                        {"contacts", "count (loaded contacts of the network)"},
-                       {"pressure", modulus}};
+                       {"pressure", "pressure of the network's contacts, the stress the constants carry (a "
+                                    "rattler's contacts left out; `jamvib structure`'s pressure has every contact) "
+                                    "(LAMMPS units: energy / volume, area in 2d)"}};
   for (const std::string part : {"", "_affine", "_nonaffine"})
     for (const std::string& name : isotropic_names(dimension, part)) columns.push_back({name, modulus});
   columns.push_back({"G_over_B", "1"});
