@@ -166,6 +166,12 @@ PY
 /usr/bin/python3 - "$results" <<'PY' || fail "a table numpy does not read as the README says"
 import csv, glob, sys, warnings
 import numpy as np
+def number(field):
+    try:
+        float(field)
+        return True
+    except ValueError:
+        return False
 tables = sorted(glob.glob(f"{sys.argv[1]}/**/*.csv", recursive=True))
 assert len(tables) > 50, len(tables)
 numeric = 0
@@ -179,12 +185,6 @@ for path in tables:
     if body:
         assert list(data.dtype.names) == header, (path, data.dtype.names, header)
         assert len(data) == len(body), (path, len(data), len(body))
-    def number(field):
-        try:
-            float(field)
-            return True
-        except ValueError:
-            return False
     if body and all(number(x) for row in body for x in row):
         table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
         assert table.shape == (len(body), len(header)), (path, table.shape)
